@@ -1,9 +1,11 @@
 //! The cycle index of a permutation group (Def. 3.11).
 
 use crate::Perm;
-use num_bigint::BigInt;
+use num_bigint::{BigInt, BigUint};
 use num_rational::BigRational;
+use num_traits::{One, Zero};
 use std::collections::BTreeMap;
+use std::collections::HashMap;
 use std::fmt;
 
 /// One term `c · x_1^{b_1} x_2^{b_2} … x_n^{b_n}` of a cycle index: `count` elements
@@ -68,6 +70,42 @@ impl CycleIndex {
         BigRational::new(BigInt::from(c), BigInt::from(self.order))
     }
 
+    /// The coefficient of `y_0^{d_0} ⋯ y_{m−1}^{d_{m−1}}` in the pattern inventory
+    /// (Thm. 3.12) for the content `d = content`, extracted term by term without
+    /// expanding the whole inventory: for each cycle type, the number of ways to give
+    /// every cycle one colour so that colour `i` covers `d_i` points. Use this when the
+    /// number of colours makes the full [`crate::PatternInventory`] large.
+    pub fn pattern_count(&self, content: &[usize]) -> BigUint {
+        let mut total = BigUint::zero();
+        for (t, &c) in &self.terms {
+            let mut ways: HashMap<Vec<usize>, BigUint> = HashMap::new();
+            ways.insert(content.to_vec(), BigUint::one());
+            for (k, &b) in t.iter().enumerate() {
+                let len = k + 1;
+                for _ in 0..b {
+                    let mut next: HashMap<Vec<usize>, BigUint> = HashMap::with_capacity(ways.len());
+                    for (rem, w) in &ways {
+                        for colour in 0..rem.len() {
+                            if rem[colour] >= len {
+                                let mut r = rem.clone();
+                                r[colour] -= len;
+                                *next.entry(r).or_insert_with(BigUint::zero) += w;
+                            }
+                        }
+                    }
+                    ways = next;
+                }
+            }
+            if let Some(w) = ways.get(&vec![0; content.len()]) {
+                total += w * BigUint::from(c);
+            }
+        }
+        if content.iter().sum::<usize>() != self.degree {
+            return BigUint::zero();
+        }
+        total / BigUint::from(self.order)
+    }
+
     /// The cycle index evaluated at `x_k = v_k` (`values[k − 1]`), exactly.
     pub fn evaluate(&self, values: &[BigRational]) -> BigRational {
         let mut sum = BigRational::from_integer(BigInt::from(0));
@@ -75,9 +113,10 @@ impl CycleIndex {
             let mut prod = BigRational::from_integer(BigInt::from(c));
             for (k, &b) in t.iter().enumerate() {
                 if b > 0 {
-                    let v = values.get(k).cloned().unwrap_or_else(|| {
-                        BigRational::from_integer(BigInt::from(0))
-                    });
+                    let v = values
+                        .get(k)
+                        .cloned()
+                        .unwrap_or_else(|| BigRational::from_integer(BigInt::from(0)));
                     prod *= num_traits::pow(v, b);
                 }
             }
@@ -107,7 +146,11 @@ impl fmt::Display for CycleIndex {
                         }
                     })
                     .collect();
-                let mono = if mono.is_empty() { "1".to_string() } else { mono.join(" ") };
+                let mono = if mono.is_empty() {
+                    "1".to_string()
+                } else {
+                    mono.join(" ")
+                };
                 if t.count == 1 {
                     mono
                 } else {

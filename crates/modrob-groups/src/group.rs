@@ -62,7 +62,11 @@ impl PermGroup {
         }
         Ok(PermGroup {
             degree: n,
-            generators: generators.iter().filter(|g| !g.is_identity()).cloned().collect(),
+            generators: generators
+                .iter()
+                .filter(|g| !g.is_identity())
+                .cloned()
+                .collect(),
             elements,
         })
     }

@@ -204,10 +204,12 @@ pub fn canonical_image(group: &PermGroup, f: &[Colour]) -> Vec<Colour> {
 
 /// Whether `f` is the least element of its orbit (`f ≤ f ∘ π` for every `π`).
 pub fn is_least_in_orbit(group: &PermGroup, f: &[Colour]) -> bool {
-    group
-        .elements()
-        .iter()
-        .all(|p| (0..f.len()).map(|i| f[p.image(i)]).cmp(f.iter().copied()).is_ge())
+    group.elements().iter().all(|p| {
+        (0..f.len())
+            .map(|i| f[p.image(i)])
+            .cmp(f.iter().copied())
+            .is_ge()
+    })
 }
 
 /// The thesis' `OrbitEnumerate(R, F)` (Section 4.1.2) over an arbitrary list of
@@ -219,7 +221,10 @@ pub fn is_least_in_orbit(group: &PermGroup, f: &[Colour]) -> bool {
 ///
 /// The thesis compares every pattern with every orbit found so far (`O(N_eq²)`);
 /// this takes the canonical image of each pattern instead, `O(|F| · |G| · n)`.
-pub fn orbit_enumerate(group: &PermGroup, patterns: &[Vec<Colour>]) -> Result<Vec<usize>, GroupError> {
+pub fn orbit_enumerate(
+    group: &PermGroup,
+    patterns: &[Vec<Colour>],
+) -> Result<Vec<usize>, GroupError> {
     let n = group.degree();
     let mut seen = HashSet::new();
     let mut out = Vec::new();
@@ -240,7 +245,7 @@ pub fn orbit_enumerate(group: &PermGroup, patterns: &[Vec<Colour>]) -> Result<Ve
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Perm, PatternInventory};
+    use crate::{PatternInventory, Perm};
 
     fn prism() -> PermGroup {
         let k90 = Perm::from_one_based(&[3, 4, 5, 6, 7, 8, 1, 2, 9, 10]).unwrap();
@@ -260,17 +265,24 @@ mod tests {
             (vec![6, 3, 1], 106),
             (vec![5, 4, 1], 160),
         ] {
-            let listed = OrbitReps::new(&g, &Content::Exact(content.clone())).unwrap().count();
+            let listed = OrbitReps::new(&g, &Content::Exact(content.clone()))
+                .unwrap()
+                .count();
             assert_eq!(listed as u32, expected, "{content:?}");
             assert_eq!(inv.coefficient(&content).unwrap(), expected.into());
-            assert_eq!(crate::burnside_count(&g, &content).unwrap(), expected.into());
+            assert_eq!(
+                crate::burnside_count(&g, &content).unwrap(),
+                expected.into()
+            );
         }
     }
 
     #[test]
     fn representatives_are_least_and_increasing() {
         let g = prism();
-        let reps: Vec<_> = OrbitReps::new(&g, &Content::Exact(vec![1, 2, 7])).unwrap().collect();
+        let reps: Vec<_> = OrbitReps::new(&g, &Content::Exact(vec![1, 2, 7]))
+            .unwrap()
+            .collect();
         assert!(reps.windows(2).all(|w| w[0] < w[1]));
         assert!(reps.iter().all(|r| is_least_in_orbit(&g, r)));
         let canon: HashSet<_> = reps.iter().map(|r| canonical_image(&g, r)).collect();

@@ -83,7 +83,11 @@ impl Perm {
     pub fn compose(&self, other: &Perm) -> Perm {
         debug_assert_eq!(self.degree(), other.degree());
         Perm {
-            images: other.images.iter().map(|&j| self.images[j as usize]).collect(),
+            images: other
+                .images
+                .iter()
+                .map(|&j| self.images[j as usize])
+                .collect(),
         }
     }
 
@@ -103,7 +107,10 @@ impl Perm {
 
     /// Whether this is the identity.
     pub fn is_identity(&self) -> bool {
-        self.images.iter().enumerate().all(|(i, &j)| i == j as usize)
+        self.images
+            .iter()
+            .enumerate()
+            .all(|(i, &j)| i == j as usize)
     }
 
     /// The disjoint cycles, fixed points included, each starting at its least point,

@@ -111,7 +111,11 @@ impl PatternInventory {
             });
         }
         let key: Vec<u32> = content.iter().map(|&d| d as u32).collect();
-        Ok(self.coefficients.get(&key).cloned().unwrap_or_else(BigUint::zero))
+        Ok(self
+            .coefficients
+            .get(&key)
+            .cloned()
+            .unwrap_or_else(BigUint::zero))
     }
 
     /// The total number of distinct patterns over all contents (`P_S(m, m, …, m)`).

@@ -1,0 +1,35 @@
+//! # modrob-aim
+//!
+//! The modular robot as an algebraic object (Chen 1994, Chapters 2–4).
+//!
+//! - [`catalog`]: joint and link module types, connecting ports and the module
+//!   dimensions of Section 2.3; a built-in thesis catalog and a TOML reader whose
+//!   errors name the file line, the link and the port.
+//! - [`symmetry`]: each link's symmetric rotation group derived from its port
+//!   geometry, as a permutation group on ports (Section 3.2) and on keyed
+//!   orientations (4.1.3).
+//! - [`patterns`]: joint assembly patterns on one link (4.1): counted by Pólya's
+//!   theorem, listed by the orbit engine, with identical or labelled joints and with
+//!   the keyed orientations of limited revolute and prismatic joints.
+//!
+//! ```
+//! use modrob_aim::{Catalog, patterns::{PatternRequest, Labelling}};
+//! let catalog = Catalog::thesis();
+//! let prism = catalog.link("L").unwrap();
+//! assert_eq!(prism.rotation_group().order(), 8);
+//! let r = catalog.joint("R").unwrap();
+//! let h = catalog.joint("H").unwrap();
+//! let request = PatternRequest::new(prism, vec![r, h], Labelling::Identical).unwrap();
+//! let count = request.count();
+//! assert_eq!((count.distinct.to_string(), count.placements.to_string()), ("12".into(), "90".into()));
+//! ```
+
+pub mod catalog;
+pub mod error;
+pub mod patterns;
+pub mod symmetry;
+pub mod tolerance;
+
+pub use catalog::{Catalog, Dimensions, JointKind, JointType, LinkType, Port, SymmetrySource};
+pub use error::{CatalogError, Location, PatternError};
+pub use symmetry::{RotationGroup, SymmetricRotation};

@@ -1,0 +1,202 @@
+//! The built-in thesis catalog reproduces Tables 3.1, 3.2, eqs. (3.10), (3.11) and
+//! the counts of Example 4.3 from its port geometry alone.
+
+use modrob_aim::patterns::{Labelling, PatternRequest};
+use modrob_aim::{Catalog, CatalogError};
+
+fn images(catalog: &Catalog, link: &str) -> Vec<Vec<usize>> {
+    let l = catalog.link(link).unwrap();
+    l.rotation_group()
+        .rotations()
+        .iter()
+        .map(|r| r.ports.one_based())
+        .collect()
+}
+
+#[test]
+fn table_3_1_prism_group() {
+    let c = Catalog::thesis();
+    let got = images(&c, "L");
+    // Table 3.1 as printed (rows in any order)
+    let printed = [
+        [1, 2, 3, 4, 5, 6, 7, 8, 9, 10],
+        [3, 4, 5, 6, 7, 8, 1, 2, 9, 10],
+        [5, 6, 7, 8, 1, 2, 3, 4, 9, 10],
+        [7, 8, 1, 2, 3, 4, 5, 6, 9, 10],
+        [2, 1, 8, 7, 6, 5, 4, 3, 10, 9],
+        [6, 5, 4, 3, 2, 1, 8, 7, 10, 9],
+        [4, 3, 2, 1, 8, 7, 6, 5, 10, 9],
+        [8, 7, 6, 5, 4, 3, 2, 1, 10, 9],
+    ];
+    assert_eq!(got.len(), 8);
+    for row in printed {
+        assert!(got.contains(&row.to_vec()), "{row:?} missing");
+    }
+    let ci = c
+        .link("L")
+        .unwrap()
+        .rotation_group()
+        .port_group()
+        .cycle_index();
+    assert_eq!(
+        ci.to_string(),
+        "1/8 (x1^10 + x1^2 x2^4 + 2 x1^2 x4^2 + 4 x2^5)"
+    );
+}
+
+#[test]
+fn table_3_2_cube_group() {
+    let c = Catalog::thesis();
+    let got = images(&c, "B");
+    assert_eq!(got.len(), 24);
+    for row in [
+        [2, 3, 4, 1, 5, 6],
+        [1, 5, 3, 6, 4, 2],
+        [5, 2, 6, 4, 3, 1],
+        [2, 5, 4, 6, 1, 3],
+    ] {
+        assert!(got.contains(&row.to_vec()));
+    }
+    let ci = c
+        .link("B")
+        .unwrap()
+        .rotation_group()
+        .port_group()
+        .cycle_index();
+    assert_eq!(
+        ci.to_string(),
+        "1/24 (x1^6 + 3 x1^2 x2^2 + 6 x1^2 x4 + 6 x2^3 + 8 x3^2)"
+    );
+    assert_eq!(c.link("FB").unwrap().rotation_group().order(), 1);
+}
+
+fn count(
+    c: &Catalog,
+    link: &str,
+    joints: &[&str],
+    labelling: Labelling,
+) -> (String, String, usize) {
+    let l = c.link(link).unwrap();
+    let js = joints.iter().map(|j| c.joint(j).unwrap()).collect();
+    let req = PatternRequest::new(l, js, labelling).unwrap();
+    let n = req.count();
+    let listed = req.representatives().unwrap().count();
+    (n.distinct.to_string(), n.placements.to_string(), listed)
+}
+
+#[test]
+fn issue_examples_and_example_4_3() {
+    let c = Catalog::thesis();
+    assert_eq!(
+        count(&c, "L", &["R", "H"], Labelling::Identical),
+        ("12".into(), "90".into(), 12)
+    );
+    assert_eq!(
+        count(&c, "L", &["R", "R"], Labelling::Identical),
+        ("9".into(), "45".into(), 9)
+    );
+    assert_eq!(
+        count(&c, "L", &["R", "R"], Labelling::Labelled),
+        ("12".into(), "90".into(), 12)
+    );
+    assert_eq!(
+        count(&c, "L", &["R", "R", "R", "H"], Labelling::Identical),
+        ("106".into(), "840".into(), 106)
+    );
+    assert_eq!(
+        count(&c, "L", &["R", "R", "H"], Labelling::Identical).0,
+        "46"
+    );
+    assert_eq!(
+        count(&c, "L", &["C", "C", "R"], Labelling::Labelled).0,
+        "90"
+    );
+}
+
+#[test]
+fn orient_single_limited_joint() {
+    let c = Catalog::thesis();
+    // 4 orientations on each of 8 side ports (free orbit) + 1 orbit for the end faces.
+    let (d, p, l) = count(&c, "L", &["Rl"], Labelling::Identical);
+    assert_eq!((d.as_str(), p.as_str(), l), ("5", "40", 5));
+}
+
+#[test]
+fn fixture_matches_built_in() {
+    let text = Catalog::thesis().to_toml();
+    let back = Catalog::from_toml_str(&text, "thesis.toml").unwrap();
+    assert_eq!(back.to_toml(), text);
+    let committed = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/catalogs/thesis.toml"
+    ))
+    .unwrap();
+    assert!(
+        committed.ends_with(&text),
+        "run `cargo xtask thesis` to refresh fixtures/catalogs/thesis.toml"
+    );
+    let parsed = Catalog::from_toml_str(&committed, "fixtures/catalogs/thesis.toml").unwrap();
+    assert_eq!(parsed.to_toml(), text);
+}
+
+#[test]
+fn hexagonal_prism_from_toml() {
+    let mut ports = String::new();
+    for i in 0..6 {
+        let a = std::f64::consts::PI / 3.0 * i as f64;
+        let (c, s) = (a.cos(), a.sin());
+        for z in [1.5, -1.5] {
+            ports.push_str(&format!(
+                "{{ position = [{c}, {s}, {z}], normal = [{c}, {s}, 0.0] }},\n"
+            ));
+        }
+    }
+    let src = format!("[[joint]]\nname = \"R\"\nkind = \"revolute\"\nlength = 1.0\n\n[[link]]\nname = \"HEX\"\nports = [\n{ports}]\n");
+    let c = Catalog::from_toml_str(&src, "hex.toml").unwrap();
+    let hex = c.link("HEX").unwrap();
+    // dihedral group of order 12 acting on 12 side ports
+    assert_eq!(hex.rotation_group().order(), 12);
+    let (d, p, _) = count(&c, "HEX", &["R", "R"], Labelling::Identical);
+    assert_eq!(p, "66");
+    assert_eq!(
+        d,
+        (hex.rotation_group()
+            .port_group()
+            .cycle_index()
+            .pattern_count(&[2, 10]))
+        .to_string()
+    );
+}
+
+fn err(src: &str) -> String {
+    match Catalog::from_toml_str(src, "bad.toml") {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("accepted: {src}"),
+    }
+}
+
+#[test]
+fn bad_catalogs_are_named() {
+    let e = err("[[link]]\nname = \"X\"\nports = [\n { position = [1.0, 0.0, 0.0], normal = [1.0, 0.0, 0.0] },\n { position = [1.0, 0.0, 0.0], normal = [1.0, 0.0, 0.0] },\n]\n");
+    assert!(
+        e.contains("bad.toml:5") && e.contains("port 2") && e.contains("duplicates port 1"),
+        "{e}"
+    );
+    let e = err("[[link]]\nname = \"X\"\nports = [\n { position = [1.0, 0.0, 0.0], normal = [0.0, 0.0, 0.0] },\n]\n");
+    assert!(e.contains("bad.toml:4") && e.contains("length 0"), "{e}");
+    let e = err("[[link]]\nname = \"X\"\nports = [\n { position = [1.0, 0.0, 0.0], normal = [1.0, 0.0, 0.0], key = [1.0, 0.0, 0.0] },\n]\n");
+    assert!(e.contains("not perpendicular"), "{e}");
+    let e = err("[[joint]]\nname = \"R\"\nkind = \"rotary\"\n");
+    assert!(e.contains("bad.toml:3"), "{e}");
+    let e = err("[[link]\n");
+    assert!(e.contains("bad.toml:1"), "{e}");
+    let c = Catalog::thesis();
+    assert!(matches!(c.link("Q"), Err(CatalogError::UnknownLink { .. })));
+    assert!(matches!(
+        c.joint("Z"),
+        Err(CatalogError::UnknownJoint { .. })
+    ));
+    let l = c.link("B").unwrap();
+    let r = c.joint("R").unwrap();
+    assert!(PatternRequest::new(l, vec![r; 7], Labelling::Identical).is_err());
+}
