@@ -35,10 +35,17 @@ fn link_from(sites: &[Vector3<f64>], rotation: &Rotation3<f64>) -> LinkType {
         .iter()
         .map(|p| {
             let q = rotation * p;
-            Port { position: q, normal: q.normalize(), key: None }
+            Port {
+                position: q,
+                normal: q.normalize(),
+                key: None,
+            }
         })
         .collect();
-    let here = Location { file: "<test>".into(), line: 0 };
+    let here = Location {
+        file: "<test>".into(),
+        line: 0,
+    };
     LinkType::new("X", ports, 1, SymmetrySource::Derived, &here, &[]).expect("valid ports")
 }
 
@@ -48,7 +55,12 @@ fn subset() -> impl Strategy<Value = Vec<Vector3<f64>>> {
 }
 
 fn joint(name: &str) -> JointType {
-    JointType { name: name.into(), kind: JointKind::Revolute, length: 1.0, pitch: None }
+    JointType {
+        name: name.into(),
+        kind: JointKind::Revolute,
+        length: 1.0,
+        pitch: None,
+    }
 }
 
 proptest! {
@@ -78,7 +90,7 @@ proptest! {
     }
 
     #[test]
-    fn rotating_the_port_set_keeps_the_cycle_index(sites in subset(), axis in (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0), angle in 0.0f64..6.28) {
+    fn rotating_the_port_set_keeps_the_cycle_index(sites in subset(), axis in (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0), angle in 0.0f64..std::f64::consts::TAU) {
         let a = Vector3::new(axis.0, axis.1, axis.2);
         prop_assume!(a.norm() > 0.1);
         let r = Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(a), angle);

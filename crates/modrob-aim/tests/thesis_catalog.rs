@@ -200,3 +200,26 @@ fn bad_catalogs_are_named() {
     let r = c.joint("R").unwrap();
     assert!(PatternRequest::new(l, vec![r; 7], Labelling::Identical).is_err());
 }
+
+#[test]
+fn triangular_prism_and_asymmetric_link() {
+    let mut ports = String::new();
+    for i in 0..3 {
+        let a = std::f64::consts::TAU / 3.0 * i as f64;
+        let (c, s) = (a.cos(), a.sin());
+        ports.push_str(&format!(
+            "{{ position = [{c}, {s}, 0.0], normal = [{c}, {s}, 0.0] }},\n"
+        ));
+    }
+    ports.push_str("{ position = [0.0, 0.0, 2.0], normal = [0.0, 0.0, 1.0] },\n{ position = [0.0, 0.0, -2.0], normal = [0.0, 0.0, -1.0] },\n");
+    let src = format!("[[joint]]\nname = \"R\"\nkind = \"revolute\"\n\n[[link]]\nname = \"TRI\"\nports = [\n{ports}]\n\n[[link]]\nname = \"ODD\"\nports = [\n {{ position = [1.0, 0.0, 0.0], normal = [1.0, 0.0, 0.0] }},\n {{ position = [0.0, 2.0, 0.0], normal = [0.0, 1.0, 0.0] }},\n {{ position = [0.0, 0.0, 3.0], normal = [0.0, 0.0, 1.0] }},\n]\n");
+    let c = Catalog::from_toml_str(&src, "tri.toml").unwrap();
+    // D3: three turns about z and three half turns about the side normals
+    assert_eq!(c.link("TRI").unwrap().rotation_group().order(), 6);
+    assert_eq!(c.link("ODD").unwrap().rotation_group().order(), 1);
+    // no symmetry: every labelled placement is distinct
+    let (d, p, l) = count(&c, "ODD", &["R", "R"], Labelling::Identical);
+    assert_eq!((d.as_str(), p.as_str(), l), ("3", "3", 3));
+    let (d, _, _) = count(&c, "TRI", &["R"], Labelling::Identical);
+    assert_eq!(d, "2");
+}

@@ -1,0 +1,97 @@
+//! The command line end to end: the examples and bad input.
+
+use std::process::Command;
+
+fn modrob(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_modrob"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let (ok, out, err) = modrob(args);
+    assert!(ok, "{args:?} failed: {err}");
+    serde_json::from_str(&out).expect("valid JSON")
+}
+
+#[test]
+fn patterns_examples() {
+    for (joints, labelled, distinct, placements) in [
+        ("R,H", false, 12, 90),
+        ("R,R", false, 9, 45),
+        ("R,R", true, 12, 90),
+    ] {
+        let mut args = vec![
+            "patterns", "--link", "L", "--joints", joints, "--json", "--list",
+        ];
+        if labelled {
+            args.push("--labelled");
+        }
+        let v = json(&args);
+        assert_eq!(v["distinct"], distinct, "{joints}");
+        assert_eq!(v["placements"], placements, "{joints}");
+        assert_eq!(v["labelled"], labelled);
+        assert_eq!(v["link"], "L");
+        let reps = v["representatives"].as_array().expect("list");
+        assert_eq!(reps.len(), distinct as usize);
+        assert!(reps
+            .iter()
+            .all(|r| r.as_array().map(|a| a.len()) == Some(2)));
+    }
+}
+
+#[test]
+fn group_json() {
+    let v = json(&["group", "--link", "L", "--json"]);
+    assert_eq!(v["order"], 8);
+    assert_eq!(v["elements"].as_array().map(|a| a.len()), Some(8));
+    assert_eq!(
+        v["elements"][0],
+        serde_json::json!([1, 2, 3, 4, 5, 6, 7, 8, 9, 10])
+    );
+    let terms = v["cycle_index"].as_array().expect("terms");
+    let total: u64 = terms.iter().map(|t| t["count"].as_u64().unwrap_or(0)).sum();
+    assert_eq!(total, 8);
+    assert!(terms
+        .contains(&serde_json::json!({"count": 4, "cycle_type": [0, 5, 0, 0, 0, 0, 0, 0, 0, 0]})));
+    assert_eq!(json(&["group", "--link", "B", "--json"])["order"], 24);
+}
+
+#[test]
+fn bad_input_fails_cleanly() {
+    let dir = std::env::temp_dir().join(format!("modrob-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[[link]]\nname = \"X\"\nports = [\n  { position = [0.0, 0.0, 0.0], normal = [2.0, 0.0, 0.0] },\n]\n").expect("write");
+    let bad = bad.to_string_lossy().into_owned();
+    for (args, needle) in [
+        (vec!["patterns", "--link", "Q"], "unknown link type `Q`"),
+        (
+            vec!["patterns", "--joints", "R,Z"],
+            "unknown joint type `Z`",
+        ),
+        (
+            vec!["patterns", "--link", "B", "--joints", "R,R,R,R,R,R,R"],
+            "7 joints do not fit",
+        ),
+        (
+            vec!["group", "--catalog", &bad],
+            "bad.toml:4: link `X`, port 1",
+        ),
+        (
+            vec!["group", "--catalog", "/nonexistent/catalog.toml"],
+            "cannot read catalog",
+        ),
+    ] {
+        let (ok, _, err) = modrob(&args);
+        assert!(!ok, "{args:?} succeeded");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
