@@ -3,9 +3,8 @@
 use crate::Perm;
 use num_bigint::{BigInt, BigUint};
 use num_rational::BigRational;
-use num_traits::{One, Zero};
+use num_traits::Zero;
 use std::collections::BTreeMap;
-use std::collections::HashMap;
 use std::fmt;
 
 /// One term `c · x_1^{b_1} x_2^{b_2} … x_n^{b_n}` of a cycle index: `count` elements
@@ -78,27 +77,11 @@ impl CycleIndex {
     pub fn pattern_count(&self, content: &[usize]) -> BigUint {
         let mut total = BigUint::zero();
         for (t, &c) in &self.terms {
-            let mut ways: HashMap<Vec<usize>, BigUint> = HashMap::new();
-            ways.insert(content.to_vec(), BigUint::one());
-            for (k, &b) in t.iter().enumerate() {
-                let len = k + 1;
-                for _ in 0..b {
-                    let mut next: HashMap<Vec<usize>, BigUint> = HashMap::with_capacity(ways.len());
-                    for (rem, w) in &ways {
-                        for colour in 0..rem.len() {
-                            if rem[colour] >= len {
-                                let mut r = rem.clone();
-                                r[colour] -= len;
-                                *next.entry(r).or_insert_with(BigUint::zero) += w;
-                            }
-                        }
-                    }
-                    ways = next;
-                }
-            }
-            if let Some(w) = ways.get(&vec![0; content.len()]) {
-                total += w * BigUint::from(c);
-            }
+            let lengths = t
+                .iter()
+                .enumerate()
+                .flat_map(|(k, &b)| std::iter::repeat(k + 1).take(b));
+            total += crate::burnside::constant_on_cycles(lengths, content) * BigUint::from(c);
         }
         if content.iter().sum::<usize>() != self.degree {
             return BigUint::zero();
