@@ -36,6 +36,25 @@ pub fn big_json(x: &BigUint) -> serde_json::Value {
 /// Prints a JSON value, pretty.
 pub fn print_json(v: &serde_json::Value) -> Result<(), String> {
     let s = serde_json::to_string_pretty(v).map_err(|e| e.to_string())?;
-    println!("{s}");
-    Ok(())
+    emit(&s)
+}
+
+/// Writes `text` and a newline to stdout. A reader that closed the pipe (`| head`)
+/// ends the program quietly with success instead of a panic.
+pub fn emit(text: &str) -> Result<(), String> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}") {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => Err(format!("cannot write to stdout: {e}")),
+    }
+}
+
+/// `println!` through [`emit`]: `out!("{x}")?`.
+#[macro_export]
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::common::emit(&format!($($arg)*))
+    };
 }

@@ -30,17 +30,17 @@ pub fn run(args: &Args) -> Result<(), String> {
             "cycle_index": ci.terms().iter().map(|t| json!({"count": t.count, "cycle_type": t.cycle_type})).collect::<Vec<_>>(),
         }));
     }
-    println!(
+    crate::out!(
         "rotation group of link {} ({} ports): order {}",
         link.name,
         link.port_count(),
         group.order()
-    );
+    )?;
     let mut perms: Vec<_> = group.elements().to_vec();
     perms.sort();
     for p in perms {
-        println!("  {:?}  {}", p.one_based(), p);
+        crate::out!("  {:?}  {}", p.one_based(), p)?;
     }
-    println!("cycle index: {ci}");
+    crate::out!("cycle index: {ci}")?;
     Ok(())
 }

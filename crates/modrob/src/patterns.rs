@@ -86,14 +86,14 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
         return print_json(&out);
     }
-    println!(
+    crate::out!(
         "link {}, joints {} ({}): {} distinct patterns, {} placements with symmetry ignored [{method}]",
         link.name,
         names.join(","),
         if args.labelled { "labelled" } else { "identical joints of a type" },
         count.distinct,
         count.placements
-    );
+    )?;
     if let Some(reps) = reps {
         for (i, p) in reps.iter().enumerate() {
             let cells: Vec<String> = names
@@ -104,7 +104,7 @@ pub fn run(args: &Args) -> Result<(), String> {
                     None => format!("{n}@{}", port + 1),
                 })
                 .collect();
-            println!("  {:>4}  {}", i + 1, cells.join("  "));
+            crate::out!("  {:>4}  {}", i + 1, cells.join("  "))?;
         }
     }
     Ok(())
