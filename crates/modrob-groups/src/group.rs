@@ -137,6 +137,12 @@ impl PermGroup {
         self.setwise_filter(|p| points.iter().all(|&i| p.image(i) == i))
     }
 
+    /// The stabiliser of a colouring: the elements `π` with `f ∘ π = f` (for a
+    /// specialised graph, its automorphism group inside the graph's, Section 3.4).
+    pub fn colouring_stabiliser(&self, f: &[crate::Colour]) -> PermGroup {
+        self.setwise_filter(|p| (0..f.len()).all(|i| f[p.image(i)] == f[i]))
+    }
+
     fn setwise_filter(&self, keep: impl Fn(&Perm) -> bool) -> PermGroup {
         let elements: Vec<Perm> = self.elements.iter().filter(|p| keep(p)).cloned().collect();
         PermGroup {

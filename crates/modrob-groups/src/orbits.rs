@@ -38,6 +38,8 @@ pub struct OrbitReps {
     /// Next colour to try at each position.
     next_try: Vec<usize>,
     remaining: Option<Vec<usize>>,
+    /// Per point, the half-open range of colours it may take.
+    palettes: Option<Vec<(usize, usize)>>,
     k: usize,
     emitted: bool,
     done: bool,
@@ -78,10 +80,52 @@ impl OrbitReps {
             f: vec![0; n],
             next_try: vec![0; n.max(1)],
             remaining,
+            palettes: None,
             k: 0,
             emitted: false,
             done: false,
         })
+    }
+
+    /// As [`OrbitReps::new`], with point `i` restricted to the colours
+    /// `palettes[i].0 .. palettes[i].1` — for a group that maps every point to a point
+    /// of the same palette (such as a graph's automorphisms acting on vertices and on
+    /// edges, which take link and joint types respectively: RobotEnumerate Step 3). The
+    /// representatives are then the least elements of the orbits of the colourings
+    /// that respect the palettes.
+    pub fn with_palettes(
+        group: &PermGroup,
+        content: &Content,
+        palettes: Vec<(usize, usize)>,
+    ) -> Result<Self, GroupError> {
+        let mut reps = Self::new(group, content)?;
+        if palettes.len() != reps.n {
+            return Err(GroupError::BadColouring {
+                index: 0,
+                reason: format!("{} palettes for {} points", palettes.len(), reps.n),
+            });
+        }
+        for (i, p) in group.elements().iter().enumerate() {
+            if (0..reps.n).any(|x| palettes[p.image(x)] != palettes[x]) {
+                return Err(GroupError::BadColouring {
+                    index: i,
+                    reason: "a group element maps a point to one with another palette".into(),
+                });
+            }
+        }
+        if let Some(first) = palettes.first() {
+            reps.next_try[0] = first.0;
+        }
+        reps.palettes = Some(palettes);
+        Ok(reps)
+    }
+
+    #[inline]
+    fn palette(&self, k: usize) -> (usize, usize) {
+        match &self.palettes {
+            Some(p) => (p[k].0, p[k].1.min(self.colours)),
+            None => (0, self.colours),
+        }
     }
 
     /// Whether no `π` makes `f ∘ π` smaller than `f` on the first `k + 1` positions.
@@ -125,7 +169,8 @@ impl OrbitReps {
         loop {
             let k = self.k;
             let mut placed = false;
-            while self.next_try[k] < self.colours {
+            let hi = self.palette(k).1;
+            while self.next_try[k] < hi {
                 let c = self.next_try[k];
                 self.next_try[k] += 1;
                 if let Some(r) = self.remaining.as_mut() {
@@ -149,7 +194,7 @@ impl OrbitReps {
                     return Some(&self.f);
                 }
                 self.k += 1;
-                self.next_try[self.k] = 0;
+                self.next_try[self.k] = self.palette(self.k).0;
             } else {
                 if k == 0 {
                     self.done = true;
@@ -342,6 +387,22 @@ mod tests {
         }
         let expected = (3u64.pow(10) + 3u64.pow(6) + 2 * 3u64.pow(4) + 4 * 3u64.pow(5)) / 8;
         assert_eq!(n, expected);
+    }
+
+    #[test]
+    fn palettes_restrict_points() {
+        // a path of 3 vertices and 2 edges; the flip swaps ends and edges
+        let flip = Perm::from_images(vec![2, 1, 0, 4, 3]).unwrap();
+        let g = PermGroup::generate(5, &[flip]).unwrap();
+        // vertices take colours 0 (B) or 1 (L); edges colour 2 (R): LINK {B, L, L}
+        let pal = vec![(0, 2), (0, 2), (0, 2), (2, 3), (2, 3)];
+        let reps: Vec<_> =
+            OrbitReps::with_palettes(&g, &Content::Exact(vec![1, 2, 2]), pal.clone())
+                .unwrap()
+                .collect();
+        assert_eq!(reps, vec![vec![0, 1, 1, 2, 2], vec![1, 0, 1, 2, 2]]);
+        let bad = vec![(0, 2), (0, 2), (2, 3), (2, 3), (2, 3)];
+        assert!(OrbitReps::with_palettes(&g, &Content::Exact(vec![1, 2, 2]), bad).is_err());
     }
 
     #[test]
