@@ -4,6 +4,8 @@
 //!
 //! Run: `cargo bench -p modrob-benches --bench orbits`.
 
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use modrob_aim::Catalog;
 use modrob_groups::{for_each_representative, Content, PatternInventory};
@@ -11,7 +13,12 @@ use std::hint::black_box;
 
 fn orbits(c: &mut Criterion) {
     let catalog = Catalog::thesis();
-    let group = catalog.link("L").expect("built-in").rotation_group().port_group().clone();
+    let group = catalog
+        .link("L")
+        .expect("built-in")
+        .rotation_group()
+        .port_group()
+        .clone();
     let mut g = c.benchmark_group("orbit_engine");
     g.sample_size(10);
     g.bench_function("prism_all_patterns_5_colours", |b| {

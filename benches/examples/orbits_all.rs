@@ -9,7 +9,10 @@ use modrob_groups::{for_each_representative, Content};
 use std::time::Instant;
 
 fn main() {
-    let runs: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(5);
+    let runs: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
     let catalog = Catalog::thesis();
     let Ok(link) = catalog.link("L") else {
         eprintln!("the built-in catalog has no link L");

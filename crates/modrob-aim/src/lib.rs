@@ -11,6 +11,15 @@
 //! - [`patterns`]: joint assembly patterns on one link (4.1): counted by Pólya's
 //!   theorem, listed by the orbit engine, with identical or labelled joints and with
 //!   the keyed orientations of limited revolute and prismatic joints.
+//! - [`aim`]: the assembly incidence matrix, AIM and eAIM as one type [`Aim`]
+//!   (Defs. 4.4, 4.5), and its validation against a catalog, with errors naming the
+//!   row and column ([`AimError`]).
+//! - [`text`]: the thesis' printout of an eAIM as a text form, read and printed.
+//! - [`hashed`]: the hashed AIM (Def. 4.15, eq. 4.9), the EV-list (Def. 5.7) and
+//!   dyad vectors (5.14).
+//! - [`graph`]: the kinematic graph (3.5) as a petgraph graph.
+//! - [`canon`]: canonical forms and equivalence of tree-structured AIMs
+//!   (Defs. 4.10, 4.12).
 //!
 //! ```
 //! use modrob_aim::{Catalog, patterns::{PatternRequest, Labelling}};
@@ -24,12 +33,22 @@
 //! assert_eq!((count.distinct.to_string(), count.placements.to_string()), ("12".into(), "90".into()));
 //! ```
 
+pub mod aim;
+pub mod canon;
 pub mod catalog;
+pub mod enumerate;
 pub mod error;
+pub mod graph;
+pub mod hashed;
 pub mod patterns;
+pub mod rules;
 pub mod symmetry;
+pub mod text;
 pub mod tolerance;
+pub mod trees;
+
+pub use aim::{Aim, End, Entry};
 
 pub use catalog::{Catalog, Dimensions, JointKind, JointType, LinkType, Port, SymmetrySource};
-pub use error::{CatalogError, Location, PatternError};
+pub use error::{AimError, CatalogError, Location, PatternError};
 pub use symmetry::{RotationGroup, SymmetricRotation};

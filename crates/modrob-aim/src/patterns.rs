@@ -369,16 +369,24 @@ impl<'c> PatternRequest<'c> {
                 limit: MAX_ORIENT_PATTERNS,
             });
         }
-        let mut set: HashSet<Vec<Colour>> = HashSet::new();
+        let set: HashSet<Vec<Colour>> = self.placements().iter().map(|p| self.encode(p)).collect();
+        let mut all: Vec<Vec<Colour>> = set.into_iter().collect();
+        all.sort_unstable();
+        Ok(all)
+    }
+
+    /// Every pattern with symmetry ignored, joints placed in the order given (each
+    /// keyed joint in each keyed orientation): the "brute force" patterns of Remark 3.
+    /// Identical joints are not merged here: swapping two of them gives two entries.
+    pub fn placements(&self) -> Vec<JointPattern> {
+        let mut out = Vec::new();
         let mut pattern = JointPattern {
             ports: vec![0; self.joints.len()],
             orientations: vec![None; self.joints.len()],
         };
-        let mut used = vec![false; n];
-        self.place(0, &mut pattern, &mut used, &mut set);
-        let mut all: Vec<Vec<Colour>> = set.into_iter().collect();
-        all.sort_unstable();
-        Ok(all)
+        let mut used = vec![false; self.link.port_count()];
+        self.place(0, &mut pattern, &mut used, &mut out);
+        out
     }
 
     fn place(
@@ -386,10 +394,10 @@ impl<'c> PatternRequest<'c> {
         j: usize,
         pat: &mut JointPattern,
         used: &mut [bool],
-        out: &mut HashSet<Vec<Colour>>,
+        out: &mut Vec<JointPattern>,
     ) {
         if j == self.joints.len() {
-            out.insert(self.encode(pat));
+            out.push(pat.clone());
             return;
         }
         let keyed = self.keyed(j);
@@ -410,5 +418,21 @@ impl<'c> PatternRequest<'c> {
             }
             used[p] = false;
         }
+    }
+
+    /// The link type.
+    pub fn link(&self) -> &'c LinkType {
+        self.link
+    }
+
+    /// The least colouring equivalent to `pattern` (Def. 4.2): equal for two patterns
+    /// iff a symmetric rotation of the link turns one into the other.
+    pub fn canonical(&self, pattern: &JointPattern) -> Vec<Colour> {
+        let group = if self.orient {
+            self.link.rotation_group().orientation_group()
+        } else {
+            self.link.rotation_group().port_group()
+        };
+        modrob_groups::canonical_image(group, &self.encode(pattern))
     }
 }

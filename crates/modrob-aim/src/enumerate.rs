@@ -1,0 +1,775 @@
+//! RobotEnumerate (thesis 4.3): every non-isomorphic tree-structured assembly
+//! configuration of an inventory of modules, streamed.
+//!
+//! The steps follow Section 4.3.1:
+//!
+//! 1. trees: free trees of `n` vertices for a free-flying robot, rooted trees for a
+//!    fixed-base robot (rooted at the base) — [`crate::trees`];
+//! 2. each tree's automorphism group on vertices and edges;
+//! 3. distinct assignments of the LINK multiset to vertices and the JOINT multiset to
+//!    edges: the orbit engine of `modrob-groups`, with the tree's automorphism group in
+//!    place of a link's rotation group (the sameness Step 3 notes);
+//! 4. the automorphism group `H(G̃)` of each specialised tree: the stabiliser of its
+//!    assignment;
+//! 5. (a) the distinct patterns of every link with its incident joints labelled, from
+//!    a look-up table keyed by (link type, incident joint types), restricted by the
+//!    rules ([`crate::rules`]); (b, c) every tuple of per-link patterns that is least
+//!    in its `H(G̃)`-orbit — no pairwise comparison, nothing remembered.
+//!
+//! Counting ([`Enumeration::count`]) uses the product of the per-link pattern counts
+//! where `H(G̃)` is trivial and Burnside's lemma over `H(G̃)` otherwise, without
+//! building AIMs. [`brute_force`] is the obviously correct enumerator of Remark 3,
+//! kept for tests.
+
+use crate::aim::{Aim, End, Entry};
+use crate::catalog::{Catalog, JointType, LinkType, SymmetrySource};
+use crate::patterns::{JointPattern, Labelling, PatternRequest};
+use crate::rules::PatternRule;
+use crate::trees::{FreeTrees, RootedTrees, Tree};
+use modrob_groups::{Colour, Content, OrbitReps, Perm};
+use num_bigint::BigUint;
+use num_traits::{One, Zero};
+use std::collections::{HashMap, HashSet};
+use std::rc::Rc;
+
+/// Tree shapes to enumerate.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Topology {
+    /// Every tree.
+    All,
+    /// Paths only (serial robots); with a fixed base, the base at one end.
+    Serial,
+    /// Stars only (one link adjacent to every other).
+    Star,
+    /// One given tree (vertex 0 is the base for a fixed-base robot).
+    Given(Tree),
+}
+
+impl Topology {
+    /// `all`, `serial` or `star`.
+    pub fn parse(name: &str) -> Result<Self, EnumerateError> {
+        match name {
+            "all" => Ok(Topology::All),
+            "serial" => Ok(Topology::Serial),
+            "star" => Ok(Topology::Star),
+            other => Err(EnumerateError::Topology(other.to_string())),
+        }
+    }
+}
+
+/// Why an enumeration cannot be set up.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EnumerateError {
+    /// A tree of `n` links has `n − 1` joints.
+    #[error("{links} links need {} joints for a tree, {joints} given", links.saturating_sub(1))]
+    JointCount {
+        /// Number of links (with the base).
+        links: usize,
+        /// Number of joints.
+        joints: usize,
+    },
+    /// No links.
+    #[error("no links given")]
+    NoLinks,
+    /// A name the catalog lacks.
+    #[error(transparent)]
+    Catalog(#[from] crate::error::CatalogError),
+    /// The base appears twice, or is not a fixed link.
+    #[error("base `{0}`: {1}")]
+    Base(String, String),
+    /// An unknown topology name.
+    #[error("unknown topology `{0}`; expected all, serial or star")]
+    Topology(String),
+    /// A given tree that does not fit the inventory.
+    #[error("the given tree has {found} vertices, the inventory {expected} links")]
+    TreeSize {
+        /// Links in the inventory.
+        expected: usize,
+        /// Vertices of the tree.
+        found: usize,
+    },
+    /// A rule that is not invariant under the robot's automorphisms.
+    #[error("rule `{0}` is not invariant under link rotations and joint exchanges; RobotEnumerate needs invariant rules")]
+    RuleNotInvariant(String),
+    /// A pattern or group computation failed.
+    #[error("{0}")]
+    Pattern(String),
+}
+
+/// An inventory of modules: LINK and JOINT (4.3.1), and an optional fixed base.
+#[derive(Clone, Debug)]
+pub struct Inventory {
+    /// Link types, base excluded.
+    pub links: Vec<String>,
+    /// Joint types.
+    pub joints: Vec<String>,
+    /// The fixed base's type, for a fixed-base robot.
+    pub base: Option<String>,
+}
+
+/// The distinct patterns of one link with its incident joints, and how to find the
+/// class of any pattern (the look-up table of Step 5a).
+struct LinkPatterns<'c> {
+    request: PatternRequest<'c>,
+    /// A base with one joint: one attachment only (Example 4.18).
+    single_attachment: bool,
+    /// How many placements the rules allow, symmetry ignored (Remark 3).
+    allowed: usize,
+    patterns: Vec<JointPattern>,
+    index: HashMap<Vec<Colour>, usize>,
+}
+
+/// One specialised tree with its per-link patterns and `H(G̃)` acting on tuples.
+struct Specialised<'c> {
+    tree: Tree,
+    link_types: Vec<String>,
+    joint_types: Vec<String>,
+    /// Incident edges of each vertex, sorted.
+    incident: Vec<Vec<usize>>,
+    per_link: Vec<Rc<LinkPatterns<'c>>>,
+    /// For each non-identity η of H(G̃): (source vertex of each target w, σ maps
+    /// indexed by target: σ[w][i] = class at w of η applied to pattern i at η⁻¹(w)).
+    actions: Vec<(Vec<usize>, Vec<Vec<usize>>)>,
+    order: usize,
+}
+
+/// A prepared enumeration: every specialised tree with its look-up tables.
+pub struct Enumeration<'c> {
+    catalog: &'c Catalog,
+    specialised: Vec<Specialised<'c>>,
+}
+
+/// The counts of one specialised tree.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SpecialisedCount {
+    /// Link type of each vertex.
+    pub links: Vec<String>,
+    /// Joint type of each edge.
+    pub joints: Vec<String>,
+    /// Edges of the tree (vertex pairs).
+    pub edges: Vec<(usize, usize)>,
+    /// Distinct configurations on it.
+    pub distinct: BigUint,
+    /// Upper bound `N_G`: the product of per-link distinct pattern counts (4.3.3).
+    pub upper_bound: BigUint,
+    /// Configurations with symmetry ignored (Remark 3).
+    pub brute_force: BigUint,
+}
+
+/// The counts of one enumeration.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EnumerationCount {
+    /// Distinct configurations in all.
+    pub distinct: BigUint,
+    /// Per tree shape (as a level sequence, vertex 0 the root/centre): distinct count.
+    pub by_tree: Vec<(Vec<usize>, BigUint)>,
+    /// Per specialised tree (Step 3): its link types by vertex, joint types by edge,
+    /// level sequence, distinct count and count with symmetry ignored.
+    pub by_specialised: Vec<SpecialisedCount>,
+    /// Configurations with symmetry ignored (Remark 3): per specialised tree, the
+    /// product of every link's placements allowed by the rules.
+    pub brute_force: BigUint,
+}
+
+fn level_sequence_of(tree: &Tree, root: usize) -> Vec<usize> {
+    let n = tree.vertex_count();
+    let mut level = vec![0usize; n];
+    let mut seen = vec![false; n];
+    let mut order = Vec::with_capacity(n);
+    let mut stack = vec![root];
+    seen[root] = true;
+    while let Some(v) = stack.pop() {
+        order.push(level[v]);
+        for &(w, _) in tree.neighbours(v).iter().rev() {
+            if !seen[w] {
+                seen[w] = true;
+                level[w] = level[v] + 1;
+                stack.push(w);
+            }
+        }
+    }
+    order
+}
+
+impl<'c> Enumeration<'c> {
+    /// Steps 1–5a for `inventory` on `catalog`, with `rules` restricting link patterns.
+    /// P joints take keyed orientations when `keyed_prismatic` (Remark of 4.2).
+    pub fn new(
+        catalog: &'c Catalog,
+        inventory: &Inventory,
+        topology: &Topology,
+        rules: &[Box<dyn PatternRule>],
+        keyed_prismatic: bool,
+    ) -> Result<Self, EnumerateError> {
+        let n = inventory.links.len() + usize::from(inventory.base.is_some());
+        if n == 0 {
+            return Err(EnumerateError::NoLinks);
+        }
+        if inventory.joints.len() + 1 != n {
+            return Err(EnumerateError::JointCount {
+                links: n,
+                joints: inventory.joints.len(),
+            });
+        }
+        for l in &inventory.links {
+            catalog.link(l)?;
+        }
+        let joint_types: Vec<&JointType> = inventory
+            .joints
+            .iter()
+            .map(|j| catalog.joint(j))
+            .collect::<Result<_, _>>()?;
+        if let Some(b) = &inventory.base {
+            let link = catalog.link(b)?;
+            if inventory.links.iter().any(|l| l == b) {
+                return Err(EnumerateError::Base(
+                    b.clone(),
+                    "is also listed among the links; a robot has one base".into(),
+                ));
+            }
+            if link.symmetry != SymmetrySource::Fixed {
+                return Err(EnumerateError::Base(
+                    b.clone(),
+                    "is not a fixed link type (declare it `fixed = true` in the catalog)".into(),
+                ));
+            }
+        }
+        // colours: distinct link types (base first if any), then distinct joint types
+        let mut link_names: Vec<String> = Vec::new();
+        if let Some(b) = &inventory.base {
+            link_names.push(b.clone());
+        }
+        for l in &inventory.links {
+            if !link_names.contains(l) {
+                link_names.push(l.clone());
+            }
+        }
+        let mut joint_names: Vec<String> = Vec::new();
+        for j in &inventory.joints {
+            if !joint_names.contains(j) {
+                joint_names.push(j.clone());
+            }
+        }
+        let (a, b) = (link_names.len(), joint_names.len());
+        let mut content = vec![0usize; a + b];
+        if inventory.base.is_some() {
+            content[0] = 1;
+        }
+        for l in &inventory.links {
+            content[link_names.iter().position(|x| x == l).unwrap_or(0)] += 1;
+        }
+        for j in &inventory.joints {
+            content[a + joint_names.iter().position(|x| x == j).unwrap_or(0)] += 1;
+        }
+        let trees: Vec<(Tree, bool)> = {
+            let fixed = inventory.base.is_some();
+            let raw: Vec<Tree> = match topology {
+                Topology::Given(t) => {
+                    if t.vertex_count() != n {
+                        return Err(EnumerateError::TreeSize {
+                            expected: n,
+                            found: t.vertex_count(),
+                        });
+                    }
+                    vec![t.clone()]
+                }
+                _ if fixed => RootedTrees::new(n)
+                    .filter_map(|l| Tree::from_level_sequence(&l).ok())
+                    .collect(),
+                _ => FreeTrees::new(n)
+                    .filter_map(|l| Tree::from_level_sequence(&l).ok())
+                    .collect(),
+            };
+            raw.into_iter()
+                .filter(|t| match topology {
+                    Topology::All | Topology::Given(_) => true,
+                    Topology::Serial => t.is_path() && (!fixed || t.neighbours(0).len() <= 1),
+                    Topology::Star => t.is_star(),
+                })
+                .map(|t| (t, fixed))
+                .collect()
+        };
+        let mut table: HashMap<(String, Vec<String>), Rc<LinkPatterns<'c>>> = HashMap::new();
+        let mut specialised = Vec::new();
+        for (tree, fixed) in trees {
+            let aut = if fixed {
+                tree.rooted_automorphisms(0)
+            } else {
+                tree.automorphisms()
+            };
+            let group = &aut.vertices_and_edges;
+            let palettes: Vec<(usize, usize)> = (0..2 * n - 1)
+                .map(|p| {
+                    if p < n {
+                        if fixed {
+                            if p == 0 {
+                                (0, 1)
+                            } else {
+                                (1, a)
+                            }
+                        } else {
+                            (0, a)
+                        }
+                    } else {
+                        (a, a + b)
+                    }
+                })
+                .collect();
+            let reps = OrbitReps::with_palettes(group, &Content::Exact(content.clone()), palettes)
+                .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
+            for colouring in reps {
+                let stabiliser = group.colouring_stabiliser(&colouring);
+                let link_types: Vec<String> = colouring[..n]
+                    .iter()
+                    .map(|&c| link_names[c as usize].clone())
+                    .collect();
+                let edge_types: Vec<String> = colouring[n..]
+                    .iter()
+                    .map(|&c| joint_names[c as usize - a].clone())
+                    .collect();
+                let mut incident = vec![Vec::new(); n];
+                for (e, &(x, y)) in tree.edges().iter().enumerate() {
+                    incident[x].push(e);
+                    incident[y].push(e);
+                }
+                for list in incident.iter_mut() {
+                    list.sort_unstable();
+                }
+                let mut per_link = Vec::with_capacity(n);
+                for v in 0..n {
+                    let key = (
+                        link_types[v].clone(),
+                        incident[v]
+                            .iter()
+                            .map(|&e| edge_types[e].clone())
+                            .collect::<Vec<_>>(),
+                    );
+                    let entry = match table.get(&key) {
+                        Some(e) => e.clone(),
+                        None => {
+                            let link: &'c LinkType = catalog.link(&key.0)?;
+                            let js: Vec<&'c JointType> = key
+                                .1
+                                .iter()
+                                .map(|j| catalog.joint(j))
+                                .collect::<Result<_, _>>()?;
+                            let lp = Rc::new(link_patterns(
+                                link,
+                                js,
+                                rules,
+                                fixed && v == 0,
+                                keyed_prismatic,
+                            )?);
+                            table.insert(key, lp.clone());
+                            lp
+                        }
+                    };
+                    per_link.push(entry);
+                }
+                let _ = &joint_types;
+                let mut s = Specialised {
+                    tree: tree.clone(),
+                    link_types,
+                    joint_types: edge_types,
+                    incident,
+                    per_link,
+                    actions: Vec::new(),
+                    order: stabiliser.order(),
+                };
+                s.actions = stabiliser
+                    .elements()
+                    .iter()
+                    .filter(|p| !p.is_identity())
+                    .map(|eta| s.action(eta, n))
+                    .collect::<Result<_, _>>()?;
+                specialised.push(s);
+            }
+        }
+        Ok(Enumeration {
+            catalog,
+            specialised,
+        })
+    }
+
+    /// The number of specialised trees (Step 3's distinct assignments, all shapes).
+    pub fn specialised_tree_count(&self) -> usize {
+        self.specialised.len()
+    }
+
+    /// Counts without building AIMs: per specialised tree, the product of per-link
+    /// pattern counts when `H(G̃)` is trivial, else Burnside's lemma over `H(G̃)`
+    /// acting on tuples of patterns.
+    pub fn count(&self) -> EnumerationCount {
+        let mut distinct = BigUint::zero();
+        let mut brute_force = BigUint::zero();
+        let mut by_tree: Vec<(Vec<usize>, BigUint)> = Vec::new();
+        let mut by_specialised = Vec::new();
+        for s in &self.specialised {
+            let sizes: Vec<usize> = s.per_link.iter().map(|p| p.patterns.len()).collect();
+            let mut total: BigUint = sizes
+                .iter()
+                .fold(BigUint::one(), |acc, &x| acc * BigUint::from(x));
+            for (source, sigma) in &s.actions {
+                total += fixed_tuples(source, sigma, &sizes);
+            }
+            let c = total / BigUint::from(s.order);
+            let brute = s.per_link.iter().fold(BigUint::one(), |acc, p| acc * BigUint::from(p.allowed));
+            brute_force += &brute;
+            by_specialised.push(SpecialisedCount {
+                links: s.link_types.clone(),
+                joints: s.joint_types.clone(),
+                edges: s.tree.edges().to_vec(),
+                distinct: c.clone(),
+                upper_bound: sizes.iter().fold(BigUint::one(), |acc, &x| acc * BigUint::from(x)),
+                brute_force: brute,
+            });
+            let shape = level_sequence_of(&s.tree, 0);
+            match by_tree.iter_mut().find(|(t, _)| *t == shape) {
+                Some((_, x)) => *x += &c,
+                None => by_tree.push((shape, c.clone())),
+            }
+            distinct += c;
+        }
+        EnumerationCount {
+            distinct,
+            by_tree,
+            by_specialised,
+            brute_force,
+        }
+    }
+
+    /// Visits every distinct configuration as (specialised tree index, pattern index
+    /// of every link), in increasing order of the tuple within each tree; returns how
+    /// many. The fastest way through the space: nothing is built.
+    pub fn for_each_tuple(&self, mut visit: impl FnMut(usize, &[usize])) -> u64 {
+        let mut count = 0;
+        for (k, s) in self.specialised.iter().enumerate() {
+            let sizes: Vec<usize> = s.per_link.iter().map(|p| p.patterns.len()).collect();
+            if sizes.iter().any(|&x| x == 0) {
+                continue;
+            }
+            let n = sizes.len();
+            let mut t = vec![0usize; n];
+            'tuples: loop {
+                if s.actions
+                    .iter()
+                    .all(|(src, sigma)| least_against(&t, src, sigma))
+                {
+                    visit(k, &t);
+                    count += 1;
+                }
+                // odometer, last link fastest
+                let mut i = n;
+                loop {
+                    if i == 0 {
+                        break 'tuples;
+                    }
+                    i -= 1;
+                    t[i] += 1;
+                    if t[i] < sizes[i] {
+                        break;
+                    }
+                    t[i] = 0;
+                }
+            }
+        }
+        count
+    }
+
+    /// The AIM of specialised tree `k` with per-link pattern indices `tuple`: rows are
+    /// the tree's vertices (the base first for a fixed-base robot), columns its edges.
+    pub fn aim(&self, k: usize, tuple: &[usize]) -> Result<Aim, EnumerateError> {
+        let s = &self.specialised[k];
+        let ends: Vec<[End; 2]> = s
+            .tree
+            .edges()
+            .iter()
+            .enumerate()
+            .map(|(e, &(x, y))| [s.end(x, e, tuple[x]), s.end(y, e, tuple[y])])
+            .collect();
+        Aim::new(s.link_types.clone(), s.joint_types.clone(), ends)
+            .map_err(|e| EnumerateError::Pattern(e.to_string()))
+    }
+
+    /// Every distinct configuration as an AIM, lazily (see [`Enumeration::for_each_tuple`]).
+    pub fn aims(&self) -> impl Iterator<Item = Aim> + '_ {
+        self.specialised.iter().enumerate().flat_map(move |(k, s)| {
+            let sizes: Vec<usize> = s.per_link.iter().map(|p| p.patterns.len()).collect();
+            TupleIter::new(sizes)
+                .filter(move |t| {
+                    s.actions
+                        .iter()
+                        .all(|(src, sigma)| least_against(t, src, sigma))
+                })
+                .filter_map(move |t| self.aim(k, &t).ok())
+        })
+    }
+
+    /// The catalog enumerated over.
+    pub fn catalog(&self) -> &'c Catalog {
+        self.catalog
+    }
+}
+
+/// Whether tuple `t` is not greater than `η·t`, given η's action (source vertex of
+/// each target and σ maps by target).
+fn least_against(t: &[usize], source: &[usize], sigma: &[Vec<usize>]) -> bool {
+    for w in 0..t.len() {
+        let b = sigma[w][t[source[w]]];
+        match t[w].cmp(&b) {
+            std::cmp::Ordering::Less => return true,
+            std::cmp::Ordering::Greater => return false,
+            std::cmp::Ordering::Equal => {}
+        }
+    }
+    true
+}
+
+/// The number of tuples fixed by η: over each cycle of η on vertices, the patterns
+/// of the cycle's first vertex that come back to themselves around the cycle.
+fn fixed_tuples(source: &[usize], sigma: &[Vec<usize>], sizes: &[usize]) -> BigUint {
+    let n = sizes.len();
+    // target of each source: η(v)
+    let mut image = vec![0usize; n];
+    for w in 0..n {
+        image[source[w]] = w;
+    }
+    let mut seen = vec![false; n];
+    let mut total = BigUint::one();
+    for start in 0..n {
+        if seen[start] {
+            continue;
+        }
+        let mut cycle = vec![start];
+        seen[start] = true;
+        let mut v = image[start];
+        while v != start {
+            seen[v] = true;
+            cycle.push(v);
+            v = image[v];
+        }
+        let fixed = (0..sizes[start])
+            .filter(|&i| {
+                let mut x = i;
+                let mut v = start;
+                for _ in 0..cycle.len() {
+                    let w = image[v];
+                    x = sigma[w][x];
+                    v = w;
+                }
+                x == i
+            })
+            .count();
+        total *= BigUint::from(fixed);
+    }
+    total
+}
+
+struct TupleIter {
+    sizes: Vec<usize>,
+    next: Option<Vec<usize>>,
+}
+
+impl TupleIter {
+    fn new(sizes: Vec<usize>) -> Self {
+        let next = (!sizes.iter().any(|&x| x == 0)).then(|| vec![0; sizes.len()]);
+        TupleIter { sizes, next }
+    }
+}
+
+impl Iterator for TupleIter {
+    type Item = Vec<usize>;
+    fn next(&mut self) -> Option<Vec<usize>> {
+        let current = self.next.take()?;
+        let mut t = current.clone();
+        let mut i = t.len();
+        while i > 0 {
+            i -= 1;
+            t[i] += 1;
+            if t[i] < self.sizes[i] {
+                self.next = Some(t);
+                return Some(current);
+            }
+            t[i] = 0;
+        }
+        Some(current)
+    }
+}
+
+impl LinkPatterns<'_> {
+    /// Every placement allowed by the rules, symmetry ignored (Remark 3); a base with
+    /// one joint offers its one attachment.
+    fn allowed_placements(&self, rules: &[Box<dyn PatternRule>]) -> Vec<JointPattern> {
+        let js = self.request.joints().to_vec();
+        if js.is_empty() {
+            return vec![JointPattern { ports: vec![], orientations: vec![] }];
+        }
+        let mut all: Vec<JointPattern> = self
+            .request
+            .placements()
+            .into_iter()
+            .filter(|p| rules.iter().all(|r| r.allows(self.request.link(), &js, p)))
+            .collect();
+        if self.single_attachment {
+            all.truncate(1);
+        }
+        all
+    }
+}
+
+fn link_patterns<'c>(
+    link: &'c LinkType,
+    joints: Vec<&'c JointType>,
+    rules: &[Box<dyn PatternRule>],
+    is_base: bool,
+    keyed_prismatic: bool,
+) -> Result<LinkPatterns<'c>, EnumerateError> {
+    let request =
+        PatternRequest::with_keyed_prismatic(link, joints, Labelling::Labelled, keyed_prismatic)
+            .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
+    let js = request.joints().to_vec();
+    let allowed = |p: &JointPattern| rules.iter().all(|r| r.allows(link, &js, p));
+    let mut patterns: Vec<JointPattern> = if request.joints().is_empty() {
+        vec![JointPattern {
+            ports: vec![],
+            orientations: vec![],
+        }]
+    } else {
+        request
+            .representatives()
+            .map_err(|e| EnumerateError::Pattern(e.to_string()))?
+            .filter(|p| allowed(p))
+            .collect()
+    };
+    // "only one way to attach a revolute joint to the base" (Example 4.18): a base
+    // with one joint offers one attachment, its least pattern.
+    let single_attachment = is_base && request.joints().len() == 1;
+    if single_attachment {
+        patterns.truncate(1);
+    }
+    let index = patterns
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (request.canonical(p), i))
+        .collect();
+    let mut lp = LinkPatterns {
+        request,
+        single_attachment,
+        allowed: 0,
+        patterns,
+        index,
+    };
+    lp.allowed = lp.allowed_placements(rules).len();
+    Ok(lp)
+}
+
+impl Specialised<'_> {
+    fn end(&self, v: usize, e: usize, pattern: usize) -> End {
+        let pos = self.incident[v].iter().position(|&x| x == e).unwrap_or(0);
+        let p = &self.per_link[v].patterns[pattern];
+        End {
+            link: v,
+            entry: Entry {
+                port: p.ports[pos],
+                orientation: p.orientations[pos],
+            },
+        }
+    }
+
+    /// η's action on tuples (see [`Specialised::actions`]).
+    fn action(
+        &self,
+        eta: &Perm,
+        n: usize,
+    ) -> Result<(Vec<usize>, Vec<Vec<usize>>), EnumerateError> {
+        let mut source = vec![0usize; n];
+        let mut sigma = vec![Vec::new(); n];
+        for v in 0..n {
+            let w = eta.image(v);
+            source[w] = v;
+            let from = &self.per_link[v];
+            let to = &self.per_link[w];
+            let mut map = Vec::with_capacity(from.patterns.len());
+            for p in &from.patterns {
+                let d = p.ports.len();
+                let mut moved = JointPattern {
+                    ports: vec![0; d],
+                    orientations: vec![None; d],
+                };
+                for (k, &e) in self.incident[v].iter().enumerate() {
+                    let e2 = eta.image(n + e) - n;
+                    let pos = self.incident[w]
+                        .iter()
+                        .position(|&x| x == e2)
+                        .ok_or_else(|| {
+                            EnumerateError::Pattern(
+                                "automorphism does not map incident edges".into(),
+                            )
+                        })?;
+                    moved.ports[pos] = p.ports[k];
+                    moved.orientations[pos] = p.orientations[k];
+                }
+                let class = to.index.get(&to.request.canonical(&moved)).copied();
+                match class {
+                    Some(c) => map.push(c),
+                    None => {
+                        return Err(EnumerateError::RuleNotInvariant(
+                            "a rule or the base's single attachment".into(),
+                        ))
+                    }
+                }
+            }
+            sigma[w] = map;
+        }
+        Ok((source, sigma))
+    }
+}
+
+/// The brute-force enumerator of Remark 3, for tests: the same specialised trees,
+/// then every combination of per-link placements (symmetry ignored, rules applied),
+/// deduplicated by canonical form ([`Aim::canonical_form`]). Returns the distinct
+/// canonical AIMs and the number of configurations generated.
+pub fn brute_force(
+    catalog: &Catalog,
+    inventory: &Inventory,
+    topology: &Topology,
+    rules: &[Box<dyn PatternRule>],
+) -> Result<(HashSet<Aim>, u64), EnumerateError> {
+    let e = Enumeration::new(catalog, inventory, topology, rules, false)?;
+    let mut seen = HashSet::new();
+    let mut generated = 0u64;
+    for s in &e.specialised {
+        let placements: Vec<Vec<JointPattern>> = s.per_link.iter().map(|lp| lp.allowed_placements(rules)).collect();
+        let sizes: Vec<usize> = placements.iter().map(Vec::len).collect();
+        for t in TupleIter::new(sizes) {
+            generated += 1;
+            let ends: Vec<[End; 2]> = s
+                .tree
+                .edges()
+                .iter()
+                .enumerate()
+                .map(|(edge, &(x, y))| {
+                    let end = |v: usize| {
+                        let pos = s.incident[v].iter().position(|&z| z == edge).unwrap_or(0);
+                        let p = &placements[v][t[v]];
+                        End {
+                            link: v,
+                            entry: Entry {
+                                port: p.ports[pos],
+                                orientation: p.orientations[pos],
+                            },
+                        }
+                    };
+                    [end(x), end(y)]
+                })
+                .collect();
+            let aim = Aim::new(s.link_types.clone(), s.joint_types.clone(), ends)
+                .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
+            let canon = aim
+                .canonical_form(catalog)
+                .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
+            seen.insert(canon);
+        }
+    }
+    Ok((seen, generated))
+}

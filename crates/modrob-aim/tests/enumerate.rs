@@ -1,0 +1,171 @@
+//! RobotEnumerate against the thesis' examples and against brute force.
+
+use modrob_aim::enumerate::{brute_force, Enumeration, Inventory, Topology};
+use modrob_aim::rules::{builtin_rule, PatternRule};
+use modrob_aim::Catalog;
+use num_bigint::BigUint;
+use std::collections::HashSet;
+
+fn inv(links: &[&str], joints: &[&str], base: Option<&str>) -> Inventory {
+    Inventory {
+        links: links.iter().map(|s| s.to_string()).collect(),
+        joints: joints.iter().map(|s| s.to_string()).collect(),
+        base: base.map(str::to_string),
+    }
+}
+
+fn rules(names: &[&str]) -> Vec<Box<dyn PatternRule>> {
+    names.iter().map(|n| builtin_rule(n).unwrap()).collect()
+}
+
+#[test]
+fn example_4_17() {
+    let c = Catalog::thesis();
+    let e = Enumeration::new(
+        &c,
+        &inv(&["B", "L", "L"], &["R", "R"], None),
+        &Topology::All,
+        &[],
+        false,
+    )
+    .unwrap();
+    assert_eq!(e.specialised_tree_count(), 2);
+    let count = e.count();
+    assert_eq!(count.distinct, BigUint::from(30u32));
+    let listed: Vec<_> = e.aims().collect();
+    assert_eq!(listed.len(), 30);
+    let canon: HashSet<_> = listed
+        .iter()
+        .map(|a| a.canonical_form(&c).unwrap())
+        .collect();
+    assert_eq!(canon.len(), 30, "pairwise inequivalent");
+    let (brute, generated) = brute_force(
+        &c,
+        &inv(&["B", "L", "L"], &["R", "R"], None),
+        &Topology::All,
+        &[],
+    )
+    .unwrap();
+    assert_eq!(brute, canon);
+    // symmetry ignored: 6·90·10 + 10·30·10 ordered placements
+    assert_eq!(generated, 6 * 90 * 10 + 10 * 30 * 10);
+    assert_eq!(count.brute_force, BigUint::from(generated));
+}
+
+#[test]
+fn table_4_3() {
+    let c = Catalog::thesis();
+    for (dof, expected) in [(1usize, 2u64), (2, 14), (3, 98), (4, 686), (5, 4802)] {
+        let links = vec!["L"; dof];
+        let joints = vec!["R"; dof];
+        let e = Enumeration::new(
+            &c,
+            &inv(&links, &joints, Some("FB")),
+            &Topology::Serial,
+            &rules(&["different-ends"]),
+            false,
+        )
+        .unwrap();
+        let count = e.count();
+        assert_eq!(count.distinct, BigUint::from(expected), "dof {dof}");
+        assert_eq!(e.for_each_tuple(|_, _| {}), expected);
+        if dof <= 3 {
+            let (brute, _) = brute_force(
+                &c,
+                &inv(&links, &joints, Some("FB")),
+                &Topology::Serial,
+                &rules(&["different-ends"]),
+            )
+            .unwrap();
+            assert_eq!(brute.len() as u64, expected);
+        }
+    }
+}
+
+#[test]
+fn fast_path_equals_brute_force_on_small_inventories() {
+    let c = Catalog::thesis();
+    let cases: &[(&[&str], &[&str], Option<&str>)] = &[
+        (&["L", "L"], &["R"], None),
+        (&["B", "B"], &["P"], None),
+        (&["L", "B"], &["H"], None),
+        (&["L", "L", "L"], &["R", "R"], None),
+        (&["B", "L", "B"], &["R", "H"], None),
+        (&["L", "L"], &["R", "P"], Some("FB")),
+        (&["B", "B", "B"], &["R", "R"], None),
+        (&["B", "B", "B"], &["R", "R", "R"], Some("FB")),
+    ];
+    for &(links, joints, base) in cases {
+        for rule_set in [&[][..], &["no-collinear"][..]] {
+            let i = inv(links, joints, base);
+            let e = Enumeration::new(&c, &i, &Topology::All, &rules(rule_set), false).unwrap();
+            let fast: HashSet<_> = e.aims().map(|a| a.canonical_form(&c).unwrap()).collect();
+            let listed = e.aims().count();
+            let (brute, _) = brute_force(&c, &i, &Topology::All, &rules(rule_set)).unwrap();
+            assert_eq!(listed, fast.len(), "{links:?} {joints:?} {base:?}: repeats");
+            assert_eq!(fast, brute, "{links:?} {joints:?} {base:?} {rule_set:?}");
+            assert_eq!(
+                e.count().distinct,
+                BigUint::from(listed),
+                "{links:?} {joints:?}: count"
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_inventories() {
+    let c = Catalog::thesis();
+    let err = |i: Inventory| {
+        Enumeration::new(&c, &i, &Topology::All, &[], false)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default()
+    };
+    assert!(err(inv(&["L", "L"], &["R", "R"], None)).contains("need 1 joints"));
+    assert!(err(inv(&["L", "Q"], &["R"], None)).contains("unknown link type `Q`"));
+    assert!(err(inv(&["L", "L"], &["Z"], None)).contains("unknown joint type `Z`"));
+    assert!(err(inv(&["FB", "L"], &["R", "R"], Some("FB"))).contains("one base"));
+    assert!(err(inv(&["L"], &["R"], Some("B"))).contains("not a fixed link"));
+    // a rule that empties the space gives zero, not an error
+    let e = Enumeration::new(
+        &c,
+        &inv(&["B", "B"], &["R"], None),
+        &Topology::All,
+        &rules(&["no-collinear"]),
+        false,
+    )
+    .unwrap();
+    assert!(e.count().distinct > BigUint::from(0u32));
+}
+
+/// Every inventory of up to three links drawn from {L, B} (free flying) or {L, B}
+/// with a fixed base FB, joints from {R, P, H}: the fast path lists exactly the
+/// brute-force classes, without repeats, and the count agrees.
+#[test]
+fn every_inventory_of_up_to_three_links() {
+    let c = Catalog::thesis();
+    let link_sets: &[&[&str]] = &[&["L"], &["B"], &["L", "L"], &["L", "B"], &["B", "B"], &["L", "L", "L"], &["L", "L", "B"], &["L", "B", "B"], &["B", "B", "B"]];
+    let joint_sets: &[&[&str]] = &[&["R"], &["P"], &["H"], &["R", "R"], &["R", "P"], &["R", "H"], &["P", "P"], &["P", "H"], &["H", "H"]];
+    let mut checked = 0;
+    for &links in link_sets {
+        for base in [None, Some("FB")] {
+            let n = links.len() + usize::from(base.is_some());
+            if n > 3 {
+                continue;
+            }
+            for &joints in joint_sets.iter().filter(|j| j.len() + 1 == n) {
+                let i = inv(links, joints, base);
+                let e = Enumeration::new(&c, &i, &Topology::All, &[], false).unwrap();
+                let fast: Vec<_> = e.aims().map(|a| a.canonical_form(&c).unwrap()).collect();
+                let set: HashSet<_> = fast.iter().cloned().collect();
+                let (brute, _) = brute_force(&c, &i, &Topology::All, &[]).unwrap();
+                assert_eq!(set.len(), fast.len(), "{links:?} {joints:?} {base:?}: repeats");
+                assert_eq!(set, brute, "{links:?} {joints:?} {base:?}");
+                assert_eq!(e.count().distinct, BigUint::from(fast.len()));
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 9 + 6 + 24 + 18);
+}

@@ -1,0 +1,249 @@
+//! The grasp map (7.10)–(7.13) and the qualitative n-finger test (7.29)–(7.31).
+
+use super::curve::{check_friction, check_grasp, PlanarCurve};
+use super::{tol, PlanarError};
+use nalgebra::{Matrix3xX, Vector2, Vector3};
+
+/// The two edge wrenches `[w_{2i−1}(u_i), w_{2i}(u_i)]` of one contact (7.13).
+pub type EdgeWrenches = [Vector3<f64>; 2];
+
+/// `a ⊗ b = a₁b₂ − a₂b₁` (below 7.11).
+pub fn planar_cross(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// The edge wrenches of a contact at `u`: `f± = n⁻(u) ± μ t(u)` and their moments
+/// `p(u) ⊗ f±` about the object frame's origin (7.10)–(7.13).
+pub fn edge_wrenches<C: PlanarCurve + ?Sized>(curve: &C, u: f64, mu: f64) -> EdgeWrenches {
+    let p = curve.point(u);
+    let t = curve.tangent(u);
+    let n = curve.inward_normal(u);
+    let fp = n + t * mu;
+    let fm = n - t * mu;
+    [
+        Vector3::new(fp.x, fp.y, planar_cross(&p, &fp)),
+        Vector3::new(fm.x, fm.y, planar_cross(&p, &fm)),
+    ]
+}
+
+/// The edge wrenches scaled to unit length (force closure is blind to positive
+/// scales; the sign tests of [`tol`] assume unit wrenches).
+pub(crate) fn unit_edge_wrenches<C: PlanarCurve + ?Sized>(
+    curve: &C,
+    u: f64,
+    mu: f64,
+) -> EdgeWrenches {
+    let [a, b] = edge_wrenches(curve, u, mu);
+    [a / a.norm(), b / b.norm()]
+}
+
+/// Eq. (7.29): `SameSignQ[x₁, …, x_n]` — true iff every `x_i ≥ 0` or every `x_i ≤ 0`
+/// (exact comparisons; the test below applies [`tol::TRIPLE_PRODUCT`] first).
+pub fn same_sign_q(xs: &[f64]) -> bool {
+    xs.iter().all(|&x| x >= 0.0) || xs.iter().all(|&x| x <= 0.0)
+}
+
+/// The grasp map `W(q)` (7.13): the 3 × 2n matrix whose columns are the edge
+/// wrenches `w_1(u_1), w_2(u_1), …, w_{2n−1}(u_n), w_{2n}(u_n)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspMap {
+    cols: Vec<Vector3<f64>>,
+}
+
+impl GraspMap {
+    /// Eq. (7.13) for the grasp `q` on `curve` with friction `mu`; checks the input
+    /// (μ, the domain, distinct contacts).
+    pub fn new<C: PlanarCurve + ?Sized>(
+        curve: &C,
+        q: &[f64],
+        mu: f64,
+    ) -> Result<Self, PlanarError> {
+        let mu = check_friction(mu)?;
+        let q = check_grasp(curve, q)?;
+        Ok(GraspMap {
+            cols: q
+                .iter()
+                .flat_map(|&u| edge_wrenches(curve, u, mu))
+                .collect(),
+        })
+    }
+    /// A grasp map from given columns (any wrenches of R³).
+    pub fn from_columns(cols: Vec<Vector3<f64>>) -> Self {
+        GraspMap { cols }
+    }
+    /// The columns `w_1 … w_{2n}`.
+    pub fn columns(&self) -> &[Vector3<f64>] {
+        &self.cols
+    }
+    /// W as a 3 × 2n matrix.
+    pub fn matrix(&self) -> Matrix3xX<f64> {
+        Matrix3xX::from_columns(&self.cols)
+    }
+    /// Eq. (7.30): `FACE_ij(q)` for 0-based columns `i ≠ j` — whether the plane
+    /// `E_ij` through the origin, `w_i` and `w_j` supports `CO(W)`.
+    ///
+    /// Triple products within [`tol::TRIPLE_PRODUCT`] of zero count as zero. A pair
+    /// with (nearly) parallel wrenches spans no plane; it returns `None` and is
+    /// skipped by [`force_closure`](Self::force_closure) (if W spans R³, some
+    /// supporting plane through two *independent* columns exists whenever any does).
+    pub fn face(&self, i: usize, j: usize) -> Option<bool> {
+        let u: Vec<Vector3<f64>> = self.cols.iter().map(|w| w / w.norm()).collect();
+        face_unit(&u, i, j)
+    }
+    /// Eqs. (7.31)/(7.34): `ForceClosure(q) = ¬ ⋁_{i<j} FACE_ij(q)`, with the
+    /// degenerate pairs skipped (see [`face`](Self::face)); false when no pair spans
+    /// a plane at all.
+    pub fn force_closure(&self) -> bool {
+        let u: Vec<Vector3<f64>> = self.cols.iter().map(|w| w / w.norm()).collect();
+        fc_unit(&u)
+    }
+}
+
+fn face_unit(cols: &[Vector3<f64>], i: usize, j: usize) -> Option<bool> {
+    let n = cols[i].cross(&cols[j]);
+    let nn = n.norm();
+    if nn <= tol::PARALLEL {
+        return None;
+    }
+    let eps = tol::TRIPLE_PRODUCT * nn;
+    let (mut pos, mut neg) = (false, false);
+    for (k, w) in cols.iter().enumerate() {
+        if k == i || k == j {
+            continue;
+        }
+        let x = n.dot(w);
+        pos |= x > eps;
+        neg |= x < -eps;
+        if pos && neg {
+            return Some(false);
+        }
+    }
+    Some(true)
+}
+
+/// (7.31) on unit columns.
+pub(crate) fn fc_unit(cols: &[Vector3<f64>]) -> bool {
+    let mut any_plane = false;
+    for i in 0..cols.len() {
+        for j in i + 1..cols.len() {
+            match face_unit(cols, i, j) {
+                None => {}
+                Some(true) => return false,
+                Some(false) => any_plane = true,
+            }
+        }
+    }
+    any_plane
+}
+
+/// (7.31) for the contacts of `mask` (bit i = contact i) among per-contact unit
+/// edge wrenches; at most 16 contacts.
+pub(crate) fn fc_subset(ws: &[EdgeWrenches], mask: u32) -> bool {
+    let mut buf = [Vector3::zeros(); 32];
+    let mut m = 0;
+    for (i, w) in ws.iter().enumerate() {
+        if mask & (1 << i) != 0 {
+            buf[m] = w[0];
+            buf[m + 1] = w[1];
+            m += 2;
+        }
+    }
+    fc_unit(&buf[..m])
+}
+
+/// Def. 7.10: whether the n-finger grasp `q` on `curve` with friction `mu` is force
+/// closure (the qualitative test (7.29)–(7.31)).
+///
+/// ```
+/// use modrob_grasp::planar::{Disk, force_closure};
+/// let d = Disk::new(1.0).unwrap();
+/// // Three fingers 120° apart on a disk: force closure for μ = 0.3 (an FC-3 grasp).
+/// let q = [0.0, 2.0944, 4.1888];
+/// assert!(force_closure(&d, &q, 0.3).unwrap());
+/// assert!(!force_closure(&d, &[0.0, 0.3, 0.6], 0.3).unwrap());
+/// ```
+pub fn force_closure<C: PlanarCurve + ?Sized>(
+    curve: &C,
+    q: &[f64],
+    mu: f64,
+) -> Result<bool, PlanarError> {
+    Ok(GraspMap::new(curve, q, mu)?.force_closure())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planar::{two_finger_grasp, Disk, Ellipse};
+
+    #[test]
+    fn same_sign_q_treats_zero_as_either_sign() {
+        assert!(same_sign_q(&[1.0, 0.0, 2.0]));
+        assert!(same_sign_q(&[-1.0, 0.0]));
+        assert!(same_sign_q(&[]));
+        assert!(!same_sign_q(&[-1.0, 1.0]));
+    }
+
+    #[test]
+    fn disk_grasp_map_is_the_bracket_of_7_48() {
+        let r = 2.0;
+        let mu = 0.3;
+        let d = Disk::new(r).unwrap();
+        let q = [0.4, 2.1, 4.4];
+        let w = GraspMap::new(&d, &q, mu).unwrap().matrix();
+        for (i, &t) in q.iter().enumerate() {
+            let (c, s) = (t.cos(), t.sin());
+            let printed = [
+                [-c - mu * s, -c + mu * s],
+                [mu * c - s, -mu * c - s],
+                [r * mu, -r * mu],
+            ];
+            for (row, pr) in printed.iter().enumerate() {
+                for e in 0..2 {
+                    // The bracket of (7.48) is W itself; the printed leading factor r
+                    // is a positive scale (it changes no verdict).
+                    assert!((w[(row, 2 * i + e)] - pr[e]).abs() < 1e-12);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn n_equal_two_is_the_two_finger_test() {
+        // Example 7.11 on the ellipse of Fig. 7.10.
+        let e = Ellipse::new(4.0, 2.5).unwrap();
+        let mut fc = 0;
+        for i in 0..50 {
+            for j in 0..50 {
+                let (u1, u2) = (i as f64 * 0.125, j as f64 * 0.125 + 0.06);
+                let a = force_closure(&e, &[u1, u2], 0.3).unwrap();
+                let b = two_finger_grasp(&e, u1, u2, 0.3)
+                    .unwrap()
+                    .is_force_closure();
+                assert_eq!(a, b, "({u1}, {u2})");
+                fc += a as usize;
+            }
+        }
+        assert!(fc > 0);
+    }
+
+    #[test]
+    fn degenerate_maps_are_not_force_closure() {
+        let w = Vector3::new(1.0, 0.0, 0.0);
+        assert!(!GraspMap::from_columns(vec![w, w, -w, -w]).force_closure());
+        assert_eq!(GraspMap::from_columns(vec![w, w * 2.0]).face(0, 1), None);
+        let basis = vec![
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::z(),
+            -Vector3::x() - Vector3::y() - Vector3::z(),
+        ];
+        assert!(GraspMap::from_columns(basis).force_closure());
+        assert!(!GraspMap::from_columns(vec![
+            Vector3::x(),
+            Vector3::y(),
+            -Vector3::x(),
+            -Vector3::y()
+        ])
+        .force_closure());
+    }
+}

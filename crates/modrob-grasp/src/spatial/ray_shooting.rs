@@ -1,0 +1,354 @@
+//! The ray-shooting force-closure test (Liu 1999) with Zheng & Qian's shortcut:
+//! the grasp is force closure iff z_max(−P) < 1 (Thm. 2).
+
+use super::conic::{solve_exact_cone_clarabel, solve_ray_lp_clarabel, ConicOutcome};
+use super::contact::Grasp;
+use super::error::SpatialError;
+use super::simplex::{solve_ray_lp, DenseOutcome};
+use super::tolerance;
+use super::wrench::{
+    centroid, edge_table, primitive_wrenches_with_table, raw_centroid, WrenchScaling,
+};
+use nalgebra::{Matrix6, SymmetricEigen, Vector6};
+use serde::Serialize;
+
+/// Which solver answers LP (2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LpSolver {
+    /// The specialised dense simplex ([`super::simplex`]); falls back to clarabel if
+    /// it loses accuracy (the report then names clarabel).
+    Dense,
+    /// Clarabel's interior-point method ([`super::conic`]).
+    Clarabel,
+}
+
+/// Options of [`ForceClosureTest::test`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Options {
+    /// Raw or unit-length primitive wrenches (the paper's numbers are unit, erratum 13).
+    pub scaling: WrenchScaling,
+    /// The LP solver.
+    pub solver: LpSolver,
+}
+
+impl Default for Options {
+    /// Unit wrenches (the paper's convention) and the dense simplex.
+    fn default() -> Self {
+        Self {
+            scaling: WrenchScaling::Unit,
+            solver: LpSolver::Dense,
+        }
+    }
+}
+
+/// Why the verdict is what it is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Reason {
+    /// Thm. 2: the LP (2) with t = −P was solved and z_max compared with 1.
+    RayShooting,
+    /// P is the origin (within [`tolerance::CENTROID_AT_ORIGIN`]) and the wrench set
+    /// has rank 6, so the origin is the centroid of a full-dimensional set, hence
+    /// interior: force closure with z_max = 0.
+    CentroidAtOrigin,
+    /// Fewer than seven primitive wrenches cannot have a 6-D convex hull: not force closure.
+    TooFewWrenches {
+        /// N = n·m (2n·m for soft fingers).
+        count: usize,
+    },
+    /// The wrenches span an affine subspace of dimension < 6: H(W) has no interior,
+    /// the origin is not interior, not force closure.
+    RankDeficient {
+        /// The numerical affine rank of the wrench set.
+        rank: usize,
+    },
+    /// LP (2) is unbounded (its dual is infeasible): z_max = +∞, not force closure.
+    Unbounded,
+}
+
+/// Liu's original steps 4–5, kept as a cross-check of the shortcut: the facet
+/// hyperplane Eᵀx = 1 of eq. (3), the point Q where the ray P→O leaves H(W), and
+/// Thm. 1's distances d_1 = |PQ|, d_2 = |PO|.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LiuSteps {
+    /// E, the optimal solution of (2) for t = −P (in P-translated coordinates).
+    pub facet: [f64; 6],
+    /// Q = P + t / (Eᵀt), in wrench coordinates (not translated).
+    pub q: [f64; 6],
+    /// d_1 = ‖Q − P‖.
+    pub d1: f64,
+    /// d_2 = ‖P‖.
+    pub d2: f64,
+    /// Thm. 1: force closure iff d_1 > d_2.
+    pub force_closure: bool,
+    /// Primitive wrenches on the facet hyperplane (within 1e-7): the vertices of F.
+    pub facet_wrenches: usize,
+}
+
+/// The outcome of one force-closure test.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// z_max(−P) = d_2 / d_1 (eq. (6)); `None` when undefined (rank deficient,
+    /// too few wrenches, unbounded LP: conceptually +∞).
+    pub z_max: Option<f64>,
+    /// The verdict.
+    pub force_closure: bool,
+    /// Why.
+    pub reason: Reason,
+    /// The interior point P (centroid of the primitive wrenches).
+    pub centroid: [f64; 6],
+    /// Unit or raw primitive wrenches (erratum 13): the index depends on it.
+    pub wrenches: WrenchScaling,
+    /// Whether the true Coulomb cones were used instead of m-sided pyramids.
+    pub exact: bool,
+    /// Number N of primitive wrenches (0 for exact cones).
+    pub primitive_wrenches: usize,
+    /// The solver that produced z_max (`None` when no LP was solved).
+    pub solver: Option<LpSolver>,
+    /// Liu's steps (Q, d_1, d_2, Thm. 1) when an LP was solved.
+    pub liu: Option<LiuSteps>,
+}
+
+/// A reusable workspace for the force-closure test: after the first call on grasps of
+/// a given size it does not allocate (Pinocchio's model/data separation).
+#[derive(Debug, Clone, Default)]
+pub struct ForceClosureTest {
+    wrenches: Vec<Vector6<f64>>,
+    cols: Vec<Vector6<f64>>,
+    table: Vec<(f64, f64)>,
+}
+
+/// Affine rank of a point set about `p`: eigenvalues of Σ (w − p)(w − p)ᵀ above
+/// [`tolerance::RANK_RELATIVE`] times the largest.
+pub fn affine_rank(points: &[Vector6<f64>], p: &Vector6<f64>) -> usize {
+    let mut scatter = Matrix6::zeros();
+    for w in points {
+        let a = w - p;
+        scatter += a * a.transpose();
+    }
+    let eig = SymmetricEigen::new(scatter);
+    let top = eig.eigenvalues.amax();
+    if top <= 0.0 {
+        return 0;
+    }
+    eig.eigenvalues
+        .iter()
+        .filter(|&&l| l > tolerance::RANK_RELATIVE * top)
+        .count()
+}
+
+impl ForceClosureTest {
+    /// An empty workspace.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Eq. (8) through the cached edge table of eq. (7).
+    fn build_wrenches(&mut self, grasp: &Grasp, scaling: WrenchScaling, sides: usize) {
+        if self.table.len() != sides {
+            edge_table(sides, &mut self.table);
+        }
+        primitive_wrenches_with_table(grasp, scaling, &self.table, &mut self.wrenches);
+    }
+
+    /// The primitive wrenches of the last test (eq. (8), scaled as asked; after
+    /// [`Self::test_exact`], those of 3-sided pyramids, used for the rank).
+    pub fn wrenches(&self) -> &[Vector6<f64>] {
+        &self.wrenches
+    }
+
+    /// Thm. 2 with m-sided friction pyramids: builds W (eqs. (7), (8)), P = centroid,
+    /// solves LP (2) for t = −P and reports z_max(−P) and the verdict z_max < 1,
+    /// handling the degenerate cases explicitly (see [`Reason`]).
+    pub fn test(&mut self, grasp: &Grasp, options: Options) -> Result<Report, SpatialError> {
+        self.build_wrenches(grasp, options.scaling, grasp.sides());
+        let p = centroid(&self.wrenches);
+        let n = self.wrenches.len();
+        let mut report = Report {
+            z_max: None,
+            force_closure: false,
+            reason: Reason::TooFewWrenches { count: n },
+            centroid: arr(&p),
+            wrenches: options.scaling,
+            exact: false,
+            primitive_wrenches: n,
+            solver: None,
+            liu: None,
+        };
+        if n < 7 {
+            return Ok(report);
+        }
+        let pn = p.norm();
+        if pn <= tolerance::CENTROID_AT_ORIGIN {
+            return Ok(self.at_origin(report, &p));
+        }
+        self.cols.clear();
+        self.cols.extend(self.wrenches.iter().map(|w| w - p));
+        // Lemma 2: the ray does not depend on |t|; solve with a unit t and rescale.
+        let t = -p / pn;
+        let (solved, solver) = match options.solver {
+            LpSolver::Dense => match solve_ray_lp(&self.cols, &t) {
+                DenseOutcome::Optimal { z, x, .. } => {
+                    (ConicOutcome::Optimal { z, x }, LpSolver::Dense)
+                }
+                DenseOutcome::Unbounded { .. } => {
+                    // Usually the wrenches miss the origin; a flat wrench set is the
+                    // other cause, and its verdict should say so.
+                    let rank = affine_rank(&self.wrenches, &p);
+                    if rank < 6 {
+                        report.reason = Reason::RankDeficient { rank };
+                        return Ok(report);
+                    }
+                    (ConicOutcome::Unbounded, LpSolver::Dense)
+                }
+                DenseOutcome::RankDeficient => {
+                    report.reason = Reason::RankDeficient {
+                        rank: affine_rank(&self.wrenches, &p),
+                    };
+                    return Ok(report);
+                }
+                DenseOutcome::Failed => {
+                    (solve_ray_lp_clarabel(&self.cols, &t)?, LpSolver::Clarabel)
+                }
+            },
+            LpSolver::Clarabel => {
+                // Clarabel does not see the rank of the columns: a rank-deficient set
+                // can give a bounded LP (2) and a meaningless z_max, so check first.
+                let rank = affine_rank(&self.wrenches, &p);
+                if rank < 6 {
+                    report.reason = Reason::RankDeficient { rank };
+                    return Ok(report);
+                }
+                (solve_ray_lp_clarabel(&self.cols, &t)?, LpSolver::Clarabel)
+            }
+        };
+        report.solver = Some(solver);
+        self.finish(report, solved, &p)
+    }
+
+    /// The same test with exact Coulomb cones (no linearisation), solved by clarabel's
+    /// second-order cones. Only raw wrenches are defined; P is the raw centroid
+    /// [`raw_centroid`], identical to the pyramid's, so z_max(exact) ≤ z_max(pyramid)
+    /// (the pyramid is inscribed) and the pyramid verdict "force closure" implies the
+    /// exact one. The degenerate cases are decided on the pyramid wrenches, whose
+    /// affine hull equals that of the cone sections for m ≥ 3.
+    pub fn test_exact(
+        &mut self,
+        grasp: &Grasp,
+        scaling: WrenchScaling,
+    ) -> Result<Report, SpatialError> {
+        if scaling != WrenchScaling::Raw {
+            return Err(SpatialError::ExactNeedsRaw);
+        }
+        let p = raw_centroid(grasp);
+        let mut report = Report {
+            z_max: None,
+            force_closure: false,
+            reason: Reason::RayShooting,
+            centroid: arr(&p),
+            wrenches: WrenchScaling::Raw,
+            exact: true,
+            primitive_wrenches: 0,
+            solver: Some(LpSolver::Clarabel),
+            liu: None,
+        };
+        // Three points of each circle have the circle's affine hull, so the rank of
+        // the cone sections is that of the 3-sided pyramids' wrenches.
+        self.build_wrenches(grasp, WrenchScaling::Raw, 3);
+        let rank = affine_rank(&self.wrenches, &p);
+        if rank < 6 {
+            report.reason = Reason::RankDeficient { rank };
+            report.solver = None;
+            return Ok(report);
+        }
+        let pn = p.norm();
+        if pn <= tolerance::CENTROID_AT_ORIGIN {
+            report.solver = None;
+            return Ok(self.at_origin(report, &p));
+        }
+        let t = -p / pn;
+        let solved = solve_exact_cone_clarabel(grasp, &p, &t)?;
+        self.finish(report, solved, &p)
+    }
+
+    fn at_origin(&self, mut report: Report, p: &Vector6<f64>) -> Report {
+        let rank = affine_rank(&self.wrenches, p);
+        if rank < 6 {
+            report.reason = Reason::RankDeficient { rank };
+        } else {
+            report.reason = Reason::CentroidAtOrigin;
+            report.z_max = Some(0.0);
+            report.force_closure = true;
+        }
+        report
+    }
+
+    fn finish(
+        &self,
+        mut report: Report,
+        solved: ConicOutcome,
+        p: &Vector6<f64>,
+    ) -> Result<Report, SpatialError> {
+        let pn = p.norm();
+        match solved {
+            ConicOutcome::Unbounded => {
+                report.reason = Reason::Unbounded;
+                Ok(report)
+            }
+            ConicOutcome::Optimal { z, x } => {
+                // Eq. (6) with t = −P: z_max(−P) = ‖P‖ · z_max(−P/‖P‖).
+                let z_max = z * pn;
+                if !z_max.is_finite() {
+                    return Err(SpatialError::Solver(format!("non-finite z_max = {z_max}")));
+                }
+                report.reason = Reason::RayShooting;
+                report.z_max = Some(z_max);
+                report.force_closure = z_max < 1.0 - tolerance::VERDICT_MARGIN;
+                report.liu = Some(self.liu_steps(&x, p, report.exact));
+                Ok(report)
+            }
+        }
+    }
+
+    /// Liu's steps from the optimal E: eq. (3) meets the ray P + s(−P) at s = 1/(Eᵀ(−P)).
+    fn liu_steps(&self, e: &Vector6<f64>, p: &Vector6<f64>, exact: bool) -> LiuSteps {
+        let t = -p;
+        let et = e.dot(&t);
+        let q = p + t / et;
+        let d1 = (q - p).norm();
+        let d2 = p.norm();
+        // For pyramids E is the E of eq. (3) with respect to t = −P/‖P‖; the facet
+        // hyperplane does not depend on |t| (Lemma 2).
+        let facet_wrenches = if exact {
+            0
+        } else {
+            self.wrenches
+                .iter()
+                .filter(|w| ((*w - p).dot(e) - 1.0).abs() < 1e-7)
+                .count()
+        };
+        LiuSteps {
+            facet: arr(e),
+            q: arr(&q),
+            d1,
+            d2,
+            force_closure: d1 > d2 * (1.0 + tolerance::VERDICT_MARGIN),
+            facet_wrenches,
+        }
+    }
+}
+
+/// One-shot convenience: [`ForceClosureTest::test`] with a fresh workspace.
+pub fn force_closure(grasp: &Grasp, options: Options) -> Result<Report, SpatialError> {
+    ForceClosureTest::new().test(grasp, options)
+}
+
+/// One-shot convenience: [`ForceClosureTest::test_exact`] with a fresh workspace.
+pub fn force_closure_exact(grasp: &Grasp) -> Result<Report, SpatialError> {
+    ForceClosureTest::new().test_exact(grasp, WrenchScaling::Raw)
+}
+
+fn arr(v: &Vector6<f64>) -> [f64; 6] {
+    [v[0], v[1], v[2], v[3], v[4], v[5]]
+}

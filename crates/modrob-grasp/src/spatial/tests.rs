@@ -1,0 +1,543 @@
+//! Unit tests of the spatial force-closure test: the paper's examples, degenerate
+//! verdicts and bad input.
+
+use super::*;
+use nalgebra::{Matrix3, Vector3};
+
+fn fixture_text(name: &str) -> String {
+    let path = format!(
+        "{}/../../fixtures/grasps/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+pub(crate) fn fixture(name: &str) -> GraspInput {
+    GraspInput::from_json(&fixture_text(name)).unwrap()
+}
+
+fn bottle_fixture(name: &str) -> BottleGraspInput {
+    BottleGraspInput::from_json(&fixture_text(name)).unwrap()
+}
+
+fn options(scaling: WrenchScaling, solver: LpSolver) -> Options {
+    Options { scaling, solver }
+}
+
+fn z_of(grasp: &Grasp, scaling: WrenchScaling, solver: LpSolver) -> f64 {
+    force_closure(grasp, options(scaling, solver))
+        .unwrap()
+        .z_max
+        .unwrap()
+}
+
+#[test]
+fn example1_unit_wrenches_reproduce_printed_values() {
+    for (name, printed, fc) in [
+        ("zq-example1-mu03.json", 1.1926, false),
+        ("zq-example1-mu05.json", 0.7421, true),
+    ] {
+        let input = fixture(name);
+        let grasp = input.to_grasp().unwrap();
+        let r = force_closure(&grasp, Options::default()).unwrap();
+        let z = r.z_max.unwrap();
+        assert!(
+            (z - printed).abs() < 5e-5,
+            "{name}: {z} vs printed {printed}"
+        );
+        assert_eq!(r.force_closure, fc);
+        assert_eq!(r.reason, Reason::RayShooting);
+        assert_eq!(r.wrenches, WrenchScaling::Unit);
+        assert_eq!(r.primitive_wrenches, 400);
+        // Erratum 11: P is printed with five components; ours has a zero among
+        // components 4 and 5, and the other five match the print.
+        let p = r.centroid;
+        let printed_p = input.printed.unwrap().centroid;
+        assert_eq!(printed_p.len(), 5);
+        let five = [p[0], p[1], p[2], p[3], p[5]];
+        assert!(p[4].abs() < 1e-12);
+        for (a, b) in five.iter().zip(&printed_p) {
+            assert!(
+                (a - b).abs() < 6e-5,
+                "{name}: P {p:?} vs printed {printed_p:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn example1_raw_wrenches_give_erratum_13_values_and_same_verdicts() {
+    for (name, expected, fc) in [
+        ("zq-example1-mu03.json", 1.1705, false),
+        ("zq-example1-mu05.json", 0.7493, true),
+    ] {
+        let grasp = fixture(name).to_grasp().unwrap();
+        let r = force_closure(&grasp, options(WrenchScaling::Raw, LpSolver::Dense)).unwrap();
+        let z = r.z_max.unwrap();
+        assert!((z - expected).abs() < 5e-5, "{name}: raw {z} vs {expected}");
+        assert_eq!(r.force_closure, fc);
+        assert_eq!(r.wrenches, WrenchScaling::Raw);
+    }
+}
+
+#[test]
+fn example2_printed_frames_match_erratum_14() {
+    // Printed frames: 8.0602 (three fingers) and 0.5161 (four fingers), erratum 14.
+    for (name, expected, fc) in [
+        ("zq-example2-three-fingers.json", 8.0602, false),
+        ("zq-example2-four-fingers.json", 0.5161, true),
+    ] {
+        let input = fixture(name);
+        let grasp = input.to_grasp().unwrap();
+        let r = force_closure(&grasp, Options::default()).unwrap();
+        let z = r.z_max.unwrap();
+        assert!((z - expected).abs() < 5e-4, "{name}: {z} vs {expected}");
+        assert_eq!(r.force_closure, fc);
+        let printed = input.printed.unwrap();
+        assert!((z - printed.z_max).abs() < 5e-3, "erratum 14 tolerance");
+        for (a, b) in r.centroid.iter().zip(&printed.centroid) {
+            // The print rounds (or truncates) to four decimals.
+            assert!(
+                (a - b).abs() < 1e-4,
+                "{name}: P {:?} vs {:?}",
+                r.centroid,
+                printed.centroid
+            );
+        }
+    }
+}
+
+#[test]
+fn example2_frames_rebuilt_from_surface_parameters() {
+    let three = bottle_fixture("zq-example2-three-fingers-bottle.json");
+    let g3 = three.to_grasp().unwrap();
+    let z3 = z_of(&g3, WrenchScaling::Unit, LpSolver::Dense);
+    assert!((z3 - 8.0629).abs() < 5e-4, "three fingers rebuilt: {z3}");
+    let four = bottle_fixture("zq-example2-four-fingers-bottle.json");
+    let g4 = four.to_grasp().unwrap();
+    let z4 = z_of(&g4, WrenchScaling::Unit, LpSolver::Dense);
+    assert!(
+        (z4 - 0.5159).abs() < 5e-3 && z4 < 1.0,
+        "four fingers rebuilt: {z4}"
+    );
+    // The rebuilt frames agree with the printed ones to the printed four decimals.
+    for (bottle, printed) in [
+        (&g3, "zq-example2-three-fingers.json"),
+        (&g4, "zq-example2-four-fingers.json"),
+    ] {
+        let printed = fixture(printed).to_grasp().unwrap();
+        for (a, b) in bottle.contacts().iter().zip(printed.contacts()) {
+            assert!(
+                (a.frame - b.frame).amax() < 2e-4,
+                "{} vs {}",
+                a.frame,
+                b.frame
+            );
+            assert!((a.position - b.position).amax() < 1e-4);
+        }
+    }
+}
+
+#[test]
+fn dense_simplex_agrees_with_clarabel_on_the_examples() {
+    for name in [
+        "zq-example1-mu03.json",
+        "zq-example1-mu05.json",
+        "zq-example2-three-fingers.json",
+        "zq-example2-four-fingers.json",
+    ] {
+        let grasp = fixture(name).to_grasp().unwrap();
+        for scaling in [WrenchScaling::Unit, WrenchScaling::Raw] {
+            let dense = z_of(&grasp, scaling, LpSolver::Dense);
+            let ipm = z_of(&grasp, scaling, LpSolver::Clarabel);
+            assert!(
+                (dense - ipm).abs() < 1e-6 * dense.max(1.0),
+                "{name} {scaling}: {dense} vs {ipm}"
+            );
+        }
+    }
+}
+
+#[test]
+fn liu_steps_agree_with_the_shortcut() {
+    for name in [
+        "zq-example1-mu03.json",
+        "zq-example1-mu05.json",
+        "zq-example2-four-fingers.json",
+    ] {
+        let grasp = fixture(name).to_grasp().unwrap();
+        let r = force_closure(&grasp, Options::default()).unwrap();
+        let liu = r.liu.unwrap();
+        // Eq. (6): z_max = d_2 / d_1; Thm. 1 and Thm. 2 give the same verdict.
+        assert!((liu.d2 / liu.d1 - r.z_max.unwrap()).abs() < 1e-9);
+        assert_eq!(liu.force_closure, r.force_closure);
+        // Q lies on the facet hyperplane (3), which holds at least six wrenches.
+        let e = Vector6::from_column_slice(&liu.facet);
+        let q = Vector6::from_column_slice(&liu.q);
+        let p = Vector6::from_column_slice(&r.centroid);
+        assert!(((q - p).dot(&e) - 1.0).abs() < 1e-9);
+        assert!(liu.facet_wrenches >= 6, "{name}: {}", liu.facet_wrenches);
+    }
+}
+
+use nalgebra::Vector6;
+
+fn contact(position: [f64; 3], normal: [f64; 3]) -> Contact {
+    let n = Vector3::from(normal).normalize();
+    let helper = if n.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let t1 = n.cross(&helper).normalize();
+    let t2 = n.cross(&t1);
+    Contact {
+        position: Vector3::from(position),
+        frame: Matrix3::from_columns(&[n, t1, t2]),
+    }
+}
+
+#[test]
+fn too_few_wrenches_is_a_verdict() {
+    // Two contacts of three-sided pyramids: six wrenches.
+    let g = Grasp::new(
+        0.5,
+        3,
+        ContactModel::PointWithFriction,
+        vec![
+            contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]),
+            contact([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+        ],
+    )
+    .unwrap();
+    let r = force_closure(&g, Options::default()).unwrap();
+    assert_eq!(r.reason, Reason::TooFewWrenches { count: 6 });
+    assert!(!r.force_closure);
+    assert_eq!(r.z_max, None);
+}
+
+#[test]
+fn two_point_contacts_are_rank_deficient() {
+    // Two antipodal point contacts cannot resist a moment about their common line.
+    let g = Grasp::new(
+        0.5,
+        8,
+        ContactModel::PointWithFriction,
+        vec![
+            contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]),
+            contact([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+        ],
+    )
+    .unwrap();
+    for solver in [LpSolver::Dense, LpSolver::Clarabel] {
+        let r = force_closure(&g, options(WrenchScaling::Unit, solver)).unwrap();
+        assert!(!r.force_closure, "{solver:?}");
+        assert_eq!(r.reason, Reason::RankDeficient { rank: 5 }, "{solver:?}");
+        assert_eq!(r.z_max, None);
+    }
+    let exact = force_closure_exact(&g).unwrap();
+    assert_eq!(exact.reason, Reason::RankDeficient { rank: 5 });
+}
+
+#[test]
+fn two_soft_fingers_can_be_force_closure() {
+    // Thesis 7.2.3 (Nguyen): two soft fingers whose connecting line lies inside
+    // both friction cones are force closure.
+    let contacts = vec![
+        contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]),
+        contact([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+    ];
+    let soft = Grasp::new(
+        0.5,
+        16,
+        ContactModel::SoftFinger { gamma: 0.1 },
+        contacts.clone(),
+    )
+    .unwrap();
+    for scaling in [WrenchScaling::Unit, WrenchScaling::Raw] {
+        let r = force_closure(&soft, options(scaling, LpSolver::Dense)).unwrap();
+        assert!(r.force_closure, "{r:?}");
+        assert_eq!(r.primitive_wrenches, 64);
+    }
+    let exact = force_closure_exact(&soft).unwrap();
+    assert!(exact.force_closure);
+    // The line between the contacts outside the cones: tilt both normals by 60°.
+    let tilted = vec![
+        contact([1.0, 0.0, 0.0], [-0.5, 0.866, 0.0]),
+        contact([-1.0, 0.0, 0.0], [0.5, 0.866, 0.0]),
+    ];
+    let soft = Grasp::new(0.5, 16, ContactModel::SoftFinger { gamma: 0.1 }, tilted).unwrap();
+    assert!(
+        !force_closure(&soft, Options::default())
+            .unwrap()
+            .force_closure
+    );
+    assert!(!force_closure_exact(&soft).unwrap().force_closure);
+}
+
+#[test]
+fn centroid_at_origin_is_force_closure_without_lp() {
+    // Six contacts at the face centres of a cube, normals inward, μ > 0: the raw
+    // centroid is exactly the origin by symmetry.
+    let mut cs = Vec::new();
+    for k in 0..3 {
+        for s in [1.0, -1.0] {
+            let mut p = [0.0; 3];
+            p[k] = s;
+            let mut n = [0.0; 3];
+            n[k] = -s;
+            cs.push(contact(p, n));
+        }
+    }
+    let g = Grasp::new(0.3, 4, ContactModel::PointWithFriction, cs.clone()).unwrap();
+    let r = force_closure(&g, options(WrenchScaling::Raw, LpSolver::Dense)).unwrap();
+    assert!(r.force_closure);
+    assert_eq!(r.reason, Reason::CentroidAtOrigin);
+    assert_eq!(r.z_max, Some(0.0));
+    assert_eq!(r.solver, None);
+    // P near (not at) the origin: the LP runs with t = −P/‖P‖ and z_max is tiny.
+    cs[0].position.y += 1e-7;
+    let near = Grasp::new(0.3, 4, ContactModel::PointWithFriction, cs).unwrap();
+    for solver in [LpSolver::Dense, LpSolver::Clarabel] {
+        let r = force_closure(&near, options(WrenchScaling::Raw, solver)).unwrap();
+        assert_eq!(r.reason, Reason::RayShooting);
+        let z = r.z_max.unwrap();
+        assert!(r.force_closure && z > 0.0 && z < 1e-6, "{solver:?}: {z}");
+    }
+    assert!(force_closure_exact(&near).unwrap().force_closure);
+}
+
+#[test]
+fn frictionless_contacts_three_is_never_force_closure() {
+    // μ = 0 with three contacts: every pyramid collapses to its normal.
+    let g = Grasp::new(
+        0.0,
+        10,
+        ContactModel::PointWithFriction,
+        vec![
+            contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]),
+            contact([0.0, 1.0, 0.0], [0.0, -1.0, 0.0]),
+            contact([0.0, 0.0, 1.0], [0.0, 0.0, -1.0]),
+        ],
+    )
+    .unwrap();
+    let r = force_closure(&g, Options::default()).unwrap();
+    assert!(!r.force_closure);
+    assert!(matches!(r.reason, Reason::RankDeficient { rank } if rank <= 2));
+}
+
+#[test]
+fn one_sided_grasp_is_unbounded_not_force_closure() {
+    // Four contacts all pushing in +z: the wrench set spans ℝ⁶ but misses the
+    // origin by far; z_max is finite and > 1, or the LP is unbounded.
+    let cs = vec![
+        contact([1.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        contact([0.0, 1.0, 0.0], [0.0, 0.0, 1.0]),
+        contact([-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]),
+        contact([0.0, -1.0, 0.5], [0.1, 0.0, 1.0]),
+    ];
+    let g = Grasp::new(0.5, 12, ContactModel::PointWithFriction, cs).unwrap();
+    for solver in [LpSolver::Dense, LpSolver::Clarabel] {
+        let r = force_closure(&g, options(WrenchScaling::Raw, solver)).unwrap();
+        assert!(!r.force_closure);
+        match r.reason {
+            Reason::RayShooting => assert!(r.z_max.unwrap() > 1.0),
+            Reason::Unbounded => assert_eq!(r.z_max, None),
+            other => panic!("{other:?}"),
+        }
+    }
+}
+
+#[test]
+fn exact_cones_bracket_the_pyramid() {
+    let grasp = fixture("zq-example1-mu05.json").to_grasp().unwrap();
+    let exact = force_closure_exact(&grasp).unwrap().z_max.unwrap();
+    let pyramid = z_of(&grasp, WrenchScaling::Raw, LpSolver::Dense);
+    let m = grasp.sides() as f64;
+    let shrunk = grasp
+        .with_mu(grasp.mu() * (std::f64::consts::PI / m).cos())
+        .unwrap();
+    let outer = force_closure_exact(&shrunk).unwrap().z_max.unwrap();
+    assert!(
+        exact <= pyramid + 1e-7 && pyramid <= outer + 1e-7,
+        "{exact} {pyramid} {outer}"
+    );
+    assert!(pyramid - exact < 1e-3);
+    // Coarse pyramids are further from the cone but still above it.
+    let coarse = z_of(
+        &grasp.with_sides(4).unwrap(),
+        WrenchScaling::Raw,
+        LpSolver::Dense,
+    );
+    assert!(coarse >= pyramid - 1e-9);
+    assert!(matches!(
+        ForceClosureTest::new().test_exact(&grasp, WrenchScaling::Unit),
+        Err(SpatialError::ExactNeedsRaw)
+    ));
+}
+
+fn bad(json: &str) -> SpatialError {
+    match GraspInput::from_json(json).and_then(|i| i.to_grasp()) {
+        Ok(_) => panic!("accepted {json}"),
+        Err(e) => e,
+    }
+}
+
+const GOOD_CONTACT: &str =
+    r#"{"position": [2, 0, 0], "frame": [[-1, 0, 0], [0, 0, 1], [0, 1, 0]]}"#;
+
+#[test]
+fn bad_input_is_an_error_naming_the_contact() {
+    let two = |second: &str| {
+        format!(r#"{{"mu": 0.3, "sides": 10, "contacts": [{GOOD_CONTACT}, {second}]}}"#)
+    };
+    assert_eq!(
+        bad(&format!(
+            r#"{{"mu": -0.1, "sides": 10, "contacts": [{GOOD_CONTACT}]}}"#
+        )),
+        SpatialError::Friction(-0.1)
+    );
+    assert_eq!(
+        bad(&format!(
+            r#"{{"mu": 0.1, "sides": 2, "contacts": [{GOOD_CONTACT}]}}"#
+        )),
+        SpatialError::Sides(2)
+    );
+    assert_eq!(
+        bad(r#"{"mu": 0.1, "sides": 5, "contacts": []}"#),
+        SpatialError::NoContacts
+    );
+    let e = bad(&two(
+        r#"{"position": [0, 0, 0], "frame": [[1, 0, 0], [0, 2, 0], [0, 0, 1]]}"#,
+    ));
+    assert!(
+        matches!(e, SpatialError::NotRotation { contact: 2, .. }),
+        "{e}"
+    );
+    assert!(
+        e.to_string()
+            .starts_with("contact 2: frame is not a rotation"),
+        "{e}"
+    );
+    // A reflection is orthogonal but not a rotation.
+    let e = bad(&two(
+        r#"{"position": [0, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}"#,
+    ));
+    assert!(
+        matches!(e, SpatialError::NotRotation { contact: 2, .. }),
+        "{e}"
+    );
+    let e = bad(&two(
+        r#"{"position": [0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#,
+    ));
+    assert!(
+        matches!(
+            e,
+            SpatialError::Shape {
+                contact: 2,
+                field: "position",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = bad(&two(
+        r#"{"position": [0, 0, 0], "frame": [[1, 0, 0], [0, 1, 0]]}"#,
+    ));
+    assert!(
+        matches!(
+            e,
+            SpatialError::Shape {
+                contact: 2,
+                field: "frame",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // JSON has no NaN literal; a huge exponent parses to infinity in serde_json or
+    // fails: either way an error, not a panic.
+    let e = bad(&two(
+        r#"{"position": [1e999, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#,
+    ));
+    assert!(
+        matches!(
+            e,
+            SpatialError::Parse(_) | SpatialError::NotFinite { contact: 2, .. }
+        ),
+        "{e}"
+    );
+    assert!(matches!(bad("{\"mu\": 0.3,"), SpatialError::Parse(_)));
+    assert!(matches!(
+        bad(r#"{"mu": 0.3, "sides": 10, "contacts": [], "extra": 1}"#),
+        SpatialError::Parse(_)
+    ));
+    assert!(matches!(
+        bad(r#"{"mu": 0.3, "sides": -4, "contacts": []}"#),
+        SpatialError::Parse(_)
+    ));
+    // NaN through the library API.
+    let mut c = contact([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
+    c.position.y = f64::NAN;
+    assert_eq!(
+        Grasp::new(
+            0.3,
+            10,
+            ContactModel::PointWithFriction,
+            vec![contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]), c]
+        ),
+        Err(SpatialError::NotFinite {
+            contact: 2,
+            field: "position"
+        })
+    );
+    assert_eq!(
+        Grasp::new(f64::NAN, 10, ContactModel::PointWithFriction, vec![c])
+            .unwrap_err()
+            .to_string(),
+        "friction coefficient mu = NaN must be finite and non-negative"
+    );
+    assert!(matches!(
+        Grasp::new(
+            0.3,
+            10,
+            ContactModel::SoftFinger { gamma: -1.0 },
+            vec![contact([0.0; 3], [1.0, 0.0, 0.0])]
+        ),
+        Err(SpatialError::Torsion(_))
+    ));
+}
+
+#[test]
+fn json_round_trip() {
+    let g = fixture("zq-example2-four-fingers.json").to_grasp().unwrap();
+    let text = serde_json::to_string(&GraspInput::from_grasp(&g)).unwrap();
+    assert_eq!(GraspInput::from_json(&text).unwrap().to_grasp().unwrap(), g);
+}
+
+#[test]
+fn soft_finger_json_and_bad_gamma() {
+    let text = r#"{"mu": 0.5, "sides": 16, "gamma": 0.1, "contacts": [
+            {"position": [1, 0, 0], "frame": [[-1, 0, 0], [0, 1, 0], [0, 0, -1]]},
+            {"position": [-1, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}]}"#;
+    let g = GraspInput::from_json(text).unwrap().to_grasp().unwrap();
+    assert_eq!(g.model(), ContactModel::SoftFinger { gamma: 0.1 });
+    let r = force_closure(&g, Options::default()).unwrap();
+    assert!(r.force_closure && r.primitive_wrenches == 64);
+    // The same contacts as point contacts are rank deficient.
+    let point = GraspInput::from_json(&text.replace(r#""gamma": 0.1, "#, ""))
+        .unwrap()
+        .to_grasp()
+        .unwrap();
+    assert!(
+        !force_closure(&point, Options::default())
+            .unwrap()
+            .force_closure
+    );
+    let bad = text.replace("0.1", "-0.1");
+    assert_eq!(bad_gamma(&bad), SpatialError::Torsion(-0.1));
+}
+
+fn bad_gamma(text: &str) -> SpatialError {
+    GraspInput::from_json(text).unwrap().to_grasp().unwrap_err()
+}

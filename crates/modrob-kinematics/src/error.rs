@@ -1,0 +1,68 @@
+//! Errors of modrob-kinematics: values that name the offending link, joint or input.
+
+use modrob_aim::{AimError, CatalogError};
+
+/// Why a kinematic model cannot be built or evaluated. Links and joints are named
+/// 1-based, as the thesis prints them (`v3`, `e2`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum KinematicsError {
+    /// The AIM does not validate against the catalog.
+    #[error("the AIM is not valid for this catalog: {0}")]
+    Aim(#[from] AimError),
+    /// A name the catalog does not have.
+    #[error(transparent)]
+    Catalog(#[from] CatalogError),
+    /// A link number out of range.
+    #[error("link v{link} does not exist; the robot has links v1 to v{links}")]
+    NoSuchLink {
+        /// The 1-based link asked for.
+        link: usize,
+        /// How many links the robot has.
+        links: usize,
+    },
+    /// The wrong number of joint variables.
+    #[error("{found} joint values given, but the robot has {expected} degrees of freedom ({joints} joints; a C joint takes two values, rotation then translation)")]
+    WrongDof {
+        /// Values given.
+        found: usize,
+        /// Degrees of freedom.
+        expected: usize,
+        /// Joints (columns of the AIM).
+        joints: usize,
+    },
+    /// A NaN or infinite input value.
+    #[error("{what} {index} is {value}, not a finite number")]
+    NotFinite {
+        /// Which input (`joint value`, `target coordinate`).
+        what: &'static str,
+        /// 1-based position in that input.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A joint whose two ports cannot be put face to face.
+    #[error("joint e{joint}: {problem}")]
+    Joint {
+        /// 1-based joint.
+        joint: usize,
+        /// What is wrong.
+        problem: String,
+    },
+    /// An operation that needs a link other than the base.
+    #[error("link v{link} is the base: no joint moves it")]
+    BaseLink {
+        /// 1-based link.
+        link: usize,
+    },
+    /// An operation defined for serial chains only (Def. 5.12 is stated for serial
+    /// robots, 5.2.1).
+    #[error("link v{link} has {children} successors: {operation} needs a serial chain from the base")]
+    NotSerial {
+        /// 1-based branching link.
+        link: usize,
+        /// Its number of successors.
+        children: usize,
+        /// What was asked.
+        operation: &'static str,
+    },
+}

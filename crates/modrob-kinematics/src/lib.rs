@@ -1,0 +1,59 @@
+//! # modrob-kinematics
+//!
+//! The modular robot as a mechanism (Chen 1994, Chapter 5): a product-of-exponentials
+//! model built automatically from any tree-structured AIM.
+//!
+//! - [`ports`]: connecting lines and port conversion tables (Defs. 5.1, 5.2), joint
+//!   twists, the initial position of a dyad `T_ij(0)` (5.16)–(5.21) and the
+//!   initial-position-table entries `L_z` (Def. 5.5), all from the catalog's port
+//!   geometry.
+//! - [`model`]: [`Model`] (built once: twists in the predecessor frame, `T_ij(0)`,
+//!   breadth-first order from the base) and [`Data`] (every link's pose, every joint's
+//!   base-frame twist, Jacobians, scratch), as Pinocchio separates them;
+//!   [`forward_kinematics`] is `TreeRobotKinematics` (5.1.3) and allocates nothing.
+//! - [`jacobian`]: spatial (5.25)–(5.27), body (5.62) and end-link (5.69)–(5.71)
+//!   Jacobians of any link of a tree.
+//! - [`ik`]: Newton–Raphson IK with the singularity-robust inverse (5.60), position or
+//!   full pose, seeded restarts, several end links at once.
+//! - [`equivalence`]: kinematic equivalence of AIMs (Def. 5.12) with the `(d, α)`
+//!   pre-test (5.40)–(5.43) and end-link symmetric rotations (5.34), and a partition
+//!   of any list of AIMs into kinematic equivalence classes.
+//! - [`urdf`]: URDF export of any tree.
+//!
+//! Conventions (architecture choice 3): twists are `(v, w)` (5.7); links and joints
+//! are 0-based in this API and 1-based in messages; joint variables follow the AIM's
+//! columns (a C joint takes two, rotation then translation); the base frame is the
+//! reference frame; a joint's zero position puts its two ports face to face with
+//! their keys aligned. Tolerances live in [`tolerance`].
+//!
+//! ```
+//! use modrob_aim::{Aim, Catalog};
+//! use modrob_kinematics::{forward_kinematics, spatial_jacobian, Data, Model};
+//! let aim = Aim::parse("1 0 0 FB\n1 6 0 L\n0 1 8 L\n0 0 4 L\nR R R 0").unwrap();
+//! let model = Model::new(&aim, &Catalog::thesis(), 0).unwrap();
+//! let mut data = Data::new(&model);
+//! forward_kinematics(&model, &mut data, &[0.0, 0.0, 0.0]).unwrap();
+//! // Example 5.6, (5.23): T_23(0) translates by (−j − w, 0, −l) = (−2, 0, −3).
+//! let t23 = data.poses[1].inverse() * data.poses[2];
+//! assert!((t23.translation.vector - nalgebra::Vector3::new(-2.0, 0.0, -3.0)).norm() < 1e-12);
+//! let js = spatial_jacobian(&model, &mut data, &[0.0, 0.0, 0.0], 3).unwrap();
+//! assert_eq!(js.shape(), (6, 3));
+//! ```
+
+pub mod equivalence;
+pub mod error;
+pub mod ik;
+pub mod jacobian;
+pub mod model;
+pub mod ports;
+pub mod se3;
+pub mod tolerance;
+pub mod urdf;
+
+
+pub use equivalence::{kinematic_classes, kinematically_equivalent, Equivalence};
+pub use error::KinematicsError;
+pub use ik::{solve_ik, solve_ik_many, IkOptions, IkSolution, IkTarget};
+pub use jacobian::{body_jacobian, end_link_jacobian, end_link_jacobian_6, spatial_jacobian};
+pub use model::{dyad_transform, forward_kinematics, Data, Dyad, Model};
+pub use se3::{Pose, Twist};

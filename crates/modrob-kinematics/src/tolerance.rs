@@ -1,0 +1,37 @@
+//! Every floating-point tolerance and default numerical parameter of this crate, in
+//! one place (architecture choice 4: only geometry is floating point).
+
+/// Two lengths, directions or matrix entries are equal when they differ by less than
+/// this (absolute; the thesis' modules are of size 1–10).
+pub const GEOMETRY: f64 = 1e-9;
+
+/// Tolerance of the kinematic-equivalence tests (Def. 5.12, (5.40)–(5.43)): twists,
+/// (d, α) pairs and end-link poses computed along different chains agree to this.
+pub const EQUIVALENCE: f64 = 1e-7;
+
+/// A direction counts as parallel to another when the sine of their angle is below
+/// this.
+pub const PARALLEL: f64 = 1e-9;
+
+/// Default IK stopping tolerance (5.3): `|x_d − x_k| < ε` on the residual norm.
+pub const IK_TOLERANCE: f64 = 1e-6;
+
+/// Default IK iteration cap per start (5.58)–(5.59).
+pub const IK_MAX_ITERATIONS: usize = 100;
+
+/// Default number of seeded random restarts after the first start.
+pub const IK_RESTARTS: usize = 20;
+
+/// Largest damping λ of the singularity-robust inverse (5.60), used at a singularity.
+pub const IK_LAMBDA_MAX: f64 = 1e-1;
+
+/// Manipulability `w = sqrt(det(J Jᵀ))` below which damping is switched on (5.60):
+/// `λ = λ_max (1 − w/w₀)²` for `w < w₀` (Nakamura and Hanafusa's rule).
+pub const IK_MANIPULABILITY_THRESHOLD: f64 = 1e-2;
+
+/// Largest joint step (Euclidean norm, rad or length units) of one Newton–Raphson
+/// iteration; longer steps are shortened to it.
+pub const IK_MAX_STEP: f64 = 0.5;
+
+/// Step of the central finite differences the tests compare Jacobians with.
+pub const FINITE_DIFFERENCE_STEP: f64 = 1e-6;

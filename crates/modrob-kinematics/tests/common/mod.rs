@@ -1,0 +1,47 @@
+//! Shared test helpers: random tree AIMs from a seed.
+#![allow(dead_code)]
+
+use modrob_aim::{Aim, Catalog, End};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A random valid tree AIM of `2..=max_links` links: link 1 is `FB` or a random
+/// link, every other link hangs from a random earlier link by a random joint type
+/// from `joints`, on free ports.
+pub fn random_tree(seed: u64, max_links: usize, joints: &[&str], serial: bool) -> Aim {
+    let c = Catalog::thesis();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let m = rng.gen_range(2..=max_links);
+    let kinds = ["L", "B"];
+    let mut links: Vec<String> = vec![if rng.gen_bool(0.5) { "FB".into() } else { kinds[rng.gen_range(0..2)].into() }];
+    let mut free: Vec<Vec<usize>> = vec![(0..c.link(&links[0]).unwrap().port_count()).collect()];
+    let mut ends = Vec::new();
+    let mut jt = Vec::new();
+    for i in 1..m {
+        let t = kinds[rng.gen_range(0..2)].to_string();
+        free.push((0..c.link(&t).unwrap().port_count()).collect());
+        links.push(t);
+        let p = if serial { i - 1 } else { rng.gen_range(0..i) };
+        let ka = rng.gen_range(0..free[p].len());
+        let pa = free[p].remove(ka);
+        let kb = rng.gen_range(0..free[i].len());
+        let pb = free[i].remove(kb);
+        let j = joints[rng.gen_range(0..joints.len())];
+        if j == "Rl" {
+            // A limited revolute joint is always attached in a keyed orientation (4.1.3).
+            ends.push([End::keyed(p, pa, rng.gen_range(0..4)), End::keyed(i, pb, rng.gen_range(0..4))]);
+        } else {
+            ends.push([End::new(p, pa), End::new(i, pb)]);
+        }
+        jt.push(j.to_string());
+    }
+    let aim = Aim::new(links, jt, ends).unwrap();
+    aim.validate(&c).unwrap();
+    aim
+}
+
+/// Seeded joint values in `[-π, π]`.
+pub fn random_angles(seed: u64, n: usize) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9);
+    (0..n).map(|_| rng.gen_range(-3.0..3.0)).collect()
+}

@@ -1,0 +1,125 @@
+//! `modrob enumerate --links B,L,L --joints R,R`: every distinct tree-structured
+//! assembly configuration of an inventory (RobotEnumerate, thesis 4.3).
+
+use crate::common::{big_json, print_json, CommonArgs};
+use modrob_aim::enumerate::{Enumeration, Inventory, Topology};
+use modrob_aim::rules::{builtin_rule, PatternRule, BUILTIN_RULES};
+use modrob_aim::trees::Tree;
+use num_bigint::BigUint;
+use serde_json::json;
+use std::io::IsTerminal;
+
+/// Arguments of `modrob enumerate`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The link modules (LINK), comma separated; the base excluded.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub links: Vec<String>,
+    /// The joint modules (JOINT), comma separated: one fewer than the links (with the base).
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub joints: Vec<String>,
+    /// A fixed base (a `fixed` link type): the trees are rooted at it.
+    #[arg(long)]
+    pub base: Option<String>,
+    /// all, serial (paths; the base at an end) or star.
+    #[arg(long, default_value = "all")]
+    pub topology: String,
+    /// Rules restricting link patterns: different-ends, no-collinear.
+    #[arg(long, value_delimiter = ',')]
+    pub rule: Vec<String>,
+    /// Attach P joints in keyed orientations (Remark of 4.2).
+    #[arg(long)]
+    pub keyed_p: bool,
+    /// Only count (the default when --list is not given).
+    #[arg(long, conflicts_with = "list")]
+    pub count: bool,
+    /// List every configuration: thesis text form separated by blank lines, or JSON lines.
+    #[arg(long)]
+    pub list: bool,
+    /// Refuse to list more configurations than this.
+    #[arg(long, default_value_t = 10_000_000)]
+    pub max: u64,
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `serial`, `star` or `tree L0,L1,…` (the level sequence) for a tree shape; for a
+/// fixed-base robot the root is the base.
+fn shape_name(levels: &[usize], fixed_base: bool) -> String {
+    let Ok(tree) = Tree::from_level_sequence(levels) else {
+        return format!("{levels:?}");
+    };
+    if tree.is_path() && (!fixed_base || tree.neighbours(0).len() <= 1) {
+        "serial".into()
+    } else if tree.is_star() {
+        "star".into()
+    } else {
+        let s: Vec<String> = levels.iter().map(usize::to_string).collect();
+        format!("tree {}", s.join(","))
+    }
+}
+
+/// Counts or lists.
+pub fn run(args: &Args) -> Result<(), String> {
+    let catalog = args.common.load_catalog()?;
+    let rules: Vec<Box<dyn PatternRule>> = args
+        .rule
+        .iter()
+        .map(|r| builtin_rule(r.trim()).ok_or_else(|| format!("unknown rule `{r}`; the rules are {}", BUILTIN_RULES.join(", "))))
+        .collect::<Result<_, _>>()?;
+    let inventory = Inventory {
+        links: args.links.iter().map(|s| s.trim().to_string()).collect(),
+        joints: args.joints.iter().map(|s| s.trim().to_string()).collect(),
+        base: args.base.clone(),
+    };
+    let topology = Topology::parse(&args.topology).map_err(|e| e.to_string())?;
+    let e = Enumeration::new(&catalog, &inventory, &topology, &rules, args.keyed_p).map_err(|e| e.to_string())?;
+    let count = e.count();
+    if !args.list {
+        if args.common.json {
+            let by: Vec<_> = count
+                .by_tree
+                .iter()
+                .map(|(levels, n)| json!({"topology": shape_name(levels, args.base.is_some()), "levels": levels, "distinct": big_json(n)}))
+                .collect();
+            return print_json(&json!({
+                "distinct": big_json(&count.distinct),
+                "by_topology": by,
+                "brute_force": big_json(&count.brute_force),
+            }));
+        }
+        crate::out!("{} distinct configurations ({} with symmetry ignored)", count.distinct, count.brute_force)?;
+        for (levels, n) in &count.by_tree {
+            crate::out!("  {:<24} {n}", shape_name(levels, args.base.is_some()))?;
+        }
+        return Ok(());
+    }
+    if count.distinct > BigUint::from(args.max) {
+        return Err(format!(
+            "{} configurations exceed --max {}; use --count, or raise --max",
+            count.distinct, args.max
+        ));
+    }
+    let total = u64::try_from(&count.distinct).unwrap_or(u64::MAX);
+    let progress = std::io::stderr().is_terminal() && total > 10_000;
+    let mut listed = 0u64;
+    for aim in e.aims() {
+        if args.common.json {
+            let line = json!({"links": aim.link_types(), "joints": aim.joint_types(), "matrix": aim.matrix()});
+            crate::out!("{line}")?;
+        } else {
+            if listed > 0 {
+                crate::out!("")?;
+            }
+            crate::out!("{}", aim.to_text().trim_end())?;
+        }
+        listed += 1;
+        if progress && listed % 10_000 == 0 {
+            eprint!("\rlisted {listed} / {total}");
+        }
+    }
+    if progress {
+        eprintln!("\rlisted {listed} / {total}");
+    }
+    Ok(())
+}

@@ -1,0 +1,189 @@
+//! `modrob grasp fc3d`: the 3-D frictional force-closure test by ray shooting
+//! (Zheng & Qian 2005, Thm. 2), with exact Coulomb cones as an option; and
+//! `modrob grasp antipodal3d`: antipodal grasps of a spherical-product surface
+//! (thesis 7.3.2, Prop. 7.8).
+
+use modrob_grasp::spatial::{
+    antipodal_grasps, AntipodalOptions, ForceClosureTest, GraspInput, Options, Reason, Report,
+    SphericalProduct, WrenchScaling,
+};
+use std::path::PathBuf;
+
+/// Flags of `modrob grasp fc3d`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct Fc3dArgs {
+    /// The grasp (JSON: mu, sides, contacts with position and frame row by row).
+    #[arg(long, value_name = "FILE")]
+    pub input: PathBuf,
+    /// Use the true Coulomb cones (second-order cones) instead of m-sided pyramids.
+    #[arg(long)]
+    pub exact: bool,
+    /// Unit-length (the paper's convention) or raw primitive wrenches; default unit,
+    /// raw with --exact (exact cones are defined for raw wrenches only).
+    #[arg(long, value_name = "unit|raw")]
+    pub wrenches: Option<WrenchScaling>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs the test on the file and prints the report.
+pub fn run_fc3d(args: &Fc3dArgs) -> Result<(), String> {
+    let text = std::fs::read_to_string(&args.input)
+        .map_err(|e| format!("cannot read {}: {e}", args.input.display()))?;
+    let grasp = GraspInput::from_json(&text)
+        .and_then(|i| i.to_grasp())
+        .map_err(|e| format!("{}: {e}", args.input.display()))?;
+    let mut test = ForceClosureTest::new();
+    let report = if args.exact {
+        test.test_exact(&grasp, args.wrenches.unwrap_or(WrenchScaling::Raw))
+    } else {
+        let scaling = args.wrenches.unwrap_or(WrenchScaling::Unit);
+        test.test(
+            &grasp,
+            Options {
+                scaling,
+                ..Options::default()
+            },
+        )
+    }
+    .map_err(|e| e.to_string())?;
+    if args.json {
+        let s = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
+        println!("{s}");
+    } else {
+        print_text(&report, grasp.sides());
+    }
+    Ok(())
+}
+
+fn print_text(r: &Report, sides: usize) {
+    let cones = if r.exact {
+        "exact Coulomb cones".to_string()
+    } else {
+        format!(
+            "{sides}-sided friction pyramids, {} primitive wrenches",
+            r.primitive_wrenches
+        )
+    };
+    println!("wrenches: {} ({cones})", r.wrenches);
+    let p: Vec<String> = r.centroid.iter().map(|x| format!("{x:.4}")).collect();
+    println!("P = [{}]", p.join(", "));
+    match r.z_max {
+        Some(z) => println!("z_max(-P) = {z:.4}"),
+        None => println!("z_max(-P) = undefined (+inf)"),
+    }
+    let why = match r.reason {
+        Reason::RayShooting => {
+            if r.force_closure {
+                "z_max < 1 (Thm. 2)".to_string()
+            } else {
+                "z_max >= 1 (Thm. 2)".to_string()
+            }
+        }
+        Reason::CentroidAtOrigin => "P is the origin and the wrenches span R^6".to_string(),
+        Reason::TooFewWrenches { count } => format!("only {count} primitive wrenches (< 7)"),
+        Reason::RankDeficient { rank } => format!("the wrenches span only {rank} dimensions (< 6)"),
+        Reason::Unbounded => "LP (2) is unbounded: the origin is outside H(W)".to_string(),
+    };
+    let verdict = if r.force_closure {
+        "force closure"
+    } else {
+        "not force closure"
+    };
+    println!("verdict: {verdict} ({why})");
+    if let Some(liu) = r.liu {
+        println!(
+            "Liu's check (Thm. 1): d1 = |PQ| = {:.4}, d2 = |PO| = {:.4}, d1 > d2: {}",
+            liu.d1, liu.d2, liu.force_closure
+        );
+    }
+}
+
+/// Flags of `modrob grasp antipodal3d`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct Antipodal3dArgs {
+    /// The surface (JSON: {"profile": curve, "section": curve}, each curve
+    /// {"kind": "bspline", "control": [[x, y], ...]} or
+    /// {"kind": "superquadric", "axes": [a1, a2], "epsilon": e}).
+    #[arg(long, value_name = "FILE")]
+    pub surface: PathBuf,
+    /// Friction coefficient of the two-finger FC regions.
+    #[arg(long, default_value_t = 0.2)]
+    pub mu: f64,
+    /// Starting values of u per finger for the multi-start search.
+    #[arg(long, default_value_t = 5)]
+    pub starts_u: usize,
+    /// Starting values of v per finger for the multi-start search.
+    #[arg(long, default_value_t = 6)]
+    pub starts_v: usize,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Lists the antipodal grasps (critical points of E_3 in G*, maxima and minima).
+pub fn run_antipodal3d(args: &Antipodal3dArgs) -> Result<(), String> {
+    if !(args.mu.is_finite() && args.mu > 0.0) {
+        return Err(format!("--mu {} must be positive", args.mu));
+    }
+    if args.starts_u == 0 || args.starts_v == 0 || args.starts_u * args.starts_v > 400 {
+        return Err(
+            "--starts-u and --starts-v must be positive with a product of at most 400".into(),
+        );
+    }
+    let text = std::fs::read_to_string(&args.surface)
+        .map_err(|e| format!("cannot read {}: {e}", args.surface.display()))?;
+    let surface = SphericalProduct::from_json(&text)
+        .map_err(|e| format!("{}: {e}", args.surface.display()))?;
+    let options = AntipodalOptions {
+        mu: args.mu,
+        starts_u: args.starts_u,
+        starts_v: args.starts_v,
+        ..AntipodalOptions::default()
+    };
+    let grasps = antipodal_grasps(&surface, options);
+    if args.json {
+        let s = serde_json::to_string_pretty(&grasps).map_err(|e| e.to_string())?;
+        println!("{s}");
+        return Ok(());
+    }
+    println!(
+        "{} antipodal grasps (E_3 = |s1 - s2|^2 / 2, mu = {}); u in [0, {:.4}], v in [0, {:.4})",
+        grasps.len(),
+        args.mu,
+        surface.u_max(),
+        surface.v_max()
+    );
+    println!(
+        "{:<10} {:<7} {:<34} {:<26} {:<26} {:>8}",
+        "extremum", "subset", "(u1, v1, u2, v2)", "p1", "p2", "E_3"
+    );
+    for g in &grasps {
+        let kind = match (g.global_max, g.extremum) {
+            (true, _) => "global max".to_string(),
+            (false, e) => format!(
+                "local {}",
+                serde_json::to_value(e)
+                    .ok()
+                    .and_then(|v| v.as_str().map(String::from))
+                    .unwrap_or_default()
+            ),
+        };
+        let q = format!(
+            "({:.2}, {:.2}, {:.2}, {:.2})",
+            g.q[0], g.q[1], g.q[2], g.q[3]
+        );
+        let p = |x: [f64; 3]| format!("({:.2}, {:.2}, {:.2})", x[0], x[1], x[2]);
+        println!(
+            "{:<10} {:<7} {:<34} {:<26} {:<26} {:>8.4}",
+            kind,
+            g.subset.name(),
+            q,
+            p(g.p1),
+            p(g.p2),
+            g.energy
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,107 @@
+//! Regeneration of `docs/thesis/`: every page is computed by the library crates.
+//!
+//! Each submodule contributes pages through a `pages()` function; [`all_pages`]
+//! lists them. A page is Markdown; the tables put the computed value beside the
+//! printed one and mark misprints (see `../shared/docs/errata.md`).
+
+use std::path::Path;
+use std::process::ExitCode;
+
+mod chapter3;
+mod chapter4_aim;
+mod section4_3;
+mod chapter7;
+mod zheng_qian;
+
+/// One generated file under `docs/thesis/`.
+pub struct Page {
+    /// File name relative to `docs/thesis/`.
+    pub name: String,
+    /// Full Markdown content.
+    pub content: String,
+}
+
+/// A generated file outside `docs/thesis/`: a fixture with one source of truth in code.
+pub struct Fixture {
+    /// Path relative to the workspace root.
+    pub path: &'static str,
+    /// Full content.
+    pub content: String,
+}
+
+/// Every generated fixture.
+fn all_fixtures() -> Vec<Fixture> {
+    vec![Fixture {
+        path: "fixtures/catalogs/thesis.toml",
+        content: format!(
+            "# The built-in thesis catalog (modrob_aim::Catalog::thesis), written by `cargo xtask thesis`; do not edit.\n{}",
+            modrob_aim::Catalog::thesis().to_toml()
+        ),
+    }]
+}
+
+/// Every page, in a fixed order.
+fn all_pages() -> Result<Vec<Page>, String> {
+    let mut pages = Vec::new();
+    pages.extend(chapter3::pages()?);
+    pages.extend(chapter4_aim::pages()?);
+    pages.extend(section4_3::pages()?);
+    pages.extend(chapter7::pages()?);
+    pages.extend(zheng_qian::pages()?);
+    Ok(pages)
+}
+
+/// Writes the pages (or, with `check`, compares them with what is committed).
+pub fn run(root: &Path, check: bool) -> ExitCode {
+    let pages = match all_pages() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("xtask thesis: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let dir = root.join("docs").join("thesis");
+    let mut stale = Vec::new();
+    let mut files: Vec<(std::path::PathBuf, &String)> = pages
+        .iter()
+        .map(|p| (dir.join(&p.name), &p.content))
+        .collect();
+    let fixtures = all_fixtures();
+    files.extend(fixtures.iter().map(|f| (root.join(f.path), &f.content)));
+    for (path, content) in files {
+        if check {
+            match std::fs::read_to_string(&path) {
+                Ok(old) if &old == content => {}
+                Ok(_) => stale.push(format!(
+                    "{} differs from what the code computes",
+                    path.display()
+                )),
+                Err(e) => stale.push(format!("{}: {e}", path.display())),
+            }
+        } else {
+            let parent = path
+                .parent()
+                .map(std::path::Path::to_path_buf)
+                .unwrap_or_else(|| dir.clone());
+            if let Err(e) =
+                std::fs::create_dir_all(&parent).and_then(|_| std::fs::write(&path, content))
+            {
+                eprintln!("xtask thesis: cannot write {}: {e}", path.display());
+                return ExitCode::FAILURE;
+            }
+            println!("wrote {}", path.display());
+        }
+    }
+    if stale.is_empty() {
+        if check {
+            println!("xtask thesis --check: {} pages up to date", pages.len());
+        }
+        ExitCode::SUCCESS
+    } else {
+        for s in &stale {
+            eprintln!("xtask thesis --check: {s}");
+        }
+        eprintln!("run `cargo xtask thesis` and commit docs/thesis/");
+        ExitCode::FAILURE
+    }
+}
