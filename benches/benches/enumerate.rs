@@ -34,6 +34,14 @@ fn enumerate(c: &mut Criterion) {
             assert_eq!(n, 2 * 7u64.pow(9));
         })
     });
+    g.bench_function("table_4_3_n10_stream_tuples_rayon", |b| {
+        b.iter(|| {
+            let n = table.par_for_each_tuple(|_, t| {
+                black_box(t);
+            });
+            assert_eq!(n, 2 * 7u64.pow(9));
+        })
+    });
     g.bench_function("table_4_3_n10_count", |b| b.iter(|| black_box(table.count().distinct)));
     let star = Enumeration::new(&catalog, &inventory(5, 4, None), &Topology::Star, &[], false).expect("valid");
     g.bench_function("star_5_prisms_list_aims", |b| b.iter(|| black_box(star.aims().count())));

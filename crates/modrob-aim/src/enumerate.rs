@@ -30,7 +30,8 @@ use modrob_groups::{Colour, Content, OrbitReps, Perm};
 use num_bigint::BigUint;
 use num_traits::{One, Zero};
 use std::collections::{HashMap, HashSet};
-use std::rc::Rc;
+use rayon::prelude::*;
+use std::sync::Arc;
 
 /// Tree shapes to enumerate.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -96,7 +97,9 @@ pub enum EnumerateError {
     Pattern(String),
 }
 
-/// An inventory of modules: LINK and JOINT (4.3.1), and an optional fixed base.
+/// An inventory of modules: LINK and JOINT (4.3.1), and an optional fixed base. The
+/// base may also appear once in `links` (LINK contains the base, 4.3.1): that
+/// occurrence is the base.
 #[derive(Clone, Debug)]
 pub struct Inventory {
     /// Link types, base excluded.
@@ -126,7 +129,7 @@ struct Specialised<'c> {
     joint_types: Vec<String>,
     /// Incident edges of each vertex, sorted.
     incident: Vec<Vec<usize>>,
-    per_link: Vec<Rc<LinkPatterns<'c>>>,
+    per_link: Vec<Arc<LinkPatterns<'c>>>,
     /// For each non-identity η of H(G̃): (source vertex of each target w, σ maps
     /// indexed by target: σ[w][i] = class at w of η applied to pattern i at η⁻¹(w)).
     actions: Vec<(Vec<usize>, Vec<Vec<usize>>)>,
@@ -201,6 +204,20 @@ impl<'c> Enumeration<'c> {
         rules: &[Box<dyn PatternRule>],
         keyed_prismatic: bool,
     ) -> Result<Self, EnumerateError> {
+        // The base may be listed among the links (LINK contains it, 4.3.1) or given
+        // only as the base; one occurrence in LINK is the base itself.
+        let normalised;
+        let inventory = match &inventory.base {
+            Some(b) if inventory.links.iter().any(|l| l == b) => {
+                let mut links = inventory.links.clone();
+                if let Some(i) = links.iter().position(|l| l == b) {
+                    links.remove(i);
+                }
+                normalised = Inventory { links, joints: inventory.joints.clone(), base: Some(b.clone()) };
+                &normalised
+            }
+            _ => inventory,
+        };
         let n = inventory.links.len() + usize::from(inventory.base.is_some());
         if n == 0 {
             return Err(EnumerateError::NoLinks);
@@ -289,7 +306,7 @@ impl<'c> Enumeration<'c> {
                 .map(|t| (t, fixed))
                 .collect()
         };
-        let mut table: HashMap<(String, Vec<String>), Rc<LinkPatterns<'c>>> = HashMap::new();
+        let mut table: HashMap<(String, Vec<String>), Arc<LinkPatterns<'c>>> = HashMap::new();
         let mut specialised = Vec::new();
         for (tree, fixed) in trees {
             let aut = if fixed {
@@ -353,7 +370,7 @@ impl<'c> Enumeration<'c> {
                                 .iter()
                                 .map(|j| catalog.joint(j))
                                 .collect::<Result<_, _>>()?;
-                            let lp = Rc::new(link_patterns(
+                            let lp = Arc::new(link_patterns(
                                 link,
                                 js,
                                 rules,
@@ -474,6 +491,59 @@ impl<'c> Enumeration<'c> {
             }
         }
         count
+    }
+
+    /// As [`Enumeration::for_each_tuple`], on every core (rayon): the space of each
+    /// specialised tree is split on the first link with more than one pattern. `visit`
+    /// is called from several threads, in no particular order; the count is exact and
+    /// the same whatever the thread count.
+    pub fn par_for_each_tuple(&self, visit: impl Fn(usize, &[usize]) + Sync) -> u64 {
+        self.specialised
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let sizes: Vec<usize> = s.per_link.iter().map(|p| p.patterns.len()).collect();
+                if sizes.iter().any(|&x| x == 0) {
+                    return 0;
+                }
+                let n = sizes.len();
+                let Some(d) = (0..n).find(|&i| sizes[i] > 1) else {
+                    let t = vec![0; n];
+                    let keep = s.actions.iter().all(|(src, sigma)| least_against(&t, src, sigma));
+                    if keep {
+                        visit(k, &t);
+                    }
+                    return u64::from(keep);
+                };
+                (0..sizes[d])
+                    .into_par_iter()
+                    .map(|first| {
+                        let mut t = vec![0usize; n];
+                        t[d] = first;
+                        let mut count = 0u64;
+                        'tuples: loop {
+                            if s.actions.iter().all(|(src, sigma)| least_against(&t, src, sigma)) {
+                                visit(k, &t);
+                                count += 1;
+                            }
+                            let mut i = n;
+                            loop {
+                                if i == d + 1 || i == 0 {
+                                    break 'tuples;
+                                }
+                                i -= 1;
+                                t[i] += 1;
+                                if t[i] < sizes[i] {
+                                    break;
+                                }
+                                t[i] = 0;
+                            }
+                        }
+                        count
+                    })
+                    .sum::<u64>()
+            })
+            .sum()
     }
 
     /// The AIM of specialised tree `k` with per-link pattern indices `tuple`: rows are

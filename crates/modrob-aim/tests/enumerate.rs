@@ -34,6 +34,7 @@ fn example_4_17() {
     assert_eq!(count.distinct, BigUint::from(30u32));
     let listed: Vec<_> = e.aims().collect();
     assert_eq!(listed.len(), 30);
+    assert_eq!(e.par_for_each_tuple(|_, _| {}), 30);
     let canon: HashSet<_> = listed
         .iter()
         .map(|a| a.canonical_form(&c).unwrap())
@@ -69,6 +70,7 @@ fn table_4_3() {
         let count = e.count();
         assert_eq!(count.distinct, BigUint::from(expected), "dof {dof}");
         assert_eq!(e.for_each_tuple(|_, _| {}), expected);
+        assert_eq!(e.par_for_each_tuple(|_, _| {}), expected);
         if dof <= 3 {
             let (brute, _) = brute_force(
                 &c,
@@ -125,7 +127,11 @@ fn bad_inventories() {
     assert!(err(inv(&["L", "L"], &["R", "R"], None)).contains("need 1 joints"));
     assert!(err(inv(&["L", "Q"], &["R"], None)).contains("unknown link type `Q`"));
     assert!(err(inv(&["L", "L"], &["Z"], None)).contains("unknown joint type `Z`"));
-    assert!(err(inv(&["FB", "L"], &["R", "R"], Some("FB"))).contains("one base"));
+    assert!(err(inv(&["FB", "FB", "L"], &["R", "R"], Some("FB"))).contains("one base"));
+    // LINK may contain the base once: the same inventory as giving it apart
+    let a = Enumeration::new(&c, &inv(&["FB", "L", "L"], &["R", "R"], Some("FB")), &Topology::All, &[], false).unwrap();
+    let b = Enumeration::new(&c, &inv(&["L", "L"], &["R", "R"], Some("FB")), &Topology::All, &[], false).unwrap();
+    assert_eq!(a.count(), b.count());
     assert!(err(inv(&["L"], &["R"], Some("B"))).contains("not a fixed link"));
     // a rule that empties the space gives zero, not an error
     let e = Enumeration::new(

@@ -132,7 +132,7 @@ pub struct IkSolution {
 
 /// Eq. (5.60) with λ from the manipulability: solves `(A + λI) y = e` for the
 /// `m × m` block `A = J Jᵀ` (upper-left `m × m` of a 6 × 6 buffer) and returns `y`.
-fn damped_solve(a: &Matrix6<f64>, e: &Vector6<f64>, m: usize, options: &IkOptions) -> Option<Vector6<f64>> {
+fn damped_solve(a: &Matrix6<f64>, e: &Vector6<f64>, m: usize, mu: f64, options: &IkOptions) -> Option<Vector6<f64>> {
     let mut a = *a;
     for i in m..6 {
         for j in 0..6 {
@@ -145,7 +145,7 @@ fn damped_solve(a: &Matrix6<f64>, e: &Vector6<f64>, m: usize, options: &IkOption
     let w = det.sqrt();
     let w0 = options.manipulability_threshold;
     let mut lambda = if w < w0 {
-        options.lambda_max * (1.0 - w / w0).powi(2)
+        options.lambda_max * (1.0 - w / w0).powi(2) * mu
     } else {
         0.0
     };
@@ -186,6 +186,9 @@ fn newton(model: &Model, data: &mut Data, end: usize, target: &IkTarget, options
     let m = target.rows();
     let mut r = residual_at(model, data, false, end, target);
     let mut it = 0;
+    // Scale of λ: lowered after a step that helps, raised after one that does not,
+    // so that damping near a singularity does not slow the final convergence.
+    let mut mu: f64 = 1.0;
     while it < options.max_iterations && r >= options.tolerance && r.is_finite() {
         it += 1;
         // data now holds FK at data.q.
@@ -197,7 +200,7 @@ fn newton(model: &Model, data: &mut Data, end: usize, target: &IkTarget, options
             let col = j.fixed_view::<6, 1>(0, c);
             a += col * col.transpose();
         }
-        let Some(y) = damped_solve(&a, &e, m, options) else {
+        let Some(y) = damped_solve(&a, &e, m, mu, options) else {
             break;
         };
         let mut norm2 = 0.0;
@@ -225,7 +228,13 @@ fn newton(model: &Model, data: &mut Data, end: usize, target: &IkTarget, options
             }
             scale *= 0.5;
         }
-        if !accepted {
+        if accepted {
+            mu = (mu * 0.1).max(1e-6);
+        } else if mu < 1e3 {
+            mu *= 100.0;
+            // Re-evaluate at data.q for the next iteration.
+            r = residual_at(model, data, false, end, target);
+        } else {
             break;
         }
     }

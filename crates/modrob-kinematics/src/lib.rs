@@ -57,3 +57,4 @@ pub use ik::{solve_ik, solve_ik_many, IkOptions, IkSolution, IkTarget};
 pub use jacobian::{body_jacobian, end_link_jacobian, end_link_jacobian_6, spatial_jacobian};
 pub use model::{dyad_transform, forward_kinematics, Data, Dyad, Model};
 pub use se3::{Pose, Twist};
+pub use urdf::to_urdf;

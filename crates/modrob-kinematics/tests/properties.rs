@@ -111,12 +111,15 @@ proptest! {
         prop_assert!((d.origin(end).unwrap() - goal).norm() < 1e-5);
     }
 
-    /// Def. 4.12 ⇒ Def. 5.12: turning intermediate and end links by their symmetric
-    /// rotations (an equivalent AIM) gives a kinematically equivalent robot, and the
-    /// proof found holds at random postures.
+    /// Def. 4.12 ⇒ Def. 5.12 for R joints: turning intermediate and end links by
+    /// their symmetric rotations (an equivalent AIM) gives a kinematically equivalent
+    /// robot, and the proof found holds at random postures. (Not for H, P or C joints:
+    /// turning a link about a screw axis shifts the screw's phase, and about a
+    /// prismatic axis leaves a fixed relative rotation no joint absorbs; the
+    /// unit test `turned_screws_are_not_equivalent` shows the first.)
     #[test]
     fn equivalent_assemblies_are_kinematically_equivalent(seed in any::<u64>()) {
-        let aim = random_tree(seed, 5, &["R", "H"], true);
+        let aim = random_tree(seed, 5, &["R"], true);
         let c = Catalog::thesis();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let mut turned = aim.clone();
@@ -201,4 +204,19 @@ fn hand_ik_with_stacked_jacobians() {
     let targets = [(3, IkTarget::Position(d.origin(3).unwrap())), (4, IkTarget::Position(d.origin(4).unwrap()))];
     let s = solve_ik_many(&m, &mut d, &targets, None, &IkOptions::default()).unwrap();
     assert!(s.converged, "{}", s.residual);
+}
+
+/// Turning a prism by a quarter turn about a helical joint's axis changes the
+/// screw's phase: no longer kinematically equivalent (the pre-test passes, the
+/// offsets cannot absorb the translation).
+#[test]
+fn turned_screws_are_not_equivalent() {
+    let c = Catalog::thesis();
+    let a = modrob_aim::Aim::parse("5 0 FB\n9 1 L\n0 9 L\nH R 0").unwrap();
+    let b = modrob_aim::Aim::parse("5 0 FB\n9 3 L\n0 9 L\nH R 0").unwrap();
+    let r = modrob_aim::Aim::parse("5 0 FB\n9 3 L\n0 9 L\nR R 0").unwrap();
+    let r0 = modrob_aim::Aim::parse("5 0 FB\n9 1 L\n0 9 L\nR R 0").unwrap();
+    let m = |x: &modrob_aim::Aim| Model::new(x, &c, 0).unwrap();
+    assert!(kinematically_equivalent(&m(&a), &m(&b), &c).unwrap().is_none());
+    assert!(kinematically_equivalent(&m(&r0), &m(&r), &c).unwrap().is_some());
 }

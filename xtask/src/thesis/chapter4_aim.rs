@@ -140,3 +140,22 @@ pub fn pages() -> Result<Vec<Page>, String> {
         content: s,
     }])
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn page_reproduces_the_thesis() {
+        let pages = super::pages().expect("computes");
+        let s = &pages[0].content;
+        if let Ok(path) = std::env::var("MODROB_PRINT_PAGE") {
+            let _ = std::fs::write(path, s);
+        }
+        assert!(s.contains("| v1 | (42, 22, 4) **misprint** | (82, 42, 8) | (42, 22, 4) |"));
+        assert!(s.contains("| v4 | (0, 0, 9) **misprint** | (0, 0, 17) | (0, 0, 9) |"));
+        assert!(s.contains("entry for entry (true)"));
+        assert!(s.contains("decodes back to (4.6): true"));
+        assert_eq!(s.matches("| equivalent | true |").count(), 3);
+        assert!(s.contains("no rotation undoes it | false |"));
+        assert!(s.contains("(equal)"));
+    }
+}
