@@ -29,8 +29,8 @@ use crate::trees::{FreeTrees, RootedTrees, Tree};
 use modrob_groups::{Colour, Content, OrbitReps, Perm};
 use num_bigint::BigUint;
 use num_traits::{One, Zero};
-use std::collections::{HashMap, HashSet};
 use rayon::prelude::*;
+use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 
 /// Tree shapes to enumerate.
@@ -159,6 +159,20 @@ pub struct SpecialisedCount {
     pub brute_force: BigUint,
 }
 
+/// The shape of one specialised tree, see [`Enumeration::specialised_tree`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SpecialisedTree {
+    /// Link type of each vertex.
+    pub links: Vec<String>,
+    /// Joint type of each edge.
+    pub joints: Vec<String>,
+    /// Edges of the tree (vertex pairs).
+    pub edges: Vec<(usize, usize)>,
+    /// Distinct patterns of each vertex (rules applied): tuple entry `v` ranges over
+    /// `0..pattern_counts[v]`.
+    pub pattern_counts: Vec<usize>,
+}
+
 /// The counts of one enumeration.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct EnumerationCount {
@@ -213,7 +227,11 @@ impl<'c> Enumeration<'c> {
                 if let Some(i) = links.iter().position(|l| l == b) {
                     links.remove(i);
                 }
-                normalised = Inventory { links, joints: inventory.joints.clone(), base: Some(b.clone()) };
+                normalised = Inventory {
+                    links,
+                    joints: inventory.joints.clone(),
+                    base: Some(b.clone()),
+                };
                 &normalised
             }
             _ => inventory,
@@ -413,6 +431,22 @@ impl<'c> Enumeration<'c> {
         self.specialised.len()
     }
 
+    /// Specialised tree `k` (Step 3): its link type by vertex, joint type by edge,
+    /// edges (vertex pairs, the base vertex 0 for a fixed-base robot) and the number
+    /// of distinct patterns (Step 5a, rules applied) of every vertex — the range of
+    /// each entry of the tuples [`Enumeration::for_each_tuple`] visits. `None` when
+    /// `k` is out of range. Used by search strategies that code configurations as
+    /// per-link pattern indices (the assembly strings of thesis 6.5.1).
+    pub fn specialised_tree(&self, k: usize) -> Option<SpecialisedTree> {
+        let s = self.specialised.get(k)?;
+        Some(SpecialisedTree {
+            links: s.link_types.clone(),
+            joints: s.joint_types.clone(),
+            edges: s.tree.edges().to_vec(),
+            pattern_counts: s.per_link.iter().map(|p| p.patterns.len()).collect(),
+        })
+    }
+
     /// Counts without building AIMs: per specialised tree, the product of per-link
     /// pattern counts when `H(G̃)` is trivial, else Burnside's lemma over `H(G̃)`
     /// acting on tuples of patterns.
@@ -430,14 +464,19 @@ impl<'c> Enumeration<'c> {
                 total += fixed_tuples(source, sigma, &sizes);
             }
             let c = total / BigUint::from(s.order);
-            let brute = s.per_link.iter().fold(BigUint::one(), |acc, p| acc * BigUint::from(p.allowed));
+            let brute = s
+                .per_link
+                .iter()
+                .fold(BigUint::one(), |acc, p| acc * BigUint::from(p.allowed));
             brute_force += &brute;
             by_specialised.push(SpecialisedCount {
                 links: s.link_types.clone(),
                 joints: s.joint_types.clone(),
                 edges: s.tree.edges().to_vec(),
                 distinct: c.clone(),
-                upper_bound: sizes.iter().fold(BigUint::one(), |acc, &x| acc * BigUint::from(x)),
+                upper_bound: sizes
+                    .iter()
+                    .fold(BigUint::one(), |acc, &x| acc * BigUint::from(x)),
                 brute_force: brute,
             });
             let shape = level_sequence_of(&s.tree, 0);
@@ -462,7 +501,7 @@ impl<'c> Enumeration<'c> {
         let mut count = 0;
         for (k, s) in self.specialised.iter().enumerate() {
             let sizes: Vec<usize> = s.per_link.iter().map(|p| p.patterns.len()).collect();
-            if sizes.iter().any(|&x| x == 0) {
+            if sizes.contains(&0) {
                 continue;
             }
             let n = sizes.len();
@@ -503,13 +542,16 @@ impl<'c> Enumeration<'c> {
             .enumerate()
             .map(|(k, s)| {
                 let sizes: Vec<usize> = s.per_link.iter().map(|p| p.patterns.len()).collect();
-                if sizes.iter().any(|&x| x == 0) {
+                if sizes.contains(&0) {
                     return 0;
                 }
                 let n = sizes.len();
                 let Some(d) = (0..n).find(|&i| sizes[i] > 1) else {
                     let t = vec![0; n];
-                    let keep = s.actions.iter().all(|(src, sigma)| least_against(&t, src, sigma));
+                    let keep = s
+                        .actions
+                        .iter()
+                        .all(|(src, sigma)| least_against(&t, src, sigma));
                     if keep {
                         visit(k, &t);
                     }
@@ -522,7 +564,10 @@ impl<'c> Enumeration<'c> {
                         t[d] = first;
                         let mut count = 0u64;
                         'tuples: loop {
-                            if s.actions.iter().all(|(src, sigma)| least_against(&t, src, sigma)) {
+                            if s.actions
+                                .iter()
+                                .all(|(src, sigma)| least_against(&t, src, sigma))
+                            {
                                 visit(k, &t);
                                 count += 1;
                             }
@@ -642,7 +687,7 @@ struct TupleIter {
 
 impl TupleIter {
     fn new(sizes: Vec<usize>) -> Self {
-        let next = (!sizes.iter().any(|&x| x == 0)).then(|| vec![0; sizes.len()]);
+        let next = (!sizes.contains(&0)).then(|| vec![0; sizes.len()]);
         TupleIter { sizes, next }
     }
 }
@@ -672,7 +717,10 @@ impl LinkPatterns<'_> {
     fn allowed_placements(&self, rules: &[Box<dyn PatternRule>]) -> Vec<JointPattern> {
         let js = self.request.joints().to_vec();
         if js.is_empty() {
-            return vec![JointPattern { ports: vec![], orientations: vec![] }];
+            return vec![JointPattern {
+                ports: vec![],
+                orientations: vec![],
+            }];
         }
         let mut all: Vec<JointPattern> = self
             .request
@@ -809,7 +857,11 @@ pub fn brute_force(
     let mut seen = HashSet::new();
     let mut generated = 0u64;
     for s in &e.specialised {
-        let placements: Vec<Vec<JointPattern>> = s.per_link.iter().map(|lp| lp.allowed_placements(rules)).collect();
+        let placements: Vec<Vec<JointPattern>> = s
+            .per_link
+            .iter()
+            .map(|lp| lp.allowed_placements(rules))
+            .collect();
         let sizes: Vec<usize> = placements.iter().map(Vec::len).collect();
         for t in TupleIter::new(sizes) {
             generated += 1;

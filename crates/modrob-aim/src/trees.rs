@@ -100,7 +100,7 @@ impl Tree {
     /// The tree of a level sequence (`levels[i]` is vertex `i`'s depth in a preorder
     /// walk; `levels[0] = 0`). Edge `i − 1` joins vertex `i` to its parent.
     pub fn from_level_sequence(levels: &[usize]) -> Result<Self, String> {
-        if levels.first() != Some(&0) || levels[1..].iter().any(|&l| l == 0) {
+        if levels.first() != Some(&0) || levels[1..].contains(&0) {
             return Err("a level sequence starts with the root's 0 and has no other 0".into());
         }
         let mut edges = Vec::with_capacity(levels.len().saturating_sub(1));
@@ -257,8 +257,8 @@ impl Tree {
             generators
                 .push(Perm::from_images(images).expect("a subtree exchange is a permutation"));
         };
-        for v in 0..n {
-            for pair in children[v].windows(2) {
+        for list in &children {
+            for pair in list.windows(2) {
                 if code[pair[0]] == code[pair[1]] {
                     swap(pair[0], pair[1]);
                 }
@@ -299,6 +299,7 @@ impl Tree {
 /// decreasing lexicographic order (Beyer–Hedetniemi; constant amortised time).
 pub struct RootedTrees {
     levels: Option<Vec<usize>>,
+    started: bool,
 }
 
 impl RootedTrees {
@@ -306,114 +307,183 @@ impl RootedTrees {
     pub fn new(n: usize) -> Self {
         RootedTrees {
             levels: (n > 0).then(|| (0..n).collect()),
+            started: false,
         }
     }
 }
 
-/// One Beyer–Hedetniemi step from position `p` (the last position whose level may
-/// change); `None` when `levels` is the last (the star).
-fn next_rooted(levels: &[usize], p: Option<usize>) -> Option<Vec<usize>> {
+/// One Beyer–Hedetniemi step, in place, from position `p` (the last position whose
+/// level may change; by default the last with a level above 1); `false` when
+/// `levels` was the last rooted tree (the star).
+fn next_rooted(levels: &mut [usize], p: Option<usize>) -> bool {
     let p = match p {
         Some(p) => p,
-        None => (0..levels.len()).rev().find(|&i| levels[i] > 1)?,
+        None => match (0..levels.len()).rev().find(|&i| levels[i] > 1) {
+            Some(p) => p,
+            None => return false,
+        },
     };
     if p == 0 {
-        return None;
+        return false;
     }
-    let q = (0..p).rev().find(|&i| levels[i] + 1 == levels[p])?;
-    let mut out = levels.to_vec();
-    for i in p..out.len() {
-        out[i] = out[i - p + q];
+    let Some(q) = (0..p).rev().find(|&i| levels[i] + 1 == levels[p]) else {
+        return false;
+    };
+    for i in p..levels.len() {
+        levels[i] = levels[i - p + q];
     }
-    Some(out)
+    true
+}
+
+impl RootedTrees {
+    /// The next rooted tree's level sequence, borrowed (no allocation).
+    pub fn next_ref(&mut self) -> Option<&[usize]> {
+        if !self.started {
+            self.started = true;
+        } else if let Some(l) = self.levels.as_mut() {
+            if !next_rooted(l, None) {
+                self.levels = None;
+            }
+        }
+        self.levels.as_deref()
+    }
 }
 
 impl Iterator for RootedTrees {
     type Item = Vec<usize>;
     fn next(&mut self) -> Option<Vec<usize>> {
-        let current = self.levels.take()?;
-        self.levels = next_rooted(&current, None);
-        Some(current)
+        self.next_ref().map(<[usize]>::to_vec)
     }
 }
 
 /// Every free tree of `n` vertices once up to isomorphism, as the level sequence of
 /// the tree rooted at its centre (Wright, Richmond, Odlyzko and McKay, 1986).
 pub struct FreeTrees {
-    levels: Option<Vec<usize>>,
-    small: Option<usize>,
+    levels: Vec<usize>,
+    state: FreeState,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum FreeState {
+    /// `levels` is a candidate not yet checked.
+    Candidate,
+    /// `levels` was returned last.
+    Returned,
+    /// Nothing more.
+    Done,
+    /// n ≤ 2: the one tree, not yet returned.
+    Small,
 }
 
 impl FreeTrees {
     /// Free trees of `n ≥ 1` vertices, starting from the path rooted at its centre.
     pub fn new(n: usize) -> Self {
+        if n == 0 {
+            return FreeTrees {
+                levels: Vec::new(),
+                state: FreeState::Done,
+            };
+        }
         if n <= 2 {
             return FreeTrees {
-                levels: None,
-                small: (n > 0).then_some(n),
+                levels: (0..n).collect(),
+                state: FreeState::Small,
             };
         }
         let mut layout: Vec<usize> = (0..=n / 2).collect();
         layout.extend(1..n.div_ceil(2));
         FreeTrees {
-            levels: Some(layout),
-            small: None,
+            levels: layout,
+            state: FreeState::Candidate,
+        }
+    }
+
+    /// The next free tree's level sequence, borrowed (no allocation).
+    pub fn next_ref(&mut self) -> Option<&[usize]> {
+        loop {
+            match self.state {
+                FreeState::Done => return None,
+                FreeState::Small => {
+                    self.state = FreeState::Done;
+                    return Some(&self.levels);
+                }
+                FreeState::Returned => {
+                    if next_rooted(&mut self.levels, None) {
+                        self.state = FreeState::Candidate;
+                    } else {
+                        self.state = FreeState::Done;
+                    }
+                }
+                FreeState::Candidate => {
+                    if wrom_valid(&self.levels) {
+                        self.state = FreeState::Returned;
+                        return Some(&self.levels);
+                    }
+                    if !wrom_jump(&mut self.levels) {
+                        self.state = FreeState::Done;
+                    }
+                }
+            }
         }
     }
 }
 
-/// Splits a centre-rooted level sequence into its first subtree (levels shifted up)
-/// and the rest (with the root).
-fn split(layout: &[usize]) -> (Vec<usize>, Vec<usize>) {
-    let m = (2..layout.len())
-        .find(|&i| layout[i] == 1)
-        .unwrap_or(layout.len());
-    let left = layout[1..m].iter().map(|&l| l - 1).collect();
-    let mut rest = vec![0];
-    rest.extend_from_slice(&layout[m..]);
-    (left, rest)
+/// The position `m` where the rest begins: the second vertex at level 1.
+fn split_point(l: &[usize]) -> usize {
+    (2..l.len()).find(|&i| l[i] == 1).unwrap_or(l.len())
 }
 
-/// The WROM step: `candidate` if it is the canonical centre-rooted form of a free
-/// tree, else the next candidate that may be.
-fn next_free(candidate: Vec<usize>) -> Option<Vec<usize>> {
-    let (left, rest) = split(&candidate);
-    let (lh, rh) = (
-        left.iter().max().copied().unwrap_or(0),
-        rest.iter().max().copied().unwrap_or(0),
-    );
-    let mut valid = rh >= lh;
-    if valid && rh == lh && (left.len() > rest.len() || (left.len() == rest.len() && left > rest)) {
-        valid = false;
+/// Whether a centre-rooted level sequence is the canonical form WROM keeps: the first
+/// subtree (levels `l[1..m]`, shifted up by one) is no higher than the rest
+/// (`[0] ++ l[m..]`), and when as high, not longer and not lexicographically greater.
+fn wrom_valid(l: &[usize]) -> bool {
+    let m = split_point(l);
+    let lh = l[1..m].iter().max().map_or(0, |&x| x - 1);
+    let rh = l[m..].iter().max().copied().unwrap_or(0);
+    if rh < lh {
+        return false;
     }
-    if valid {
-        return Some(candidate);
+    if rh > lh {
+        return true;
     }
-    let p = left.len();
-    let mut next = next_rooted(&candidate, Some(p))?;
-    if candidate[p] > 2 {
-        let (new_left, _) = split(&next);
-        let h = new_left.iter().max().copied().unwrap_or(0);
-        let len = next.len();
-        for (k, slot) in next[len - (h + 1)..].iter_mut().enumerate() {
+    let (left_len, rest_len) = (m - 1, l.len() - m + 1);
+    if left_len != rest_len {
+        return left_len < rest_len;
+    }
+    // compare left = l[1..m] − 1 with rest = [0] ++ l[m..], element by element
+    let rest_at = |i: usize| if i == 0 { 0 } else { l[m + i - 1] };
+    for i in 0..left_len {
+        let a = l[1 + i] - 1;
+        let b = rest_at(i);
+        if a != b {
+            return a < b;
+        }
+    }
+    true
+}
+
+/// The WROM jump from an invalid candidate to the next candidate that may be valid.
+fn wrom_jump(l: &mut [usize]) -> bool {
+    let p = split_point(l) - 1;
+    let big = l[p] > 2;
+    if !next_rooted(l, Some(p)) {
+        return false;
+    }
+    if big {
+        let m = split_point(l);
+        let h = l[1..m].iter().max().map_or(0, |&x| x - 1);
+        let len = l.len();
+        for (k, slot) in l[len - (h + 1)..].iter_mut().enumerate() {
             *slot = k + 1;
         }
     }
-    Some(next)
+    true
 }
 
 impl Iterator for FreeTrees {
     type Item = Vec<usize>;
     fn next(&mut self) -> Option<Vec<usize>> {
-        if let Some(n) = self.small.take() {
-            return Some((0..n).collect());
-        }
-        loop {
-            let candidate = self.levels.take()?;
-            let tree = next_free(candidate)?;
-            self.levels = next_rooted(&tree, None);
-            return Some(tree);
-        }
+        self.next_ref().map(<[usize]>::to_vec)
     }
 }
 

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Side by side: free-tree generation, modrob's WROM generator against nauty's
+# gentreeg (Debian package `nauty`), n = 18..22, measured in one run.
+# Installs nauty if missing (as root, through apt). Never needed by CI.
+#
+# Usage: bash benches/reference/trees.sh [N_MIN] [N_MAX]
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+lo=${1:-18}
+hi=${2:-22}
+if ! command -v gentreeg >/dev/null 2>&1 && ! [ -x /usr/bin/nauty-gentreeg ]; then
+  apt-get update -qq && apt-get install -y -qq nauty >/dev/null
+fi
+gentreeg=$(command -v gentreeg || echo /usr/bin/nauty-gentreeg)
+cargo build --release -q -p modrob-benches --example free_trees
+echo "n  trees  modrob_s  gentreeg_s  ratio(gentreeg/modrob)"
+for n in $(seq "$lo" "$hi"); do
+  m=$(./target/release/examples/free_trees "$n")
+  mt=$(sed -E 's/.*best_seconds=([0-9.]+).*/\1/' <<<"$m")
+  mc=$(sed -E 's/.*trees=([0-9]+).*/\1/' <<<"$m")
+  best=""
+  for _ in 1 2 3; do
+    s=$(date +%s.%N)
+    gc=$("$gentreeg" -u "$n" 2>&1 | sed -nE 's/.*>Z ([0-9]+) trees.*/\1/p')
+    e=$(date +%s.%N)
+    t=$(echo "$e - $s" | bc -l)
+    if [ -z "$best" ] || (( $(echo "$t < $best" | bc -l) )); then best=$t; fi
+  done
+  if [ "$gc" != "$mc" ]; then echo "count mismatch at n=$n: modrob $mc, gentreeg $gc" >&2; exit 1; fi
+  printf '%s  %s  %s  %.4f  %.2f\n' "$n" "$mc" "$mt" "$best" "$(echo "$best / $mt" | bc -l)"
+done
