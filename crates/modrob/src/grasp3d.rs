@@ -50,14 +50,14 @@ pub fn run_fc3d(args: &Fc3dArgs) -> Result<(), String> {
     .map_err(|e| e.to_string())?;
     if args.json {
         let s = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
-        println!("{s}");
+        crate::out!("{s}")?;
     } else {
-        print_text(&report, grasp.sides());
+        print_text(&report, grasp.sides())?;
     }
     Ok(())
 }
 
-fn print_text(r: &Report, sides: usize) {
+fn print_text(r: &Report, sides: usize) -> Result<(), String> {
     let cones = if r.exact {
         "exact Coulomb cones".to_string()
     } else {
@@ -66,12 +66,12 @@ fn print_text(r: &Report, sides: usize) {
             r.primitive_wrenches
         )
     };
-    println!("wrenches: {} ({cones})", r.wrenches);
+    crate::out!("wrenches: {} ({cones})", r.wrenches)?;
     let p: Vec<String> = r.centroid.iter().map(|x| format!("{x:.4}")).collect();
-    println!("P = [{}]", p.join(", "));
+    crate::out!("P = [{}]", p.join(", "))?;
     match r.z_max {
-        Some(z) => println!("z_max(-P) = {z:.4}"),
-        None => println!("z_max(-P) = undefined (+inf)"),
+        Some(z) => crate::out!("z_max(-P) = {z:.4}")?,
+        None => crate::out!("z_max(-P) = undefined (+inf)")?,
     }
     let why = match r.reason {
         Reason::RayShooting => {
@@ -91,13 +91,16 @@ fn print_text(r: &Report, sides: usize) {
     } else {
         "not force closure"
     };
-    println!("verdict: {verdict} ({why})");
+    crate::out!("verdict: {verdict} ({why})")?;
     if let Some(liu) = r.liu {
-        println!(
+        crate::out!(
             "Liu's check (Thm. 1): d1 = |PQ| = {:.4}, d2 = |PO| = {:.4}, d1 > d2: {}",
-            liu.d1, liu.d2, liu.force_closure
-        );
+            liu.d1,
+            liu.d2,
+            liu.force_closure
+        )?;
     }
+    Ok(())
 }
 
 /// Flags of `modrob grasp antipodal3d`.
@@ -145,20 +148,25 @@ pub fn run_antipodal3d(args: &Antipodal3dArgs) -> Result<(), String> {
     let grasps = antipodal_grasps(&surface, options);
     if args.json {
         let s = serde_json::to_string_pretty(&grasps).map_err(|e| e.to_string())?;
-        println!("{s}");
+        crate::out!("{s}")?;
         return Ok(());
     }
-    println!(
+    crate::out!(
         "{} antipodal grasps (E_3 = |s1 - s2|^2 / 2, mu = {}); u in [0, {:.4}], v in [0, {:.4})",
         grasps.len(),
         args.mu,
         surface.u_max(),
         surface.v_max()
-    );
-    println!(
+    )?;
+    crate::out!(
         "{:<10} {:<7} {:<34} {:<26} {:<26} {:>8}",
-        "extremum", "subset", "(u1, v1, u2, v2)", "p1", "p2", "E_3"
-    );
+        "extremum",
+        "subset",
+        "(u1, v1, u2, v2)",
+        "p1",
+        "p2",
+        "E_3"
+    )?;
     for g in &grasps {
         let kind = match (g.global_max, g.extremum) {
             (true, _) => "global max".to_string(),
@@ -175,7 +183,7 @@ pub fn run_antipodal3d(args: &Antipodal3dArgs) -> Result<(), String> {
             g.q[0], g.q[1], g.q[2], g.q[3]
         );
         let p = |x: [f64; 3]| format!("({:.2}, {:.2}, {:.2})", x[0], x[1], x[2]);
-        println!(
+        crate::out!(
             "{:<10} {:<7} {:<34} {:<26} {:<26} {:>8.4}",
             kind,
             g.subset.name(),
@@ -183,7 +191,7 @@ pub fn run_antipodal3d(args: &Antipodal3dArgs) -> Result<(), String> {
             p(g.p1),
             p(g.p2),
             g.energy
-        );
+        )?;
     }
     Ok(())
 }

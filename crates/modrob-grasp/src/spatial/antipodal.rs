@@ -58,11 +58,9 @@ impl Subset {
     }
 }
 
-/// Relative distance to the end of the profile domain at which a finger counts as
-/// being at a pole.
-const POLE: f64 = 1e-6;
-/// Antipodality tolerance: |d̂ · n⁺_1| ≥ 1 − ANTIPODAL and n⁺_1 · n⁺_2 ≤ −1 + ANTIPODAL.
-pub const ANTIPODAL: f64 = 1e-6;
+use super::tolerance::{
+    ANTIPODAL, CLASSIFY_ENERGY, CLASSIFY_STEP, GEOMETRIC_ZERO, POLE, SAME_GRASP,
+};
 
 /// The two-finger force-closure functions of a grasp (thesis 7.2.3 and 7.3.2): with
 /// d̂ = (p_2 − p_1)/‖p_2 − p_1‖, n⁻ = −n⁺ the inward normals and c = cos(atan μ),
@@ -101,7 +99,7 @@ pub fn two_finger_fc(surface: &SphericalProduct, q: [f64; 4], mu: f64) -> TwoFin
     let d = b.position - a.position;
     let len = d.norm();
     let c = mu.atan().cos();
-    if len <= 1e-12 {
+    if len <= GEOMETRIC_ZERO {
         return TwoFingerFc {
             g1_minus: -c,
             g2_minus: -c,
@@ -275,9 +273,9 @@ fn local_search(
 /// twelve directions v, since there v is immaterial.
 fn classify(s: &SphericalProduct, q: [f64; 4]) -> Extremum {
     let (um, vm) = (s.u_max(), s.v_max());
-    let (du, dv) = (1e-3 * um, 1e-3 * vm);
+    let (du, dv) = (CLASSIFY_STEP * um, CLASSIFY_STEP * vm);
     let e0 = grasping_energy(s, q);
-    let tol = 1e-13 * e0.max(1.0);
+    let tol = CLASSIFY_ENERGY * e0.max(1.0);
     let moves = |u: f64, v: f64| -> Vec<(f64, f64)> {
         if at_pole(u, um) {
             let inward = if u <= um / 2.0 { du } else { um - du };
@@ -320,7 +318,7 @@ fn at_pole(u: f64, um: f64) -> bool {
 fn canonical(s: &SphericalProduct, mut q: [f64; 4]) -> [f64; 4] {
     let (um, vm) = (s.u_max(), s.v_max());
     for k in [1, 3] {
-        if q[k] >= vm * (1.0 - 1e-9) {
+        if q[k] >= vm * (1.0 - POLE) {
             q[k] = 0.0;
         }
     }
@@ -333,7 +331,7 @@ fn canonical(s: &SphericalProduct, mut q: [f64; 4]) -> [f64; 4] {
             q[k + 1] = 0.0;
         }
     }
-    let order = if (q[0] - q[2]).abs() <= 1e-6 * um {
+    let order = if (q[0] - q[2]).abs() <= POLE * um {
         q[1] > q[3]
     } else {
         q[0] > q[2]
@@ -350,7 +348,7 @@ pub fn is_antipodal(s: &SphericalProduct, q: [f64; 4]) -> bool {
     let a = s.point(q[0], q[1]);
     let b = s.point(q[2], q[3]);
     let d = b.position - a.position;
-    if d.norm() < 1e-9 {
+    if d.norm() < GEOMETRIC_ZERO {
         return false;
     }
     let d = d / d.norm();
@@ -392,7 +390,8 @@ pub fn antipodal_grasps(s: &SphericalProduct, options: AntipodalOptions) -> Vec<
         }
         let (a, b) = (s.point(q[0], q[1]).position, s.point(q[2], q[3]).position);
         let scale = a.norm().max(b.norm()).max(1.0);
-        let near = |x: [f64; 3], y: Vector3<f64>| (Vector3::from(x) - y).norm() < 1e-5 * scale;
+        let near =
+            |x: [f64; 3], y: Vector3<f64>| (Vector3::from(x) - y).norm() < SAME_GRASP * scale;
         let same = |g: &AntipodalGrasp| {
             (near(g.p1, a) && near(g.p2, b)) || (near(g.p1, b) && near(g.p2, a))
         };

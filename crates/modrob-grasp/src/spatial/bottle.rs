@@ -10,6 +10,7 @@
 use super::contact::{Contact, ContactModel, Grasp};
 use super::error::SpatialError;
 use super::input::Printed;
+use super::tolerance;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -62,7 +63,7 @@ impl SnuffBottle {
         let (sa, sb) = self.partials(alpha, beta);
         let cross = sa.cross(&sb);
         let (cn, bn) = (cross.norm(), sb.norm());
-        if !(cn > 1e-12 && bn > 1e-12) {
+        if !(cn > tolerance::GEOMETRIC_ZERO && bn > tolerance::GEOMETRIC_ZERO) {
             return Err(SpatialError::Surface(format!(
                 "snuff bottle is singular at alpha = {alpha}, beta = {beta}"
             )));

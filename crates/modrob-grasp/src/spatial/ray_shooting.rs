@@ -64,6 +64,9 @@ pub enum Reason {
         rank: usize,
     },
     /// LP (2) is unbounded (its dual is infeasible): z_max = +∞, not force closure.
+    /// (LP (2) itself is never infeasible: x = 0 satisfies every constraint. With P
+    /// the centroid of a rank-6 set, CT(W) is compact and this only arises from
+    /// numerical trouble; it is reported rather than hidden.)
     Unbounded,
 }
 
@@ -325,7 +328,7 @@ impl ForceClosureTest {
         } else {
             self.wrenches
                 .iter()
-                .filter(|w| ((*w - p).dot(e) - 1.0).abs() < 1e-7)
+                .filter(|w| ((*w - p).dot(e) - 1.0).abs() < tolerance::FACET)
                 .count()
         };
         LiuSteps {

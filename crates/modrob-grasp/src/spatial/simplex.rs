@@ -169,9 +169,9 @@ impl State<'_> {
                 let better = match leave {
                     None => true,
                     Some(l) => {
-                        if theta < best_theta - 1e-14 {
+                        if theta < best_theta - tolerance::SIMPLEX_DEGENERATE_STEP {
                             true
-                        } else if theta <= best_theta + 1e-14 {
+                        } else if theta <= best_theta + tolerance::SIMPLEX_DEGENERATE_STEP {
                             // Tie: prefer an artificial leaving, then (Dantzig) the
                             // larger pivot or (Bland) the smaller column index.
                             let ai = self.is_artificial(self.basis[i]);
@@ -260,7 +260,7 @@ pub fn solve_ray_lp(cols: &[Vector6<f64>], t: &Vector6<f64>) -> DenseOutcome {
             return DenseOutcome::Failed;
         };
         let theta = st.xb[r].max(0.0) / d[r];
-        degenerate_run = if theta <= 1e-14 {
+        degenerate_run = if theta <= tolerance::SIMPLEX_DEGENERATE_STEP {
             degenerate_run + 1
         } else {
             0
@@ -318,25 +318,29 @@ pub fn solve_ray_lp(cols: &[Vector6<f64>], t: &Vector6<f64>) -> DenseOutcome {
         let y = st.binv.tr_mul(&ones);
         let bland = degenerate_run > DEGENERATE_RUN_FOR_BLAND;
         let Some(q) = st.price(&y, true, bland) else {
-            // Candidate optimum: refactorise and re-price once before accepting.
-            if since_refactor == 0 || checks >= 3 {
-                let y = st.binv.tr_mul(&ones);
-                if st.xb.min() < -feasibility {
+            // Candidate optimum: refactorise B⁻¹ from the basis columns (the reduced
+            // costs just priced differ from the refreshed ones by rounding only) and
+            // accept if the refreshed x_B is feasible; otherwise keep pivoting.
+            if since_refactor != 0 {
+                since_refactor = 0;
+                if !st.refactor() {
+                    return DenseOutcome::RankDeficient;
+                }
+            }
+            if st.xb.min() < -feasibility {
+                checks += 1;
+                if checks > 3 {
                     return DenseOutcome::Failed;
                 }
-                return DenseOutcome::Optimal {
-                    z: y.dot(t),
-                    x: y,
-                    basis: st.basis,
-                    iterations,
-                };
+                continue;
             }
-            checks += 1;
-            since_refactor = 0;
-            if !st.refactor() {
-                return DenseOutcome::RankDeficient;
-            }
-            continue;
+            let y = st.binv.tr_mul(&ones);
+            return DenseOutcome::Optimal {
+                z: y.dot(t),
+                x: y,
+                basis: st.basis,
+                iterations,
+            };
         };
         let d = st.binv * st.column(q);
         let Some(r) = st.ratio(&d, bland) else {
@@ -344,7 +348,7 @@ pub fn solve_ray_lp(cols: &[Vector6<f64>], t: &Vector6<f64>) -> DenseOutcome {
             return DenseOutcome::Failed;
         };
         let theta = st.xb[r].max(0.0) / d[r];
-        degenerate_run = if theta <= 1e-14 {
+        degenerate_run = if theta <= tolerance::SIMPLEX_DEGENERATE_STEP {
             degenerate_run + 1
         } else {
             0

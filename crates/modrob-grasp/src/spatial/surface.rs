@@ -7,6 +7,7 @@
 
 use super::contact::Contact;
 use super::error::SpatialError;
+use super::tolerance::{GEOMETRIC_ZERO, SURFACE_REGULARITY, SURFACE_SLOPE};
 use nalgebra::{Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -162,8 +163,6 @@ impl Curve {
 
 /// Samples per unit of parameter used to check –(R-3).
 const CHECK_SAMPLES: usize = 400;
-/// Relative size below which a derivative counts as zero in the checks.
-const REGULARITY: f64 = 1e-9;
 
 /// The JSON form of a spherical-product surface: `{"profile": {...}, "section": {...}}`,
 /// each curve `{"kind": "bspline", "control": [[x, y], ...]}` or
@@ -273,23 +272,25 @@ impl SphericalProduct {
         for i in 0..=nu {
             let u = um * i as f64 / nu as f64;
             let (p, d) = self.profile.eval(Role::Profile, u);
-            if !(d.iter().all(|x| x.is_finite()) && d.norm() > REGULARITY * scale_f) {
+            if !(d.iter().all(|x| x.is_finite()) && d.norm() > SURFACE_REGULARITY * scale_f) {
                 return Err(format!("(R-1): the profile f is not regular at u = {u:.4}"));
             }
             let end = i == 0 || i == nu;
             if end {
-                if p.x.abs() > 1e-9 * scale_f {
+                if p.x.abs() > SURFACE_REGULARITY * scale_f {
                     return Err(format!(
                         "(R-2): f({u:.4}) = ({:.4}, {:.4}) is not on the axis f_1 = 0",
                         p.x, p.y
                     ));
                 }
-                if d.y.abs() > 1e-7 * d.norm() {
+                if d.y.abs() > SURFACE_SLOPE * d.norm() {
                     return Err(format!(
                         "(R-2): the tangent f'({u:.4}) does not have zero slope"
                     ));
                 }
-            } else if p.x.abs() <= 1e-9 * scale_f || (sign != 0.0 && p.x.signum() != sign) {
+            } else if p.x.abs() <= SURFACE_REGULARITY * scale_f
+                || (sign != 0.0 && p.x.signum() != sign)
+            {
                 return Err(format!(
                     "(R-2): the profile meets the axis f_1 = 0 at u = {u:.4}"
                 ));
@@ -302,11 +303,13 @@ impl SphericalProduct {
         for i in 0..nv {
             let v = vm * i as f64 / nv as f64;
             let (p, d) = self.section.eval(Role::Section, v);
-            if !(d.iter().all(|x| x.is_finite()) && d.norm() > REGULARITY * scale_g) {
+            if !(d.iter().all(|x| x.is_finite()) && d.norm() > SURFACE_REGULARITY * scale_g) {
                 return Err(format!("(R-1): the section g is not regular at v = {v:.4}"));
             }
             let w = p.x * d.y - d.x * p.y;
-            if w.abs() <= 1e-9 * scale_g * scale_g || (wsign != 0.0 && w.signum() != wsign) {
+            if w.abs() <= SURFACE_REGULARITY * scale_g * scale_g
+                || (wsign != 0.0 && w.signum() != wsign)
+            {
                 return Err(format!("(R-3): g and g' are parallel at v = {v:.4}"));
             }
             wsign = w.signum();
@@ -368,15 +371,15 @@ impl SphericalProduct {
     pub fn contact(&self, u: f64, v: f64) -> Contact {
         let p = self.point(u, v);
         let n = -p.normal;
-        let seed = if p.sv.norm() > 1e-9 {
+        let seed = if p.sv.norm() > GEOMETRIC_ZERO {
             p.sv
-        } else if p.su.norm() > 1e-9 {
+        } else if p.su.norm() > GEOMETRIC_ZERO {
             p.su
         } else {
             Vector3::x()
         };
         let mut t2 = seed - n * n.dot(&seed);
-        if t2.norm() < 1e-9 {
+        if t2.norm() < GEOMETRIC_ZERO {
             t2 = Vector3::y() - n * n.y;
         }
         let t2 = t2.normalize();

@@ -38,3 +38,37 @@ pub const VERDICT_MARGIN: f64 = 1e-9;
 
 /// Clarabel's primal/dual tolerances for the general LP and the exact-cone SOCP.
 pub const CLARABEL_EPS: f64 = 1e-10;
+
+/// Simplex steps θ at most this count as degenerate (also the tie width of the
+/// ratio test).
+pub const SIMPLEX_DEGENERATE_STEP: f64 = 1e-14;
+
+/// A primitive wrench w lies on Liu's facet hyperplane when |(w − P)ᵀE − 1| is below this.
+pub const FACET: f64 = 1e-7;
+
+/// Vectors shorter than this (absolute) count as zero in frame and tangent
+/// constructions on surfaces.
+pub const GEOMETRIC_ZERO: f64 = 1e-9;
+
+/// Relative size below which a curve value or derivative counts as zero when
+/// –(R-3) are checked.
+pub const SURFACE_REGULARITY: f64 = 1e-9;
+
+/// the profile's end tangents must have |f_2'| ≤ this · ‖f'‖ (zero slope).
+pub const SURFACE_SLOPE: f64 = 1e-7;
+
+/// A finger is at a pole when u is within this fraction of the profile domain of 0 or u_max.
+pub const POLE: f64 = 1e-6;
+
+/// Antipodality (7.14)–(7.16): |d̂·n⁺_1| ≥ 1 − ANTIPODAL and n⁺_1·n⁺_2 ≤ −1 + ANTIPODAL.
+pub const ANTIPODAL: f64 = 1e-6;
+
+/// Two antipodal grasps are the same when both contact points agree within this
+/// (relative to the object's size).
+pub const SAME_GRASP: f64 = 1e-5;
+
+/// Step, as a fraction of the parameter domains, of the neighbours used to classify
+/// a critical point of E_3, and the relative change of E_3 that counts.
+pub const CLASSIFY_STEP: f64 = 1e-3;
+/// See [`CLASSIFY_STEP`].
+pub const CLASSIFY_ENERGY: f64 = 1e-13;
