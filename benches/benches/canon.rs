@@ -1,11 +1,15 @@
-//! Canonical forms of tree AIMs (Defs. 4.10, 4.12; `Aim::canonical_form`): random
+//! Canonical forms of tree AIMs (Defs. 4.10, 4.12; `Canonizer::canonical_form`, which
+//! validates the AIM, computes the codes and builds the canonical AIM): random
 //! 10-, 50- and 200-link trees of thesis prisms and cubes with R, H and C joints, and
 //! serial chains of prisms end to end (the deepest trees, and bicentral when the
 //! number of links is even). Goal (issue 3): linear growth, under 20 µs for 50 links.
 //!
 //! Run: `cargo bench -p modrob-benches --bench canon`.
 
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use modrob_aim::canon::Canonizer;
 use modrob_aim::{Aim, Catalog, End};
 use std::hint::black_box;
 
@@ -50,12 +54,15 @@ fn random_tree(m: usize, seed: u64) -> Aim {
 
 /// A serial chain of prisms joined end face to end face.
 fn chain(m: usize) -> Aim {
-    let ends = (1..m).map(|i| [End::new(i - 1, 8), End::new(i, 9)]).collect();
+    let ends = (1..m)
+        .map(|i| [End::new(i - 1, 8), End::new(i, 9)])
+        .collect();
     Aim::new(vec!["L".into(); m], vec!["R".into(); m - 1], ends).expect("well formed")
 }
 
 fn canon(c: &mut Criterion) {
     let catalog = Catalog::thesis();
+    let canonizer = Canonizer::new(&catalog);
     let mut g = c.benchmark_group("canonical_form");
     for m in [10usize, 50, 200] {
         let trees: Vec<Aim> = (0..8).map(|s| random_tree(m, s)).collect();
@@ -67,12 +74,12 @@ fn canon(c: &mut Criterion) {
             let mut i = 0;
             b.iter(|| {
                 i = (i + 1) % trees.len();
-                black_box(trees[i].canonical_form(&catalog).expect("valid"))
+                black_box(canonizer.canonical_form(&trees[i]).expect("valid"))
             })
         });
         let ch = chain(m);
         g.bench_with_input(BenchmarkId::new("prism_chain", m), &ch, |b, ch| {
-            b.iter(|| black_box(ch.canonical_form(&catalog).expect("valid")))
+            b.iter(|| black_box(canonizer.canonical_form(ch).expect("valid")))
         });
     }
     g.finish();

@@ -385,10 +385,13 @@ impl Aim {
             joint_types.push(t);
         }
         // Ports: exist, used once per link; orientations where allowed.
-        let mut used: Vec<Vec<Option<usize>>> = link_types
-            .iter()
-            .map(|t| vec![None; t.port_count()])
-            .collect();
+        // used[base[i] + p]: the joint on port p of link i, one flat table.
+        let mut base = Vec::with_capacity(m + 1);
+        base.push(0usize);
+        for t in &link_types {
+            base.push(base[base.len() - 1] + t.port_count());
+        }
+        let mut used: Vec<Option<usize>> = vec![None; base[m]];
         for (j, pair) in self.ends.iter().enumerate() {
             for e in pair {
                 let (row, column) = (e.link + 1, j + 1);
@@ -403,7 +406,7 @@ impl Aim {
                         ports: lt.port_count(),
                     });
                 }
-                if let Some(first) = used[e.link][p] {
+                if let Some(first) = used[base[e.link] + p] {
                     return Err(AimError::PortReused {
                         row,
                         port: p + 1,
@@ -411,7 +414,7 @@ impl Aim {
                         second: column,
                     });
                 }
-                used[e.link][p] = Some(j);
+                used[base[e.link] + p] = Some(j);
                 let jt = joint_types[j];
                 let k = lt.orientations;
                 match e.entry.orientation {

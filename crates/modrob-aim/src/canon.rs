@@ -11,23 +11,27 @@
 //! The representative comes from AHU-style tree codes:
 //!
 //! 1. Root the tree at the fixed base when there is exactly one link of a fixed
-//!    type (a fixed-base robot, 4.3), else at its centre; a bicentral tree is rooted
-//!    at each centre in turn and the smaller result kept.
+//!    type (a fixed-base robot, 4.3), else at its centre. A bicentral tree is rooted
+//!    at its central joint: each centre's code treats the other as its parent, and
+//!    the centre with the smaller code becomes `v1` (equal codes mean a symmetry
+//!    swaps the halves, and either gives the same result).
 //! 2. From the leaves up, give every link a code: its type and the least, over its
-//!    rotation group, of the sorted list of `(rotated port, rotated orientation,
-//!    what is attached)`, where what is attached is "the parent, by a joint of type
-//!    t" or "a child of rank r, by a joint of type t". The codes of one height are
-//!    sorted and numbered (ranks above those of every lower height), so a rank
-//!    depends only on the equivalence class of the subtree below the link.
+//!    rotation group, of the port-ordered list of `(rotated port, rotated
+//!    orientation, what is attached)`, where what is attached is "the parent, by a
+//!    joint of type t" or "a child of rank r, by a joint of type t". The codes of one
+//!    height are sorted and numbered (ranks above those of every lower height), so a
+//!    rank depends only on the equivalence class of the subtree below the link.
 //! 3. Relabel: the root is `v1`; then depth first, children in the order of the
 //!    ports they hang from in their parent's least list; the joint to link `v_{i+1}`
 //!    is `e_i`. Every link is turned by a rotation attaining its least list.
 //!
 //! The result is equivalent to the input (it was obtained by relabelling and
 //! rotations) and depends only on the equivalence class, since every choice above
-//! is made by a comparison of invariants. Each link costs `|R|` sorts of its joint
-//! list, so the whole is `O(Σ |R_i| · d_i log d_i)`, linear in the number of links
-//! for bounded degree.
+//! is made by a comparison of invariants. Each link costs `|R| · |PORT|` steps (its
+//! joints are bucketed by rotated port, and a rotation is abandoned as soon as it
+//! falls behind the best), plus the sorting of each height's codes: linear in the
+//! number of links for bounded degree, up to that sort. For many AIMs over one
+//! catalog, build a [`Canonizer`] once.
 //!
 //! ```
 //! use modrob_aim::{Aim, Catalog};
@@ -52,6 +56,11 @@ struct Rotations {
     ports: Vec<Vec<u32>>,
     orientations: Vec<Vec<u32>>,
     k: usize,
+    port_count: usize,
+    /// For every port `p`: the least port of its orbit.
+    orbit_min: Vec<usize>,
+    /// For every port `p`: the rotations taking `p` to `orbit_min[p]`.
+    to_min: Vec<Vec<usize>>,
 }
 
 impl Rotations {
@@ -72,124 +81,199 @@ impl Rotations {
 /// `s + 1`), 0 for the parent or 1 for a child, joint type, child rank.
 type Item = [u32; 5];
 
-/// What is fixed for one AIM while candidate roots are tried.
-struct Prepared<'a> {
-    aim: &'a Aim,
-    link_type: Vec<usize>,
-    joint_type: Vec<u32>,
-    /// The rotation tables of the link types in use, and each link's slot in it.
-    rotations: Vec<Rotations>,
-    slot: Vec<usize>,
-    /// For every link: (joint, other link, entry on this link).
-    adjacency: Vec<Vec<(usize, usize, Entry)>>,
+/// Canonical forms (Defs. 4.10, 4.12) of AIMs over one catalog: the rotation tables
+/// of every link type, built once.
+pub struct Canonizer<'c> {
+    catalog: &'c Catalog,
+    tables: Vec<Rotations>,
 }
 
-impl<'a> Prepared<'a> {
-    fn new(aim: &'a Aim, catalog: &Catalog) -> Result<Self, AimError> {
-        aim.validate(catalog)?;
-        let index_of_link = |name: &str| catalog.links.iter().position(|l| l.name == name);
+impl<'c> Canonizer<'c> {
+    /// Prepares the rotation tables of every link type of `catalog`.
+    pub fn new(catalog: &'c Catalog) -> Self {
+        let tables = catalog
+            .links
+            .iter()
+            .map(|l| {
+                let g = l.rotation_group();
+                let rs = g.rotations();
+                let ports: Vec<Vec<u32>> = rs.iter().map(|r| r.ports.images().to_vec()).collect();
+                let n = l.port_count();
+                let orbit_min: Vec<usize> = (0..n)
+                    .map(|p| ports.iter().map(|g| g[p] as usize).min().unwrap_or(p))
+                    .collect();
+                let to_min = (0..n)
+                    .map(|p| {
+                        (0..ports.len())
+                            .filter(|&g| ports[g][p] as usize == orbit_min[p])
+                            .collect()
+                    })
+                    .collect();
+                Rotations {
+                    ports,
+                    orientations: rs
+                        .iter()
+                        .map(|r| r.orientations.images().to_vec())
+                        .collect(),
+                    k: g.orientations_per_port(),
+                    port_count: n,
+                    orbit_min,
+                    to_min,
+                }
+            })
+            .collect();
+        Canonizer { catalog, tables }
+    }
+
+    /// The canonical form of `aim` (module docs); validates it against the catalog
+    /// first.
+    pub fn canonical_form(&self, aim: &Aim) -> Result<Aim, AimError> {
+        aim.validate(self.catalog)?;
+        let work = Work::new(self, aim);
+        let (roots, bicentral) = work.roots(self.catalog);
+        if roots.is_empty() {
+            return Err(AimError::Empty);
+        }
+        work.canonical(&roots, bicentral)
+    }
+
+    /// Equivalence (Defs. 4.10, 4.12): whether the canonical forms are equal.
+    pub fn equivalent(&self, a: &Aim, b: &Aim) -> Result<bool, AimError> {
+        if a.link_count() != b.link_count() || a.joint_count() != b.joint_count() {
+            a.validate(self.catalog)?;
+            b.validate(self.catalog)?;
+            return Ok(false);
+        }
+        Ok(self.canonical_form(a)? == self.canonical_form(b)?)
+    }
+}
+
+/// The data of one AIM while its canonical form is computed.
+struct Work<'a> {
+    aim: &'a Aim,
+    tables: &'a [Rotations],
+    link_type: Vec<usize>,
+    joint_type: Vec<u32>,
+    /// Neighbours of link `v`: `adjacency[offset[v]..offset[v + 1]]`, each
+    /// (joint, other link, entry on `v`).
+    offset: Vec<usize>,
+    adjacency: Vec<(usize, usize, Entry)>,
+}
+
+impl<'a> Work<'a> {
+    fn new(c: &'a Canonizer<'_>, aim: &'a Aim) -> Self {
+        let cat = c.catalog;
         let link_type: Vec<usize> = aim
             .link_types()
             .iter()
-            .map(|t| index_of_link(t).unwrap_or(0))
+            .map(|t| cat.links.iter().position(|l| l.name == *t).unwrap_or(0))
             .collect();
         let joint_type: Vec<u32> = aim
             .joint_types()
             .iter()
-            .map(|t| {
-                catalog
-                    .joints
-                    .iter()
-                    .position(|j| j.name == *t)
-                    .unwrap_or(0) as u32
-            })
+            .map(|t| cat.joints.iter().position(|j| j.name == *t).unwrap_or(0) as u32)
             .collect();
-        let mut rotations: Vec<Rotations> = Vec::new();
-        let mut slot_of_type: Vec<Option<usize>> = vec![None; catalog.links.len()];
-        let mut slot = Vec::with_capacity(link_type.len());
-        for &t in &link_type {
-            let s = match slot_of_type[t] {
-                Some(s) => s,
-                None => {
-                    let g = catalog.links[t].rotation_group();
-                    let rs = g.rotations();
-                    rotations.push(Rotations {
-                        ports: rs.iter().map(|r| r.ports.images().to_vec()).collect(),
-                        orientations: rs
-                            .iter()
-                            .map(|r| r.orientations.images().to_vec())
-                            .collect(),
-                        k: g.orientations_per_port(),
-                    });
-                    slot_of_type[t] = Some(rotations.len() - 1);
-                    rotations.len() - 1
+        let m = aim.link_count();
+        let mut offset = vec![0usize; m + 1];
+        for pair in aim.all_ends() {
+            offset[pair[0].link + 1] += 1;
+            offset[pair[1].link + 1] += 1;
+        }
+        for v in 0..m {
+            offset[v + 1] += offset[v];
+        }
+        let mut fill = offset.clone();
+        let mut adjacency = vec![
+            (
+                0,
+                0,
+                Entry {
+                    port: 0,
+                    orientation: None
                 }
-            };
-            slot.push(s);
-        }
-        let mut adjacency = vec![Vec::new(); aim.link_count()];
+            );
+            offset[m]
+        ];
         for (j, pair) in aim.all_ends().iter().enumerate() {
-            adjacency[pair[0].link].push((j, pair[1].link, pair[0].entry));
-            adjacency[pair[1].link].push((j, pair[0].link, pair[1].entry));
+            for (a, b) in [(pair[0], pair[1]), (pair[1], pair[0])] {
+                adjacency[fill[a.link]] = (j, b.link, a.entry);
+                fill[a.link] += 1;
+            }
         }
-        Ok(Prepared {
+        Work {
             aim,
+            tables: &c.tables,
             link_type,
             joint_type,
-            rotations,
-            slot,
+            offset,
             adjacency,
-        })
-    }
-
-    fn rotations_of(&self, v: usize) -> &Rotations {
-        &self.rotations[self.slot[v]]
-    }
-
-    /// The roots to try: the fixed base if there is exactly one, else the centre(s).
-    fn roots(&self, catalog: &Catalog) -> Vec<usize> {
-        let fixed: Vec<usize> = (0..self.link_type.len())
-            .filter(|&v| catalog.links[self.link_type[v]].symmetry == SymmetrySource::Fixed)
-            .collect();
-        if fixed.len() == 1 {
-            return fixed;
         }
-        let m = self.adjacency.len();
+    }
+
+    fn neighbours(&self, v: usize) -> &[(usize, usize, Entry)] {
+        &self.adjacency[self.offset[v]..self.offset[v + 1]]
+    }
+
+    fn table(&self, v: usize) -> &Rotations {
+        &self.tables[self.link_type[v]]
+    }
+
+    /// The roots: the fixed base if there is exactly one, else the centre, or the
+    /// two centres of a bicentral tree (then `true`).
+    fn roots(&self, catalog: &Catalog) -> (Vec<usize>, bool) {
+        let m = self.link_type.len();
+        let mut fixed =
+            (0..m).filter(|&v| catalog.links[self.link_type[v]].symmetry == SymmetrySource::Fixed);
+        if let (Some(f), None) = (fixed.next(), fixed.next()) {
+            return (vec![f], false);
+        }
         if m <= 2 {
-            return (0..m).collect();
+            return ((0..m).collect(), m == 2);
         }
-        let mut degree: Vec<usize> = self.adjacency.iter().map(Vec::len).collect();
+        let mut degree: Vec<usize> = (0..m).map(|v| self.neighbours(v).len()).collect();
         let mut layer: Vec<usize> = (0..m).filter(|&v| degree[v] <= 1).collect();
+        let mut gone = vec![false; m];
         let mut remaining = m;
-        while remaining > 2 {
+        while remaining > 2 && !layer.is_empty() {
             remaining -= layer.len();
+            for &v in &layer {
+                gone[v] = true;
+            }
             let mut next = Vec::new();
             for &v in &layer {
-                for &(_, w, _) in &self.adjacency[v] {
-                    degree[w] -= 1;
-                    if degree[w] == 1 {
-                        next.push(w);
+                for &(_, w, _) in self.neighbours(v) {
+                    if !gone[w] {
+                        degree[w] -= 1;
+                        if degree[w] == 1 {
+                            next.push(w);
+                        }
                     }
                 }
             }
             layer = next;
         }
-        layer
+        let two = layer.len() == 2;
+        (layer, two)
     }
 
-    /// The canonical AIM when rooted at `root`, with its comparison key.
-    fn rooted(&self, root: usize) -> Result<(Vec<u64>, Aim), AimError> {
-        let m = self.adjacency.len();
-        // BFS order, parents.
+    /// Steps 2 and 3 from `roots` (one root, or the two centres of a bicentral tree,
+    /// each the other's parent).
+    fn canonical(&self, roots: &[usize], bicentral: bool) -> Result<Aim, AimError> {
+        let m = self.link_type.len();
         let mut parent = vec![usize::MAX; m];
-        let mut order = Vec::with_capacity(m);
-        parent[root] = root;
-        order.push(root);
+        let mut order: Vec<usize> = Vec::with_capacity(m);
+        if bicentral {
+            parent[roots[0]] = roots[1];
+            parent[roots[1]] = roots[0];
+        } else {
+            parent[roots[0]] = roots[0];
+        }
+        order.extend_from_slice(roots);
         let mut head = 0;
         while head < order.len() {
             let v = order[head];
             head += 1;
-            for &(_, w, _) in &self.adjacency[v] {
+            for &(_, w, _) in self.neighbours(v) {
                 if parent[w] == usize::MAX {
                     parent[w] = v;
                     order.push(w);
@@ -198,91 +282,146 @@ impl<'a> Prepared<'a> {
         }
         let mut height = vec![0usize; m];
         for &v in order.iter().rev() {
-            if v != root {
-                let p = parent[v];
+            let p = parent[v];
+            if p != v && !(bicentral && roots.contains(&v)) {
                 height[p] = height[p].max(height[v] + 1);
             }
         }
-        let max_h = height[root];
-        let mut by_height: Vec<Vec<usize>> = vec![Vec::new(); max_h + 1];
+        let max_h = roots.iter().map(|&r| height[r]).max().unwrap_or(0);
+        let mut level_start = vec![0usize; max_h + 2];
         for &v in &order {
-            by_height[height[v]].push(v);
+            level_start[height[v] + 1] += 1;
         }
+        for h in 0..=max_h {
+            level_start[h + 1] += level_start[h];
+        }
+        let mut by_height = vec![0usize; m];
+        let mut fill = level_start.clone();
+        for &v in &order {
+            by_height[fill[height[v]]] = v;
+            fill[height[v]] += 1;
+        }
+
         let mut rank = vec![0u32; m];
         let mut best_rotation = vec![0usize; m];
+        // Every link's least list, stored flat: codes[code_at[v]..][..degree].
+        let mut codes: Vec<Item> = Vec::with_capacity(self.adjacency.len());
+        let mut code_at = vec![0usize; m];
+        let max_ports = self.tables.iter().map(|t| t.port_count).max().unwrap_or(0);
+        let mut slot = vec![usize::MAX; max_ports];
+        let mut current: Vec<Item> = Vec::new();
+        let mut candidates: Vec<usize> = Vec::new();
+        let mut sorted: Vec<usize> = Vec::with_capacity(m);
         let mut next_rank = 0u32;
-        let mut items: Vec<Item> = Vec::new();
-        let mut scratch: Vec<Item> = Vec::new();
-        for level in &by_height {
-            let mut keys: Vec<(u32, Vec<Item>, usize)> = Vec::with_capacity(level.len());
+        for h in 0..=max_h {
+            let level = &by_height[level_start[h]..level_start[h + 1]];
             for &v in level {
-                let rot = self.rotations_of(v);
-                let mut best: Vec<Item> = Vec::new();
-                let mut best_g = 0;
-                for g in 0..rot.ports.len() {
-                    items.clear();
-                    for &(j, w, e) in &self.adjacency[v] {
-                        let r = rot.apply(g, e);
-                        let o = r.orientation.map_or(0, |s| s as u32 + 1);
-                        let jt = self.joint_type[j];
-                        items.push(if w == parent[v] && v != root {
-                            [r.port as u32, o, 0, jt, 0]
-                        } else {
-                            [r.port as u32, o, 1, jt, rank[w]]
-                        });
+                let rot = self.table(v);
+                let nb = self.neighbours(v);
+                let start = codes.len();
+                code_at[v] = start;
+                let item = |g: usize, i: usize| -> Item {
+                    let (j, w, e) = nb[i];
+                    let r = rot.apply(g, e);
+                    let o = r.orientation.map_or(0, |s| s as u32 + 1);
+                    if w == parent[v] && parent[v] != v {
+                        [r.port as u32, o, 0, self.joint_type[j], 0]
+                    } else {
+                        [r.port as u32, o, 1, self.joint_type[j], rank[w]]
                     }
-                    items.sort_unstable();
-                    if g == 0 || items < best {
-                        std::mem::swap(&mut items, &mut scratch);
-                        best.clear();
-                        best.extend_from_slice(&scratch);
+                };
+                // Only rotations that bring some joint to the least port any joint
+                // can reach can attain the least list: its first item is there.
+                let reach = nb
+                    .iter()
+                    .map(|&(_, _, e)| rot.orbit_min[e.port])
+                    .min()
+                    .unwrap_or(0);
+                candidates.clear();
+                for &(_, _, e) in nb {
+                    if rot.orbit_min[e.port] == reach {
+                        candidates.extend_from_slice(&rot.to_min[e.port]);
+                    }
+                }
+                if candidates.is_empty() {
+                    candidates.push(0);
+                }
+                let mut best_g = candidates[0];
+                for (ci, &g) in candidates.iter().enumerate() {
+                    for (i, &(_, _, e)) in nb.iter().enumerate() {
+                        slot[rot.ports[g][e.port] as usize] = i;
+                    }
+                    current.clear();
+                    // The first candidate is the best so far.
+                    let mut state = if ci == 0 {
+                        std::cmp::Ordering::Less
+                    } else {
+                        std::cmp::Ordering::Equal
+                    };
+                    for s in slot.iter_mut().take(rot.port_count) {
+                        if *s == usize::MAX {
+                            continue;
+                        }
+                        let i = std::mem::replace(s, usize::MAX);
+                        if state == std::cmp::Ordering::Greater {
+                            continue;
+                        }
+                        let it = item(g, i);
+                        if state == std::cmp::Ordering::Equal {
+                            state = it.cmp(&codes[start + current.len()]);
+                        }
+                        current.push(it);
+                    }
+                    if state == std::cmp::Ordering::Less {
+                        codes.truncate(start);
+                        codes.extend_from_slice(&current);
                         best_g = g;
                     }
                 }
                 best_rotation[v] = best_g;
-                keys.push((self.link_type[v] as u32, best, v));
             }
-            keys.sort_unstable();
-            for (i, (t, list, v)) in keys.iter().enumerate() {
-                if i > 0 && (keys[i - 1].0, &keys[i - 1].1) != (*t, list) {
+            // Rank this height's codes: by type, then least list.
+            sorted.clear();
+            sorted.extend_from_slice(level);
+            let key = |v: usize| {
+                let d = self.offset[v + 1] - self.offset[v];
+                (self.link_type[v], &codes[code_at[v]..code_at[v] + d])
+            };
+            sorted.sort_unstable_by(|&a, &b| key(a).cmp(&key(b)));
+            for (i, &v) in sorted.iter().enumerate() {
+                if i > 0 && key(sorted[i - 1]) != key(v) {
                     next_rank += 1;
                 }
-                rank[*v] = next_rank;
+                rank[v] = next_rank;
             }
             next_rank += 1;
         }
-        self.relabel(root, &parent, &best_rotation)
+        let root = if bicentral && rank[roots[1]] < rank[roots[0]] {
+            roots[1]
+        } else {
+            roots[0]
+        };
+        self.relabel(root, &best_rotation)
     }
 
-    /// Step 3: depth-first relabelling with the chosen rotations; returns the
-    /// canonical AIM and a key that orders candidates (types, then every joint's type
-    /// and ends).
-    fn relabel(
-        &self,
-        root: usize,
-        parent: &[usize],
-        rotation: &[usize],
-    ) -> Result<(Vec<u64>, Aim), AimError> {
-        let (m, n) = (self.adjacency.len(), self.joint_type.len());
+    /// Step 3: depth-first relabelling with the chosen rotations.
+    fn relabel(&self, root: usize, rotation: &[usize]) -> Result<Aim, AimError> {
+        let (m, n) = (self.link_type.len(), self.joint_type.len());
         let mut links = Vec::with_capacity(m);
         let mut joints = Vec::with_capacity(n);
         let mut ends: Vec<[End; 2]> = Vec::with_capacity(n);
-        let mut key: Vec<u64> = Vec::with_capacity(m + 7 * n);
-        let mut joint_keys: Vec<u64> = Vec::with_capacity(n);
         // (link, joint to its parent, the parent's rotated end of that joint)
-        let mut stack: Vec<(usize, usize, End)> = vec![(root, 0, End::new(0, 0))];
+        let mut stack: Vec<(usize, usize, End)> = vec![(root, usize::MAX, End::new(0, 0))];
         let mut children: Vec<(Entry, usize, usize)> = Vec::new();
         while let Some((v, j_up, parent_end)) = stack.pop() {
             let id = links.len();
             links.push(self.aim.link_types()[v].clone());
-            key.push(self.link_type[v] as u64);
-            let rot = self.rotations_of(v);
+            let rot = self.table(v);
             children.clear();
-            for &(j, w, e) in &self.adjacency[v] {
+            for &(j, w, e) in self.neighbours(v) {
                 let r = rot.apply(rotation[v], e);
-                if v != root && w == parent[v] {
-                    joints.push(self.aim.joint_types()[j_up].clone());
-                    joint_keys.push(u64::from(self.joint_type[j_up]));
+                if j == j_up {
+                    joints.push(self.aim.joint_types()[j].clone());
                     ends.push([parent_end, End { link: id, entry: r }]);
                 } else {
                     children.push((r, j, w));
@@ -293,15 +432,7 @@ impl<'a> Prepared<'a> {
                 stack.push((w, j, End { link: id, entry: r }));
             }
         }
-        for (pair, t) in ends.iter().zip(joint_keys) {
-            key.push(t);
-            for e in pair {
-                key.push(e.link as u64);
-                key.push(e.entry.port as u64);
-                key.push(e.entry.orientation.map_or(0, |s| s as u64 + 1));
-            }
-        }
-        Ok((key, Aim::new(links, joints, ends)?))
+        Aim::new(links, joints, ends)
     }
 }
 
@@ -309,21 +440,14 @@ impl Aim {
     /// The canonical form of this tree-structured AIM or eAIM under Defs. 4.10/4.12
     /// (module docs): an AIM equivalent to this one, equal for any two equivalent
     /// AIMs and different for inequivalent ones. Validates against `catalog` first.
+    /// For many AIMs, [`Canonizer`] saves rebuilding the rotation tables.
     pub fn canonical_form(&self, catalog: &Catalog) -> Result<Aim, AimError> {
-        let prepared = Prepared::new(self, catalog)?;
-        let mut best: Option<(Vec<u64>, Aim)> = None;
-        for root in prepared.roots(catalog) {
-            let candidate = prepared.rooted(root)?;
-            if best.as_ref().map_or(true, |b| candidate.0 < b.0) {
-                best = Some(candidate);
-            }
-        }
-        best.map(|b| b.1).ok_or(AimError::Empty)
+        Canonizer::new(catalog).canonical_form(self)
     }
 
     /// Equivalence of AIMs (Def. 4.10) and eAIMs (Def. 4.12): whether the canonical
     /// forms are equal. Both are validated against `catalog`.
     pub fn is_equivalent(&self, other: &Aim, catalog: &Catalog) -> Result<bool, AimError> {
-        Ok(self.canonical_form(catalog)? == other.canonical_form(catalog)?)
+        Canonizer::new(catalog).equivalent(self, other)
     }
 }

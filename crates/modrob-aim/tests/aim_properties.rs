@@ -214,7 +214,7 @@ fn brute_force_equivalent(a: &Aim, b: &Aim, catalog: &Catalog) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    #![proptest_config(ProptestConfig::with_cases(1000))]
 
     #[test]
     fn canonical_form_is_invariant(seed in any::<u64>(), m in 1usize..=30, plain in any::<bool>()) {

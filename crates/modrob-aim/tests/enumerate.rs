@@ -129,8 +129,22 @@ fn bad_inventories() {
     assert!(err(inv(&["L", "L"], &["Z"], None)).contains("unknown joint type `Z`"));
     assert!(err(inv(&["FB", "FB", "L"], &["R", "R"], Some("FB"))).contains("one base"));
     // LINK may contain the base once: the same inventory as giving it apart
-    let a = Enumeration::new(&c, &inv(&["FB", "L", "L"], &["R", "R"], Some("FB")), &Topology::All, &[], false).unwrap();
-    let b = Enumeration::new(&c, &inv(&["L", "L"], &["R", "R"], Some("FB")), &Topology::All, &[], false).unwrap();
+    let a = Enumeration::new(
+        &c,
+        &inv(&["FB", "L", "L"], &["R", "R"], Some("FB")),
+        &Topology::All,
+        &[],
+        false,
+    )
+    .unwrap();
+    let b = Enumeration::new(
+        &c,
+        &inv(&["L", "L"], &["R", "R"], Some("FB")),
+        &Topology::All,
+        &[],
+        false,
+    )
+    .unwrap();
     assert_eq!(a.count(), b.count());
     assert!(err(inv(&["L"], &["R"], Some("B"))).contains("not a fixed link"));
     // a rule that empties the space gives zero, not an error
@@ -151,8 +165,28 @@ fn bad_inventories() {
 #[test]
 fn every_inventory_of_up_to_three_links() {
     let c = Catalog::thesis();
-    let link_sets: &[&[&str]] = &[&["L"], &["B"], &["L", "L"], &["L", "B"], &["B", "B"], &["L", "L", "L"], &["L", "L", "B"], &["L", "B", "B"], &["B", "B", "B"]];
-    let joint_sets: &[&[&str]] = &[&["R"], &["P"], &["H"], &["R", "R"], &["R", "P"], &["R", "H"], &["P", "P"], &["P", "H"], &["H", "H"]];
+    let link_sets: &[&[&str]] = &[
+        &["L"],
+        &["B"],
+        &["L", "L"],
+        &["L", "B"],
+        &["B", "B"],
+        &["L", "L", "L"],
+        &["L", "L", "B"],
+        &["L", "B", "B"],
+        &["B", "B", "B"],
+    ];
+    let joint_sets: &[&[&str]] = &[
+        &["R"],
+        &["P"],
+        &["H"],
+        &["R", "R"],
+        &["R", "P"],
+        &["R", "H"],
+        &["P", "P"],
+        &["P", "H"],
+        &["H", "H"],
+    ];
     let mut checked = 0;
     for &links in link_sets {
         for base in [None, Some("FB")] {
@@ -166,7 +200,11 @@ fn every_inventory_of_up_to_three_links() {
                 let fast: Vec<_> = e.aims().map(|a| a.canonical_form(&c).unwrap()).collect();
                 let set: HashSet<_> = fast.iter().cloned().collect();
                 let (brute, _) = brute_force(&c, &i, &Topology::All, &[]).unwrap();
-                assert_eq!(set.len(), fast.len(), "{links:?} {joints:?} {base:?}: repeats");
+                assert_eq!(
+                    set.len(),
+                    fast.len(),
+                    "{links:?} {joints:?} {base:?}: repeats"
+                );
                 assert_eq!(set, brute, "{links:?} {joints:?} {base:?}");
                 assert_eq!(e.count().distinct, BigUint::from(fast.len()));
                 checked += 1;

@@ -245,7 +245,11 @@ fn offset_of(chi: &Twist, mc: Motion, x: &Pose) -> Option<f64> {
         _ => {
             let a = angular(chi);
             let r = x.rotation.matrix();
-            let vee = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]) * 0.5;
+            let vee = Vector3::new(
+                r[(2, 1)] - r[(1, 2)],
+                r[(0, 2)] - r[(2, 0)],
+                r[(1, 0)] - r[(0, 1)],
+            ) * 0.5;
             (a.dot(&vee)).atan2((r.trace() - 1.0) * 0.5)
         }
     };
@@ -253,14 +257,24 @@ fn offset_of(chi: &Twist, mc: Motion, x: &Pose) -> Option<f64> {
     ((m.to_homogeneous() - x.to_homogeneous()).norm() < EQUIVALENCE * 10.0).then_some(phi)
 }
 
-fn search(a: &SerialChain, b: &SerialChain, i: usize, e: Pose, signs: &mut Vec<f64>, offsets: &mut Vec<f64>) -> Option<Equivalence> {
+fn search(
+    a: &SerialChain,
+    b: &SerialChain,
+    i: usize,
+    e: Pose,
+    signs: &mut Vec<f64>,
+    offsets: &mut Vec<f64>,
+) -> Option<Equivalence> {
     let k = a.twists.len();
     if i == k {
         // Last offset and the end-link symmetry (5.34), (5.35) at θ = 0.
         let chi = transform_twist(&e, &b.twists[k - 1]);
         let tb = e * b.end_pose;
         for g in &b.end_symmetries {
-            let gp = Pose::from_parts(Translation3::identity(), Rotation3::from_matrix_unchecked(*g));
+            let gp = Pose::from_parts(
+                Translation3::identity(),
+                Rotation3::from_matrix_unchecked(*g),
+            );
             let x = a.end_pose * gp.inverse() * tb.inverse();
             if let Some(phi) = offset_of(&chi, b.motions[k - 1], &x) {
                 let mut offs = offsets.clone();
@@ -281,7 +295,11 @@ fn search(a: &SerialChain, b: &SerialChain, i: usize, e: Pose, signs: &mut Vec<f
         let eta = transform_twist(&e, &b.twists[i]);
         offset_candidates(&chi, b.motions[i - 1], &eta, &a.twists[i], a.motions[i])
     };
-    let tries: Vec<Option<f64>> = if i == 0 { vec![None] } else { candidates.into_iter().map(Some).collect() };
+    let tries: Vec<Option<f64>> = if i == 0 {
+        vec![None]
+    } else {
+        candidates.into_iter().map(Some).collect()
+    };
     for phi in tries {
         let e2 = match phi {
             Some(p) => e * motion(&b.twists[i - 1], p),
@@ -310,7 +328,10 @@ fn search(a: &SerialChain, b: &SerialChain, i: usize, e: Pose, signs: &mut Vec<f
 /// Def. 5.12 for two serial chains: `Some(proof)` when `A ~ B`, `None` otherwise.
 pub fn chains_equivalent(a: &SerialChain, b: &SerialChain) -> Option<Equivalence> {
     if a.twists.len() != b.twists.len()
-        || a.motions.iter().zip(&b.motions).any(|(x, y)| !same_motion(*x, *y))
+        || a.motions
+            .iter()
+            .zip(&b.motions)
+            .any(|(x, y)| !same_motion(*x, *y))
     {
         return None;
     }
@@ -318,13 +339,23 @@ pub fn chains_equivalent(a: &SerialChain, b: &SerialChain) -> Option<Equivalence
         return b
             .end_symmetries
             .iter()
-            .find(|g| (a.end_pose.rotation.matrix() - b.end_pose.rotation.matrix() * **g).norm() < EQUIVALENCE
-                && (a.end_pose.translation.vector - b.end_pose.translation.vector).norm() < EQUIVALENCE)
-            .map(|g| Equivalence { signs: vec![], offsets: vec![], end_rotation: *g });
+            .find(|g| {
+                (a.end_pose.rotation.matrix() - b.end_pose.rotation.matrix() * **g).norm()
+                    < EQUIVALENCE
+                    && (a.end_pose.translation.vector - b.end_pose.translation.vector).norm()
+                        < EQUIVALENCE
+            })
+            .map(|g| Equivalence {
+                signs: vec![],
+                offsets: vec![],
+                end_rotation: *g,
+            });
     }
     let (sa, sb) = (pretest_signature(a), pretest_signature(b));
     let differ = sa.iter().zip(&sb).any(|(x, y)| match (x, y) {
-        (Some((d1, a1)), Some((d2, a2))) => (d1 - d2).abs() > EQUIVALENCE || (a1 - a2).abs() > EQUIVALENCE,
+        (Some((d1, a1)), Some((d2, a2))) => {
+            (d1 - d2).abs() > EQUIVALENCE || (a1 - a2).abs() > EQUIVALENCE
+        }
         (None, None) => false,
         _ => true,
     });
@@ -337,7 +368,11 @@ pub fn chains_equivalent(a: &SerialChain, b: &SerialChain) -> Option<Equivalence
 /// Def. 5.12: whether the serial robots `a` and `b` (models with their bases) are
 /// kinematically equivalent, with the signs, offsets and end-link rotation that show
 /// it. Errors when either robot branches.
-pub fn kinematically_equivalent(a: &Model, b: &Model, catalog: &Catalog) -> Result<Option<Equivalence>, KinematicsError> {
+pub fn kinematically_equivalent(
+    a: &Model,
+    b: &Model,
+    catalog: &Catalog,
+) -> Result<Option<Equivalence>, KinematicsError> {
     let (ca, cb) = (serial_chain(a, catalog)?, serial_chain(b, catalog)?);
     Ok(chains_equivalent(&ca, &cb))
 }
@@ -345,12 +380,22 @@ pub fn kinematically_equivalent(a: &Model, b: &Model, catalog: &Catalog) -> Resu
 /// Independent check of an equivalence (5.35): the largest difference between
 /// `f_A(θ)` and `f_B(sθ + φ) G` (4×4 matrix norm) over `samples` seeded random
 /// postures.
-pub fn check_equivalence(a: &Model, b: &Model, catalog: &Catalog, eq: &Equivalence, samples: usize, seed: u64) -> Result<f64, KinematicsError> {
+pub fn check_equivalence(
+    a: &Model,
+    b: &Model,
+    catalog: &Catalog,
+    eq: &Equivalence,
+    samples: usize,
+    seed: u64,
+) -> Result<f64, KinematicsError> {
     use rand::{Rng, SeedableRng};
     let (ca, cb) = (serial_chain(a, catalog)?, serial_chain(b, catalog)?);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let (mut da, mut db) = (Data::new(a), Data::new(b));
-    let g = Pose::from_parts(Translation3::identity(), Rotation3::from_matrix_unchecked(eq.end_rotation));
+    let g = Pose::from_parts(
+        Translation3::identity(),
+        Rotation3::from_matrix_unchecked(eq.end_rotation),
+    );
     let mut worst: f64 = 0.0;
     for _ in 0..samples {
         let mut qa = vec![0.0; a.dof()];
@@ -362,7 +407,8 @@ pub fn check_equivalence(a: &Model, b: &Model, catalog: &Catalog, eq: &Equivalen
         }
         forward_kinematics(a, &mut da, &qa)?;
         forward_kinematics(b, &mut db, &qb)?;
-        let diff = da.poses[ca.end_link].to_homogeneous() - (db.poses[cb.end_link] * g).to_homogeneous();
+        let diff =
+            da.poses[ca.end_link].to_homogeneous() - (db.poses[cb.end_link] * g).to_homogeneous();
         worst = worst.max(diff.norm());
     }
     Ok(worst)
@@ -375,7 +421,11 @@ pub fn check_equivalence(a: &Model, b: &Model, catalog: &Catalog, eq: &Equivalen
 /// within a bucket.
 ///
 /// Errors name the first AIM that cannot be modelled (invalid, or branching).
-pub fn kinematic_classes(aims: &[Aim], catalog: &Catalog, base: usize) -> Result<Vec<Vec<usize>>, KinematicsError> {
+pub fn kinematic_classes(
+    aims: &[Aim],
+    catalog: &Catalog,
+    base: usize,
+) -> Result<Vec<Vec<usize>>, KinematicsError> {
     let mut chains = Vec::with_capacity(aims.len());
     for aim in aims {
         let model = Model::new(aim, catalog, base)?;

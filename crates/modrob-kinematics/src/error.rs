@@ -56,7 +56,9 @@ pub enum KinematicsError {
     },
     /// An operation defined for serial chains only (Def. 5.12 is stated for serial
     /// robots, 5.2.1).
-    #[error("link v{link} has {children} successors: {operation} needs a serial chain from the base")]
+    #[error(
+        "link v{link} has {children} successors: {operation} needs a serial chain from the base"
+    )]
     NotSerial {
         /// 1-based branching link.
         link: usize,

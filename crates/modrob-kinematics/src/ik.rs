@@ -5,10 +5,15 @@
 //! its full pose (`J^E`, 6 × n, (5.69), orientation error as a rotation vector in the
 //! base frame). Each iteration solves `dq = Jᵀ (J Jᵀ + λI)⁻¹ dx`; (5.60) prints
 //! `Jᵀ (JᵀJ + λI)⁻¹`, whose factors only fit for square `J` — the form used is the
-//! same operator `(JᵀJ + λI)⁻¹ Jᵀ` written with the small `m × m` matrix. λ follows
-//! the distance from singularity: `λ = λ_max (1 − w/w₀)²` when the manipulability
-//! `w = sqrt(det(J Jᵀ))` is below `w₀`, else 0. A step that does not lower the
-//! residual is halved (at most eight times). Starts: the given posture, then seeded
+//! same operator `(JᵀJ + λI)⁻¹ Jᵀ`, solved with whichever of `J Jᵀ` (m × m) and
+//! `JᵀJ` (n × n) is smaller. λ follows the distance from singularity: `λ = μ λ_max
+//! (1 − w/w₀)²` when the manipulability `w` (the product of the `min(n, m)`
+//! largest singular values of `J`; `sqrt(det(J Jᵀ))` for `n ≥ m`) is below `w₀`,
+//! else 0. Two safeguards keep the iteration robust: a step that does not lower the
+//! residual is halved (at most eight times), and if none helps, a
+//! Levenberg–Marquardt term is added to λ (×10 per failure) and `μ` reset to 1;
+//! every step that helps divides both by 10, so damping fades as the iterate
+//! converges. Starts: the given posture, then seeded
 //! random postures (ChaCha8, reproducible). The answer reports convergence and the
 //! best residual found; it never panics.
 //!
@@ -132,23 +137,40 @@ pub struct IkSolution {
 
 /// Eq. (5.60) with λ from the manipulability: solves `(A + λI) y = e` for the
 /// `m × m` block `A = J Jᵀ` (upper-left `m × m` of a 6 × 6 buffer) and returns `y`.
-fn damped_solve(a: &Matrix6<f64>, e: &Vector6<f64>, m: usize, mu: f64, options: &IkOptions) -> Option<Vector6<f64>> {
+fn damped_solve(
+    a: &Matrix6<f64>,
+    e: &Vector6<f64>,
+    m: usize,
+    rank: usize,
+    (scale, extra): (f64, f64),
+    options: &IkOptions,
+) -> Option<Vector6<f64>> {
     let mut a = *a;
     for i in m..6 {
         for j in 0..6 {
             a[(i, j)] = 0.0;
             a[(j, i)] = 0.0;
         }
+    }
+    // Manipulability of the rank-r map (r = min(joints moving the link, m)): the
+    // product of the r largest singular values of J; sqrt(det(JJᵀ)) when r = m.
+    let mut ev: Vector6<f64> = a.symmetric_eigenvalues();
+    ev.as_mut_slice().sort_by(|x, y| y.total_cmp(x));
+    let w = ev
+        .iter()
+        .take(rank.min(m))
+        .map(|x| x.max(0.0).sqrt())
+        .product::<f64>();
+    for i in m..6 {
         a[(i, i)] = 1.0;
     }
-    let det = a.determinant().max(0.0);
-    let w = det.sqrt();
     let w0 = options.manipulability_threshold;
-    let mut lambda = if w < w0 {
-        options.lambda_max * (1.0 - w / w0).powi(2) * mu
-    } else {
-        0.0
-    };
+    let mut lambda = extra
+        + if w < w0 {
+            options.lambda_max * (1.0 - w / w0).powi(2) * scale
+        } else {
+            0.0
+        };
     for _ in 0..4 {
         let mut b = a;
         for i in 0..m {
@@ -160,14 +182,28 @@ fn damped_solve(a: &Matrix6<f64>, e: &Vector6<f64>, m: usize, mu: f64, options: 
                 return Some(y);
             }
         }
-        lambda = if lambda == 0.0 { options.lambda_max } else { lambda * 10.0 };
+        lambda = if lambda == 0.0 {
+            options.lambda_max
+        } else {
+            lambda * 10.0
+        };
     }
     None
 }
 
 /// The residual norm of `target` for `end` at `q` (runs forward kinematics).
-fn residual_at(model: &Model, data: &mut Data, q_from_trial: bool, end: usize, target: &IkTarget) -> f64 {
-    let q = if q_from_trial { std::mem::take(&mut data.q_trial) } else { std::mem::take(&mut data.q) };
+fn residual_at(
+    model: &Model,
+    data: &mut Data,
+    q_from_trial: bool,
+    end: usize,
+    target: &IkTarget,
+) -> f64 {
+    let q = if q_from_trial {
+        std::mem::take(&mut data.q_trial)
+    } else {
+        std::mem::take(&mut data.q)
+    };
     let r = match forward_kinematics(model, data, &q) {
         Ok(()) => target.error(&data.poses[end]).norm(),
         Err(_) => f64::INFINITY,
@@ -182,12 +218,23 @@ fn residual_at(model: &Model, data: &mut Data, q_from_trial: bool, end: usize, t
 
 /// Newton–Raphson from `data.q`; leaves the last iterate in `data.q` and returns
 /// (residual, iterations).
-fn newton(model: &Model, data: &mut Data, end: usize, target: &IkTarget, options: &IkOptions) -> (f64, usize) {
+fn newton(
+    model: &Model,
+    data: &mut Data,
+    end: usize,
+    target: &IkTarget,
+    options: &IkOptions,
+) -> (f64, usize) {
     let m = target.rows();
     let mut r = residual_at(model, data, false, end, target);
     let mut it = 0;
-    // Scale of λ: lowered after a step that helps, raised after one that does not,
-    // so that damping near a singularity does not slow the final convergence.
+    // Extra damping added to (5.60)'s λ after a step that did not help (raised ×10,
+    // from a scale of JJᵀ) and lowered ×10 after one that did, as in
+    // Levenberg–Marquardt.
+    let mut extra: f64 = 0.0;
+    // Scale of (5.60)'s λ: lowered after every step that helps (so that damping
+    // near a singular or rank-deficient posture does not slow the final
+    // convergence), restored after one that does not.
     let mut mu: f64 = 1.0;
     while it < options.max_iterations && r >= options.tolerance && r.is_finite() {
         it += 1;
@@ -195,25 +242,56 @@ fn newton(model: &Model, data: &mut Data, end: usize, target: &IkTarget, options
         let e = target.error(&data.poses[end]);
         fill_end_link_jacobian(model, data, end);
         let j = &data.jacobian;
-        let mut a = Matrix6::zeros();
-        for &c in model.support(end) {
-            let col = j.fixed_view::<6, 1>(0, c);
-            a += col * col.transpose();
-        }
-        let Some(y) = damped_solve(&a, &e, m, mu, options) else {
-            break;
-        };
+        let sup = model.support(end);
         let mut norm2 = 0.0;
-        for (c, s) in data.step.iter_mut().enumerate() {
-            *s = 0.0;
-            if model.support(end).binary_search(&c).is_ok() {
+        let diag_scale;
+        data.step.fill(0.0);
+        if sup.len() >= m {
+            // (5.60) with the m × m matrix: dq = Jᵀ (J Jᵀ + λI)⁻¹ e.
+            let mut a = Matrix6::zeros();
+            for &c in sup {
                 let col = j.fixed_view::<6, 1>(0, c);
-                *s = (0..m).map(|i| col[i] * y[i]).sum();
-                norm2 += *s * *s;
+                a += col * col.transpose();
+            }
+            diag_scale = a.trace() / m as f64;
+            let Some(y) = damped_solve(&a, &e, m, m, (mu, extra), options) else {
+                break;
+            };
+            for &c in sup {
+                let col = j.fixed_view::<6, 1>(0, c);
+                let s: f64 = (0..m).map(|i| col[i] * y[i]).sum();
+                data.step[c] = s;
+                norm2 += s * s;
+            }
+        } else {
+            // Fewer joints than task rows: the same operator in joint space,
+            // dq = (JᵀJ + λI)⁻¹ Jᵀ e, with the n × n matrix (n < m ≤ 6).
+            let n = sup.len();
+            let mut b = Matrix6::zeros();
+            let mut g = Vector6::zeros();
+            for (x, &cx) in sup.iter().enumerate() {
+                let colx = j.fixed_view::<6, 1>(0, cx);
+                g[x] = (0..m).map(|i| colx[i] * e[i]).sum();
+                for (y, &cy) in sup.iter().enumerate() {
+                    let coly = j.fixed_view::<6, 1>(0, cy);
+                    b[(x, y)] = (0..m).map(|i| colx[i] * coly[i]).sum();
+                }
+            }
+            diag_scale = b.trace() / n.max(1) as f64;
+            let Some(dq) = damped_solve(&b, &g, n, n, (mu, extra), options) else {
+                break;
+            };
+            for (x, &c) in sup.iter().enumerate() {
+                data.step[c] = dq[x];
+                norm2 += dq[x] * dq[x];
             }
         }
         let norm = norm2.sqrt();
-        let mut scale = if norm > options.max_step { options.max_step / norm } else { 1.0 };
+        let mut scale = if norm > options.max_step {
+            options.max_step / norm
+        } else {
+            1.0
+        };
         let mut accepted = false;
         for _ in 0..8 {
             for c in 0..data.q.len() {
@@ -229,13 +307,17 @@ fn newton(model: &Model, data: &mut Data, end: usize, target: &IkTarget, options
             scale *= 0.5;
         }
         if accepted {
-            mu = (mu * 0.1).max(1e-6);
-        } else if mu < 1e3 {
-            mu *= 100.0;
-            // Re-evaluate at data.q for the next iteration.
-            r = residual_at(model, data, false, end, target);
+            extra *= 0.1;
+            mu = (mu * 0.1).max(1e-8);
         } else {
-            break;
+            mu = 1.0;
+            let scale_a = diag_scale;
+            extra = (extra * 10.0).max(1e-4 * scale_a.max(1e-12));
+            if extra > 1e6 * scale_a.max(1e-12) {
+                break;
+            }
+            // data still holds forward kinematics at data.q? Recompute to be sure.
+            r = residual_at(model, data, false, end, target);
         }
     }
     // Leave data consistent with data.q.
@@ -249,7 +331,9 @@ fn newton(model: &Model, data: &mut Data, end: usize, target: &IkTarget, options
 ///
 /// Errors only on bad input (an unknown link, the base, a wrong-length or non-finite
 /// initial posture, a non-finite target); an unreachable target or a singular
-/// posture gives `converged: false` with the best residual found.
+/// posture gives `converged: false` with the best residual found. The iteration
+/// works in `data`'s buffers; only the answer's angle vector and the sampling ranges
+/// of the restarts are allocated, once per call.
 ///
 /// ```
 /// use modrob_aim::{Aim, Catalog};
@@ -344,7 +428,11 @@ pub fn solve_ik_many(
     let rows: usize = targets.iter().map(|(_, t)| t.rows()).sum();
     let mut jac = DMatrix::<f64>::zeros(rows, n);
     let mut err = DVector::<f64>::zeros(rows);
-    let eval = |data: &mut Data, q: &[f64], jac: Option<&mut DMatrix<f64>>, err: &mut DVector<f64>| -> f64 {
+    let eval = |data: &mut Data,
+                q: &[f64],
+                jac: Option<&mut DMatrix<f64>>,
+                err: &mut DVector<f64>|
+     -> f64 {
         if forward_kinematics(model, data, q).is_err() {
             return f64::INFINITY;
         }
@@ -389,7 +477,11 @@ pub fn solve_ik_many(
             let a = &jac * jac.transpose();
             let w = a.determinant().max(0.0).sqrt();
             let w0 = options.manipulability_threshold;
-            let mut lambda = if w < w0 { options.lambda_max * (1.0 - w / w0).powi(2) } else { 0.0 };
+            let mut lambda = if w < w0 {
+                options.lambda_max * (1.0 - w / w0).powi(2)
+            } else {
+                0.0
+            };
             let mut y = None;
             for _ in 0..4 {
                 let b = &a + DMatrix::identity(rows, rows) * lambda;
@@ -397,7 +489,11 @@ pub fn solve_ik_many(
                     y = Some(ch.solve(&err));
                     break;
                 }
-                lambda = if lambda == 0.0 { options.lambda_max } else { lambda * 10.0 };
+                lambda = if lambda == 0.0 {
+                    options.lambda_max
+                } else {
+                    lambda * 10.0
+                };
             }
             let Some(y) = y else { break };
             let mut dq = jac.transpose() * y;

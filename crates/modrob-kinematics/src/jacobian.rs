@@ -73,7 +73,10 @@ pub fn end_link_jacobian<'d>(
     data: &'d mut Data,
     q: &[f64],
     end: usize,
-) -> Result<nalgebra::MatrixView<'d, f64, nalgebra::U3, nalgebra::Dyn, nalgebra::U1, nalgebra::U6>, KinematicsError> {
+) -> Result<
+    nalgebra::MatrixView<'d, f64, nalgebra::U3, nalgebra::Dyn, nalgebra::U1, nalgebra::U6>,
+    KinematicsError,
+> {
     end_link_jacobian_6(model, data, q, end)?;
     Ok(data.jacobian.fixed_rows::<3>(0))
 }

@@ -50,7 +50,6 @@ pub mod se3;
 pub mod tolerance;
 pub mod urdf;
 
-
 pub use equivalence::{kinematic_classes, kinematically_equivalent, Equivalence};
 pub use error::KinematicsError;
 pub use ik::{solve_ik, solve_ik_many, IkOptions, IkSolution, IkTarget};

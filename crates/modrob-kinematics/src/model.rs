@@ -105,7 +105,10 @@ impl Model {
             let initial = ports::initial_position(pi, &ki, pj, &kj, jt.length);
             let line = ports::connecting_line(pi);
             let motions = ports::motions(jt);
-            let twists = motions.iter().map(|&mo| ports::joint_twist(&line, mo)).collect();
+            let twists = motions
+                .iter()
+                .map(|&mo| ports::joint_twist(&line, mo))
+                .collect();
             if !initial.translation.vector.iter().all(|x| x.is_finite()) {
                 return Err(KinematicsError::Joint {
                     joint: dv.joint + 1,
@@ -190,7 +193,11 @@ impl Model {
     /// The dyad that reaches 0-based link `i` from its predecessor (`None` for the
     /// base or an out-of-range link).
     pub fn parent_dyad(&self, i: usize) -> Option<&Dyad> {
-        self.parent.get(i).copied().flatten().map(|k| &self.dyads[k])
+        self.parent
+            .get(i)
+            .copied()
+            .flatten()
+            .map(|k| &self.dyads[k])
     }
 
     /// The successors of 0-based link `i`.
@@ -329,7 +336,11 @@ pub fn dyad_transform(dyad: &Dyad, values: &[f64]) -> Pose {
 /// assert_eq!(data.poses.len(), 4);
 /// assert!(forward_kinematics(&model, &mut data, &[0.0, f64::NAN, 0.0]).is_err());
 /// ```
-pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(), KinematicsError> {
+pub fn forward_kinematics(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+) -> Result<(), KinematicsError> {
     model.check_variables(q)?;
     if data.poses.len() != model.link_count() || data.twists.ncols() != model.dof() {
         *data = Data::new(model);

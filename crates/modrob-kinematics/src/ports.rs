@@ -202,7 +202,8 @@ mod tests {
                             let r = t.rotation.matrix();
                             assert!((r.transpose() * r - Matrix3::identity()).norm() < 1e-12);
                             assert!((r.determinant() - 1.0).abs() < 1e-12);
-                            let res = condition_5_16(&t, &connecting_line(pi), &connecting_line(pj));
+                            let res =
+                                condition_5_16(&t, &connecting_line(pi), &connecting_line(pj));
                             assert!(res < 1e-12, "{} {:?} {:?}: {res}", li.name, pi, pj);
                             assert!((t.rotation * kj - ki).norm() < 1e-12);
                         }
@@ -218,7 +219,10 @@ mod tests {
         let c = Catalog::thesis();
         let pct = port_conversion_table(c.link("L").unwrap());
         assert_eq!(pct[8].coordinates(), [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
-        assert_eq!(pct[9].coordinates().map(|x| x + 0.0), [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(
+            pct[9].coordinates().map(|x| x + 0.0),
+            [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]
+        );
         let keyless = Port {
             position: Vector3::zeros(),
             normal: Vector3::z(),

@@ -31,7 +31,7 @@ pub const IK_MANIPULABILITY_THRESHOLD: f64 = 1e-2;
 
 /// Largest joint step (Euclidean norm, rad or length units) of one Newton–Raphson
 /// iteration; longer steps are shortened to it.
-pub const IK_MAX_STEP: f64 = 0.5;
+pub const IK_MAX_STEP: f64 = 1.0;
 
 /// Step of the central finite differences the tests compare Jacobians with.
 pub const FINITE_DIFFERENCE_STEP: f64 = 1e-6;

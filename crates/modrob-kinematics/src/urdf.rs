@@ -70,7 +70,12 @@ pub fn to_urdf(model: &Model, catalog: &Catalog, name: &str) -> String {
         let port_point = d.successor_line.nearest_point();
         let axis = -d.successor_line.direction;
         let joint_origin = d.initial * Translation3::from(port_point);
-        let axis_s = format!("<axis xyz=\"{} {} {}\"/>", num(axis.x), num(axis.y), num(axis.z));
+        let axis_s = format!(
+            "<axis xyz=\"{} {} {}\"/>",
+            num(axis.x),
+            num(axis.y),
+            num(axis.z)
+        );
         let mut parent = format!("v{}", d.predecessor + 1);
         let mut frame = joint_origin;
         if d.kind == JointKind::Helical {
@@ -81,11 +86,19 @@ pub fn to_urdf(model: &Model, catalog: &Catalog, name: &str) -> String {
             let (ty, limit) = match (mo, d.kind) {
                 (Motion::Prismatic, _) => (
                     "prismatic",
-                    format!("<limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>", num(-d.joint_length), num(d.joint_length)),
+                    format!(
+                        "<limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>",
+                        num(-d.joint_length),
+                        num(d.joint_length)
+                    ),
                 ),
                 (_, JointKind::LimitedRevolute) => (
                     "revolute",
-                    format!("<limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>", num(-std::f64::consts::PI), num(std::f64::consts::PI)),
+                    format!(
+                        "<limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>",
+                        num(-std::f64::consts::PI),
+                        num(std::f64::consts::PI)
+                    ),
                 ),
                 _ => ("continuous", String::new()),
             };

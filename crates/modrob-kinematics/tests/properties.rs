@@ -18,7 +18,14 @@ const ALL: &[&str] = &["R", "P", "H", "C", "Rl"];
 
 fn vee(m: &Matrix4<f64>) -> Twist {
     // ξ̂ = [[S(w), v], [0, 0]] → (v, w).
-    Vector6::new(m[(0, 3)], m[(1, 3)], m[(2, 3)], m[(2, 1)], m[(0, 2)], m[(1, 0)])
+    Vector6::new(
+        m[(0, 3)],
+        m[(1, 3)],
+        m[(2, 3)],
+        m[(2, 1)],
+        m[(0, 2)],
+        m[(1, 0)],
+    )
 }
 
 fn pose_at(model: &Model, data: &mut Data, q: &[f64], link: usize) -> Pose {
@@ -148,7 +155,18 @@ fn ik_round_trip_full_pose() {
         let q = random_angles(seed, 6);
         forward_kinematics(&m, &mut d, &q).unwrap();
         let goal = d.poses[6];
-        let s = solve_ik(&m, &mut d, 6, &IkTarget::Pose(goal), None, &IkOptions { seed, ..IkOptions::default() }).unwrap();
+        let s = solve_ik(
+            &m,
+            &mut d,
+            6,
+            &IkTarget::Pose(goal),
+            None,
+            &IkOptions {
+                seed,
+                ..IkOptions::default()
+            },
+        )
+        .unwrap();
         if s.converged {
             forward_kinematics(&m, &mut d, &s.angles).unwrap();
             assert!((d.poses[6].to_homogeneous() - goal.to_homogeneous()).norm() < 1e-5);
@@ -166,42 +184,92 @@ pub const SIX_R: &str = "5 0 0 0 0 0 FB\n4 1 0 0 0 0 L\n0 9 1 0 0 0 L\n0 0 3 9 0
 fn bad_input_is_an_error_or_an_answer() {
     let c = Catalog::thesis();
     let aim = modrob_aim::Aim::parse(SIX_R).unwrap();
-    assert!(matches!(Model::new(&aim, &c, 9), Err(KinematicsError::NoSuchLink { link: 10, links: 7 })));
+    assert!(matches!(
+        Model::new(&aim, &c, 9),
+        Err(KinematicsError::NoSuchLink { link: 10, links: 7 })
+    ));
     let m = Model::new(&aim, &c, 0).unwrap();
     let mut d = Data::new(&m);
-    assert!(matches!(forward_kinematics(&m, &mut d, &[0.0; 5]), Err(KinematicsError::WrongDof { found: 5, expected: 6, .. })));
-    assert!(matches!(forward_kinematics(&m, &mut d, &[0.0, 0.0, f64::INFINITY, 0.0, 0.0, 0.0]), Err(KinematicsError::NotFinite { index: 3, .. })));
+    assert!(matches!(
+        forward_kinematics(&m, &mut d, &[0.0; 5]),
+        Err(KinematicsError::WrongDof {
+            found: 5,
+            expected: 6,
+            ..
+        })
+    ));
+    assert!(matches!(
+        forward_kinematics(&m, &mut d, &[0.0, 0.0, f64::INFINITY, 0.0, 0.0, 0.0]),
+        Err(KinematicsError::NotFinite { index: 3, .. })
+    ));
     assert!(spatial_jacobian(&m, &mut d, &[0.0; 6], 7).is_err());
     let far = IkTarget::Position(nalgebra::Vector3::new(100.0, 0.0, 0.0));
-    let s = solve_ik(&m, &mut d, 6, &far, None, &IkOptions { restarts: 2, ..IkOptions::default() }).unwrap();
+    let s = solve_ik(
+        &m,
+        &mut d,
+        6,
+        &far,
+        None,
+        &IkOptions {
+            restarts: 2,
+            ..IkOptions::default()
+        },
+    )
+    .unwrap();
     assert!(!s.converged && s.residual > 50.0);
     let nan = IkTarget::Position(nalgebra::Vector3::new(f64::NAN, 0.0, 0.0));
     assert!(solve_ik(&m, &mut d, 6, &nan, None, &IkOptions::default()).is_err());
-    assert!(matches!(solve_ik(&m, &mut d, 0, &far, None, &IkOptions::default()), Err(KinematicsError::BaseLink { link: 1 })));
+    assert!(matches!(
+        solve_ik(&m, &mut d, 0, &far, None, &IkOptions::default()),
+        Err(KinematicsError::BaseLink { link: 1 })
+    ));
     // A singular posture (all axes parallel at zero in a planar arm) still answers.
     let planar = modrob_aim::Aim::parse("5 0 0 FB\n4 7 0 L\n0 7 8 L\n0 0 8 L\nR R R 0").unwrap();
     let pm = Model::new(&planar, &c, 0).unwrap();
     let mut pd = Data::new(&pm);
     let out_of_plane = IkTarget::Position(nalgebra::Vector3::new(1.0, 1.0, 5.0));
-    let s = solve_ik(&pm, &mut pd, 3, &out_of_plane, None, &IkOptions { restarts: 1, ..IkOptions::default() }).unwrap();
+    let s = solve_ik(
+        &pm,
+        &mut pd,
+        3,
+        &out_of_plane,
+        None,
+        &IkOptions {
+            restarts: 1,
+            ..IkOptions::default()
+        },
+    )
+    .unwrap();
     assert!(!s.converged);
     // A tree is refused by the serial-only equivalence test with the branching link.
     let tree = modrob_aim::Aim::parse("1 2 FB\n3 0 L\n0 4 L\nR R 0").unwrap();
     let tm = Model::new(&tree, &c, 0).unwrap();
-    assert!(matches!(kinematically_equivalent(&tm, &tm, &c), Err(KinematicsError::NotSerial { link: 1, children: 2, .. })));
+    assert!(matches!(
+        kinematically_equivalent(&tm, &tm, &c),
+        Err(KinematicsError::NotSerial {
+            link: 1,
+            children: 2,
+            ..
+        })
+    ));
 }
 
 /// A two-finger hand (5.3): both fingertips at once by the stacked Jacobian.
 #[test]
 fn hand_ik_with_stacked_jacobians() {
     let c = Catalog::thesis();
-    let hand = modrob_aim::Aim::parse("1 3 0 0 B\n4 0 9 0 L\n0 4 0 9 L\n0 0 1 0 L\n0 0 0 1 L\nR R R R 0").unwrap();
+    let hand =
+        modrob_aim::Aim::parse("1 3 0 0 B\n4 0 9 0 L\n0 4 0 9 L\n0 0 1 0 L\n0 0 0 1 L\nR R R R 0")
+            .unwrap();
     let m = Model::new(&hand, &c, 0).unwrap();
     assert_eq!(m.end_links(), vec![3, 4]);
     let mut d = Data::new(&m);
     let q = [0.4, -0.3, 0.7, 1.1];
     forward_kinematics(&m, &mut d, &q).unwrap();
-    let targets = [(3, IkTarget::Position(d.origin(3).unwrap())), (4, IkTarget::Position(d.origin(4).unwrap()))];
+    let targets = [
+        (3, IkTarget::Position(d.origin(3).unwrap())),
+        (4, IkTarget::Position(d.origin(4).unwrap())),
+    ];
     let s = solve_ik_many(&m, &mut d, &targets, None, &IkOptions::default()).unwrap();
     assert!(s.converged, "{}", s.residual);
 }
@@ -217,6 +285,32 @@ fn turned_screws_are_not_equivalent() {
     let r = modrob_aim::Aim::parse("5 0 FB\n9 3 L\n0 9 L\nR R 0").unwrap();
     let r0 = modrob_aim::Aim::parse("5 0 FB\n9 1 L\n0 9 L\nR R 0").unwrap();
     let m = |x: &modrob_aim::Aim| Model::new(x, &c, 0).unwrap();
-    assert!(kinematically_equivalent(&m(&a), &m(&b), &c).unwrap().is_none());
-    assert!(kinematically_equivalent(&m(&r0), &m(&r), &c).unwrap().is_some());
+    assert!(kinematically_equivalent(&m(&a), &m(&b), &c)
+        .unwrap()
+        .is_none());
+    assert!(kinematically_equivalent(&m(&r0), &m(&r), &c)
+        .unwrap()
+        .is_some());
+}
+
+/// A small version of the TRAC-IK protocol: 300 full poses of the 6-R arm reached
+/// from FK of seeded random postures, solved from the zero posture with tolerance
+/// 1e-5 and seeded restarts; at least 99 % must converge.
+#[test]
+fn ik_full_pose_success_rate() {
+    let c = Catalog::thesis();
+    let m = Model::new(&modrob_aim::Aim::parse(SIX_R).unwrap(), &c, 0).unwrap();
+    let mut d = Data::new(&m);
+    let opts = IkOptions {
+        tolerance: 1e-5,
+        ..IkOptions::default()
+    };
+    let mut ok = 0;
+    for s in 0..300u64 {
+        forward_kinematics(&m, &mut d, &random_angles(s, 6)).unwrap();
+        let goal = d.poses[6];
+        let r = solve_ik(&m, &mut d, 6, &IkTarget::Pose(goal), Some(&[0.0; 6]), &opts).unwrap();
+        ok += usize::from(r.converged);
+    }
+    assert!(ok >= 297, "{ok} of 300 converged");
 }

@@ -18,20 +18,47 @@ fn model(text: &str) -> Model {
 
 /// Erratum 10c: the world frame of (5.45)–(5.51) is the base frame turned 180° about x.
 fn world() -> Pose {
-    Pose::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&Vector3::x_axis(), PI))
+    Pose::from_parts(
+        Translation3::identity(),
+        Rotation3::from_axis_angle(&Vector3::x_axis(), PI),
+    )
 }
 
 /// The printed twists (columns) and end-link poses (top three rows) of Example 5.14.
 fn printed(name: &str) -> ([[f64; 6]; 3], [[f64; 4]; 3]) {
     match name {
-        "A11" => ([[0., 0., 0., 0., 0., -1.], [0., -3., 0., 0., 0., -1.], [0., 6., 0., 0., 0., 1.]],
-                  [[0., 0., -1., -7.5], [-1., 0., 0., 0.], [0., 1., 0., -2.]]),
-        "A12" => ([[0., 0., 0., 0., 0., -1.], [0., 3., 0., 0., 0., 1.], [0., -6., 0., 0., 0., -1.]],
-                  [[0., 0., -1., -7.5], [1., 0., 0., 0.], [0., -1., 0., -2.]]),
-        "A21" => ([[0., 0., 0., 0., 0., -1.], [2., 0., 3., 0., 1., 0.], [-2., 0., -6., 0., -1., 0.]],
-                  [[0., 0., 1., 7.5], [0., -1., 0., 0.], [1., 0., 0., -2.]]),
-        _ => ([[0., 0., 0., 0., 0., -1.], [-2., 0., -3., 0., -1., 0.], [2., 0., 6., 0., 1., 0.]],
-              [[0., 0., 1., 7.5], [0., 1., 0., 0.], [-1., 0., 0., -2.]]),
+        "A11" => (
+            [
+                [0., 0., 0., 0., 0., -1.],
+                [0., -3., 0., 0., 0., -1.],
+                [0., 6., 0., 0., 0., 1.],
+            ],
+            [[0., 0., -1., -7.5], [-1., 0., 0., 0.], [0., 1., 0., -2.]],
+        ),
+        "A12" => (
+            [
+                [0., 0., 0., 0., 0., -1.],
+                [0., 3., 0., 0., 0., 1.],
+                [0., -6., 0., 0., 0., -1.],
+            ],
+            [[0., 0., -1., -7.5], [1., 0., 0., 0.], [0., -1., 0., -2.]],
+        ),
+        "A21" => (
+            [
+                [0., 0., 0., 0., 0., -1.],
+                [2., 0., 3., 0., 1., 0.],
+                [-2., 0., -6., 0., -1., 0.],
+            ],
+            [[0., 0., 1., 7.5], [0., -1., 0., 0.], [1., 0., 0., -2.]],
+        ),
+        _ => (
+            [
+                [0., 0., 0., 0., 0., -1.],
+                [-2., 0., -3., 0., -1., 0.],
+                [2., 0., 6., 0., 1., 0.],
+            ],
+            [[0., 0., 1., 7.5], [0., 1., 0., 0.], [-1., 0., 0., -2.]],
+        ),
     }
 }
 
@@ -48,7 +75,9 @@ fn example_5_14_twists_and_end_links_in_the_erratum_frame() {
         let (tw, te) = printed(name);
         let mut hits = Vec::new();
         for code in 0..8u32 {
-            let q: Vec<f64> = (0..3).map(|k| if code >> k & 1 == 1 { PI } else { 0.0 }).collect();
+            let q: Vec<f64> = (0..3)
+                .map(|k| if code >> k & 1 == 1 { PI } else { 0.0 })
+                .collect();
             forward_kinematics(&m, &mut d, &q).unwrap();
             let twists_ok = (0..3).all(|k| {
                 let x: Twist = d.twists.column(k).into_owned();
@@ -60,7 +89,11 @@ fn example_5_14_twists_and_end_links_in_the_erratum_frame() {
                 hits.push(code);
             }
         }
-        assert_eq!(hits.len(), 1, "{name}: postures reproducing the print: {hits:?}");
+        assert_eq!(
+            hits.len(),
+            1,
+            "{name}: postures reproducing the print: {hits:?}"
+        );
     }
     // (5.47): e^{π ξ_e} for ξ_e = (0, 2, 0, −1, 0, 0).
     let xe = Vector6::new(0.0, 2.0, 0.0, -1.0, 0.0, 0.0);
@@ -80,16 +113,31 @@ fn example_5_14_equivalent_pairs() {
     let c = Catalog::thesis();
     for (x, y) in [(A11, A12), (A21, A22)] {
         let (a, b) = (model(x), model(y));
-        let eq = kinematically_equivalent(&a, &b, &c).unwrap().expect("equivalent");
+        let eq = kinematically_equivalent(&a, &b, &c)
+            .unwrap()
+            .expect("equivalent");
         assert!(check_equivalence(&a, &b, &c, &eq, 50, 1).unwrap() < 1e-9);
         // Symmetric: B ~ A.
         assert!(kinematically_equivalent(&b, &a, &c).unwrap().is_some());
         // The end-link rotation is a half turn (5.47), not the identity.
-        assert!((eq.end_rotation.trace() + 1.0).abs() < 1e-9, "{}", eq.end_rotation);
+        assert!(
+            (eq.end_rotation.trace() + 1.0).abs() < 1e-9,
+            "{}",
+            eq.end_rotation
+        );
     }
-    assert!(kinematically_equivalent(&model(A11), &model(A21), &c).unwrap().is_none());
+    assert!(kinematically_equivalent(&model(A11), &model(A21), &c)
+        .unwrap()
+        .is_none());
     let classes = kinematic_classes(
-        &[A11, A21, A12, A22, "1 0 0 FB\n1 6 0 L\n0 1 8 L\n0 0 4 L\nR R R 0"].map(|t| Aim::parse(t).unwrap()),
+        &[
+            A11,
+            A21,
+            A12,
+            A22,
+            "1 0 0 FB\n1 6 0 L\n0 1 8 L\n0 0 4 L\nR R R 0",
+        ]
+        .map(|t| Aim::parse(t).unwrap()),
         &c,
         0,
     )
@@ -104,7 +152,12 @@ fn example_5_6_initial_position() {
     let d = m.dyad_of_joint(1);
     assert_eq!((d.predecessor, d.successor), (1, 2));
     let h = d.initial.to_homogeneous();
-    let printed = [[1., 0., 0., -2.], [0., 1., 0., 0.], [0., 0., 1., -3.], [0., 0., 0., 1.]];
+    let printed = [
+        [1., 0., 0., -2.],
+        [0., 1., 0., 0.],
+        [0., 0., 1., -3.],
+        [0., 0., 0., 1.],
+    ];
     for i in 0..4 {
         for j in 0..4 {
             assert!((h[(i, j)] - printed[i][j]).abs() < 1e-12);
@@ -128,9 +181,15 @@ fn examples_5_3_and_5_4() {
     assert_eq!(x1.as_slice(), &[0.0, 1.5, 0.0, 1.0, 0.0, 0.0]);
     assert_eq!(x2.as_slice(), &[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     let cube = ports::port_conversion_table(c.link("B").unwrap());
-    assert_eq!(cube[1].coordinates().map(|x| x + 0.0), [0.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+    assert_eq!(
+        cube[1].coordinates().map(|x| x + 0.0),
+        [0.0, 1.0, 0.0, 0.0, 0.0, 0.0]
+    );
     let x = ports::joint_twist(&cube[1], ports::Motion::Revolute);
-    assert_eq!(x.map(|x| x + 0.0).as_slice(), &[0.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    assert_eq!(
+        x.map(|x| x + 0.0).as_slice(),
+        &[0.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+    );
 }
 
 /// Example 5.9: the quadruped of (5.28), base v2, four legs at ∓π/4.
@@ -138,10 +197,23 @@ fn examples_5_3_and_5_4() {
 fn example_5_9_quadruped() {
     // (5.28) was hashed with the printed rule h = p·N_e + j·N_v + l (erratum 2) and
     // the numbering (4.13): L = 0, R = 0, N_e = 4, so h = 4p.
-    let hashed: [[usize; 4]; 5] = [[8, 0, 0, 0], [20, 8, 4, 24], [0, 20, 0, 0], [0, 0, 8, 0], [0, 0, 0, 4]];
+    let hashed: [[usize; 4]; 5] = [
+        [8, 0, 0, 0],
+        [20, 8, 4, 24],
+        [0, 20, 0, 0],
+        [0, 0, 8, 0],
+        [0, 0, 0, 4],
+    ];
     let rows: Vec<Vec<usize>> = hashed
         .iter()
-        .map(|r| r.iter().map(|&h| { assert_eq!(h % 4, 0); h / 4 }).collect())
+        .map(|r| {
+            r.iter()
+                .map(|&h| {
+                    assert_eq!(h % 4, 0);
+                    h / 4
+                })
+                .collect()
+        })
         .collect();
     let aim = Aim::homogeneous(&rows, "L", "R").unwrap();
     let m = Model::new(&aim, &Catalog::thesis(), 1).unwrap();
@@ -154,7 +226,11 @@ fn example_5_9_quadruped() {
         let expected = d.poses[1] * dyad_transform(t, &q[t.first_variable..t.first_variable + 1]);
         assert!((expected.to_homogeneous() - d.poses[leg].to_homogeneous()).norm() < 1e-12);
     }
-    let feet: Vec<Vector3<f64>> = m.end_links().iter().map(|&l| d.origin(l).unwrap()).collect();
+    let feet: Vec<Vector3<f64>> = m
+        .end_links()
+        .iter()
+        .map(|&l| d.origin(l).unwrap())
+        .collect();
     for i in 0..4 {
         for j in i + 1..4 {
             assert!((feet[i] - feet[j]).norm() > 1.0);

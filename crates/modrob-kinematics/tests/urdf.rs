@@ -31,15 +31,22 @@ fn urdf_forward_kinematics_matches() {
         assert!(urdf.starts_with("<?xml") && urdf.trim_end().ends_with("</robot>"));
         let q = common::random_angles(seed, m.dof());
         // name -> (parent, child, origin, type, axis)
-        let mut by_child: HashMap<String, (String, String, Pose, String, Vector3<f64>)> = HashMap::new();
-        for line in urdf.lines().filter(|l| l.trim_start().starts_with("<joint ")) {
+        let mut by_child: HashMap<String, (String, String, Pose, String, Vector3<f64>)> =
+            HashMap::new();
+        for line in urdf
+            .lines()
+            .filter(|l| l.trim_start().starts_with("<joint "))
+        {
             let name = attr(line, "joint", "name").unwrap();
             let ty = attr(line, "joint", "type").unwrap();
             let parent = attr(line, "parent", "link").unwrap();
             let child = attr(line, "child", "link").unwrap();
             let xyz = vec3(&attr(line, "origin", "xyz").unwrap());
             let rpy = vec3(&attr(line, "origin", "rpy").unwrap());
-            let o = Pose::from_parts(Translation3::from(xyz), Rotation3::from_euler_angles(rpy.x, rpy.y, rpy.z));
+            let o = Pose::from_parts(
+                Translation3::from(xyz),
+                Rotation3::from_euler_angles(rpy.x, rpy.y, rpy.z),
+            );
             let axis = attr(line, "axis", "xyz").map_or(Vector3::z(), |a| vec3(&a));
             by_child.insert(child.clone(), (name, parent, o, ty, axis));
         }
@@ -51,14 +58,24 @@ fn urdf_forward_kinematics_matches() {
             };
             q[m.dyad_of_joint(k - 1).first_variable + n]
         };
-        fn pose_of(link: &str, by_child: &HashMap<String, (String, String, Pose, String, Vector3<f64>)>, value: &dyn Fn(&str) -> f64) -> Pose {
+        fn pose_of(
+            link: &str,
+            by_child: &HashMap<String, (String, String, Pose, String, Vector3<f64>)>,
+            value: &dyn Fn(&str) -> f64,
+        ) -> Pose {
             let Some((name, parent, o, ty, axis)) = by_child.get(link) else {
                 return Pose::identity();
             };
             let motion = match ty.as_str() {
                 "fixed" => Pose::identity(),
-                "prismatic" => Pose::from_parts(Translation3::from(axis * value(name)), Rotation3::identity()),
-                _ => Pose::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&Unit::new_normalize(*axis), value(name))),
+                "prismatic" => Pose::from_parts(
+                    Translation3::from(axis * value(name)),
+                    Rotation3::identity(),
+                ),
+                _ => Pose::from_parts(
+                    Translation3::identity(),
+                    Rotation3::from_axis_angle(&Unit::new_normalize(*axis), value(name)),
+                ),
             };
             pose_of(parent, by_child, value) * o * motion
         }
@@ -66,7 +83,11 @@ fn urdf_forward_kinematics_matches() {
         forward_kinematics(&m, &mut d, &q).unwrap();
         for i in 0..m.link_count() {
             let g = pose_of(&format!("v{}", i + 1), &by_child, &value);
-            assert!((g.to_homogeneous() - d.poses[i].to_homogeneous()).norm() < 1e-9, "seed {seed} link v{}", i + 1);
+            assert!(
+                (g.to_homogeneous() - d.poses[i].to_homogeneous()).norm() < 1e-9,
+                "seed {seed} link v{}",
+                i + 1
+            );
         }
     }
 }

@@ -157,7 +157,11 @@ fn show(aim: &Aim, hashed: bool, numbering: &TypeNumbering, as_json: bool) -> Re
         "eAIM, {} links × {} joints{}:",
         aim.link_count(),
         aim.joint_count(),
-        if aim.is_homogeneous() { " (homogeneous)" } else { "" }
+        if aim.is_homogeneous() {
+            " (homogeneous)"
+        } else {
+            ""
+        }
     )?;
     crate::out!("{}", aim.to_text().trim_end())?;
     if hashed {

@@ -10,6 +10,8 @@ mod grasp;
 mod grasp2d;
 mod grasp3d;
 mod group;
+mod kin;
+mod optimize;
 mod patterns;
 
 use clap::{Parser, Subcommand};
@@ -35,6 +37,16 @@ enum Command {
     Enumerate(enumerate::Args),
     /// Grasp planning: force closure, antipodal grasps (thesis Ch. 7; Zheng & Qian 2005).
     Grasp(grasp::Args),
+    /// Forward kinematics of an AIM: every link's pose in the base frame (thesis 5.1.3).
+    Fk(kin::AnglesArgs),
+    /// Spatial (5.26) and end-link (5.71) Jacobians of an AIM's end link.
+    Jacobian(kin::AnglesArgs),
+    /// Numerical inverse kinematics for the end link's origin (thesis 5.3).
+    Ik(kin::IkArgs),
+    /// URDF export of an AIM.
+    Urdf(kin::UrdfArgs),
+    /// A task-optimal assembly configuration (thesis Ch. 6); Example 6.6 with no arguments.
+    Optimize(optimize::Args),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +57,11 @@ fn main() -> ExitCode {
         Command::Grasp(args) => grasp::run(&args),
         Command::Enumerate(args) => enumerate::run(&args),
         Command::Aim(args) => aim::run(&args),
+        Command::Fk(args) => kin::run_fk(&args),
+        Command::Jacobian(args) => kin::run_jacobian(&args),
+        Command::Ik(args) => kin::run_ik(&args),
+        Command::Urdf(args) => kin::run_urdf(&args),
+        Command::Optimize(args) => optimize::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

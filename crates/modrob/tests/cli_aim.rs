@@ -31,20 +31,46 @@ fn show_example_4_6() {
     let f = file("e46.aim", EAIM_4_6);
     let f = f.to_str().unwrap();
     let (ok, out, err) = modrob(&[
-        "aim", "show", f, "--hashed", "--link-types", "L,B", "--joint-types", "R,C,P,H",
+        "aim",
+        "show",
+        f,
+        "--hashed",
+        "--link-types",
+        "L,B",
+        "--joint-types",
+        "R,C,P,H",
     ]);
     assert!(ok, "{err}");
-    assert!(out.contains("82 42  8\n 0 11  0\n74  0  0\n 0  0 17"), "{out}");
-    assert!(out.contains("{{(1, 1), (1, 2), (1, 3)}, {(2, 2)}, {(3, 1)}, {(4, 3)}}"), "{out}");
+    assert!(
+        out.contains("82 42  8\n 0 11  0\n74  0  0\n 0  0 17"),
+        "{out}"
+    );
+    assert!(
+        out.contains("{{(1, 1), (1, 2), (1, 3)}, {(2, 2)}, {(3, 1)}, {(4, 3)}}"),
+        "{out}"
+    );
     let (ok, out, err) = modrob(&[
-        "aim", "show", f, "--json", "--link-types", "L,B", "--joint-types", "R,C,P,H",
+        "aim",
+        "show",
+        f,
+        "--json",
+        "--link-types",
+        "L,B",
+        "--joint-types",
+        "R,C,P,H",
     ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
     assert_eq!(v["links"], serde_json::json!(["L", "B", "L", "B"]));
     assert_eq!(v["joints"], serde_json::json!(["C", "C", "R"]));
-    assert_eq!(v["matrix"], serde_json::json!([[10, 5, 1], [0, 1, 0], [9, 0, 0], [0, 0, 2]]));
-    assert_eq!(v["hashed"], serde_json::json!([[82, 42, 8], [0, 11, 0], [74, 0, 0], [0, 0, 17]]));
+    assert_eq!(
+        v["matrix"],
+        serde_json::json!([[10, 5, 1], [0, 1, 0], [9, 0, 0], [0, 0, 2]])
+    );
+    assert_eq!(
+        v["hashed"],
+        serde_json::json!([[82, 42, 8], [0, 11, 0], [74, 0, 0], [0, 0, 17]])
+    );
 }
 
 #[test]
@@ -52,7 +78,11 @@ fn canon_and_equiv_example_4_7() {
     let a = file("ga.aim", "10 5 1 L\n0 2 0 L\n9 0 0 L\n0 0 4 L\nR R R 0\n");
     let d = file("gd.aim", "10 1 5 L\n0 4 0 L\n9 0 0 L\n0 0 2 L\nR R R 0\n");
     let e = file("ge.aim", "10 5 2 L\n0 2 0 L\n9 0 0 L\n0 0 4 L\nR R R 0\n");
-    let (a, d, e) = (a.to_str().unwrap(), d.to_str().unwrap(), e.to_str().unwrap());
+    let (a, d, e) = (
+        a.to_str().unwrap(),
+        d.to_str().unwrap(),
+        e.to_str().unwrap(),
+    );
     let (ok, out, _) = modrob(&["aim", "equiv", a, d]);
     assert!(ok);
     assert_eq!(out.trim(), "equivalent");

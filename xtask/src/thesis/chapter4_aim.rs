@@ -46,9 +46,17 @@ pub fn pages() -> Result<Vec<Page>, String> {
     // Example 4.6.
     let a = parse(AIM_4_6, &catalog)?;
     let e = parse(EAIM_4_6, &catalog)?;
-    let _ = writeln!(s, "## Example 4.6: the AIM and eAIM of Figs. 3.5 and 3.6 (4.6)\n");
+    let _ = writeln!(
+        s,
+        "## Example 4.6: the AIM and eAIM of Figs. 3.5 and 3.6 (4.6)\n"
+    );
     let _ = writeln!(s, "Read from the printed matrices, validated against the catalog (ports exist and are used once, the graph is a tree) and printed back by `Aim::to_text`:\n");
-    let _ = writeln!(s, "A(G), homogeneous ({}):\n\n{}", a.is_homogeneous(), code(&a.to_text()));
+    let _ = writeln!(
+        s,
+        "A(G), homogeneous ({}):\n\n{}",
+        a.is_homogeneous(),
+        code(&a.to_text())
+    );
     let _ = writeln!(s, "A(G~), hybrid:\n\n{}", code(&e.to_text()));
     let same = Aim::parse(&e.to_text()).map_err(|x| x.to_string())? == e
         && Aim::parse(&a.to_text()).map_err(|x| x.to_string())? == a;
@@ -76,10 +84,17 @@ pub fn pages() -> Result<Vec<Page>, String> {
         .collect();
     let _ = writeln!(s, "## Example 4.16: the hashed AIM of (4.6) (4.14)\n");
     let _ = writeln!(s, "Numbering (4.13): L = 0, B = 1; R = 0, C = 1, P = 2, H = 3 (N_v = {nv}, N_e = {ne}). Computed with Def. 4.15 and the assembly hash function (4.9) `h = (p·N_e + j)·N_v + l`:\n");
-    let _ = writeln!(s, "| row | printed (4.14) | computed, (4.9) | `p·N_e + j·N_v + l` |\n|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| row | printed (4.14) | computed, (4.9) | `p·N_e + j·N_v + l` |\n|---|---|---|---|"
+    );
     for (i, printed) in PRINTED_4_14.iter().enumerate() {
         let computed = &h.matrix()[i];
-        let mark = if computed[..] == printed[..] { "" } else { " **misprint**" };
+        let mark = if computed[..] == printed[..] {
+            ""
+        } else {
+            " **misprint**"
+        };
         let _ = writeln!(
             s,
             "| v{} | {}{mark} | {} | {} |",
@@ -91,49 +106,81 @@ pub fn pages() -> Result<Vec<Page>, String> {
     }
     let printed_matches_other = (0..4).all(|i| misprint_formula[i][..] == PRINTED_4_14[i][..]);
     let back = h.to_aim().map_err(|x| x.to_string())? == e;
-    let printed_decoded = match HashedAim::from_matrix(
-        PRINTED_4_14.iter().map(|r| r.to_vec()).collect(),
-        &nb,
-    ) {
-        Ok(p) => match p.to_aim() {
-            Ok(x) if x == e => "decodes to (4.6)".to_string(),
-            Ok(x) => format!("decodes to a different eAIM:\n\n{}", code(&x.to_text())),
+    let printed_decoded =
+        match HashedAim::from_matrix(PRINTED_4_14.iter().map(|r| r.to_vec()).collect(), &nb) {
+            Ok(p) => match p.to_aim() {
+                Ok(x) if x == e => "decodes to (4.6)".to_string(),
+                Ok(x) => format!("decodes to a different eAIM:\n\n{}", code(&x.to_text())),
+                Err(err) => format!("does not decode: {err}"),
+            },
             Err(err) => format!("does not decode: {err}"),
-        },
-        Err(err) => format!("does not decode: {err}"),
-    };
+        };
     let _ = writeln!(s, "\nErratum 2: the printed (4.14) equals `p·N_e + j·N_v + l` entry for entry ({printed_matches_other}), not (4.9). The computed hashed AIM decodes back to (4.6): {back}. Under (4.9) the printed matrix {printed_decoded}\n");
 
     // Example 4.7.
-    let _ = writeln!(s, "## Example 4.7: physically identical configurations (4.7)\n");
+    let _ = writeln!(
+        s,
+        "## Example 4.7: physically identical configurations (4.7)\n"
+    );
     let _ = writeln!(s, "The thesis says A(G_a) = A(G) of (4.6), A(G_b), A(G_c) and A(G_d) are all equivalent (Def. 4.10): γ_ba relabels, rotating v3 by 180° about x turns port 10 into 9, and the automorphism η = ((v1, v4, v3, v2), (e1, e3, e2)) of G_d gives A(G_a). Computed by comparing canonical forms:\n");
     let ca = a.canonical_form(&catalog).map_err(|x| x.to_string())?;
-    let _ = writeln!(s, "| AIM | printed | thesis | computed: equivalent to A(G_a) |\n|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| AIM | printed | thesis | computed: equivalent to A(G_a) |\n|---|---|---|---|"
+    );
     for (name, text) in AIM_4_7 {
         let b = parse(text, &catalog)?;
         let eq = b.canonical_form(&catalog).map_err(|x| x.to_string())? == ca;
-        let rows: Vec<String> = b.matrix().iter().map(|r| row(&r.iter().map(|&x| x as u64).collect::<Vec<_>>())).collect();
+        let rows: Vec<String> = b
+            .matrix()
+            .iter()
+            .map(|r| row(&r.iter().map(|&x| x as u64).collect::<Vec<_>>()))
+            .collect();
         let _ = writeln!(s, "| {name} | {} | equivalent | {eq} |", rows.join(" "));
     }
     let moved = parse("10 5 2 L\n0 2 0 L\n9 0 0 L\n0 0 4 L\nR R R 0\n", &catalog)?;
-    let eq = moved.is_equivalent(&a, &catalog).map_err(|x| x.to_string())?;
+    let eq = moved
+        .is_equivalent(&a, &catalog)
+        .map_err(|x| x.to_string())?;
     let _ = writeln!(s, "| A(G_a) with e3 on port 2 of v1 (not in the thesis) | (10, 5, 2) (0, 2, 0) (9, 0, 0) (0, 0, 4) | no rotation undoes it | {eq} |");
     let eq = e.is_equivalent(&a, &catalog).map_err(|x| x.to_string())?;
-    let _ = writeln!(s, "| A(G~) of (4.6) (cubes, C joints) | — | other module types | {eq} |");
+    let _ = writeln!(
+        s,
+        "| A(G~) of (4.6) (cubes, C joints) | — | other module types | {eq} |"
+    );
     let _ = writeln!(s, "\nThe canonical form of the class (root at the tree's centre v1; children in port order; each link turned to its least pattern):\n\n{}", code(&ca.to_text()));
 
     // Example 5.8.
     let ev = h.ev_list().to_string();
-    let mark = if ev == PRINTED_5_24 { "equal" } else { "**differs**" };
-    let _ = writeln!(s, "## Example 5.8: the EV-list of the hashed AIM (4.14) (5.24)\n");
+    let mark = if ev == PRINTED_5_24 {
+        "equal"
+    } else {
+        "**differs**"
+    };
+    let _ = writeln!(
+        s,
+        "## Example 5.8: the EV-list of the hashed AIM (4.14) (5.24)\n"
+    );
     let _ = writeln!(s, "| | EV-list (Def. 5.7) |\n|---|---|\n| printed | `{PRINTED_5_24}` |\n| computed | `{ev}` ({mark}) |\n");
-    let _ = writeln!(s, "## Dyad vectors (5.14) of (4.6), breadth first from v1\n");
-    let _ = writeln!(s, "| joint | (a_ik, a_in, a_jk, a_jn, a_(n+1)k) | hashed (a*_ik, a*_jk) |\n|---|---|---|");
+    let _ = writeln!(
+        s,
+        "## Dyad vectors (5.14) of (4.6), breadth first from v1\n"
+    );
+    let _ = writeln!(
+        s,
+        "| joint | (a_ik, a_in, a_jk, a_jn, a_(n+1)k) | hashed (a*_ik, a*_jk) |\n|---|---|---|"
+    );
     for d in e.dyads_from(0).map_err(|x| x.to_string())? {
         let (x, y) = h
             .dyad(d.joint, d.predecessor.link)
             .map_err(|x| x.to_string())?;
-        let _ = writeln!(s, "| e{} (v{} → v{}) | {d} | ({x}, {y}) |", d.joint + 1, d.predecessor.link + 1, d.successor.link + 1);
+        let _ = writeln!(
+            s,
+            "| e{} (v{} → v{}) | {d} | ({x}, {y}) |",
+            d.joint + 1,
+            d.predecessor.link + 1,
+            d.successor.link + 1
+        );
     }
     Ok(vec![Page {
         name: "section4.2-aim.md".into(),

@@ -9,6 +9,8 @@ use std::process::ExitCode;
 
 mod chapter3;
 mod chapter4_aim;
+mod chapter5;
+mod chapter6;
 mod section4_3;
 mod chapter7;
 mod zheng_qian;
@@ -46,6 +48,8 @@ fn all_pages() -> Result<Vec<Page>, String> {
     pages.extend(chapter3::pages()?);
     pages.extend(chapter4_aim::pages()?);
     pages.extend(section4_3::pages()?);
+    pages.extend(chapter5::pages()?);
+    pages.extend(chapter6::pages()?);
     pages.extend(chapter7::pages()?);
     pages.extend(zheng_qian::pages()?);
     Ok(pages)

@@ -99,6 +99,19 @@ pub fn pages() -> Result<Vec<Page>, String> {
         let (pr, pbf) = printed.iter().find(|x| x.0 == dof).map(|x| (x.1, x.2)).unwrap_or(("—", "—"));
         let _ = writeln!(p, "| {dof} | {pr} | {} | {listed} | {formula} | {pbf} | {thesis_bf} | {} |", count.distinct, count.brute_force);
     }
+    // Example 5.14: the kinematic equivalence classes of the 98 configurations.
+    let e = Enumeration::new(&c, &inventory(&["L", "L", "L"], &["R", "R", "R"], Some("FB")), &Topology::Serial, &rules, false).map_err(|e| e.to_string())?;
+    let aims: Vec<_> = e.aims().collect();
+    let classes = modrob_kinematics::equivalence::kinematic_classes(&aims, &c, 0).map_err(|e| e.to_string())?;
+    let multi: Vec<&Vec<usize>> = classes.iter().filter(|k| k.len() > 1).collect();
+    let _ = writeln!(p, "\nKinematic equivalence (Def. 5.12, Example 5.14) over the {} configurations of the 3-DOF case: {} classes, {} with more than one member (sizes {:?}); the thesis reports exactly two pairs.\n", aims.len(), classes.len(), multi.len(), multi.iter().map(|k| k.len()).collect::<Vec<_>>());
+    for k in multi.iter().take(6) {
+        let _ = writeln!(p, "<details><summary>class of {} configurations</summary>\n", k.len());
+        for &i in k.iter() {
+            let _ = writeln!(p, "```\n{}```\n", aims[i].to_text());
+        }
+        let _ = writeln!(p, "</details>\n");
+    }
     let _ = writeln!(p, "\nExample 4.18 prints \"1 × 25² × 2 = 3125\"; 1 × 25² × 2 is 1250, and the table's 3125 is 5 · 25² (erratum 7).\n");
 
     // Step 1

@@ -13,7 +13,11 @@ pub fn random_tree(seed: u64, max_links: usize, joints: &[&str], serial: bool) -
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let m = rng.gen_range(2..=max_links);
     let kinds = ["L", "B"];
-    let mut links: Vec<String> = vec![if rng.gen_bool(0.5) { "FB".into() } else { kinds[rng.gen_range(0..2)].into() }];
+    let mut links: Vec<String> = vec![if rng.gen_bool(0.5) {
+        "FB".into()
+    } else {
+        kinds[rng.gen_range(0..2)].into()
+    }];
     let mut free: Vec<Vec<usize>> = vec![(0..c.link(&links[0]).unwrap().port_count()).collect()];
     let mut ends = Vec::new();
     let mut jt = Vec::new();
@@ -29,7 +33,10 @@ pub fn random_tree(seed: u64, max_links: usize, joints: &[&str], serial: bool) -
         let j = joints[rng.gen_range(0..joints.len())];
         if j == "Rl" {
             // A limited revolute joint is always attached in a keyed orientation (4.1.3).
-            ends.push([End::keyed(p, pa, rng.gen_range(0..4)), End::keyed(i, pb, rng.gen_range(0..4))]);
+            ends.push([
+                End::keyed(p, pa, rng.gen_range(0..4)),
+                End::keyed(i, pb, rng.gen_range(0..4)),
+            ]);
         } else {
             ends.push([End::new(p, pa), End::new(i, pb)]);
         }

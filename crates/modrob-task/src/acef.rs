@@ -1,0 +1,286 @@
+//! The assembly configuration evaluation function (ACEF) of serial robots (6.4):
+//! the workspace check by NIK with an iteration cap and restarts (6.4.1), the TEC
+//! at every task point, the total performance μ (6.1), the structural preference Φ
+//! (6.3) and `Ψ = Φ·μ` (Def. 6.5).
+
+use crate::error::TaskError;
+use crate::preference::Preference;
+use crate::task::{measures, total_performance, Criterion, JacobianMeasures, TaskPoint, TaskSpec};
+use crate::tolerance;
+use modrob_aim::{Aim, Catalog};
+use modrob_kinematics::{end_link_jacobian_6, solve_ik, Data, IkOptions, Model};
+use nalgebra::DMatrix;
+use rand::{Rng, SeedableRng};
+
+/// The workspace check's NIK settings (6.4.1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorkspaceCheck {
+    /// Iteration cap per start: beyond it a point is out of reach.
+    pub max_iterations: usize,
+    /// The tolerance ε on the position (and orientation) error.
+    pub tolerance: f64,
+    /// Seeded random restarts after the zero posture.
+    pub restarts: usize,
+    /// Seed of the restarts (the same for every configuration, so Ψ is a function
+    /// of the AIM alone and every search sees the same value).
+    pub seed: u64,
+    /// IK branches compared at each point: 1 takes the NIK's first solution (from
+    /// the zero posture, then restarts) as the thesis does; `b > 1` also solves from
+    /// `b − 1` seeded random postures and takes the largest TEC among the solutions
+    /// that converge, so μ_i no longer depends on which branch the NIK lands on.
+    pub branches: usize,
+}
+
+impl Default for WorkspaceCheck {
+    fn default() -> Self {
+        WorkspaceCheck {
+            max_iterations: tolerance::IK_MAX_ITERATIONS,
+            tolerance: tolerance::IK_TOLERANCE,
+            restarts: tolerance::IK_RESTARTS,
+            seed: 0,
+            branches: 1,
+        }
+    }
+}
+
+impl WorkspaceCheck {
+    fn options(&self) -> IkOptions {
+        IkOptions {
+            max_iterations: self.max_iterations,
+            tolerance: self.tolerance,
+            restarts: self.restarts,
+            seed: self.seed,
+            ..IkOptions::default()
+        }
+    }
+
+    /// Refuses a zero iteration cap or a tolerance that is not positive and finite.
+    pub fn validate(&self) -> Result<(), TaskError> {
+        if self.branches == 0 {
+            return Err(TaskError::Parameter {
+                name: "branches",
+                value: "0".into(),
+                expected: "at least 1",
+            });
+        }
+        if self.max_iterations == 0 {
+            return Err(TaskError::Parameter {
+                name: "max_iterations",
+                value: "0".into(),
+                expected: "at least 1",
+            });
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(TaskError::Parameter {
+                name: "tolerance",
+                value: self.tolerance.to_string(),
+                expected: "a positive finite number",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// What the NIK found at one task point.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct PointEvaluation {
+    /// Whether the point is in the workspace (the NIK converged within the cap).
+    pub reached: bool,
+    /// Joint values there (the best found when not reached).
+    pub angles: Vec<f64>,
+    /// The measures of 6.2.2 of the Jacobian there (`None` when not reached).
+    pub measures: Option<JacobianMeasures>,
+    /// The TEC `μ_i` (0 when not reached).
+    pub value: f64,
+}
+
+/// One configuration's ACEF in detail.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Evaluation {
+    /// Φ(A), eq. (6.3).
+    pub phi: u8,
+    /// The points evaluated, in task order; the evaluation stops at the first point
+    /// out of reach (6.4: "there is no need to proceed"), and is empty when Φ = 0.
+    pub points: Vec<PointEvaluation>,
+    /// μ(A), eq. (6.1): 0 when a point is out of reach.
+    pub mu: f64,
+    /// Ψ(A) = Φ(A)·μ(A), eq. (6.5).
+    pub psi: f64,
+}
+
+/// The ACEF of a serial fixed-base robot for a task (Fig. 6.5): the task points,
+/// the TEC, the MAP and the workspace check.
+#[derive(Debug)]
+pub struct Acef<'c> {
+    catalog: &'c Catalog,
+    task: TaskSpec,
+    criterion: Criterion,
+    preference: Preference,
+    check: WorkspaceCheck,
+}
+
+impl<'c> Acef<'c> {
+    /// The ACEF of `task` under `criterion` and `preference` on `catalog`.
+    pub fn new(
+        catalog: &'c Catalog,
+        task: TaskSpec,
+        criterion: Criterion,
+        preference: Preference,
+        check: WorkspaceCheck,
+    ) -> Result<Self, TaskError> {
+        check.validate()?;
+        Ok(Acef {
+            catalog,
+            task,
+            criterion,
+            preference,
+            check,
+        })
+    }
+
+    /// The task.
+    pub fn task(&self) -> &TaskSpec {
+        &self.task
+    }
+    /// The TEC.
+    pub fn criterion(&self) -> Criterion {
+        self.criterion
+    }
+    /// The MAP.
+    pub fn preference(&self) -> &Preference {
+        &self.preference
+    }
+    /// The catalog.
+    pub fn catalog(&self) -> &'c Catalog {
+        self.catalog
+    }
+    /// The workspace check settings.
+    pub fn workspace_check(&self) -> &WorkspaceCheck {
+        &self.check
+    }
+
+    /// Def. 6.5 in detail for the AIM `aim` with its base at row 0: Φ by (6.3); if
+    /// Φ = 1, the workspace check and the TEC at every task point (6.4.1), μ by
+    /// (6.1), and Ψ = Φ·μ.
+    ///
+    /// Errors when the AIM is not a serial chain from the base or does not fit the
+    /// catalog.
+    pub fn evaluate(&self, aim: &Aim) -> Result<Evaluation, TaskError> {
+        let phi = self.preference.structural_preference(self.catalog, aim)?;
+        if phi == 0 {
+            return Ok(Evaluation {
+                phi,
+                points: Vec::new(),
+                mu: 0.0,
+                psi: 0.0,
+            });
+        }
+        let model = Model::new(aim, self.catalog, 0)?;
+        let ends: Vec<usize> = model
+            .end_links()
+            .into_iter()
+            .filter(|&e| e != model.base())
+            .collect();
+        let [end] = ends[..] else {
+            return Err(TaskError::Structure(format!(
+                "the robot has {} end links; a serial chain from the base has one",
+                ends.len()
+            )));
+        };
+        let mut data = Data::new(&model);
+        let options = self.check.options();
+        let mut points = Vec::with_capacity(self.task.points().len());
+        let mut values = Vec::with_capacity(self.task.points().len());
+        for p in self.task.points() {
+            let s = solve_ik(&model, &mut data, end, &p.ik_target(), None, &options)?;
+            if !s.converged {
+                points.push(PointEvaluation {
+                    reached: false,
+                    angles: s.angles,
+                    measures: None,
+                    value: 0.0,
+                });
+                return Ok(Evaluation {
+                    phi,
+                    points,
+                    mu: 0.0,
+                    psi: 0.0,
+                });
+            }
+            let at = |data: &mut Data, q: &[f64]| -> Result<JacobianMeasures, TaskError> {
+                let j6 = end_link_jacobian_6(&model, data, q, end)?;
+                Ok(measures(&DMatrix::from_fn(p.rows(), j6.ncols(), |r, c| {
+                    j6[(r, c)]
+                })))
+            };
+            let mut best = (at(&mut data, &s.angles)?, s.angles);
+            if self.check.branches > 1 {
+                let ranges = model.variable_ranges();
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.check.seed);
+                let once = IkOptions {
+                    restarts: 0,
+                    ..options.clone()
+                };
+                for _ in 1..self.check.branches {
+                    let q0: Vec<f64> = ranges
+                        .iter()
+                        .map(|&(lo, hi)| rng.gen_range(lo..=hi))
+                        .collect();
+                    let t = solve_ik(&model, &mut data, end, &p.ik_target(), Some(&q0), &once)?;
+                    if t.converged {
+                        let m = at(&mut data, &t.angles)?;
+                        if self.criterion.of(&m) > self.criterion.of(&best.0) {
+                            best = (m, t.angles);
+                        }
+                    }
+                }
+            }
+            let value = self.criterion.of(&best.0);
+            values.push(value);
+            points.push(PointEvaluation {
+                reached: true,
+                angles: best.1,
+                measures: Some(best.0),
+                value,
+            });
+        }
+        let mu = total_performance(&values);
+        Ok(Evaluation {
+            phi,
+            points,
+            mu,
+            psi: f64::from(phi) * mu,
+        })
+    }
+
+    /// Ψ(A), eq. (6.5).
+    pub fn psi(&self, aim: &Aim) -> Result<f64, TaskError> {
+        Ok(self.evaluate(aim)?.psi)
+    }
+
+    /// The TEC of every reachable point (for multi-objective searches): `None` when
+    /// Φ = 0 or a point is out of reach.
+    pub fn point_values(
+        &self,
+        aim: &Aim,
+        criterion: Criterion,
+    ) -> Result<Option<Vec<f64>>, TaskError> {
+        let e = self.evaluate(aim)?;
+        if e.psi <= 0.0 && (e.phi == 0 || e.points.iter().any(|p| !p.reached)) {
+            return Ok(None);
+        }
+        Ok(Some(
+            e.points
+                .iter()
+                .map(|p| p.measures.map_or(0.0, |m| criterion.of(&m)))
+                .collect(),
+        ))
+    }
+}
+
+/// Whether the points of `task` are all positions (the thesis' case).
+pub fn positions_only(task: &TaskSpec) -> bool {
+    task.points()
+        .iter()
+        .all(|p| matches!(p, TaskPoint::Position(_)))
+}

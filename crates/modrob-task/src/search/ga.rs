@@ -1,0 +1,208 @@
+//! The thesis' genetic algorithm over assembly strings (6.5.1, 6.5.2, Fig. 6.7):
+//! a random initial population (redrawn while every fitness is 0), then per
+//! generation roulette-wheel reproduction, pairwise single-point crossover with
+//! probability `P_cross`, and bitwise mutation with probability `P_mutate`.
+//! Strings that map to no AIM have fitness 0. The answer is the best string of the
+//! final generation (6.5.2); the best ever evaluated is reported too.
+
+use super::{
+    bit_string, check_probability, pick_best, scored, stats, stream, Evaluator, Member, Search,
+    SearchOutcome,
+};
+use crate::error::TaskError;
+use crate::space::{Configuration, Problem};
+use crate::tolerance;
+use rand::Rng;
+
+/// GA parameters (Examples 6.6–6.8).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct GaParams {
+    /// Strings per generation (6 in the thesis).
+    pub population: usize,
+    /// Probability that a mating pair exchanges pieces (0.6).
+    pub p_cross: f64,
+    /// Probability that a bit flips (0.1 or 0.25).
+    pub p_mutate: f64,
+    /// The destination generation `PopFinal` (10, 20, 3).
+    pub generations: usize,
+    /// The seed of every random choice.
+    pub seed: u64,
+}
+
+impl GaParams {
+    /// Example 6.6: population 6, `P_cross` 0.6, `P_mutate` 0.1, 10 generations.
+    pub fn example_6_6(seed: u64) -> Self {
+        GaParams {
+            population: 6,
+            p_cross: 0.6,
+            p_mutate: 0.1,
+            generations: 10,
+            seed,
+        }
+    }
+    /// Example 6.7: as 6.6 with 20 generations.
+    pub fn example_6_7(seed: u64) -> Self {
+        GaParams {
+            generations: 20,
+            ..GaParams::example_6_6(seed)
+        }
+    }
+    /// Example 6.8: `P_mutate` 0.25, 3 generations.
+    pub fn example_6_8(seed: u64) -> Self {
+        GaParams {
+            p_mutate: 0.25,
+            generations: 3,
+            ..GaParams::example_6_6(seed)
+        }
+    }
+
+    /// Refuses an empty population and probabilities outside [0, 1].
+    pub fn validate(&self) -> Result<(), TaskError> {
+        if self.population == 0 {
+            return Err(TaskError::Parameter {
+                name: "population",
+                value: "0".into(),
+                expected: "at least 1 string",
+            });
+        }
+        check_probability("p_cross", self.p_cross)?;
+        check_probability("p_mutate", self.p_mutate)
+    }
+}
+
+/// The thesis' GA.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ga(pub GaParams);
+
+/// Roulette-wheel selection (6.5.2): `n` indices drawn with probability
+/// proportional to fitness (uniformly when every fitness is 0).
+pub(crate) fn roulette(rng: &mut impl Rng, fitness: &[f64], n: usize) -> Vec<usize> {
+    let total: f64 = fitness.iter().sum();
+    (0..n)
+        .map(|_| {
+            if total <= 0.0 {
+                return rng.gen_range(0..fitness.len());
+            }
+            let mut x = rng.gen::<f64>() * total;
+            for (i, &f) in fitness.iter().enumerate() {
+                if x < f {
+                    return i;
+                }
+                x -= f;
+            }
+            fitness.iter().rposition(|&f| f > 0.0).unwrap_or(0)
+        })
+        .collect()
+}
+
+/// Single-point crossover of a pair with probability `p` and bitwise mutation
+/// with probability `pm` (6.5.2), in place.
+pub(crate) fn mate(rng: &mut impl Rng, a: &mut [bool], b: &mut [bool], p: f64, pm: f64) {
+    let len = a.len();
+    if len > 1 && rng.gen::<f64>() < p {
+        let cut = rng.gen_range(1..len);
+        a[cut..].swap_with_slice(&mut b[cut..]);
+    }
+    mutate(rng, a, pm);
+    mutate(rng, b, pm);
+}
+
+pub(crate) fn mutate(rng: &mut impl Rng, s: &mut [bool], pm: f64) {
+    for bit in s.iter_mut() {
+        if rng.gen::<f64>() < pm {
+            *bit = !*bit;
+        }
+    }
+}
+
+pub(crate) fn random_string(rng: &mut impl Rng, len: usize) -> Vec<bool> {
+    (0..len).map(|_| rng.gen::<bool>()).collect()
+}
+
+impl Search for Ga {
+    fn name(&self) -> &'static str {
+        "ga"
+    }
+
+    fn run(&self, problem: &Problem) -> Result<SearchOutcome, TaskError> {
+        let p = &self.0;
+        p.validate()?;
+        let len = problem.string_length();
+        let mut eval = Evaluator::new(problem);
+        // Initial population PopInitial: one stream per redraw; redrawn while all
+        // fitness values are 0 (6.5.2).
+        let mut pop: Vec<Vec<bool>> = Vec::new();
+        let mut fit: Vec<f64> = Vec::new();
+        for draw in 0..=tolerance::GA_INITIAL_REDRAWS {
+            let mut rng = stream(p.seed, (1u64 << 32) + draw as u64);
+            pop = (0..p.population)
+                .map(|_| random_string(&mut rng, len))
+                .collect();
+            let configs: Vec<Option<Configuration>> =
+                pop.iter().map(|s| problem.decode(s)).collect();
+            fit = eval.batch(&configs)?;
+            if fit.iter().any(|&f| f > 0.0) {
+                break;
+            }
+        }
+        let mut history = vec![stats(0, &fit)];
+        for g in 1..=p.generations {
+            let mut rng = stream(p.seed, g as u64);
+            let pool: Vec<Vec<bool>> = roulette(&mut rng, &fit, p.population)
+                .into_iter()
+                .map(|i| pop[i].clone())
+                .collect();
+            let mut next = Vec::with_capacity(p.population);
+            let mut it = pool.into_iter();
+            while let Some(mut a) = it.next() {
+                match it.next() {
+                    Some(mut b) => {
+                        mate(&mut rng, &mut a, &mut b, p.p_cross, p.p_mutate);
+                        next.push(a);
+                        next.push(b);
+                    }
+                    None => {
+                        mutate(&mut rng, &mut a, p.p_mutate);
+                        next.push(a);
+                    }
+                }
+            }
+            pop = next;
+            let configs: Vec<Option<Configuration>> =
+                pop.iter().map(|s| problem.decode(s)).collect();
+            fit = eval.batch(&configs)?;
+            history.push(stats(g, &fit));
+        }
+        let population: Vec<Member> = pop
+            .iter()
+            .zip(&fit)
+            .map(|(s, &f)| Member {
+                string: bit_string(s),
+                configuration: problem.decode(s),
+                fitness: f,
+            })
+            .collect();
+        let final_best = pick_best(
+            population
+                .iter()
+                .filter_map(|m| m.configuration.as_ref().map(|c| (c, m.fitness))),
+        );
+        let best = match eval.best() {
+            Some((c, v)) => Some(scored(problem, c, v)?),
+            None => None,
+        };
+        let final_best = match final_best {
+            Some((c, v)) => Some(scored(problem, c, v)?),
+            None => None,
+        };
+        Ok(SearchOutcome {
+            search: "ga",
+            best,
+            final_best,
+            evaluations: eval.evaluations,
+            history,
+            population,
+            front: Vec::new(),
+        })
+    }
+}

@@ -1,0 +1,203 @@
+//! Search strategies over the space of a [`Problem`], behind one trait.
+//!
+//! Every strategy evaluates the ACEF in parallel (rayon) and is deterministic for
+//! its seed whatever the thread count: random numbers come from ChaCha streams
+//! seeded per generation (or per chain), drawn on one thread; only fitness
+//! evaluation is parallel, and its results are put back in a fixed order. Ties are
+//! broken towards the least configuration.
+
+use crate::error::TaskError;
+use crate::space::{Configuration, Problem};
+use crate::tolerance;
+use modrob_aim::Aim;
+use rayon::prelude::*;
+use std::collections::HashMap;
+
+mod exhaustive;
+mod ga;
+mod nsga2;
+mod sa;
+
+pub use exhaustive::{exhaustive_all, Exhaustive};
+pub use ga::{Ga, GaParams};
+pub use nsga2::{dominates as nsga2_dominates, Nsga2, Nsga2Params, Objective};
+pub use sa::{Sa, SaParams};
+
+/// A configuration with its AIM and Ψ.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Scored {
+    /// The configuration.
+    pub configuration: Configuration,
+    /// Its AIM in the thesis' text form.
+    pub aim: String,
+    /// Ψ, eq. (6.5).
+    pub fitness: f64,
+}
+
+/// Average and maximum fitness of one generation (Fig. 6.10).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct GenerationStats {
+    /// 0 = the initial population.
+    pub generation: usize,
+    /// Mean Ψ of the population.
+    pub average: f64,
+    /// Largest Ψ of the population.
+    pub maximum: f64,
+}
+
+/// One member of a final population: its configuration (`None` for a string that
+/// maps to no AIM) and Ψ.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Member {
+    /// The assembly string (0/1 characters); empty for searches without strings.
+    pub string: String,
+    /// The configuration it codes.
+    pub configuration: Option<Configuration>,
+    /// Ψ (0 for no AIM).
+    pub fitness: f64,
+}
+
+/// What a search returns.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct SearchOutcome {
+    /// The search's name (`exhaustive`, `ga`, `sa`, `nsga2`).
+    pub search: &'static str,
+    /// The best configuration the search found (the largest Ψ ever evaluated);
+    /// `None` only if nothing was evaluated.
+    pub best: Option<Scored>,
+    /// The thesis' answer for a GA: the best of the final generation (6.5.2).
+    pub final_best: Option<Scored>,
+    /// Distinct ACEF evaluations made.
+    pub evaluations: u64,
+    /// Per generation (or per temperature stage), average and maximum Ψ.
+    pub history: Vec<GenerationStats>,
+    /// The final population (GA, NSGA-II).
+    pub population: Vec<Member>,
+    /// The non-dominated configurations with their objective vectors (NSGA-II).
+    pub front: Vec<(Configuration, Vec<f64>)>,
+}
+
+/// A search strategy over a [`Problem`].
+pub trait Search {
+    /// The name used on the command line.
+    fn name(&self) -> &'static str;
+    /// Runs the search.
+    fn run(&self, problem: &Problem) -> Result<SearchOutcome, TaskError>;
+}
+
+/// Whether two ACEF values are equal within [`tolerance::FITNESS_EQUAL`].
+pub fn same_fitness(a: f64, b: f64) -> bool {
+    (a - b).abs() <= tolerance::FITNESS_EQUAL * a.abs().max(b.abs()).max(1.0)
+}
+
+/// A memo of Ψ: each configuration is evaluated once; batches are evaluated in
+/// parallel and put back in order, so counts and results do not depend on threads.
+pub(crate) struct Evaluator<'a, 'c> {
+    problem: &'a Problem<'c>,
+    cache: HashMap<Configuration, f64>,
+    pub(crate) evaluations: u64,
+}
+
+impl<'a, 'c> Evaluator<'a, 'c> {
+    pub(crate) fn new(problem: &'a Problem<'c>) -> Self {
+        Evaluator {
+            problem,
+            cache: HashMap::new(),
+            evaluations: 0,
+        }
+    }
+
+    /// Ψ of every configuration (`None` → 0), evaluating the new ones in parallel.
+    pub(crate) fn batch(
+        &mut self,
+        configs: &[Option<Configuration>],
+    ) -> Result<Vec<f64>, TaskError> {
+        let mut new: Vec<Configuration> = configs
+            .iter()
+            .flatten()
+            .filter(|c| !self.cache.contains_key(*c))
+            .cloned()
+            .collect();
+        new.sort();
+        new.dedup();
+        let values: Vec<Result<f64, TaskError>> =
+            new.par_iter().map(|c| self.problem.fitness(c)).collect();
+        for (c, v) in new.into_iter().zip(values) {
+            self.cache.insert(c, v?);
+            self.evaluations += 1;
+        }
+        Ok(configs
+            .iter()
+            .map(|c| {
+                c.as_ref()
+                    .and_then(|c| self.cache.get(c).copied())
+                    .unwrap_or(0.0)
+            })
+            .collect())
+    }
+
+    /// The best configuration evaluated so far (largest Ψ, least configuration on ties).
+    pub(crate) fn best(&self) -> Option<(Configuration, f64)> {
+        pick_best(self.cache.iter().map(|(c, &v)| (c, v)))
+    }
+}
+
+/// The least configuration among those whose Ψ equals the largest within
+/// [`tolerance::FITNESS_EQUAL`] (so IK round-off never decides between
+/// configurations of equal Ψ).
+pub(crate) fn pick_best<'x>(
+    items: impl Iterator<Item = (&'x Configuration, f64)> + Clone,
+) -> Option<(Configuration, f64)> {
+    let max = items.clone().map(|x| x.1).fold(f64::NEG_INFINITY, f64::max);
+    items
+        .filter(|x| same_fitness(x.1, max))
+        .min_by(|a, b| a.0.cmp(b.0))
+        .map(|(c, v)| (c.clone(), v))
+}
+
+pub(crate) fn scored(
+    problem: &Problem,
+    c: Configuration,
+    fitness: f64,
+) -> Result<Scored, TaskError> {
+    let aim: Aim = problem.aim(&c)?;
+    Ok(Scored {
+        configuration: c,
+        aim: aim.to_text(),
+        fitness,
+    })
+}
+
+pub(crate) fn stats(generation: usize, fitness: &[f64]) -> GenerationStats {
+    let n = fitness.len().max(1) as f64;
+    GenerationStats {
+        generation,
+        average: fitness.iter().sum::<f64>() / n,
+        maximum: fitness.iter().copied().fold(0.0, f64::max),
+    }
+}
+
+pub(crate) fn check_probability(name: &'static str, p: f64) -> Result<(), TaskError> {
+    if (0.0..=1.0).contains(&p) {
+        Ok(())
+    } else {
+        Err(TaskError::Parameter {
+            name,
+            value: p.to_string(),
+            expected: "a probability in [0, 1]",
+        })
+    }
+}
+
+pub(crate) fn bit_string(s: &[bool]) -> String {
+    s.iter().map(|&b| if b { '1' } else { '0' }).collect()
+}
+
+/// A seeded ChaCha stream: `seed` with stream number `stream` (a generation, a
+/// chain, an individual), independent of every other stream.
+pub(crate) fn stream(seed: u64, stream: u64) -> rand_chacha::ChaCha8Rng {
+    use rand::SeedableRng;
+    let mut r = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    r.set_stream(stream);
+    r
+}

@@ -1,0 +1,361 @@
+//! The task file (TOML): structure specification, task specification, workspace
+//! check and search, everything `modrob optimize --task FILE` reads. The format,
+//! with every key, is `fixtures/tasks/example-6.6.toml`:
+//!
+//! ```toml
+//! [structure]                      # 6.3
+//! base = "FB"                      # fixed base (the ACEF of 6.4 is for fixed-base serial robots)
+//! links = ["L", "L", "L"]          # link modules, base excluded
+//! joints = ["R", "R", "R"]         # joint modules
+//! topology = "serial"              # only serial (6.3.2)
+//! dof = 3                          # optional; checked against the joints
+//! rules = ["different-ends", "no-collinear"]   # the MAP (6.3.3)
+//! prune = true                     # rules also prune the enumeration (else Φ filters)
+//! max_dof = 3                      # DOF escalation (6.3.1) up to this many DOFs
+//!
+//! [task]                           # 6.2
+//! criterion = "manipulability"     # or min-singular-value, conditioning-index
+//! points = [[3.0, 0.5, 0.5], [3.0, 0.5, 1.5]]   # (x, y, z) or (x, y, z, θ, φ, ψ)
+//!
+//! [workspace_check]                # 6.4.1
+//! max_iterations = 100
+//! tolerance = 1e-6
+//! restarts = 8
+//! seed = 0
+//! branches = 1                     # IK branches compared per point (1 = the NIK's first solution)
+//!
+//! [search]
+//! method = "exhaustive"            # exhaustive | ga | sa | nsga2
+//! seed = 1
+//! population = 6                   # ga, nsga2
+//! p_cross = 0.6                    # ga, nsga2
+//! p_mutate = 0.1                   # ga, nsga2
+//! generations = 10                 # ga, nsga2
+//! chains = 4                       # sa
+//! iterations = 60                  # sa
+//! t_start = 0.3                    # sa
+//! t_end = 0.003                    # sa
+//! objectives = ["worst-manipulability", "mean-conditioning-index"]   # nsga2
+//! ```
+//!
+//! Every section and key is optional; a missing one takes Example 6.6's value.
+
+use crate::acef::{Acef, WorkspaceCheck};
+use crate::error::TaskError;
+use crate::preference::Preference;
+use crate::search::{
+    Exhaustive, Ga, GaParams, Nsga2, Nsga2Params, Objective, Sa, SaParams, Search,
+};
+use crate::space::Structure;
+use crate::task::{Criterion, TaskPoint, TaskSpec, TABLE_6_2};
+use modrob_aim::enumerate::Inventory;
+use modrob_aim::Catalog;
+use serde::Deserialize;
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawFile {
+    structure: Option<RawStructure>,
+    task: Option<RawTask>,
+    workspace_check: Option<RawCheck>,
+    search: Option<RawSearch>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawStructure {
+    base: Option<String>,
+    links: Option<Vec<String>>,
+    joints: Option<Vec<String>>,
+    topology: Option<String>,
+    dof: Option<usize>,
+    rules: Option<Vec<String>>,
+    prune: Option<bool>,
+    max_dof: Option<usize>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawTask {
+    criterion: Option<String>,
+    points: Option<Vec<Vec<f64>>>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawCheck {
+    max_iterations: Option<usize>,
+    tolerance: Option<f64>,
+    restarts: Option<usize>,
+    seed: Option<u64>,
+    branches: Option<usize>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawSearch {
+    method: Option<String>,
+    seed: Option<u64>,
+    population: Option<usize>,
+    p_cross: Option<f64>,
+    p_mutate: Option<f64>,
+    generations: Option<usize>,
+    chains: Option<usize>,
+    iterations: Option<usize>,
+    t_start: Option<f64>,
+    t_end: Option<f64>,
+    objectives: Option<Vec<String>>,
+}
+
+/// The search named in a task file, with all its parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SearchSpec {
+    /// Exhaustive search.
+    Exhaustive,
+    /// The thesis' GA.
+    Ga(GaParams),
+    /// Simulated annealing.
+    Sa(SaParams),
+    /// NSGA-II.
+    Nsga2(Nsga2Params),
+}
+
+impl SearchSpec {
+    /// The strategy.
+    pub fn strategy(&self) -> Box<dyn Search + Send + Sync> {
+        match self {
+            SearchSpec::Exhaustive => Box::new(Exhaustive),
+            SearchSpec::Ga(p) => Box::new(Ga(p.clone())),
+            SearchSpec::Sa(p) => Box::new(Sa(p.clone())),
+            SearchSpec::Nsga2(p) => Box::new(Nsga2(p.clone())),
+        }
+    }
+
+    /// The name (`exhaustive`, `ga`, `sa`, `nsga2`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            SearchSpec::Exhaustive => "exhaustive",
+            SearchSpec::Ga(_) => "ga",
+            SearchSpec::Sa(_) => "sa",
+            SearchSpec::Nsga2(_) => "nsga2",
+        }
+    }
+}
+
+/// A parsed task file: everything one optimisation needs except the catalog.
+#[derive(Clone, Debug)]
+pub struct TaskFile {
+    /// The structure specification (6.3).
+    pub structure: Structure,
+    /// The MAP's rule names (6.3.3).
+    pub rules: Vec<String>,
+    /// DOF escalation limit (6.3.1); the structure's own DOF means no escalation.
+    pub max_dof: Option<usize>,
+    /// The task (6.2.1).
+    pub task: TaskSpec,
+    /// The TEC (6.2.2).
+    pub criterion: Criterion,
+    /// The workspace check (6.4.1).
+    pub check: WorkspaceCheck,
+    /// The search.
+    pub search: SearchSpec,
+    raw_search: RawSearchCopy,
+}
+
+#[derive(Clone, Debug, Default)]
+struct RawSearchCopy {
+    seed: Option<u64>,
+    population: Option<usize>,
+    p_cross: Option<f64>,
+    p_mutate: Option<f64>,
+    generations: Option<usize>,
+    chains: Option<usize>,
+    iterations: Option<usize>,
+    t_start: Option<f64>,
+    t_end: Option<f64>,
+    objectives: Option<Vec<Objective>>,
+}
+
+impl TaskFile {
+    /// Example 6.6: Table 6.2's points, a 3-DOF fixed-base serial R robot of prisms,
+    /// `different-ends` + `no-collinear`, manipulability, exhaustive search.
+    pub fn example_6_6() -> Self {
+        TaskFile::parse("", "<built-in Example 6.6>")
+            .unwrap_or_else(|_| unreachable!("the empty file is Example 6.6"))
+    }
+
+    /// Reads a task file's text; `file` names it in errors. Unknown keys, wrong
+    /// types, NaN coordinates, bad names and out-of-range parameters are errors.
+    pub fn parse(src: &str, file: &str) -> Result<Self, TaskError> {
+        let err = |message: String| TaskError::File {
+            file: file.to_string(),
+            message,
+        };
+        let raw: RawFile = toml::from_str(src).map_err(|e| err(e.to_string()))?;
+        let st = raw.structure.unwrap_or_default();
+        if let Some(t) = &st.topology {
+            if t != "serial" {
+                return Err(err(format!(
+                    "topology `{t}`: the ACEF of 6.4 is defined for serial robots; use \"serial\""
+                )));
+            }
+        }
+        let links = st.links.unwrap_or_else(|| vec!["L".into(); 3]);
+        let joints = st.joints.unwrap_or_else(|| vec!["R".into(); 3]);
+        let structure = Structure {
+            inventory: Inventory {
+                links,
+                joints,
+                base: Some(st.base.unwrap_or_else(|| "FB".into())),
+            },
+            dof: st.dof,
+            prune: st.prune.unwrap_or(true),
+        };
+        let rules = st
+            .rules
+            .unwrap_or_else(|| vec!["different-ends".into(), "no-collinear".into()]);
+        Preference::builtin(&rules)?;
+        let tk = raw.task.unwrap_or_default();
+        let criterion = Criterion::parse(tk.criterion.as_deref().unwrap_or("manipulability"))?;
+        let task = match tk.points {
+            None => TaskSpec::positions(&TABLE_6_2)?,
+            Some(pts) => TaskSpec::new(
+                pts.iter()
+                    .enumerate()
+                    .map(|(i, p)| TaskPoint::from_coordinates(i, p))
+                    .collect::<Result<Vec<_>, _>>()?,
+            )?,
+        };
+        let ck = raw.workspace_check.unwrap_or_default();
+        let d = WorkspaceCheck::default();
+        let check = WorkspaceCheck {
+            max_iterations: ck.max_iterations.unwrap_or(d.max_iterations),
+            tolerance: ck.tolerance.unwrap_or(d.tolerance),
+            restarts: ck.restarts.unwrap_or(d.restarts),
+            seed: ck.seed.unwrap_or(d.seed),
+            branches: ck.branches.unwrap_or(d.branches),
+        };
+        check.validate()?;
+        let rs = raw.search.unwrap_or_default();
+        let objectives = match &rs.objectives {
+            None => None,
+            Some(list) => Some(
+                list.iter()
+                    .map(|s| Objective::parse(s))
+                    .collect::<Result<Vec<_>, _>>()?,
+            ),
+        };
+        let copy = RawSearchCopy {
+            seed: rs.seed,
+            population: rs.population,
+            p_cross: rs.p_cross,
+            p_mutate: rs.p_mutate,
+            generations: rs.generations,
+            chains: rs.chains,
+            iterations: rs.iterations,
+            t_start: rs.t_start,
+            t_end: rs.t_end,
+            objectives,
+        };
+        let method = rs.method.unwrap_or_else(|| "exhaustive".into());
+        let search = build_search(&method, &copy, None)?;
+        Ok(TaskFile {
+            structure,
+            rules,
+            max_dof: st.max_dof,
+            task,
+            criterion,
+            check,
+            search,
+            raw_search: copy,
+        })
+    }
+
+    /// Reads a task file from disk.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, TaskError> {
+        let name = path.display().to_string();
+        let src = std::fs::read_to_string(path).map_err(|e| TaskError::File {
+            file: name.clone(),
+            message: e.to_string(),
+        })?;
+        TaskFile::parse(&src, &name)
+    }
+
+    /// The search `method` (overriding the file's) with the file's parameters,
+    /// and `seed` overriding the file's seed.
+    pub fn with_search(
+        &mut self,
+        method: Option<&str>,
+        seed: Option<u64>,
+    ) -> Result<(), TaskError> {
+        let m = method.unwrap_or(self.search.name()).to_string();
+        self.search = build_search(&m, &self.raw_search, seed)?;
+        Ok(())
+    }
+
+    /// The MAP.
+    pub fn preference(&self) -> Result<Preference, TaskError> {
+        Preference::builtin(&self.rules)
+    }
+
+    /// The ACEF on `catalog`.
+    pub fn acef<'c>(&self, catalog: &'c Catalog) -> Result<Acef<'c>, TaskError> {
+        Acef::new(
+            catalog,
+            self.task.clone(),
+            self.criterion,
+            self.preference()?,
+            self.check.clone(),
+        )
+    }
+}
+
+fn build_search(
+    method: &str,
+    r: &RawSearchCopy,
+    seed: Option<u64>,
+) -> Result<SearchSpec, TaskError> {
+    let seed = seed.or(r.seed).unwrap_or(1);
+    let spec = match method {
+        "exhaustive" => SearchSpec::Exhaustive,
+        "ga" => {
+            let d = GaParams::example_6_6(seed);
+            SearchSpec::Ga(GaParams {
+                population: r.population.unwrap_or(d.population),
+                p_cross: r.p_cross.unwrap_or(d.p_cross),
+                p_mutate: r.p_mutate.unwrap_or(d.p_mutate),
+                generations: r.generations.unwrap_or(d.generations),
+                seed,
+            })
+        }
+        "sa" => {
+            let d = SaParams::default();
+            SearchSpec::Sa(SaParams {
+                chains: r.chains.unwrap_or(d.chains),
+                iterations: r.iterations.unwrap_or(d.iterations),
+                t_start: r.t_start.unwrap_or(d.t_start),
+                t_end: r.t_end.unwrap_or(d.t_end),
+                seed,
+            })
+        }
+        "nsga2" => {
+            let d = Nsga2Params::default();
+            SearchSpec::Nsga2(Nsga2Params {
+                population: r.population.unwrap_or(d.population),
+                generations: r.generations.unwrap_or(d.generations),
+                p_cross: r.p_cross.unwrap_or(d.p_cross),
+                p_mutate: r.p_mutate.unwrap_or(d.p_mutate),
+                objectives: r.objectives.clone().unwrap_or(d.objectives),
+                seed,
+            })
+        }
+        other => return Err(TaskError::UnknownSearch(other.to_string())),
+    };
+    match &spec {
+        SearchSpec::Exhaustive => {}
+        SearchSpec::Ga(p) => p.validate()?,
+        SearchSpec::Sa(p) => p.validate()?,
+        SearchSpec::Nsga2(p) => p.validate()?,
+    }
+    Ok(spec)
+}

@@ -1,0 +1,25 @@
+//! Every numerical tolerance and default of modrob-task, in one place.
+
+/// Workspace check (6.4.1): the NIK's iteration cap per start. A task point the
+/// NIK does not reach within this many iterations (from any start) is out of reach.
+pub const IK_MAX_ITERATIONS: usize = 100;
+
+/// Workspace check (6.4.1): the preset tolerance ε on `|x_d − x_k|` (in catalog
+/// length units) within which a task point counts as reached.
+pub const IK_TOLERANCE: f64 = 1e-6;
+
+/// Workspace check (6.4.1): seeded random restarts after the zero posture.
+pub const IK_RESTARTS: usize = 8;
+
+/// Singular values at or below this (relative to the largest) make a Jacobian
+/// singular: the condition number is then infinite and the conditioning index 0.
+pub const SINGULAR: f64 = 1e-12;
+
+/// Two ACEF values closer than this (relative to the larger, at least 1) are equal
+/// when searches are compared with the exhaustive optimum and when a GA run
+/// "reaches" it.
+pub const FITNESS_EQUAL: f64 = 1e-6;
+
+/// The thesis' GA (6.5.2): how many times the initial population is redrawn when
+/// every string has fitness 0, before the run proceeds with it anyway.
+pub const GA_INITIAL_REDRAWS: usize = 1000;

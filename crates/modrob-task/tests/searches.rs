@@ -1,0 +1,360 @@
+//! The searches against the exhaustive ground truth (Example 6.6), determinism
+//! across thread counts, the assembly-string coding, DOF escalation and bad input.
+
+use modrob_aim::enumerate::Inventory;
+use modrob_aim::{Aim, Catalog};
+use modrob_task::acef::{Acef, WorkspaceCheck};
+use modrob_task::escalate::escalate;
+use modrob_task::preference::Preference;
+use modrob_task::search::{
+    exhaustive_all, same_fitness, Exhaustive, Ga, GaParams, Nsga2, Nsga2Params, Sa, SaParams,
+    Search,
+};
+use modrob_task::space::{Configuration, Problem, Structure};
+use modrob_task::spec::TaskFile;
+use modrob_task::task::{Criterion, TaskPoint, TaskSpec};
+use modrob_task::TaskError;
+use std::collections::HashMap;
+
+fn acef(c: &Catalog, task: TaskSpec) -> Acef<'_> {
+    Acef::new(
+        c,
+        task,
+        Criterion::Manipulability,
+        Preference::example_6_4(),
+        WorkspaceCheck::default(),
+    )
+    .unwrap()
+}
+
+fn example_6_6(c: &Catalog, prune: bool) -> Problem<'_> {
+    let mut s = Structure::example_6_6();
+    s.prune = prune;
+    Problem::new(acef(c, TaskSpec::table_6_2()), &s).unwrap()
+}
+
+#[test]
+fn every_search_returns_a_configuration_the_exhaustive_search_agrees_with() {
+    let c = Catalog::thesis();
+    let p = example_6_6(&c, true);
+    let truth: HashMap<Configuration, f64> = exhaustive_all(&p).unwrap().into_iter().collect();
+    let optimum = truth.values().copied().fold(0.0, f64::max);
+    assert!(optimum > 0.0, "some configuration reaches Table 6.2");
+    let ex = Exhaustive.run(&p).unwrap();
+    assert_eq!(ex.evaluations, truth.len() as u64);
+    assert!(same_fitness(ex.best.as_ref().unwrap().fitness, optimum));
+    let searches: Vec<Box<dyn Search>> = vec![
+        Box::new(Ga(GaParams {
+            generations: 30,
+            ..GaParams::example_6_6(3)
+        })),
+        Box::new(Sa(SaParams {
+            seed: 3,
+            ..SaParams::default()
+        })),
+        Box::new(Nsga2(Nsga2Params {
+            seed: 3,
+            ..Nsga2Params::default()
+        })),
+    ];
+    for s in &searches {
+        let out = s.run(&p).unwrap();
+        let best = out.best.expect("a best configuration");
+        let exact = truth[&best.configuration];
+        assert!(
+            same_fitness(best.fitness, exact),
+            "{}: Ψ {} vs exhaustive {exact}",
+            s.name(),
+            best.fitness
+        );
+        assert!(best.fitness <= optimum * (1.0 + 1e-9));
+        assert_eq!(best.aim, p.aim(&best.configuration).unwrap().to_text());
+        assert!(out.evaluations > 0 && out.evaluations <= truth.len() as u64);
+    }
+    // SA with these settings reaches the optimum of this small space.
+    let sa = Sa(SaParams {
+        seed: 3,
+        ..SaParams::default()
+    })
+    .run(&p)
+    .unwrap();
+    assert!(same_fitness(sa.best.unwrap().fitness, optimum));
+}
+
+#[test]
+fn nsga2_front_is_non_dominated_and_exact() {
+    let c = Catalog::thesis();
+    let p = example_6_6(&c, true);
+    let out = Nsga2(Nsga2Params {
+        seed: 5,
+        ..Nsga2Params::default()
+    })
+    .run(&p)
+    .unwrap();
+    assert!(!out.front.is_empty());
+    for (a, va) in &out.front {
+        for (b, vb) in &out.front {
+            assert!(a == b || !modrob_task::search::nsga2_dominates(va, vb));
+        }
+        // the first objective is the worst manipulability: Ψ itself
+        assert!(same_fitness(va[0], p.fitness(a).unwrap()));
+    }
+}
+
+#[test]
+fn ga_is_identical_at_one_and_two_threads() {
+    let c = Catalog::thesis();
+    let p = example_6_6(&c, false);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| Ga(GaParams::example_6_6(11)).run(&p).unwrap())
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one, two);
+    assert_eq!(one.history.len(), 11);
+    let sa = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            Sa(SaParams {
+                seed: 2,
+                ..SaParams::default()
+            })
+            .run(&p)
+            .unwrap()
+        })
+    };
+    assert_eq!(sa(1), sa(2));
+    // another seed gives another run
+    let other = Ga(GaParams::example_6_6(12)).run(&p).unwrap();
+    assert_ne!(one.population, other.population);
+}
+
+#[test]
+fn assembly_strings_code_every_configuration_and_some_strings_no_aim() {
+    let c = Catalog::thesis();
+    for prune in [true, false] {
+        let p = example_6_6(&c, prune);
+        let configs = p.configurations();
+        for cfg in &configs {
+            let s = p.encode(cfg).unwrap();
+            assert_eq!(s.len(), p.string_length());
+            assert_eq!(p.decode(&s).as_ref(), Some(cfg));
+        }
+        let len = p.string_length();
+        let decodable = (0u32..1 << len)
+            .filter(|x| {
+                p.decode(
+                    &(0..len)
+                        .map(|b| (x >> (len - 1 - b)) & 1 == 1)
+                        .collect::<Vec<_>>(),
+                )
+                .is_some()
+            })
+            .count();
+        assert_eq!(decodable, configs.len());
+        assert!(decodable < 1 << len, "6.5.1: some strings map to no AIM");
+    }
+    // Without pruning, 12 labelled patterns per intermediate prism (erratum 9):
+    // 4 + 4 + 1 bits, as the thesis' 2·l₃ + l₄.
+    assert_eq!(example_6_6(&c, false).string_length(), 9);
+}
+
+#[test]
+fn pruned_and_filtered_spaces_agree_on_the_optimum() {
+    let c = Catalog::thesis();
+    let best = |prune| {
+        Exhaustive
+            .run(&example_6_6(&c, prune))
+            .unwrap()
+            .best
+            .unwrap()
+    };
+    let (a, b) = (best(true), best(false));
+    assert!(same_fitness(a.fitness, b.fitness));
+    assert_eq!(a.aim, b.aim);
+}
+
+#[test]
+fn example_6_4_structural_preference() {
+    let c = Catalog::thesis();
+    let map = Preference::example_6_4();
+    let a1 = Aim::parse("1 0 0 FB\n1 2 0 L\n0 5 2 L\n0 0 2 L\nR R R 0").unwrap();
+    let a2 = Aim::parse("1 0 0 FB\n1 2 0 L\n0 1 9 L\n0 0 2 L\nR R R 0").unwrap();
+    assert_eq!(map.structural_preference(&c, &a1).unwrap(), 1);
+    assert_eq!(map.structural_preference(&c, &a2).unwrap(), 0);
+    let e = acef(&c, TaskSpec::table_6_2()).evaluate(&a2).unwrap();
+    assert_eq!((e.phi, e.psi), (0, 0.0));
+    assert!(e.points.is_empty(), "Φ = 0: no IK is run");
+}
+
+#[test]
+fn unreachable_points_give_zero_and_escalation_adds_a_dof() {
+    let c = Catalog::thesis();
+    let far = TaskSpec::positions(&[[100.0, 0.0, 0.0]]).unwrap();
+    let p = Problem::new(acef(&c, far.clone()), &Structure::example_6_6()).unwrap();
+    let out = Exhaustive.run(&p).unwrap();
+    assert_eq!(out.best.unwrap().fitness, 0.0);
+    let e = escalate(
+        || Ok(acef(&c, far.clone())),
+        &Structure::serial_r(2),
+        3,
+        &Exhaustive,
+    )
+    .unwrap();
+    assert!(!e.solved);
+    assert_eq!(
+        e.steps.iter().map(|s| s.dof).collect::<Vec<_>>(),
+        vec![2, 3]
+    );
+    // Table 6.2 is out of reach of 2 DOF and within reach of 3.
+    let e = escalate(
+        || Ok(acef(&c, TaskSpec::table_6_2())),
+        &Structure::serial_r(2),
+        4,
+        &Exhaustive,
+    )
+    .unwrap();
+    assert!(e.solved);
+    assert_eq!(
+        e.steps.iter().map(|s| s.dof).collect::<Vec<_>>(),
+        vec![2, 3]
+    );
+    assert_eq!(e.steps[0].best.as_ref().unwrap().fitness, 0.0);
+}
+
+#[test]
+fn bad_input_is_an_error_naming_it() {
+    let c = Catalog::thesis();
+    assert_eq!(TaskSpec::new(vec![]), Err(TaskError::NoPoints));
+    assert!(matches!(
+        TaskSpec::positions(&[[1.0, f64::NAN, 0.0]]),
+        Err(TaskError::NotFinite {
+            point: 1,
+            coordinate: 2,
+            ..
+        })
+    ));
+    assert!(matches!(
+        TaskPoint::from_coordinates(4, &[1.0, 2.0]),
+        Err(TaskError::PointArity { point: 5, found: 2 })
+    ));
+    let mut s = Structure::example_6_6();
+    s.dof = Some(4);
+    assert!(matches!(
+        Problem::new(acef(&c, TaskSpec::table_6_2()), &s),
+        Err(TaskError::Dof {
+            dof: 4,
+            inventory: 3,
+            ..
+        })
+    ));
+    let s = Structure {
+        inventory: Inventory {
+            links: vec!["L".into(), "Q".into()],
+            joints: vec!["R".into(); 2],
+            base: Some("FB".into()),
+        },
+        dof: None,
+        prune: true,
+    };
+    let e = Problem::new(acef(&c, TaskSpec::table_6_2()), &s)
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains('Q'), "{e}");
+    let s = Structure {
+        inventory: Inventory {
+            links: vec!["L".into(); 2],
+            joints: vec!["X".into(); 2],
+            base: Some("FB".into()),
+        },
+        dof: None,
+        prune: true,
+    };
+    assert!(Problem::new(acef(&c, TaskSpec::table_6_2()), &s)
+        .err()
+        .unwrap()
+        .to_string()
+        .contains('X'));
+    assert!(
+        matches!(Preference::builtin(&["sideways"]), Err(TaskError::UnknownRule(r)) if r == "sideways")
+    );
+    let p = example_6_6(&c, true);
+    for bad in [
+        GaParams {
+            p_cross: 1.5,
+            ..GaParams::example_6_6(0)
+        },
+        GaParams {
+            p_mutate: -0.1,
+            ..GaParams::example_6_6(0)
+        },
+        GaParams {
+            p_mutate: f64::NAN,
+            ..GaParams::example_6_6(0)
+        },
+        GaParams {
+            population: 0,
+            ..GaParams::example_6_6(0)
+        },
+    ] {
+        assert!(matches!(Ga(bad).run(&p), Err(TaskError::Parameter { .. })));
+    }
+    assert!(Sa(SaParams {
+        chains: 0,
+        ..SaParams::default()
+    })
+    .run(&p)
+    .is_err());
+    assert!(Nsga2(Nsga2Params {
+        objectives: vec![],
+        ..Nsga2Params::default()
+    })
+    .run(&p)
+    .is_err());
+    assert!(Criterion::parse("condition-number")
+        .unwrap_err()
+        .to_string()
+        .contains("conditioning-index"));
+    assert!(WorkspaceCheck {
+        max_iterations: 0,
+        ..WorkspaceCheck::default()
+    }
+    .validate()
+    .is_err());
+}
+
+#[test]
+fn task_files() {
+    let fixture = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/tasks/example-6.6.toml"
+    );
+    let f = TaskFile::from_file(std::path::Path::new(fixture)).unwrap();
+    let d = TaskFile::example_6_6();
+    assert_eq!(f.task, d.task);
+    assert_eq!(f.task, TaskSpec::table_6_2());
+    assert_eq!(f.rules, d.rules);
+    assert_eq!(f.search, d.search);
+    assert_eq!(f.check, d.check);
+    assert_eq!(f.structure.inventory.joints, d.structure.inventory.joints);
+    let err = |src: &str| TaskFile::parse(src, "t.toml").unwrap_err().to_string();
+    assert!(err("[task]\npoints = []").contains("no points"));
+    assert!(err("[task]\npoints = [[1.0, nan, 2.0]]").contains("point 1: coordinate 2"));
+    assert!(err("[structure]\nlinkz = [\"L\"]").contains("linkz"));
+    assert!(err("[search]\nmethod = \"tabu\"").contains("tabu"));
+    assert!(err("[search]\nmethod = \"ga\"\np_cross = 2.0").contains("p_cross"));
+    assert!(err("[search]\nmethod = \"ga\"\npopulation = 0").contains("population"));
+    assert!(err("[structure]\nrules = [\"nope\"]").contains("nope"));
+    assert!(err("[structure]\ntopology = \"star\"").contains("serial"));
+    assert!(err("[task\n").contains("t.toml"));
+    let mut f = TaskFile::example_6_6();
+    f.with_search(Some("ga"), Some(7)).unwrap();
+    assert_eq!(f.search.name(), "ga");
+    assert!(f.with_search(Some("annealing"), None).is_err());
+}

@@ -1,0 +1,225 @@
+//! `modrob fk`, `modrob jacobian`, `modrob ik`, `modrob urdf`: the kinematics of an
+//! AIM file (thesis Chapter 5) through modrob-kinematics. Links are numbered from 1
+//! as in the thesis; the base link's frame is the world frame.
+
+use crate::common::{emit, print_json, CommonArgs};
+use modrob_aim::{Aim, Catalog};
+use modrob_kinematics::{
+    end_link_jacobian, forward_kinematics, se3::homogeneous_rows, solve_ik, spatial_jacobian,
+    to_urdf, Data, IkOptions, IkTarget, Model,
+};
+use std::path::PathBuf;
+
+/// The robot: an AIM file, its base link and the catalog.
+#[derive(clap::Args, Debug)]
+pub struct RobotArgs {
+    /// AIM in the thesis' text form (rows of ports and a link type, a last row of joint types).
+    #[arg(long, value_name = "FILE")]
+    pub aim: PathBuf,
+    /// Base link, 1-based (default 1).
+    #[arg(long, default_value_t = 1)]
+    pub base: usize,
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// `modrob fk` / `modrob jacobian`.
+#[derive(clap::Args, Debug)]
+pub struct AnglesArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Joint values in AIM column order, comma separated (a C joint takes two).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub angles: Vec<f64>,
+    /// End link for the Jacobian, 1-based (default: the last link).
+    #[arg(long)]
+    pub end: Option<usize>,
+}
+
+/// `modrob ik`.
+#[derive(clap::Args, Debug)]
+pub struct IkArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Target x,y,z of the end link's origin, in the base frame.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub target: Vec<f64>,
+    /// End link, 1-based (default: the last link).
+    #[arg(long)]
+    pub end: Option<usize>,
+    /// Seed of the random restarts.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}
+
+/// `modrob urdf`.
+#[derive(clap::Args, Debug)]
+pub struct UrdfArgs {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Output file (stdout when omitted).
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+fn load(r: &RobotArgs) -> Result<(Catalog, Model), String> {
+    let catalog = r.common.load_catalog()?;
+    let text = std::fs::read_to_string(&r.aim).map_err(|e| format!("{}: {e}", r.aim.display()))?;
+    let aim = Aim::parse(&text).map_err(|e| format!("{}: {e}", r.aim.display()))?;
+    let base = r.base.checked_sub(1).ok_or("--base counts links from 1")?;
+    let model = Model::new(&aim, &catalog, base).map_err(|e| e.to_string())?;
+    Ok((catalog, model))
+}
+
+fn end_link(model: &Model, end: Option<usize>) -> Result<usize, String> {
+    match end {
+        Some(0) => Err("--end counts links from 1".into()),
+        Some(e) => Ok(e - 1),
+        None => model
+            .end_links()
+            .last()
+            .copied()
+            .ok_or_else(|| "the robot has no link besides the base".into()),
+    }
+}
+
+fn rows(m: &[[f64; 4]; 4]) -> String {
+    m.iter()
+        .map(|r| {
+            r.iter()
+                .map(|x| format!("{x:>9.4}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// `modrob fk --aim FILE --angles a,b,c`: every link's pose in the base frame.
+pub fn run_fk(args: &AnglesArgs) -> Result<(), String> {
+    let (_, model) = load(&args.robot)?;
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, &args.angles).map_err(|e| e.to_string())?;
+    if args.robot.common.json {
+        let links: Vec<serde_json::Value> = data
+            .poses
+            .iter()
+            .enumerate()
+            .map(|(i, p)| serde_json::json!({"link": i + 1, "transform": homogeneous_rows(p)}))
+            .collect();
+        print_json(&serde_json::json!({ "links": links }))
+    } else {
+        for (i, p) in data.poses.iter().enumerate() {
+            emit(&format!(
+                "link v{} ({}):\n{}",
+                i + 1,
+                model.link_types()[i],
+                rows(&homogeneous_rows(p))
+            ))?;
+        }
+        Ok(())
+    }
+}
+
+/// `modrob jacobian --aim FILE --angles …`: the spatial (5.26) and end-link (5.71)
+/// Jacobians of the end link.
+pub fn run_jacobian(args: &AnglesArgs) -> Result<(), String> {
+    let (_, model) = load(&args.robot)?;
+    let end = end_link(&model, args.end)?;
+    let mut data = Data::new(&model);
+    let js = spatial_jacobian(&model, &mut data, &args.angles, end)
+        .map_err(|e| e.to_string())?
+        .clone();
+    let je = end_link_jacobian(&model, &mut data, &args.angles, end)
+        .map_err(|e| e.to_string())?
+        .into_owned();
+    let to_rows = |m: &dyn Fn(usize, usize) -> f64, r: usize| -> Vec<Vec<f64>> {
+        (0..r)
+            .map(|i| (0..model.dof()).map(|j| m(i, j) + 0.0).collect())
+            .collect()
+    };
+    let s = to_rows(&|i, j| js[(i, j)], 6);
+    let e = to_rows(&|i, j| je[(i, j)], 3);
+    if args.robot.common.json {
+        print_json(&serde_json::json!({"end_link": e, "spatial": s, "link": end + 1}))
+    } else {
+        let fmt = |m: &Vec<Vec<f64>>| {
+            m.iter()
+                .map(|r| {
+                    r.iter()
+                        .map(|x| format!("{x:>9.4}"))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                })
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        emit(&format!(
+            "spatial Jacobian (5.26) of link v{}:\n{}\nend-link Jacobian (5.71):\n{}",
+            end + 1,
+            fmt(&s),
+            fmt(&e)
+        ))
+    }
+}
+
+/// `modrob ik --aim FILE --target x,y,z`: the NIK of 5.3 for the end link's origin.
+pub fn run_ik(args: &IkArgs) -> Result<(), String> {
+    let (_, model) = load(&args.robot)?;
+    if args.target.len() != 3 {
+        return Err(format!(
+            "--target needs x,y,z: {} values given",
+            args.target.len()
+        ));
+    }
+    let end = end_link(&model, args.end)?;
+    let mut data = Data::new(&model);
+    let target = IkTarget::Position(nalgebra::Vector3::new(
+        args.target[0],
+        args.target[1],
+        args.target[2],
+    ));
+    let opts = IkOptions {
+        seed: args.seed,
+        ..IkOptions::default()
+    };
+    let s = solve_ik(&model, &mut data, end, &target, None, &opts).map_err(|e| e.to_string())?;
+    if args.robot.common.json {
+        print_json(
+            &serde_json::json!({"angles": s.angles, "converged": s.converged, "residual": s.residual, "iterations": s.iterations}),
+        )
+    } else {
+        emit(&format!(
+            "{} after {} iterations ({} starts): residual {:.3e}\nangles: {}",
+            if s.converged {
+                "converged"
+            } else {
+                "did not converge"
+            },
+            s.iterations,
+            s.starts,
+            s.residual,
+            s.angles
+                .iter()
+                .map(|x| format!("{x:.6}"))
+                .collect::<Vec<_>>()
+                .join(",")
+        ))
+    }
+}
+
+/// `modrob urdf --aim FILE [-o robot.urdf]`.
+pub fn run_urdf(args: &UrdfArgs) -> Result<(), String> {
+    let (catalog, model) = load(&args.robot)?;
+    let name = args
+        .robot
+        .aim
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("robot");
+    let text = to_urdf(&model, &catalog, name);
+    match &args.output {
+        Some(p) => std::fs::write(p, text).map_err(|e| format!("{}: {e}", p.display())),
+        None => emit(text.trim_end()),
+    }
+}

@@ -1,0 +1,114 @@
+//! `modrob optimize` end to end: the main job (Example 6.6), flags, task files and bad input.
+
+use std::process::Command;
+
+fn modrob(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_modrob"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn fixture(name: &str) -> String {
+    format!("{}/../../fixtures/tasks/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn the_main_job_solves_example_6_6() {
+    let (ok, out, err) = modrob(&["optimize"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("best Ψ = "), "{out}");
+    assert!(out.contains("1 0 0 FB"), "{out}");
+    assert!(out.contains("72 ACEF evaluations"), "{out}");
+    let (ok, out, err) = modrob(&["optimize", "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(v["search"], "exhaustive");
+    assert_eq!(v["evaluations"], 72);
+    let best = v["best"]["fitness"].as_f64().expect("fitness");
+    assert!(best > 0.0);
+    let aim = v["best"]["aim"].as_str().expect("aim");
+    assert!(aim.starts_with("1 0 0 FB"));
+    // the task file with the same content gives the same answer
+    let (ok, out2, err) = modrob(&["optimize", "--json", "--task", &fixture("example-6.6.toml")]);
+    assert!(ok, "{err}");
+    let v2: serde_json::Value = serde_json::from_str(&out2).expect("JSON");
+    assert_eq!(v2["best"], v["best"]);
+}
+
+#[test]
+fn every_search_and_the_plot() {
+    let dir = std::env::temp_dir().join(format!("modrob-optimize-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let svg = dir.join("fig6_10.svg");
+    let svg_arg = svg.to_string_lossy().to_string();
+    let (ok, out, err) = modrob(&[
+        "optimize", "--search", "ga", "--seed", "4", "--json", "--plot", &svg_arg,
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(v["search"], "ga");
+    assert_eq!(v["history"].as_array().map(Vec::len), Some(11));
+    let picture = std::fs::read_to_string(&svg).expect("SVG written");
+    assert!(
+        picture.starts_with("<svg") && picture.contains("polyline") && picture.contains("maximum")
+    );
+    let (_, again, _) = modrob(&["optimize", "--search", "ga", "--seed", "4", "--json"]);
+    let w: serde_json::Value = serde_json::from_str(&again).expect("JSON");
+    assert_eq!(w["best"], v["best"], "same seed, same answer");
+    for s in ["sa", "nsga2", "exhaustive"] {
+        let (ok, out, err) = modrob(&["optimize", "--search", s]);
+        assert!(ok, "{s}: {err}");
+        assert!(out.contains(&format!("search: {s}")), "{out}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_input_is_reported() {
+    let dir = std::env::temp_dir().join(format!("modrob-optimize-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let cases = [
+        ("[task]\npoints = []\n", "no points"),
+        ("[task]\npoints = [[1.0, nan, 0.0]]\n", "coordinate 2"),
+        ("[structure]\ndof = 5\n", "dof = 5"),
+        ("[structure]\nlinks = [\"L\", \"Q\", \"L\"]\n", "Q"),
+        ("[search]\nmethod = \"ga\"\np_mutate = 1.5\n", "p_mutate"),
+        ("[search]\nmethod = \"ga\"\npopulation = 0\n", "population"),
+        (
+            "[task]\ncriterion = \"condition-number\"\n",
+            "conditioning-index",
+        ),
+    ];
+    for (i, (src, needle)) in cases.iter().enumerate() {
+        let f = dir.join(format!("bad{i}.toml"));
+        std::fs::write(&f, src).expect("write");
+        let (ok, _, err) = modrob(&["optimize", "--task", &f.to_string_lossy()]);
+        assert!(!ok, "{src} should fail");
+        assert!(err.contains(needle), "{src}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let (ok, _, err) = modrob(&["optimize", "--search", "tabu"]);
+    assert!(!ok && err.contains("tabu"), "{err}");
+    let (ok, _, err) = modrob(&["optimize", "--task", "/nonexistent/task.toml"]);
+    assert!(!ok && err.contains("/nonexistent/task.toml"), "{err}");
+    // an unreachable task is an answer, not an error
+    let f = dir.join("far.toml");
+    std::fs::write(
+        &f,
+        "[task]\npoints = [[100.0, 0.0, 0.0]]\n[structure]\nmax_dof = 4\n",
+    )
+    .expect("write");
+    let (ok, out, err) = modrob(&["optimize", "--task", &f.to_string_lossy()]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("no configuration reaches every task point") && out.contains("DOF escalation"),
+        "{out}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
