@@ -25,7 +25,14 @@ fn enumerate(c: &mut Criterion) {
     let rules: Vec<Box<dyn PatternRule>> = vec![builtin_rule("different-ends").expect("built in")];
     let mut g = c.benchmark_group("robot_enumerate");
     g.sample_size(10);
-    let table = Enumeration::new(&catalog, &inventory(10, 10, Some("FB")), &Topology::Serial, &rules, false).expect("valid");
+    let table = Enumeration::new(
+        &catalog,
+        &inventory(10, 10, Some("FB")),
+        &Topology::Serial,
+        &rules,
+        false,
+    )
+    .expect("valid");
     g.bench_function("table_4_3_n10_stream_tuples", |b| {
         b.iter(|| {
             let n = table.for_each_tuple(|_, t| {
@@ -42,14 +49,41 @@ fn enumerate(c: &mut Criterion) {
             assert_eq!(n, 2 * 7u64.pow(9));
         })
     });
-    g.bench_function("table_4_3_n10_count", |b| b.iter(|| black_box(table.count().distinct)));
-    let star = Enumeration::new(&catalog, &inventory(5, 4, None), &Topology::Star, &[], false).expect("valid");
-    g.bench_function("star_5_prisms_list_aims", |b| b.iter(|| black_box(star.aims().count())));
-    g.bench_function("star_5_prisms_setup", |b| {
-        b.iter(|| black_box(Enumeration::new(&catalog, &inventory(5, 4, None), &Topology::Star, &[], false).expect("valid").specialised_tree_count()))
+    g.bench_function("table_4_3_n10_count", |b| {
+        b.iter(|| black_box(table.count().distinct))
     });
-    g.bench_function("free_trees_n18", |b| b.iter(|| assert_eq!(FreeTrees::new(18).count(), 123_867)));
-    g.bench_function("rooted_trees_n16", |b| b.iter(|| assert_eq!(RootedTrees::new(16).count(), 235_381)));
+    let star = Enumeration::new(
+        &catalog,
+        &inventory(5, 4, None),
+        &Topology::Star,
+        &[],
+        false,
+    )
+    .expect("valid");
+    g.bench_function("star_5_prisms_list_aims", |b| {
+        b.iter(|| black_box(star.aims().count()))
+    });
+    g.bench_function("star_5_prisms_setup", |b| {
+        b.iter(|| {
+            black_box(
+                Enumeration::new(
+                    &catalog,
+                    &inventory(5, 4, None),
+                    &Topology::Star,
+                    &[],
+                    false,
+                )
+                .expect("valid")
+                .specialised_tree_count(),
+            )
+        })
+    });
+    g.bench_function("free_trees_n18", |b| {
+        b.iter(|| assert_eq!(FreeTrees::new(18).count(), 123_867))
+    });
+    g.bench_function("rooted_trees_n16", |b| {
+        b.iter(|| assert_eq!(RootedTrees::new(16).count(), 235_381))
+    });
     g.finish();
 }
 

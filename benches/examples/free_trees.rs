@@ -8,7 +8,10 @@ use modrob_aim::trees::FreeTrees;
 use std::time::Instant;
 
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(18);
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(18);
     let mut best = f64::INFINITY;
     let mut count = 0;
     for _ in 0..3 {

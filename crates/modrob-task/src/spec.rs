@@ -18,7 +18,7 @@
 //! points = [[3.0, 0.5, 0.5], [3.0, 0.5, 1.5]]   # (x, y, z) or (x, y, z, θ, φ, ψ)
 //!
 //! [workspace_check]                # 6.4.1
-//! max_iterations = 100
+//! max_iterations = 30
 //! tolerance = 1e-6
 //! restarts = 8
 //! seed = 0

@@ -2,7 +2,12 @@
 
 /// Workspace check (6.4.1): the NIK's iteration cap per start. A task point the
 /// NIK does not reach within this many iterations (from any start) is out of reach.
-pub const IK_MAX_ITERATIONS: usize = 100;
+/// Newton–Raphson "will converge to a solution within a few iterations if the
+/// solution exists" (6.4.1); most of the ACEF's time goes to points out of reach,
+/// which use up the cap at every start, so the cap is kept small. (On Table 6.3 at
+/// 4 DOF, 30 iterations with 8 restarts find the same optimum as 100; 4 restarts
+/// miss it.)
+pub const IK_MAX_ITERATIONS: usize = 30;
 
 /// Workspace check (6.4.1): the preset tolerance ε on `|x_d − x_k|` (in catalog
 /// length units) within which a task point counts as reached.

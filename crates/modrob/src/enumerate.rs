@@ -30,6 +30,10 @@ pub struct Args {
     /// Attach P joints in keyed orientations (Remark of 4.2).
     #[arg(long)]
     pub keyed_p: bool,
+    /// With --count: also partition the configurations into kinematic equivalence
+    /// classes (Def. 5.12; serial robots, rooted at link 1) and report their number.
+    #[arg(long)]
+    pub kinematic_classes: bool,
     /// Only count (the default when --list is not given).
     #[arg(long, conflicts_with = "list")]
     pub count: bool,
@@ -65,7 +69,14 @@ pub fn run(args: &Args) -> Result<(), String> {
     let rules: Vec<Box<dyn PatternRule>> = args
         .rule
         .iter()
-        .map(|r| builtin_rule(r.trim()).ok_or_else(|| format!("unknown rule `{r}`; the rules are {}", BUILTIN_RULES.join(", "))))
+        .map(|r| {
+            builtin_rule(r.trim()).ok_or_else(|| {
+                format!(
+                    "unknown rule `{r}`; the rules are {}",
+                    BUILTIN_RULES.join(", ")
+                )
+            })
+        })
         .collect::<Result<_, _>>()?;
     let inventory = Inventory {
         links: args.links.iter().map(|s| s.trim().to_string()).collect(),
@@ -73,22 +84,50 @@ pub fn run(args: &Args) -> Result<(), String> {
         base: args.base.clone(),
     };
     let topology = Topology::parse(&args.topology).map_err(|e| e.to_string())?;
-    let e = Enumeration::new(&catalog, &inventory, &topology, &rules, args.keyed_p).map_err(|e| e.to_string())?;
+    let e = Enumeration::new(&catalog, &inventory, &topology, &rules, args.keyed_p)
+        .map_err(|e| e.to_string())?;
     let count = e.count();
     if !args.list {
+        let classes = if args.kinematic_classes {
+            if count.distinct > BigUint::from(args.max) {
+                return Err(format!(
+                    "{} configurations exceed --max {}; kinematic classes need every AIM",
+                    count.distinct, args.max
+                ));
+            }
+            let aims: Vec<_> = e.aims().collect();
+            Some(
+                modrob_kinematics::kinematic_classes(&aims, &catalog, 0)
+                    .map_err(|e| e.to_string())?
+                    .len(),
+            )
+        } else {
+            None
+        };
         if args.common.json {
             let by: Vec<_> = count
                 .by_tree
                 .iter()
                 .map(|(levels, n)| json!({"topology": shape_name(levels, args.base.is_some()), "levels": levels, "distinct": big_json(n)}))
                 .collect();
-            return print_json(&json!({
+            let mut out = json!({
                 "distinct": big_json(&count.distinct),
                 "by_topology": by,
                 "brute_force": big_json(&count.brute_force),
-            }));
+            });
+            if let Some(k) = classes {
+                out["kinematic_classes"] = json!(k);
+            }
+            return print_json(&out);
         }
-        crate::out!("{} distinct configurations ({} with symmetry ignored)", count.distinct, count.brute_force)?;
+        crate::out!(
+            "{} distinct configurations ({} with symmetry ignored)",
+            count.distinct,
+            count.brute_force
+        )?;
+        if let Some(k) = classes {
+            crate::out!("{k} kinematic equivalence classes (Def. 5.12)")?;
+        }
         for (levels, n) in &count.by_tree {
             crate::out!("  {:<24} {n}", shape_name(levels, args.base.is_some()))?;
         }

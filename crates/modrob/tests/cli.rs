@@ -95,3 +95,56 @@ fn bad_input_fails_cleanly() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn enumerate_examples() {
+    let v = json(&["enumerate", "--links", "B,L,L", "--joints", "R,R", "--json"]);
+    assert_eq!(v["distinct"], 30);
+    let v = json(&[
+        "enumerate",
+        "--links",
+        "L,L,L",
+        "--joints",
+        "R,R,R",
+        "--base",
+        "FB",
+        "--topology",
+        "serial",
+        "--rule",
+        "different-ends",
+        "--count",
+        "--kinematic-classes",
+        "--json",
+    ]);
+    assert_eq!(v["distinct"], 98);
+    // Example 5.14: exactly two kinematically equivalent pairs among the 98
+    assert_eq!(v["kinematic_classes"], 96);
+    let (ok, out, _) = modrob(&[
+        "enumerate",
+        "--links",
+        "L,L",
+        "--joints",
+        "R,R",
+        "--base",
+        "FB",
+        "--topology",
+        "serial",
+        "--rule",
+        "different-ends",
+        "--list",
+    ]);
+    assert!(ok);
+    assert_eq!(out.split("\n\n").count(), 14);
+    let (ok, _, err) = modrob(&[
+        "enumerate",
+        "--links",
+        "L,L",
+        "--joints",
+        "R",
+        "--rule",
+        "sideways",
+    ]);
+    assert!(!ok && err.contains("unknown rule `sideways`"), "{err}");
+    let (ok, _, err) = modrob(&["enumerate", "--links", "L,L", "--joints", "R,R"]);
+    assert!(!ok && err.contains("need 1 joints"), "{err}");
+}

@@ -11,8 +11,8 @@ mod chapter3;
 mod chapter4_aim;
 mod chapter5;
 mod chapter6;
-mod section4_3;
 mod chapter7;
+mod section4_3;
 mod zheng_qian;
 
 /// One generated file under `docs/thesis/`.
