@@ -514,18 +514,8 @@ impl<'c> Enumeration<'c> {
                     visit(k, &t);
                     count += 1;
                 }
-                // odometer, last link fastest
-                let mut i = n;
-                loop {
-                    if i == 0 {
-                        break 'tuples;
-                    }
-                    i -= 1;
-                    t[i] += 1;
-                    if t[i] < sizes[i] {
-                        break;
-                    }
-                    t[i] = 0;
+                if !advance(&mut t, &sizes, 0) {
+                    break 'tuples;
                 }
             }
         }
@@ -571,17 +561,8 @@ impl<'c> Enumeration<'c> {
                                 visit(k, &t);
                                 count += 1;
                             }
-                            let mut i = n;
-                            loop {
-                                if i == d + 1 || i == 0 {
-                                    break 'tuples;
-                                }
-                                i -= 1;
-                                t[i] += 1;
-                                if t[i] < sizes[i] {
-                                    break;
-                                }
-                                t[i] = 0;
+                            if !advance(&mut t, &sizes, d + 1) {
+                                break 'tuples;
                             }
                         }
                         count
@@ -680,6 +661,19 @@ fn fixed_tuples(source: &[usize], sigma: &[Vec<usize>], sizes: &[usize]) -> BigU
     total
 }
 
+/// Advances `t` as an odometer over positions `from..` (the last fastest, position
+/// `i` running through `0..sizes[i]`); `false` when it wraps round to all zeros.
+fn advance(t: &mut [usize], sizes: &[usize], from: usize) -> bool {
+    for i in (from..t.len()).rev() {
+        t[i] += 1;
+        if t[i] < sizes[i] {
+            return true;
+        }
+        t[i] = 0;
+    }
+    false
+}
+
 struct TupleIter {
     sizes: Vec<usize>,
     next: Option<Vec<usize>>,
@@ -697,15 +691,8 @@ impl Iterator for TupleIter {
     fn next(&mut self) -> Option<Vec<usize>> {
         let current = self.next.take()?;
         let mut t = current.clone();
-        let mut i = t.len();
-        while i > 0 {
-            i -= 1;
-            t[i] += 1;
-            if t[i] < self.sizes[i] {
-                self.next = Some(t);
-                return Some(current);
-            }
-            t[i] = 0;
+        if advance(&mut t, &self.sizes, 0) {
+            self.next = Some(t);
         }
         Some(current)
     }
