@@ -21,9 +21,12 @@ pub const IK_RESTARTS: usize = 8;
 pub const SINGULAR: f64 = 1e-12;
 
 /// Two ACEF values closer than this (relative to the larger, at least 1) are equal
-/// when searches are compared with the exhaustive optimum and when a GA run
-/// "reaches" it.
-pub const FITNESS_EQUAL: f64 = 1e-6;
+/// when searches are compared with the exhaustive optimum, when a GA run "reaches"
+/// it, and when ties are broken towards the least configuration. The NIK stops
+/// anywhere within [`IK_TOLERANCE`] of a point, which moves a TEC by about that much
+/// relative to its size; kinematically equivalent configurations (Def. 5.12) then
+/// differ in the sixth digit, so equality is taken at 1e-4.
+pub const FITNESS_EQUAL: f64 = 1e-4;
 
 /// The thesis' GA (6.5.2): how many times the initial population is redrawn when
 /// every string has fitness 0, before the run proceeds with it anyway.

@@ -69,7 +69,20 @@ fn every_search_returns_a_configuration_the_exhaustive_search_agrees_with() {
         );
         assert!(best.fitness <= optimum * (1.0 + 1e-9));
         assert_eq!(best.aim, p.aim(&best.configuration).unwrap().to_text());
-        assert!(out.evaluations > 0 && out.evaluations <= truth.len() as u64);
+        // GA and NSGA-II share one memo; SA's chains each keep their own (so that
+        // they run in parallel without locks), at most one evaluation per move.
+        let bound = if s.name() == "sa" {
+            let d = SaParams::default();
+            (d.chains * (d.iterations + 1)) as u64
+        } else {
+            truth.len() as u64
+        };
+        assert!(
+            out.evaluations > 0 && out.evaluations <= bound,
+            "{}: {}",
+            s.name(),
+            out.evaluations
+        );
     }
     // SA with these settings reaches the optimum of this small space.
     let sa = Sa(SaParams {
