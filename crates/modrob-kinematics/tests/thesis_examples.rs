@@ -24,42 +24,29 @@ fn world() -> Pose {
     )
 }
 
-/// The printed twists (columns) and end-link poses (top three rows) of Example 5.14.
+/// The printed twists (rows: joints) and end-link poses (top three rows) of Example
+/// 5.14, read from `fixtures/thesis/example-5.14-printed.json` (the one copy).
 fn printed(name: &str) -> ([[f64; 6]; 3], [[f64; 4]; 3]) {
-    match name {
-        "A11" => (
-            [
-                [0., 0., 0., 0., 0., -1.],
-                [0., -3., 0., 0., 0., -1.],
-                [0., 6., 0., 0., 0., 1.],
-            ],
-            [[0., 0., -1., -7.5], [-1., 0., 0., 0.], [0., 1., 0., -2.]],
-        ),
-        "A12" => (
-            [
-                [0., 0., 0., 0., 0., -1.],
-                [0., 3., 0., 0., 0., 1.],
-                [0., -6., 0., 0., 0., -1.],
-            ],
-            [[0., 0., -1., -7.5], [1., 0., 0., 0.], [0., -1., 0., -2.]],
-        ),
-        "A21" => (
-            [
-                [0., 0., 0., 0., 0., -1.],
-                [2., 0., 3., 0., 1., 0.],
-                [-2., 0., -6., 0., -1., 0.],
-            ],
-            [[0., 0., 1., 7.5], [0., -1., 0., 0.], [1., 0., 0., -2.]],
-        ),
-        _ => (
-            [
-                [0., 0., 0., 0., 0., -1.],
-                [-2., 0., -3., 0., -1., 0.],
-                [2., 0., 6., 0., 1., 0.],
-            ],
-            [[0., 0., 1., 7.5], [0., 1., 0., 0.], [-1., 0., 0., -2.]],
-        ),
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/thesis/example-5.14-printed.json"
+    );
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+    let num = |x: &serde_json::Value| x.as_f64().unwrap_or(f64::NAN);
+    let mut twists = [[f64::NAN; 6]; 3];
+    let mut pose = [[f64::NAN; 4]; 3];
+    for (i, row) in twists.iter_mut().enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            *x = num(&v[name]["twists"][i][j]);
+        }
     }
+    for (i, row) in pose.iter_mut().enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            *x = num(&v[name]["pose"][i][j]);
+        }
+    }
+    (twists, pose)
 }
 
 /// Example 5.14: in the frame of erratum 10c, the printed twists (5.45), (5.50) and

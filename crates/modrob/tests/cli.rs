@@ -1,18 +1,7 @@
 //! The command line end to end: the examples and bad input.
 
-use std::process::Command;
-
-fn modrob(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_modrob"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::modrob;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let (ok, out, err) = modrob(args);

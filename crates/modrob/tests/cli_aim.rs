@@ -1,19 +1,9 @@
 //! `modrob aim show|canon|equiv` end to end: the thesis' examples and bad input.
 
 use std::path::PathBuf;
-use std::process::Command;
 
-fn modrob(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_modrob"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::modrob;
 
 /// Writes `text` to a fresh file in the temp directory.
 fn file(name: &str, text: &str) -> PathBuf {

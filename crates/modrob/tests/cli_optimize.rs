@@ -1,18 +1,7 @@
 //! `modrob optimize` end to end: the main job (Example 6.6), flags, task files and bad input.
 
-use std::process::Command;
-
-fn modrob(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_modrob"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::modrob;
 
 fn fixture(name: &str) -> String {
     format!("{}/../../fixtures/tasks/{name}", env!("CARGO_MANIFEST_DIR"))

@@ -1,18 +1,7 @@
 //! End-to-end runs of `modrob grasp planar | antipodal | regions`.
 
-use std::process::Command;
-
-fn modrob(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_modrob"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::modrob;
 
 #[test]
 fn planar_prints_force_closure_and_fc_sets() {
