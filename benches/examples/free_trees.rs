@@ -2,7 +2,8 @@
 //! of three timings, for the side-by-side run against nauty's `gentreeg`
 //! (`benches/reference/trees.sh`).
 //!
-//! Run: `cargo run --release -p modrob-benches --example free_trees -- N`.
+//! Run: `cargo run --release -p modrob-benches --example free_trees -- N [RUNS]`
+//! (RUNS defaults to 3; the side-by-side script uses 1 under callgrind).
 
 use modrob_aim::trees::FreeTrees;
 use std::time::Instant;
@@ -12,9 +13,13 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(18);
+    let runs: usize = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3);
     let mut best = f64::INFINITY;
     let mut count = 0;
-    for _ in 0..3 {
+    for _ in 0..runs {
         let t = Instant::now();
         let mut trees = FreeTrees::new(n);
         count = 0;

@@ -3,6 +3,10 @@
 # gentreeg (Debian package `nauty`), n = 18..22, measured in one run.
 # Installs nauty if missing (as root, through apt). Never needed by CI.
 #
+# Also counts instructions of both sides at N_MIN under valgrind's callgrind when
+# valgrind is present: unlike seconds, that count does not depend on what else the
+# machine is doing.
+#
 # Usage: bash benches/reference/trees.sh [N_MIN] [N_MAX]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -12,10 +16,11 @@ if ! command -v gentreeg >/dev/null 2>&1 && ! [ -x /usr/bin/nauty-gentreeg ]; th
   apt-get update -qq && apt-get install -y -qq nauty >/dev/null
 fi
 gentreeg=$(command -v gentreeg || echo /usr/bin/nauty-gentreeg)
+target=${CARGO_TARGET_DIR:-target}
 cargo build --release -q -p modrob-benches --example free_trees
 echo "n  trees  modrob_s  gentreeg_s  ratio(gentreeg/modrob)"
 for n in $(seq "$lo" "$hi"); do
-  m=$(./target/release/examples/free_trees "$n")
+  m=$("$target"/release/examples/free_trees "$n")
   mt=$(sed -E 's/.*best_seconds=([0-9.]+).*/\1/' <<<"$m")
   mc=$(sed -E 's/.*trees=([0-9]+).*/\1/' <<<"$m")
   best=""
@@ -29,3 +34,10 @@ for n in $(seq "$lo" "$hi"); do
   if [ "$gc" != "$mc" ]; then echo "count mismatch at n=$n: modrob $mc, gentreeg $gc" >&2; exit 1; fi
   printf '%s  %s  %s  %.4f  %.2f\n' "$n" "$mc" "$mt" "$best" "$(echo "$best / $mt" | bc -l)"
 done
+if command -v valgrind >/dev/null 2>&1; then
+  count_ins() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null | sed -nE 's/.*Collected : ([0-9]+).*/\1/p'; }
+  mi=$(count_ins "$target"/release/examples/free_trees "$lo" 1)
+  gi=$(count_ins "$gentreeg" -u "$lo")
+  printf 'instructions at n=%s (callgrind): modrob %s, gentreeg %s (process start included), ratio(modrob/gentreeg) %.2f\n' \
+    "$lo" "$mi" "$gi" "$(echo "$mi / $gi" | bc -l)"
+fi

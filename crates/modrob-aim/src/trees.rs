@@ -313,26 +313,22 @@ impl RootedTrees {
 }
 
 /// One Beyer–Hedetniemi step, in place, from position `p` (the last position whose
-/// level may change; by default the last with a level above 1); `false` when
-/// `levels` was the last rooted tree (the star).
-fn next_rooted(levels: &mut [usize], p: Option<usize>) -> bool {
+/// level may change; by default the last with a level above 1). Returns the position
+/// from which `levels` changed, or `None` when `levels` was the last rooted tree (the
+/// star).
+fn next_rooted(levels: &mut [usize], p: Option<usize>) -> Option<usize> {
     let p = match p {
         Some(p) => p,
-        None => match (0..levels.len()).rev().find(|&i| levels[i] > 1) {
-            Some(p) => p,
-            None => return false,
-        },
+        None => (0..levels.len()).rev().find(|&i| levels[i] > 1)?,
     };
     if p == 0 {
-        return false;
+        return None;
     }
-    let Some(q) = (0..p).rev().find(|&i| levels[i] + 1 == levels[p]) else {
-        return false;
-    };
+    let q = (0..p).rev().find(|&i| levels[i] + 1 == levels[p])?;
     for i in p..levels.len() {
         levels[i] = levels[i - p + q];
     }
-    true
+    Some(p)
 }
 
 impl RootedTrees {
@@ -341,7 +337,7 @@ impl RootedTrees {
         if !self.started {
             self.started = true;
         } else if let Some(l) = self.levels.as_mut() {
-            if !next_rooted(l, None) {
+            if next_rooted(l, None).is_none() {
                 self.levels = None;
             }
         }
@@ -360,6 +356,9 @@ impl Iterator for RootedTrees {
 /// the tree rooted at its centre (Wright, Richmond, Odlyzko and McKay, 1986).
 pub struct FreeTrees {
     levels: Vec<usize>,
+    /// The split point of `levels` (see [`split_point`]), kept up to date as the
+    /// sequence changes so that no step rescans the first subtree.
+    split: usize,
     state: FreeState,
 }
 
@@ -381,18 +380,21 @@ impl FreeTrees {
         if n == 0 {
             return FreeTrees {
                 levels: Vec::new(),
+                split: 0,
                 state: FreeState::Done,
             };
         }
         if n <= 2 {
             return FreeTrees {
                 levels: (0..n).collect(),
+                split: n,
                 state: FreeState::Small,
             };
         }
         let mut layout: Vec<usize> = (0..=n / 2).collect();
         layout.extend(1..n.div_ceil(2));
         FreeTrees {
+            split: split_point(&layout, 2),
             levels: layout,
             state: FreeState::Candidate,
         }
@@ -407,20 +409,24 @@ impl FreeTrees {
                     self.state = FreeState::Done;
                     return Some(&self.levels);
                 }
-                FreeState::Returned => {
-                    if next_rooted(&mut self.levels, None) {
+                FreeState::Returned => match next_rooted(&mut self.levels, None) {
+                    Some(p) => {
+                        // Levels before `p` are unchanged; none of 2..split is 1.
+                        if p < self.split {
+                            self.split = split_point(&self.levels, p);
+                        }
                         self.state = FreeState::Candidate;
-                    } else {
-                        self.state = FreeState::Done;
                     }
-                }
+                    None => self.state = FreeState::Done,
+                },
                 FreeState::Candidate => {
-                    if wrom_valid(&self.levels) {
+                    if wrom_valid(&self.levels, self.split) {
                         self.state = FreeState::Returned;
                         return Some(&self.levels);
                     }
-                    if !wrom_jump(&mut self.levels) {
-                        self.state = FreeState::Done;
+                    match wrom_jump(&mut self.levels, self.split) {
+                        Some(split) => self.split = split,
+                        None => self.state = FreeState::Done,
                     }
                 }
             }
@@ -428,18 +434,36 @@ impl FreeTrees {
     }
 }
 
-/// The position `m` where the rest begins: the second vertex at level 1.
-fn split_point(l: &[usize]) -> usize {
-    (2..l.len()).find(|&i| l[i] == 1).unwrap_or(l.len())
+/// The position `m` where the rest begins: the second vertex at level 1, searched from
+/// position `from` on (callers know that no position in `2..from` is at level 1).
+fn split_point(l: &[usize], from: usize) -> usize {
+    (from.max(2)..l.len())
+        .find(|&i| l[i] == 1)
+        .unwrap_or(l.len())
 }
 
-/// Whether a centre-rooted level sequence is the canonical form WROM keeps: the first
-/// subtree (levels `l[1..m]`, shifted up by one) is no higher than the rest
-/// (`[0] ++ l[m..]`), and when as high, not longer and not lexicographically greater.
-fn wrom_valid(l: &[usize]) -> bool {
-    let m = split_point(l);
-    let lh = l[1..m].iter().max().map_or(0, |&x| x - 1);
-    let rh = l[m..].iter().max().copied().unwrap_or(0);
+/// The level at the end of the strictly increasing run that starts at `from`. In a
+/// Beyer–Hedetniemi sequence every subtree lists its highest branch first (a higher
+/// subtree is lexicographically greater), so this is the highest level of the subtree
+/// rooted at `from`, read in O(height) rather than O(size).
+fn run_top(l: &[usize], from: usize) -> usize {
+    let mut i = from;
+    while i + 1 < l.len() && l[i + 1] == l[i] + 1 {
+        i += 1;
+    }
+    l[i]
+}
+
+/// Whether a centre-rooted level sequence with split point `m` is the canonical form
+/// WROM keeps: the first subtree (levels `l[1..m]`, shifted up by one) is no higher
+/// than the rest (`[0] ++ l[m..]`), and when as high, not longer and not
+/// lexicographically greater.
+fn wrom_valid(l: &[usize], m: usize) -> bool {
+    debug_assert_eq!(m, split_point(l, 2));
+    let lh = run_top(l, 1) - 1;
+    let rh = if m < l.len() { run_top(l, m) } else { 0 };
+    debug_assert_eq!(lh + 1, l[1..m].iter().copied().max().unwrap_or(1));
+    debug_assert_eq!(rh, l[m..].iter().copied().max().unwrap_or(0));
     if rh < lh {
         return false;
     }
@@ -462,22 +486,23 @@ fn wrom_valid(l: &[usize]) -> bool {
     true
 }
 
-/// The WROM jump from an invalid candidate to the next candidate that may be valid.
-fn wrom_jump(l: &mut [usize]) -> bool {
-    let p = split_point(l) - 1;
+/// The WROM jump from an invalid candidate with split point `m` to the next candidate
+/// that may be valid; returns the new split point, `None` when there is none.
+fn wrom_jump(l: &mut [usize], m: usize) -> Option<usize> {
+    let p = m - 1;
     let big = l[p] > 2;
-    if !next_rooted(l, Some(p)) {
-        return false;
-    }
+    next_rooted(l, Some(p))?;
+    let mut split = split_point(l, p);
     if big {
-        let m = split_point(l);
-        let h = l[1..m].iter().max().map_or(0, |&x| x - 1);
+        let h = run_top(l, 1) - 1;
         let len = l.len();
-        for (k, slot) in l[len - (h + 1)..].iter_mut().enumerate() {
+        let start = len - (h + 1);
+        for (k, slot) in l[start..].iter_mut().enumerate() {
             *slot = k + 1;
         }
+        split = split_point(l, p.min(start));
     }
-    true
+    Some(split)
 }
 
 impl Iterator for FreeTrees {
