@@ -131,12 +131,13 @@ impl Aim {
             if pair[0].link > pair[1].link {
                 pair.swap(0, 1);
             }
-            let rows: Vec<usize> = pair
-                .iter()
-                .filter(|e| e.link < links.len())
-                .map(|e| e.link + 1)
-                .collect();
-            if pair[0].link == pair[1].link || rows.len() != 2 {
+            let on_links = pair[1].link < links.len();
+            if pair[0].link == pair[1].link || !on_links {
+                let rows: Vec<usize> = pair
+                    .iter()
+                    .filter(|e| e.link < links.len())
+                    .map(|e| e.link + 1)
+                    .collect();
                 return Err(AimError::JointEnds {
                     column: j + 1,
                     rows: if pair[0].link == pair[1].link {
@@ -391,7 +392,8 @@ impl Aim {
         for t in &link_types {
             base.push(base[base.len() - 1] + t.port_count());
         }
-        let mut used: Vec<Option<usize>> = vec![None; base[m]];
+        const FREE: u32 = u32::MAX;
+        let mut used: Vec<u32> = vec![FREE; base[m]];
         for (j, pair) in self.ends.iter().enumerate() {
             for e in pair {
                 let (row, column) = (e.link + 1, j + 1);
@@ -406,15 +408,16 @@ impl Aim {
                         ports: lt.port_count(),
                     });
                 }
-                if let Some(first) = used[base[e.link] + p] {
+                let first = used[base[e.link] + p];
+                if first != FREE {
                     return Err(AimError::PortReused {
                         row,
                         port: p + 1,
-                        first: first + 1,
+                        first: first as usize + 1,
                         second: column,
                     });
                 }
-                used[base[e.link] + p] = Some(j);
+                used[base[e.link] + p] = j as u32;
                 let jt = joint_types[j];
                 let k = lt.orientations;
                 match e.entry.orientation {
