@@ -1,6 +1,13 @@
-//! Kinematics of a 6-DOF modular arm built from an AIM (thesis Chapter 5): forward
-//! kinematics, FK + spatial Jacobian (5.25)–(5.26), and numerical IK (5.3) for a
-//! position and a full pose reached from FK of seeded random postures.
+//! Kinematics of a 6-DOF modular arm built from an AIM (thesis Chapter 5), side by
+//! side with the `k` crate in the same run: forward kinematics, FK + spatial Jacobian
+//! (5.25)–(5.26), FK + the end-link Jacobian `J^E` of (5.69) (the quantity `k::jacobian`
+//! computes), and numerical IK (5.3) for a position and a full pose reached from FK
+//! of seeded random postures.
+//!
+//! `k` loads the URDF that modrob exports for the same arm (`modrob_kinematics::to_urdf`,
+//! written to a temporary file and read by `k::Chain::from_urdf_file`); before any
+//! timing, both libraries' end-link poses and Jacobians are compared at 256 postures
+//! and the bench stops if they differ by more than 1e-9.
 //!
 //! Run: `cargo bench -p modrob-benches --bench kinematics`.
 
@@ -8,44 +15,92 @@
 #![allow(missing_docs)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use modrob_aim::{Aim, Catalog};
+use modrob_benches::kin::{arm_6r, samples};
 use modrob_kinematics::{
-    forward_kinematics, solve_ik, spatial_jacobian, Data, IkOptions, IkTarget, Model,
+    end_link_jacobian_6, forward_kinematics, solve_ik, spatial_jacobian, to_urdf, Data, IkOptions,
+    IkTarget, Model,
 };
 use std::hint::black_box;
 
-/// A fixed base and six prisms, axes alternating (the arm of the kinematics tests).
-const SIX_R: &str = "5 0 0 0 0 0 FB\n4 1 0 0 0 0 L\n0 9 1 0 0 0 L\n0 0 3 9 0 0 L\n0 0 0 10 2 0 L\n0 0 0 0 4 9 L\n0 0 0 0 0 10 L\nR R R R R R 0";
+/// The arm's URDF as `k` reads it, and its serial chain to the end link `v7`.
+fn k_arm(model: &Model, catalog: &modrob_aim::Catalog) -> k::SerialChain<f64> {
+    let text = to_urdf(model, catalog, "arm_6r").expect("the arm exports");
+    let path =
+        std::env::temp_dir().join(format!("modrob-bench-arm-6r-{}.urdf", std::process::id()));
+    std::fs::write(&path, text).expect("a temporary file can be written");
+    let chain = k::Chain::<f64>::from_urdf_file(&path).expect("k reads modrob's URDF");
+    let _ = std::fs::remove_file(&path);
+    // The end link v7 hangs from the fixed joint e6_mount.
+    let end = chain
+        .find("e6_mount")
+        .expect("the URDF has e6_mount")
+        .clone();
+    k::SerialChain::from_end(&end)
+}
 
-fn postures(n: usize) -> Vec<[f64; 6]> {
-    // A fixed linear congruential sequence: reproducible without extra dependencies.
-    let mut x: u64 = 0x2545_f491_4f6c_dd1d;
-    (0..n)
-        .map(|_| {
-            let mut q = [0.0; 6];
-            for v in &mut q {
-                x = x
-                    .wrapping_mul(6_364_136_223_846_793_005)
-                    .wrapping_add(1_442_695_040_888_963_407);
-                *v = ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 2.0 * std::f64::consts::PI;
+/// Largest differences between modrob and `k`: end-link pose (4×4) and Jacobian `J^E`.
+fn agreement(
+    model: &Model,
+    data: &mut Data,
+    arm: &k::SerialChain<f64>,
+    qs: &[Vec<f64>],
+) -> (f64, f64) {
+    let (mut pose, mut jac) = (0.0f64, 0.0f64);
+    for q in qs {
+        arm.set_joint_positions(q)
+            .expect("k accepts the arm's joint values");
+        arm.update_transforms();
+        let tk = arm.end_transform().to_homogeneous();
+        let jk = k::jacobian(arm);
+        let j = end_link_jacobian_6(model, data, q, 6)
+            .expect("finite angles")
+            .clone();
+        let tm = data.poses[6].to_homogeneous();
+        for r in 0..4 {
+            for c in 0..4 {
+                pose = pose.max((tk[(r, c)] - tm[(r, c)]).abs());
             }
-            q
-        })
-        .collect()
+        }
+        for r in 0..6 {
+            for c in 0..6 {
+                jac = jac.max((jk[(r, c)] - j[(r, c)]).abs());
+            }
+        }
+    }
+    (pose, jac)
 }
 
 fn kinematics(c: &mut Criterion) {
-    let catalog = Catalog::thesis();
-    let aim = Aim::parse(SIX_R).expect("the bench arm parses");
-    let model = Model::new(&aim, &catalog, 0).expect("the bench arm is valid");
+    let (catalog, model) = arm_6r().expect("the bench arm is valid");
     let mut data = Data::new(&model);
-    let qs = postures(64);
+    let qs = samples(&model.variable_ranges(), 256, 7);
+    let arm = k_arm(&model, &catalog);
+    assert_eq!(arm.dof(), 6, "k sees six movable joints");
+    let (dp, dj) = agreement(&model, &mut data, &arm, &qs);
+    println!(
+        "modrob vs k at {} postures: end-link pose differs by {dp:.2e}, J^E by {dj:.2e}",
+        qs.len()
+    );
+    assert!(
+        dp < 1e-9 && dj < 1e-9,
+        "modrob and k disagree: pose {dp:e}, Jacobian {dj:e}"
+    );
+
     let mut i = 0;
     c.bench_function("kinematics/fk_6dof", |b| {
         b.iter(|| {
             i = (i + 1) % qs.len();
             forward_kinematics(&model, &mut data, black_box(&qs[i])).expect("finite angles");
             black_box(data.poses[6].translation.vector.x)
+        })
+    });
+    c.bench_function("kinematics/k/fk_6dof", |b| {
+        b.iter(|| {
+            i = (i + 1) % qs.len();
+            arm.set_joint_positions_unchecked(black_box(&qs[i]));
+            // Every node's world transform, as modrob's FK gives every link's pose.
+            let t = arm.update_transforms();
+            black_box(t.last().map(|g| g.translation.vector.x))
         })
     });
     c.bench_function("kinematics/fk_spatial_jacobian_6dof", |b| {
@@ -56,8 +111,27 @@ fn kinematics(c: &mut Criterion) {
             black_box(j[(0, 0)])
         })
     });
+    c.bench_function("kinematics/fk_end_link_jacobian_6dof", |b| {
+        b.iter(|| {
+            i = (i + 1) % qs.len();
+            let j = end_link_jacobian_6(&model, &mut data, black_box(&qs[i]), 6)
+                .expect("finite angles");
+            black_box(j[(0, 0)])
+        })
+    });
+    c.bench_function("kinematics/k/fk_jacobian_6dof", |b| {
+        b.iter(|| {
+            i = (i + 1) % qs.len();
+            arm.set_joint_positions_unchecked(black_box(&qs[i]));
+            // k::jacobian updates the transforms itself.
+            let j = k::jacobian(&arm);
+            black_box(j[(0, 0)])
+        })
+    });
+
     let targets: Vec<_> = qs
         .iter()
+        .take(64)
         .map(|q| {
             forward_kinematics(&model, &mut data, q).expect("finite angles");
             data.poses[6]

@@ -1,1 +1,3 @@
 //! Shared helpers for the criterion benchmarks (see `benches/benches/`).
+
+pub mod kin;

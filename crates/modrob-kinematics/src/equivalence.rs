@@ -420,16 +420,28 @@ pub fn check_equivalence(
 /// bucketed by joint motions and `(d, α)` signature (5.40)–(5.41), then compared
 /// within a bucket.
 ///
-/// Errors name the first AIM that cannot be modelled (invalid, or branching).
+/// When some robot branches, all are compared as trees ([`trees_equivalent`]),
+/// bucketed by their motions and number of end links.
+///
+/// Errors name the first AIM that cannot be modelled.
 pub fn kinematic_classes(
     aims: &[Aim],
     catalog: &Catalog,
     base: usize,
 ) -> Result<Vec<Vec<usize>>, KinematicsError> {
-    let mut chains = Vec::with_capacity(aims.len());
+    let mut models = Vec::with_capacity(aims.len());
     for aim in aims {
-        let model = Model::new(aim, catalog, base)?;
-        chains.push(serial_chain(&model, catalog)?);
+        models.push(Model::new(aim, catalog, base)?);
+    }
+    if models
+        .iter()
+        .any(|m| (0..m.link_count()).any(|l| m.children(l).len() > 1))
+    {
+        return tree_classes(&models, catalog);
+    }
+    let mut chains = Vec::with_capacity(aims.len());
+    for model in &models {
+        chains.push(serial_chain(model, catalog)?);
     }
     let mut parent: Vec<usize> = (0..aims.len()).collect();
     fn find(p: &mut [usize], mut x: usize) -> usize {
@@ -478,6 +490,409 @@ pub fn kinematic_classes(
     let mut classes: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
     for i in 0..aims.len() {
         let r = find(&mut parent, i);
+        classes.entry(r).or_default().push(i);
+    }
+    let mut out: Vec<Vec<usize>> = classes.into_values().collect();
+    out.sort_by_key(|c| c[0]);
+    Ok(out)
+}
+
+/// A tree robot at its zero posture, as the extension of Def. 5.12 to trees needs:
+/// every degree of freedom's twist in the base frame (5.25), its motion and its place
+/// in the tree of degrees of freedom (the previous degree of freedom on the path
+/// from the base), and every end link's pose `T_bk(0)` (5.33) and symmetric
+/// rotations (5.34).
+#[derive(Clone, Debug)]
+pub struct TreeChain {
+    /// Twist of each joint variable, in the base frame at the zero posture.
+    pub twists: Vec<Twist>,
+    /// Motion of each joint variable.
+    pub motions: Vec<Motion>,
+    /// For each joint variable, its successors in the tree of degrees of freedom.
+    pub children: Vec<Vec<usize>>,
+    /// The joint variables that start at the base.
+    pub roots: Vec<usize>,
+    /// For each joint variable that ends at an end link: that end link.
+    pub ends: Vec<Option<ChainEnd>>,
+}
+
+/// An end link of a [`TreeChain`].
+#[derive(Clone, Debug)]
+pub struct ChainEnd {
+    /// The 0-based link.
+    pub link: usize,
+    /// Its pose `T_bk(0)` at the zero posture (5.33).
+    pub pose: Pose,
+    /// Its symmetric rotations (5.34), identity first.
+    pub symmetries: Vec<Matrix3<f64>>,
+}
+
+/// (5.32)–(5.34) for a tree: the [`TreeChain`] of `model`.
+pub fn tree_chain(model: &Model, catalog: &Catalog) -> Result<TreeChain, KinematicsError> {
+    let n = model.dof();
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, &vec![0.0; n])?;
+    let twists = (0..n).map(|c| data.twists.column(c).into_owned()).collect();
+    let mut motions = vec![Motion::Revolute; n];
+    let mut children = vec![Vec::new(); n];
+    let mut roots = Vec::new();
+    let mut ends = vec![None; n];
+    for d in model.dyads() {
+        let first = d.first_variable;
+        let last = first + d.motions.len() - 1;
+        for (k, mo) in d.motions.iter().enumerate() {
+            motions[first + k] = *mo;
+            if k > 0 {
+                children[first + k - 1].push(first + k);
+            }
+        }
+        match model.parent_dyad(d.predecessor) {
+            Some(p) => children[p.first_variable + p.motions.len() - 1].push(first),
+            None => roots.push(first),
+        }
+        if model.children(d.successor).is_empty() {
+            let symmetries = catalog
+                .link(&model.link_types()[d.successor])?
+                .rotation_group()
+                .rotations()
+                .iter()
+                .filter_map(|r| r.matrix)
+                .collect();
+            ends[last] = Some(ChainEnd {
+                link: d.successor,
+                pose: data.poses[d.successor],
+                symmetries,
+            });
+        }
+    }
+    Ok(TreeChain {
+        twists,
+        motions,
+        children,
+        roots,
+        ends,
+    })
+}
+
+/// A proof of kinematic equivalence of two tree robots (Def. 5.12 extended to trees):
+/// a one-to-one map of `A`'s joint variables onto `B`'s that keeps the tree of
+/// degrees of freedom, with signs and offsets, such that every end link `k` of `A`
+/// satisfies `f_A^k(θ) = f_B^{k'}(sθ + φ) G_k` (5.35) for all `θ`, `k'` the end link
+/// of `B` it maps to and `G_k` one of `k'`'s symmetric rotations.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TreeEquivalence {
+    /// For each joint variable of `A`, the joint variable of `B` it maps to.
+    pub variables: Vec<usize>,
+    /// `s_i = ±1` for each joint variable of `A`.
+    pub signs: Vec<f64>,
+    /// `φ_i`, added to `B`'s variable `variables[i]`.
+    pub offsets: Vec<f64>,
+    /// `(end link of A, end link of B, G)` for every end link of `A` (0-based).
+    pub end_rotations: Vec<(usize, usize, Matrix3<f64>)>,
+}
+
+/// Work of the tree search: `A`'s variable `a` is matched to `B`'s `b`, which sits
+/// at `E` (the motions of the offsets of its ancestors); its own offset and its
+/// successors are still to be found.
+type Pending = (usize, usize, Pose);
+
+struct TreeState {
+    variables: Vec<Option<usize>>,
+    signs: Vec<f64>,
+    offsets: Vec<f64>,
+    ends: Vec<(usize, usize, Matrix3<f64>)>,
+}
+
+/// The bijections of `0..n` (n ≤ 6 for the thesis' modules), as index vectors.
+fn permutations(n: usize) -> Vec<Vec<usize>> {
+    let mut out = Vec::new();
+    let mut p: Vec<usize> = (0..n).collect();
+    fn go(k: usize, p: &mut [usize], out: &mut Vec<Vec<usize>>) {
+        if k == p.len() {
+            out.push(p.to_vec());
+            return;
+        }
+        for i in k..p.len() {
+            p.swap(k, i);
+            go(k + 1, p, out);
+            p.swap(k, i);
+        }
+    }
+    go(0, &mut p, &mut out);
+    out
+}
+
+/// Matches `A`'s variables `ca` to `B`'s `cb` (some bijection) with `B` at `e`: each
+/// `Ad_e ζ` must be `±ξ` (5.31); on success pushes the pending work and records the
+/// map and signs, then continues the search.
+fn match_children(
+    a: &TreeChain,
+    b: &TreeChain,
+    ca: &[usize],
+    cb: &[usize],
+    e: &Pose,
+    pending: &mut Vec<Pending>,
+    st: &mut TreeState,
+) -> bool {
+    if ca.len() != cb.len() {
+        return false;
+    }
+    for perm in permutations(ca.len()) {
+        let mut signs = Vec::with_capacity(ca.len());
+        let ok = ca.iter().zip(&perm).all(|(&x, &pi)| {
+            let y = cb[pi];
+            if !same_motion(a.motions[x], b.motions[y])
+                || a.ends[x].is_some() != b.ends[y].is_some()
+                || a.children[x].len() != b.children[y].len()
+            {
+                return false;
+            }
+            let eta = transform_twist(e, &b.twists[y]);
+            match [1.0, -1.0]
+                .into_iter()
+                .find(|s| (eta * *s - a.twists[x]).norm() < EQUIVALENCE)
+            {
+                Some(s) => {
+                    signs.push(s);
+                    true
+                }
+                None => false,
+            }
+        });
+        if !ok {
+            continue;
+        }
+        let mark = pending.len();
+        for ((&x, &pi), &s) in ca.iter().zip(&perm).zip(&signs) {
+            st.variables[x] = Some(cb[pi]);
+            st.signs[x] = s;
+            pending.push((x, cb[pi], *e));
+        }
+        if tree_search(a, b, pending, st) {
+            return true;
+        }
+        pending.truncate(mark);
+        for &x in ca {
+            st.variables[x] = None;
+        }
+    }
+    false
+}
+
+fn tree_search(
+    a: &TreeChain,
+    b: &TreeChain,
+    pending: &mut Vec<Pending>,
+    st: &mut TreeState,
+) -> bool {
+    let Some((x, y, e)) = pending.pop() else {
+        return true;
+    };
+    let chi = transform_twist(&e, &b.twists[y]);
+    let found = if let (
+        Some(ChainEnd {
+            link: la, pose: ta, ..
+        }),
+        Some(ChainEnd {
+            link: lb,
+            pose: tb,
+            symmetries: syms,
+        }),
+    ) = (&a.ends[x], &b.ends[y])
+    {
+        // An end link: the offset and G from the end-link poses (5.34), (5.35).
+        let tb = e * tb;
+        let mut found = false;
+        for g in syms {
+            let gp = Pose::from_parts(
+                Translation3::identity(),
+                Rotation3::from_matrix_unchecked(*g),
+            );
+            let t = *ta * gp.inverse() * tb.inverse();
+            if let Some(phi) = offset_of(&chi, b.motions[y], &t) {
+                st.offsets[x] = phi;
+                st.ends.push((*la, *lb, *g));
+                if tree_search(a, b, pending, st) {
+                    found = true;
+                    break;
+                }
+                st.ends.pop();
+            }
+        }
+        found
+    } else if a.children[x].is_empty() {
+        // Neither an end link nor followed by anything: cannot happen in a tree
+        // model; nothing to match.
+        st.offsets[x] = 0.0;
+        tree_search(a, b, pending, st)
+    } else {
+        // The offset of y: the candidates (5.42), (5.43) of every pair of successors
+        // (one successor's axis may be collinear with y's and leave the offset free,
+        // another fix it); then all successors matched under each.
+        let (ca, cb) = (&a.children[x], &b.children[y]);
+        let mut candidates: Vec<f64> = Vec::new();
+        for &xa in ca {
+            for &yb in cb {
+                let eta = transform_twist(&e, &b.twists[yb]);
+                for phi in offset_candidates(&chi, b.motions[y], &eta, &a.twists[xa], a.motions[xa])
+                {
+                    if !candidates.iter().any(|c| (c - phi).abs() < EQUIVALENCE) {
+                        candidates.push(phi);
+                    }
+                }
+            }
+        }
+        let mut found = false;
+        for phi in candidates {
+            let e2 = e * motion(&b.twists[y], phi);
+            st.offsets[x] = phi;
+            if match_children(a, b, ca, cb, &e2, pending, st) {
+                found = true;
+                break;
+            }
+        }
+        found
+    };
+    if !found {
+        pending.push((x, y, e));
+    }
+    found
+}
+
+/// Def. 5.12 extended to tree robots (5.2.1: "it can be extended for a more general
+/// tree-structure modular robot"): `Some(proof)` when there is a one-to-one map of
+/// joint variables keeping the tree of degrees of freedom, with signs and offsets,
+/// under which every end link of `a` moves as the corresponding end link of `b` up
+/// to one of its symmetric rotations (5.34), (5.35); `None` otherwise. Serial robots
+/// are the special case of one end link ([`chains_equivalent`]).
+pub fn trees_equivalent(a: &TreeChain, b: &TreeChain) -> Option<TreeEquivalence> {
+    let n = a.twists.len();
+    if n != b.twists.len() || a.ends.iter().flatten().count() != b.ends.iter().flatten().count() {
+        return None;
+    }
+    let mut st = TreeState {
+        variables: vec![None; n],
+        signs: vec![1.0; n],
+        offsets: vec![0.0; n],
+        ends: Vec::new(),
+    };
+    let mut pending = Vec::new();
+    if !match_children(
+        a,
+        b,
+        &a.roots,
+        &b.roots,
+        &Pose::identity(),
+        &mut pending,
+        &mut st,
+    ) {
+        return None;
+    }
+    Some(TreeEquivalence {
+        variables: st
+            .variables
+            .iter()
+            .map(|v| v.unwrap_or(usize::MAX))
+            .collect(),
+        signs: st.signs,
+        offsets: st.offsets,
+        end_rotations: st.ends,
+    })
+}
+
+/// [`trees_equivalent`] for two models (serial or branching), with their bases.
+pub fn tree_equivalent(
+    a: &Model,
+    b: &Model,
+    catalog: &Catalog,
+) -> Result<Option<TreeEquivalence>, KinematicsError> {
+    Ok(trees_equivalent(
+        &tree_chain(a, catalog)?,
+        &tree_chain(b, catalog)?,
+    ))
+}
+
+/// Independent check of a tree equivalence (5.35): the largest difference between
+/// `f_A^k(θ)` and `f_B^{k'}(sθ + φ) G_k` (4×4 matrix norm) over all end links and
+/// `samples` seeded random postures.
+pub fn check_tree_equivalence(
+    a: &Model,
+    b: &Model,
+    eq: &TreeEquivalence,
+    samples: usize,
+    seed: u64,
+) -> Result<f64, KinematicsError> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let (mut da, mut db) = (Data::new(a), Data::new(b));
+    let mut worst: f64 = 0.0;
+    for _ in 0..samples {
+        let qa: Vec<f64> = (0..a.dof()).map(|_| rng.gen_range(-PI..PI)).collect();
+        let mut qb = vec![0.0; b.dof()];
+        for (i, &v) in eq.variables.iter().enumerate() {
+            let slot = qb.get_mut(v).ok_or(KinematicsError::WrongDof {
+                found: v + 1,
+                expected: b.dof(),
+                joints: b.joint_count(),
+            })?;
+            *slot = eq.signs[i] * qa[i] + eq.offsets[i];
+        }
+        forward_kinematics(a, &mut da, &qa)?;
+        forward_kinematics(b, &mut db, &qb)?;
+        for (la, lb, g) in &eq.end_rotations {
+            let gp = Pose::from_parts(
+                Translation3::identity(),
+                Rotation3::from_matrix_unchecked(*g),
+            );
+            let diff = da.poses[*la].to_homogeneous() - (db.poses[*lb] * gp).to_homogeneous();
+            worst = worst.max(diff.norm());
+        }
+    }
+    Ok(worst)
+}
+
+/// [`kinematic_classes`] for robots of which some branch: pairwise
+/// [`trees_equivalent`] within buckets of equal motions and number of end links.
+fn tree_classes(models: &[Model], catalog: &Catalog) -> Result<Vec<Vec<usize>>, KinematicsError> {
+    let mut chains = Vec::with_capacity(models.len());
+    for m in models {
+        chains.push(tree_chain(m, catalog)?);
+    }
+    let key = |c: &TreeChain| -> Vec<i64> {
+        let mut k: Vec<i64> = c
+            .motions
+            .iter()
+            .map(|m| match m {
+                Motion::Revolute => 0,
+                Motion::Prismatic => 1,
+                Motion::Helical(p) => 2 + (p * 1e6).round() as i64,
+            })
+            .collect();
+        k.sort_unstable();
+        k.push(c.ends.iter().flatten().count() as i64);
+        k
+    };
+    let mut buckets: std::collections::BTreeMap<Vec<i64>, Vec<usize>> = Default::default();
+    for (i, c) in chains.iter().enumerate() {
+        buckets.entry(key(c)).or_default().push(i);
+    }
+    let mut class_of: Vec<usize> = (0..models.len()).collect();
+    for members in buckets.values() {
+        let mut reps: Vec<usize> = Vec::new();
+        for &i in members {
+            // Equivalence is an equivalence relation: compare with one member of
+            // each class found so far.
+            match reps
+                .iter()
+                .find(|&&r| trees_equivalent(&chains[i], &chains[r]).is_some())
+            {
+                Some(&r) => class_of[i] = r,
+                None => reps.push(i),
+            }
+        }
+    }
+    let mut classes: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+    for (i, &r) in class_of.iter().enumerate() {
         classes.entry(r).or_default().push(i);
     }
     let mut out: Vec<Vec<usize>> = classes.into_values().collect();

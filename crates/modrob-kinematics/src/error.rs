@@ -67,4 +67,10 @@ pub enum KinematicsError {
         /// What was asked.
         operation: &'static str,
     },
+    /// The URDF writer failed.
+    #[error("cannot write the URDF: {problem}")]
+    Urdf {
+        /// The writer's message.
+        problem: String,
+    },
 }

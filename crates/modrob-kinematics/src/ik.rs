@@ -3,19 +3,29 @@
 //!
 //! Targets are the origin of an end link (the thesis' case: `J^e`, 3 × n, (5.71)) or
 //! its full pose (`J^E`, 6 × n, (5.69), orientation error as a rotation vector in the
-//! base frame). Each iteration solves `dq = Jᵀ (J Jᵀ + λI)⁻¹ dx`; (5.60) prints
-//! `Jᵀ (JᵀJ + λI)⁻¹`, whose factors only fit for square `J` — the form used is the
-//! same operator `(JᵀJ + λI)⁻¹ Jᵀ`, solved with whichever of `J Jᵀ` (m × m) and
-//! `JᵀJ` (n × n) is smaller. λ follows the distance from singularity: `λ = μ λ_max
-//! (1 − w/w₀)²` when the manipulability `w` (the product of the `min(n, m)`
-//! largest singular values of `J`; `sqrt(det(J Jᵀ))` for `n ≥ m`) is below `w₀`,
-//! else 0. Two safeguards keep the iteration robust: a step that does not lower the
-//! residual is halved (at most eight times), and if none helps, a
-//! Levenberg–Marquardt term is added to λ (×10 per failure) and `μ` reset to 1;
-//! every step that helps divides both by 10, so damping fades as the iterate
-//! converges. Starts: the given posture, then seeded
-//! random postures (ChaCha8, reproducible). The answer reports convergence and the
-//! best residual found; it never panics.
+//! base frame). Each iteration solves `dq = Jᵀ (J Jᵀ + λI)⁻¹ dx`.
+//!
+//! **Erratum (5.60).** The thesis prints `J* = Jᵀ (JᵀJ + λI)⁻¹`; for a non-square
+//! `J` (m × n, m ≠ n: the 3 × n end-link Jacobian of a redundant arm) the factors
+//! do not fit (`Jᵀ` is n × m, `(JᵀJ + λI)⁻¹` n × n). The singularity-robust inverse of
+//! Nakamura and Hanafusa that (5.60) means is `J* = Jᵀ (J Jᵀ + λI)⁻¹ = (JᵀJ + λI)⁻¹ Jᵀ`
+//! (the two are equal for every shape); it is solved with whichever of `J Jᵀ`
+//! (m × m) and `JᵀJ` (n × n) is smaller.
+//!
+//! λ follows the distance from singularity: `λ = μ λ_max (1 − w/w₀)²` when the
+//! manipulability `w = sqrt(det(J Jᵀ))` (for `n ≥ m`; `sqrt(det(JᵀJ))` otherwise:
+//! the product of the singular values of `J`, read off the Cholesky factor) is below
+//! `w₀`, else 0; `μ` starts at 1 and is divided by 10 after every step that helps
+//! (so that a singular solution is still reached quadratically), reset after one
+//! that does not. A Levenberg–Marquardt safeguard keeps the iteration robust far from
+//! the target: a step that does not lower the residual is refused and a damping
+//! term, relative to the scale of `J Jᵀ`, is added to λ (raised ×8 per refusal,
+//! lowered ×4 per accepted step, so that it fades and the last iterations are
+//! undamped Newton steps with quadratic convergence); refusals reuse `J`, so each
+//! iteration costs one forward kinematics. Starts: the given posture, then seeded
+//! random postures (ChaCha8, reproducible). Rotation angles of the answer are
+//! wrapped into (−π, π]. The answer reports convergence and the best residual
+//! found; it never panics.
 //!
 //! Robots with several end links (a multifinger hand, 5.3) are solved with
 //! [`solve_ik_many`]: the targets' Jacobians stacked, block-diagonal when the fingers
@@ -103,6 +113,9 @@ pub struct IkOptions {
     pub manipulability_threshold: f64,
     /// Longest joint step of one iteration.
     pub max_step: f64,
+    /// Give a start up when its residual has not halved over this many iterations
+    /// (a local minimum or a crawl; the next seeded restart is cheaper). 0: never.
+    pub stall_window: usize,
 }
 
 impl Default for IkOptions {
@@ -115,6 +128,7 @@ impl Default for IkOptions {
             lambda_max: tolerance::IK_LAMBDA_MAX,
             manipulability_threshold: tolerance::IK_MANIPULABILITY_THRESHOLD,
             max_step: tolerance::IK_MAX_STEP,
+            stall_window: tolerance::IK_STALL_WINDOW,
         }
     }
 }
@@ -136,12 +150,15 @@ pub struct IkSolution {
 }
 
 /// Eq. (5.60) with λ from the manipulability: solves `(A + λI) y = e` for the
-/// `m × m` block `A = J Jᵀ` (upper-left `m × m` of a 6 × 6 buffer) and returns `y`.
+/// `m × m` block `A = J Jᵀ` (or `JᵀJ`; upper-left `m × m` of a 6 × 6 buffer, `J` of
+/// full rank `m` away from singularities) and returns `y`. The manipulability
+/// `w = sqrt(det A)` (the product of the `m` singular values of `J`) comes from the
+/// Cholesky factor of `A` itself, `det A = Π L_ii²`, so the undamped case costs one
+/// factorisation.
 fn damped_solve(
     a: &Matrix6<f64>,
     e: &Vector6<f64>,
     m: usize,
-    rank: usize,
     (scale, extra): (f64, f64),
     options: &IkOptions,
 ) -> Option<Vector6<f64>> {
@@ -151,19 +168,12 @@ fn damped_solve(
             a[(i, j)] = 0.0;
             a[(j, i)] = 0.0;
         }
-    }
-    // Manipulability of the rank-r map (r = min(joints moving the link, m)): the
-    // product of the r largest singular values of J; sqrt(det(JJᵀ)) when r = m.
-    let mut ev: Vector6<f64> = a.symmetric_eigenvalues();
-    ev.as_mut_slice().sort_by(|x, y| y.total_cmp(x));
-    let w = ev
-        .iter()
-        .take(rank.min(m))
-        .map(|x| x.max(0.0).sqrt())
-        .product::<f64>();
-    for i in m..6 {
         a[(i, i)] = 1.0;
     }
+    let plain = a.cholesky();
+    let w = plain
+        .as_ref()
+        .map_or(0.0, |ch| ch.l_dirty().diagonal().iter().product::<f64>());
     let w0 = options.manipulability_threshold;
     let mut lambda = extra
         + if w < w0 {
@@ -171,6 +181,15 @@ fn damped_solve(
         } else {
             0.0
         };
+    if lambda == 0.0 {
+        if let Some(ch) = plain {
+            let y = ch.solve(e);
+            if y.iter().all(|x| x.is_finite()) {
+                return Some(y);
+            }
+        }
+        lambda = options.lambda_max;
+    }
     for _ in 0..4 {
         let mut b = a;
         for i in 0..m {
@@ -182,11 +201,7 @@ fn damped_solve(
                 return Some(y);
             }
         }
-        lambda = if lambda == 0.0 {
-            options.lambda_max
-        } else {
-            lambda * 10.0
-        };
+        lambda *= 10.0;
     }
     None
 }
@@ -216,8 +231,18 @@ fn residual_at(
     r
 }
 
-/// Newton–Raphson from `data.q`; leaves the last iterate in `data.q` and returns
-/// (residual, iterations).
+/// Newton–Raphson from `data.q` (5.58), (5.59) with the singularity-robust inverse
+/// (5.60) and a Levenberg–Marquardt safeguard; leaves the best iterate in `data.q`
+/// (and forward kinematics there in `data`) and returns (residual, iterations).
+///
+/// Each iteration costs one forward kinematics: a trial step that lowers the
+/// residual is taken and the damping added to (5.60)'s λ is divided by
+/// [`tolerance::IK_DAMPING_DECREASE`]; one that does not is refused, the damping
+/// multiplied by [`tolerance::IK_DAMPING_INCREASE`] and the step solved again from
+/// the same `J` and error (which forward kinematics at the trial does not touch).
+/// The start is given up when the damping exceeds `10⁶` times the scale of `J Jᵀ`
+/// (a local minimum of the residual) or when the residual has not halved over
+/// `options.stall_window` iterations.
 fn newton(
     model: &Model,
     data: &mut Data,
@@ -227,34 +252,42 @@ fn newton(
 ) -> (f64, usize) {
     let m = target.rows();
     let mut r = residual_at(model, data, false, end, target);
+    if !r.is_finite() {
+        return (r, 0);
+    }
+    let mut e = target.error(&data.poses[end]);
+    fill_end_link_jacobian(model, data, end);
     let mut it = 0;
-    // Extra damping added to (5.60)'s λ after a step that did not help (raised ×10,
-    // from a scale of JJᵀ) and lowered ×10 after one that did, as in
-    // Levenberg–Marquardt.
+    // Levenberg–Marquardt damping added to (5.60)'s λ, relative to the scale of
+    // the normal matrix; 0 until a step fails.
     let mut extra: f64 = 0.0;
-    // Scale of (5.60)'s λ: lowered after every step that helps (so that damping
-    // near a singular or rank-deficient posture does not slow the final
-    // convergence), restored after one that does not.
+    // Scale of (5.60)'s λ: lowered ×10 after every step that helps, so that damping
+    // near a singular or rank-deficient solution does not slow the final
+    // convergence; restored to 1 after one that does not.
     let mut mu: f64 = 1.0;
-    while it < options.max_iterations && r >= options.tolerance && r.is_finite() {
+    let mut r_mark = r;
+    while it < options.max_iterations && r >= options.tolerance {
+        if options.stall_window > 0 && it > 0 && it % options.stall_window == 0 {
+            if r > 0.5 * r_mark {
+                break;
+            }
+            r_mark = r;
+        }
         it += 1;
-        // data now holds FK at data.q.
-        let e = target.error(&data.poses[end]);
-        fill_end_link_jacobian(model, data, end);
         let j = &data.jacobian;
         let sup = model.support(end);
         let mut norm2 = 0.0;
-        let diag_scale;
+        let diag_scale: f64;
         data.step.fill(0.0);
         if sup.len() >= m {
             // (5.60) with the m × m matrix: dq = Jᵀ (J Jᵀ + λI)⁻¹ e.
-            let mut a = Matrix6::zeros();
+            let mut a = Matrix6::<f64>::zeros();
             for &c in sup {
                 let col = j.fixed_view::<6, 1>(0, c);
                 a += col * col.transpose();
             }
-            diag_scale = a.trace() / m as f64;
-            let Some(y) = damped_solve(&a, &e, m, m, (mu, extra), options) else {
+            diag_scale = (a.trace() / m as f64).max(1e-12);
+            let Some(y) = damped_solve(&a, &e, m, (mu, extra * diag_scale), options) else {
                 break;
             };
             for &c in sup {
@@ -267,7 +300,7 @@ fn newton(
             // Fewer joints than task rows: the same operator in joint space,
             // dq = (JᵀJ + λI)⁻¹ Jᵀ e, with the n × n matrix (n < m ≤ 6).
             let n = sup.len();
-            let mut b = Matrix6::zeros();
+            let mut b = Matrix6::<f64>::zeros();
             let mut g = Vector6::zeros();
             for (x, &cx) in sup.iter().enumerate() {
                 let colx = j.fixed_view::<6, 1>(0, cx);
@@ -277,8 +310,8 @@ fn newton(
                     b[(x, y)] = (0..m).map(|i| colx[i] * coly[i]).sum();
                 }
             }
-            diag_scale = b.trace() / n.max(1) as f64;
-            let Some(dq) = damped_solve(&b, &g, n, n, (mu, extra), options) else {
+            diag_scale = (b.trace() / n.max(1) as f64).max(1e-12);
+            let Some(dq) = damped_solve(&b, &g, n, (mu, extra * diag_scale), options) else {
                 break;
             };
             for (x, &c) in sup.iter().enumerate() {
@@ -287,42 +320,51 @@ fn newton(
             }
         }
         let norm = norm2.sqrt();
-        let mut scale = if norm > options.max_step {
+        let scale = if norm > options.max_step {
             options.max_step / norm
         } else {
             1.0
         };
-        let mut accepted = false;
-        for _ in 0..8 {
-            for c in 0..data.q.len() {
-                data.q_trial[c] = data.q[c] + scale * data.step[c];
-            }
-            let rt = residual_at(model, data, true, end, target);
-            if rt < r {
-                std::mem::swap(&mut data.q, &mut data.q_trial);
-                r = rt;
-                accepted = true;
-                break;
-            }
-            scale *= 0.5;
+        for c in 0..data.q.len() {
+            data.q_trial[c] = data.q[c] + scale * data.step[c];
         }
-        if accepted {
-            extra *= 0.1;
+        let rt = residual_at(model, data, true, end, target);
+        if rt < r {
+            std::mem::swap(&mut data.q, &mut data.q_trial);
+            r = rt;
+            e = target.error(&data.poses[end]);
+            fill_end_link_jacobian(model, data, end);
+            extra /= tolerance::IK_DAMPING_DECREASE;
             mu = (mu * 0.1).max(1e-8);
+            if extra < 1e-9 {
+                extra = 0.0;
+            }
         } else {
+            extra = (extra * tolerance::IK_DAMPING_INCREASE).max(tolerance::IK_DAMPING_START);
             mu = 1.0;
-            let scale_a = diag_scale;
-            extra = (extra * 10.0).max(1e-4 * scale_a.max(1e-12));
-            if extra > 1e6 * scale_a.max(1e-12) {
+            if extra > 1e6 {
                 break;
             }
-            // data still holds forward kinematics at data.q? Recompute to be sure.
-            r = residual_at(model, data, false, end, target);
         }
     }
     // Leave data consistent with data.q.
     let r = residual_at(model, data, false, end, target);
     (r, it)
+}
+
+/// Wraps the values of revolute degrees of freedom (R, R_l, the rotation of C) into
+/// (−π, π]; helical values are left alone (their translation depends on the turn).
+fn wrap_rotations(model: &Model, q: &mut [f64]) {
+    use std::f64::consts::PI;
+    for d in model.dyads() {
+        for (k, mo) in d.motions.iter().enumerate() {
+            if matches!(mo, crate::ports::Motion::Revolute) {
+                let x = &mut q[d.first_variable + k];
+                let y = (*x + PI).rem_euclid(2.0 * PI) - PI;
+                *x = if y <= -PI { y + 2.0 * PI } else { y };
+            }
+        }
+    }
 }
 
 /// The NIK of 5.3 for one end link: joint values that put link `end` (0-based) at
@@ -391,7 +433,8 @@ pub fn solve_ik(
             break;
         }
     }
-    let angles = data.q_best.clone();
+    let mut angles = data.q_best.clone();
+    wrap_rotations(model, &mut angles);
     let _ = forward_kinematics(model, data, &angles);
     Ok(IkSolution {
         converged: best < options.tolerance,

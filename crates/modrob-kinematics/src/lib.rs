@@ -16,9 +16,10 @@
 //! - [`ik`]: Newton–Raphson IK with the singularity-robust inverse (5.60), position or
 //!   full pose, seeded restarts, several end links at once.
 //! - [`equivalence`]: kinematic equivalence of AIMs (Def. 5.12) with the `(d, α)`
-//!   pre-test (5.40)–(5.43) and end-link symmetric rotations (5.34), and a partition
-//!   of any list of AIMs into kinematic equivalence classes.
-//! - [`urdf`]: URDF export of any tree.
+//!   pre-test (5.40)–(5.43) and end-link symmetric rotations (5.34), its extension
+//!   to branching trees, and a partition of any list of AIMs into kinematic
+//!   equivalence classes.
+//! - [`urdf`]: URDF export of any tree through `urdf-rs`.
 //!
 //! Conventions (architecture choice 3): twists are `(v, w)` (5.7); links and joints
 //! are 0-based in this API and 1-based in messages; joint variables follow the AIM's
@@ -50,10 +51,12 @@ pub mod se3;
 pub mod tolerance;
 pub mod urdf;
 
-pub use equivalence::{kinematic_classes, kinematically_equivalent, Equivalence};
+pub use equivalence::{
+    kinematic_classes, kinematically_equivalent, tree_equivalent, Equivalence, TreeEquivalence,
+};
 pub use error::KinematicsError;
 pub use ik::{solve_ik, solve_ik_many, IkOptions, IkSolution, IkTarget};
 pub use jacobian::{body_jacobian, end_link_jacobian, end_link_jacobian_6, spatial_jacobian};
 pub use model::{dyad_transform, forward_kinematics, Data, Dyad, Model};
 pub use se3::{Pose, Twist};
-pub use urdf::to_urdf;
+pub use urdf::{to_urdf, urdf_joint_name, urdf_robot};

@@ -9,9 +9,9 @@
 
 use crate::error::KinematicsError;
 use crate::ports::{self, Line, Motion};
-use crate::se3::{exp_twist, transform_twist, Pose, Twist};
+use crate::se3::{angular, exp_twist, linear, twist, Pose, Twist};
 use modrob_aim::{Aim, Catalog, JointKind};
-use nalgebra::{Matrix6xX, Vector3};
+use nalgebra::{Matrix6xX, Rotation3, Translation3, Vector3};
 
 /// One dyad (5.1.2): joint `e_k` from predecessor link `v_i` to successor link `v_j`,
 /// with what (5.12) needs: the joint's twists in frame `i` and `T_ij(0)`.
@@ -43,6 +43,94 @@ pub struct Dyad {
     pub joint_length: f64,
 }
 
+/// One degree of freedom of a dyad in the form forward kinematics evaluates fast:
+/// the screw `e^{ξ̂θ}` of (5.8), (5.12) written in a frame `A` whose z axis is the
+/// screw's axis, `e^{ξ̂θ} = A · Rz(sθ) Tz(h s θ) · A⁻¹` for a rotation or screw
+/// (`s = |w|`, pitch `h = w·v/|w|²`), `A · Tz(sθ) · A⁻¹` for a translation
+/// (`s = |v|`). Built once in [`Model::new`].
+#[derive(Clone, Debug)]
+struct ScrewFrame {
+    /// `|w|` (rotary) or `|v|` (translation): the rate along the unit screw.
+    scale: f64,
+    /// Pitch `h` of the unit screw (0 for R); unused for a translation.
+    pitch: f64,
+    /// Whether the motion is a pure translation (w = 0).
+    prismatic: bool,
+    /// What follows this motion: `A_k⁻¹ A_{k+1}` before the next motion of the same
+    /// dyad (`None` when the frames coincide, as for the two motions of a C joint), or
+    /// `A_k⁻¹ T_ij(0)` after the last.
+    next: Option<Pose>,
+}
+
+/// The precomputed frames of one dyad: `A_1` (the first motion's axis frame in the
+/// predecessor's frame) and its motions.
+#[derive(Clone, Debug)]
+struct DyadFrames {
+    pre: Pose,
+    motions: Vec<ScrewFrame>,
+}
+
+/// A frame whose z axis is the unit vector `z`, at `origin`.
+fn axis_frame(z: &Vector3<f64>, origin: &Vector3<f64>) -> Pose {
+    // Complete z to a right-handed orthonormal basis with the coordinate axis least
+    // aligned with it.
+    let a = if z.x.abs() <= z.y.abs() && z.x.abs() <= z.z.abs() {
+        Vector3::x()
+    } else if z.y.abs() <= z.z.abs() {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    };
+    let x = (a - z * z.dot(&a)).normalize();
+    let y = z.cross(&x);
+    let r = nalgebra::Matrix3::from_columns(&[x, y, *z]);
+    Pose::from_parts(
+        Translation3::from(*origin),
+        Rotation3::from_matrix_unchecked(r),
+    )
+}
+
+/// The axis frame, scale and pitch of twist `xi` (5.7), (5.8).
+fn screw_of(xi: &Twist) -> (Pose, f64, f64, bool) {
+    let (v, w) = (linear(xi), angular(xi));
+    let wn = w.norm();
+    if wn < crate::tolerance::PARALLEL {
+        let vn = v.norm();
+        let z = if vn > 0.0 { v / vn } else { Vector3::z() };
+        (axis_frame(&z, &Vector3::zeros()), vn, 0.0, true)
+    } else {
+        let (w, v) = (w / wn, v / wn);
+        (axis_frame(&w, &w.cross(&v)), wn, w.dot(&v), false)
+    }
+}
+
+fn dyad_frames(twists: &[Twist], initial: &Pose) -> DyadFrames {
+    let screws: Vec<_> = twists.iter().map(screw_of).collect();
+    let pre = screws.first().map_or(Pose::identity(), |s| s.0);
+    let motions = screws
+        .iter()
+        .enumerate()
+        .map(|(k, &(a, scale, pitch, prismatic))| {
+            let next = match screws.get(k + 1) {
+                Some(b) => {
+                    let x = a.inverse() * b.0;
+                    let same = (x.to_homogeneous() - nalgebra::Matrix4::identity()).norm()
+                        < crate::tolerance::GEOMETRY;
+                    (!same).then_some(x)
+                }
+                None => Some(a.inverse() * initial),
+            };
+            ScrewFrame {
+                scale,
+                pitch,
+                prismatic,
+                next,
+            }
+        })
+        .collect();
+    DyadFrames { pre, motions }
+}
+
 /// A robot built from an AIM (5.1.3): the dyads in the breadth-first order of
 /// `TreeRobotKinematics` from the base, every joint's twist in its predecessor's
 /// frame and every dyad's `T_ij(0)`.
@@ -51,6 +139,8 @@ pub struct Model {
     base: usize,
     link_types: Vec<String>,
     dyads: Vec<Dyad>,
+    /// For every dyad, its screw frames (the fast form of (5.12)).
+    frames: Vec<DyadFrames>,
     /// For every 0-based joint (column), its position in `dyads`.
     dyad_of_joint: Vec<usize>,
     /// For every link, the dyad that reaches it (`None` for the base).
@@ -143,10 +233,15 @@ impl Model {
             s.sort_unstable();
             support[d.successor] = s;
         }
+        let frames = dyads
+            .iter()
+            .map(|d| dyad_frames(&d.twists, &d.initial))
+            .collect();
         Ok(Model {
             base,
             link_types: aim.link_types().to_vec(),
             dyads,
+            frames,
             dyad_of_joint,
             parent,
             support,
@@ -323,7 +418,11 @@ pub fn dyad_transform(dyad: &Dyad, values: &[f64]) -> Pose {
 /// `TreeRobotKinematics` and `ForwardTransform` (5.1.3): the pose `T_bi` of every
 /// link relative to the base frame under joint values `q` (in AIM column order), and
 /// every joint's twist in the base frame (5.25), written into `data`. Breadth first
-/// from the base: `T_bj = T_bi e^{ξ̂_ij θ_ij} T_ij(0)`. Does not allocate.
+/// from the base: `T_bj = T_bi e^{ξ̂_ij θ_ij} T_ij(0)`, each exponential evaluated
+/// in its axis frame (`A Rz(θ) A⁻¹`, precomputed in [`Model::new`]: one sine and
+/// cosine, two pose products per joint). The twist of degree of freedom `k` of a
+/// dyad is `Ad_{T_bi e^{ξ̂_1θ_1}⋯e^{ξ̂_{k−1}θ_{k−1}}} ξ_k`, the column of the
+/// product-of-exponentials Jacobian (5.25). Does not allocate.
 ///
 /// ```
 /// use modrob_aim::{Aim, Catalog};
@@ -346,16 +445,40 @@ pub fn forward_kinematics(
         *data = Data::new(model);
     }
     data.poses[model.base] = Pose::identity();
-    for d in &model.dyads {
-        let t_bi = data.poses[d.predecessor];
-        let mut g = t_bi;
-        for (k, xi) in d.twists.iter().enumerate() {
+    for (d, f) in model.dyads.iter().zip(&model.frames) {
+        // g = T_bi A_1; then per motion: the base-frame twist Ad_g (h s e_z, s e_z)
+        // (5.25), the screw Rz(sθ) Tz(hsθ) (or Tz(sθ)), and the next frame.
+        let mut g = data.poses[d.predecessor] * f.pre;
+        for (k, m) in f.motions.iter().enumerate() {
             let col = d.first_variable + k;
-            let xb = transform_twist(&t_bi, xi);
+            let z = g.rotation.matrix().column(2).into_owned();
+            let xb = if m.prismatic {
+                twist(z * m.scale, Vector3::zeros())
+            } else {
+                let p = g.translation.vector;
+                twist((p.cross(&z) + z * m.pitch) * m.scale, z * m.scale)
+            };
             data.twists.fixed_view_mut::<6, 1>(0, col).copy_from(&xb);
-            g *= exp_twist(xi, q[col]);
+            let t = q[col] * m.scale;
+            if m.prismatic {
+                g.translation.vector += z * t;
+            } else {
+                let (s, c) = t.sin_cos();
+                let r = g.rotation.matrix_mut_unchecked();
+                for row in 0..3 {
+                    let (x, y) = (r[(row, 0)], r[(row, 1)]);
+                    r[(row, 0)] = c * x + s * y;
+                    r[(row, 1)] = c * y - s * x;
+                }
+                if m.pitch != 0.0 {
+                    g.translation.vector += z * (m.pitch * t);
+                }
+            }
+            if let Some(n) = &m.next {
+                g *= n;
+            }
         }
-        data.poses[d.successor] = g * d.initial;
+        data.poses[d.successor] = g;
     }
     Ok(())
 }

@@ -117,10 +117,49 @@ pub fn exp_twist(xi: &Twist, theta: f64) -> Pose {
     Pose::from_parts(Translation3::from(p), Rotation3::from_matrix_unchecked(r))
 }
 
-/// The rotation vector `ω` (axis times angle, `|ω| ≤ π`) with `exp(S(ω)) = R`: the
-/// orientation error of the full-pose IK (5.3).
+/// The rotation vector `ω` (axis times angle, `|ω| ≤ π`) with `exp(S(ω)) = R`, the
+/// inverse of Rodrigues' formula in (5.8): the orientation error of the full-pose
+/// IK (5.3). The angle is `atan2(|vee(R − Rᵀ)|/2, (tr R − 1)/2)`, accurate near 0
+/// (where `acos` of the trace loses half the digits) and finite for matrices a
+/// rounding error away from orthogonal; near π the axis comes from `R + I`.
+///
+/// ```
+/// use modrob_kinematics::se3::rotation_log;
+/// use nalgebra::{Rotation3, Vector3};
+/// let w = Vector3::new(0.3, -1.2, 0.5);
+/// assert!((rotation_log(&Rotation3::new(w)) - w).norm() < 1e-14);
+/// let tiny = Vector3::new(1e-9, 0.0, 0.0);
+/// assert!((rotation_log(&Rotation3::new(tiny)) - tiny).norm() < 1e-20);
+/// ```
 pub fn rotation_log(r: &Rotation3<f64>) -> Vector3<f64> {
-    r.scaled_axis()
+    let m = r.matrix();
+    // sin θ · axis.
+    let v = Vector3::new(
+        m[(2, 1)] - m[(1, 2)],
+        m[(0, 2)] - m[(2, 0)],
+        m[(1, 0)] - m[(0, 1)],
+    ) * 0.5;
+    let c = ((m.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
+    let s = v.norm();
+    let theta = s.atan2(c);
+    if s > 1e-6 || c > 0.0 {
+        // θ/sin θ → 1 as θ → 0.
+        return if s > 0.0 { v * (theta / s) } else { v };
+    }
+    // Near a half turn: R + I ≈ 2 a aᵀ (1 + cos θ ≈ 0 apart).
+    let b = (m + nalgebra::Matrix3::identity()) * 0.5;
+    let k = (0..3)
+        .max_by(|&i, &j| b[(i, i)].total_cmp(&b[(j, j)]))
+        .unwrap_or(0);
+    let mut a = b.column(k) / b[(k, k)].max(f64::MIN_POSITIVE).sqrt();
+    let an = a.norm();
+    if an > 0.0 {
+        a /= an;
+    }
+    if a.dot(&v) < 0.0 {
+        a = -a;
+    }
+    a * theta
 }
 
 /// The 4×4 homogeneous matrix of `g` (5.1), row-major rows.

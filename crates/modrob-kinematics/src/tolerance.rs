@@ -33,5 +33,19 @@ pub const IK_MANIPULABILITY_THRESHOLD: f64 = 1e-2;
 /// iteration; longer steps are shortened to it.
 pub const IK_MAX_STEP: f64 = 1.0;
 
+/// Levenberg–Marquardt safeguard of the NIK (5.3): the damping added to (5.60)'s λ
+/// after the first refused step, relative to the mean diagonal of `J Jᵀ`.
+pub const IK_DAMPING_START: f64 = 1e-3;
+
+/// Factor by which that damping grows after each refused step.
+pub const IK_DAMPING_INCREASE: f64 = 8.0;
+
+/// Factor by which that damping shrinks after each accepted step.
+pub const IK_DAMPING_DECREASE: f64 = 4.0;
+
+/// Iterations over which an IK start must halve its residual or be given up for
+/// the next restart (`IkOptions::stall_window`; 0 turns the test off).
+pub const IK_STALL_WINDOW: usize = 0;
+
 /// Step of the central finite differences the tests compare Jacobians with.
 pub const FINITE_DIFFERENCE_STEP: f64 = 1e-6;

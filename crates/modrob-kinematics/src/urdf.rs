@@ -1,124 +1,209 @@
-//! URDF export of any tree robot built from an AIM.
+//! URDF export of any tree robot built from an AIM, through the `urdf-rs` crate's
+//! types and writer.
 //!
 //! Every link module becomes a URDF link `v1`, `v2`, … whose frame is the module
 //! frame, drawn as a box bounding its ports (for the thesis modules: LinkWidth ×
 //! LinkWidth × LinkLength prisms and LinkHeight cubes, Section 2.3). A joint
 //! `e_k` becomes a URDF joint whose frame sits on the successor's port, so that its
 //! axis passes through the joint origin as URDF requires, followed by a fixed joint
-//! back to the successor's module frame; its origin is `T_ij(0)` (5.16)–(5.21)
-//! composed with that offset. R → `continuous`; R_l → `revolute` on [−π, π] (the
-//! catalog gives no sector size); P → `prismatic` on [−JointLength, JointLength];
-//! C → a `continuous` and a `prismatic` joint in series; H → `continuous`, **the
-//! pitch is lost** (URDF has no screw joint; a comment in the file says so). With
-//! joint values `q` the URDF's forward kinematics equals [`crate::forward_kinematics`]
-//! for R, R_l, P and C joints.
+//! `e_k_mount` back to the successor's module frame; its origin is `T_ij(0)`
+//! (5.16)–(5.21) composed with that offset, so that the URDF joint at value `θ`
+//! gives the dyad transform `T_ij(θ) = e^{ξ̂_ij θ} T_ij(0)` of (5.12).
+//!
+//! R → `continuous`; R_l → `revolute` on [−π, π] (the catalog gives no sector size);
+//! P → `prismatic` on [−JointLength, JointLength]; C → a `continuous` joint `e_k_0`
+//! and a `prismatic` joint `e_k_1` in series (through a massless link `e_k_0`);
+//! H → `continuous`, **the pitch is lost** (URDF has no screw joint; a comment in
+//! the file says so). A joint with one motion is named `e_k`, its URDF child link
+//! `e_k_0`; see [`urdf_joint_name`]. With joint values `q` the URDF's forward
+//! kinematics equals [`crate::forward_kinematics`] for R, R_l, P and C joints
+//! (tested by reading the file back with `urdf-rs` and composing its joints).
+//!
+//! Links carry no inertia (the thesis gives no masses): `urdf-rs` writes a zero
+//! `<inertial>`, which kinematic tools (Pinocchio, the `k` crate, urdfdom) accept.
 
+use crate::error::KinematicsError;
 use crate::model::Model;
 use crate::ports::Motion;
 use crate::se3::Pose;
 use modrob_aim::{Catalog, JointKind};
-use nalgebra::{Translation3, Vector3};
-use std::fmt::Write as _;
+use nalgebra::{Rotation3, Translation3, Vector3};
 
-fn num(x: f64) -> String {
-    let x = if x.abs() < 1e-15 { 0.0 } else { x };
-    format!("{x}")
+/// Rounds values within 1e-15 of zero to zero, so that files do not carry `1e-17`.
+fn clean(x: f64) -> f64 {
+    if x.abs() < 1e-15 {
+        0.0
+    } else {
+        x
+    }
 }
 
-fn origin(g: &Pose) -> String {
-    let t = g.translation.vector;
+fn vec3(v: &Vector3<f64>) -> urdf_rs::Vec3 {
+    urdf_rs::Vec3([clean(v.x), clean(v.y), clean(v.z)])
+}
+
+/// A URDF `<origin>` (translation, then fixed-axis roll–pitch–yaw) of a pose.
+fn origin(g: &Pose) -> urdf_rs::Pose {
     let (r, p, y) = g.rotation.euler_angles();
-    format!(
-        "<origin xyz=\"{} {} {}\" rpy=\"{} {} {}\"/>",
-        num(t.x),
-        num(t.y),
-        num(t.z),
-        num(r),
-        num(p),
-        num(y)
-    )
+    urdf_rs::Pose {
+        xyz: vec3(&g.translation.vector),
+        rpy: vec3(&Vector3::new(r, p, y)),
+    }
 }
 
-/// The URDF text of `model` (links named `v1…`, joints `e1…`), the robot called
-/// `name`. Link boxes come from `catalog`'s port geometry.
-pub fn to_urdf(model: &Model, catalog: &Catalog, name: &str) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(s, "<!-- Written by modrob-kinematics from an AIM; frames are the module frames of Chen (1994), Chapter 5. -->");
-    let _ = writeln!(s, "<robot name=\"{name}\">");
+/// The URDF name of the joint that carries degree of freedom `n` (0-based) of the
+/// AIM's 0-based joint `joint` with `motions` degrees of freedom: `e{joint+1}` for a
+/// joint with one motion, `e{joint+1}_{n}` for each motion of a C joint.
+pub fn urdf_joint_name(joint: usize, n: usize, motions: usize) -> String {
+    if motions > 1 {
+        format!("e{}_{n}", joint + 1)
+    } else {
+        format!("e{}", joint + 1)
+    }
+}
+
+fn limit(lower: f64, upper: f64) -> urdf_rs::JointLimit {
+    urdf_rs::JointLimit {
+        lower,
+        upper,
+        ..urdf_rs::JointLimit::default()
+    }
+}
+
+/// The robot of `model` as `urdf-rs` types (links `v1…`, joints `e1…`, see the
+/// module documentation), named `name`. Link boxes come from `catalog`'s port
+/// geometry (Section 2.3); joint origins are `T_ij(0)` (5.16)–(5.21) moved onto the
+/// successor's port, axes the successor's connecting line (Def. 5.1) reversed, i.e.
+/// the predecessor's line `L_ij` carried by `T_ij(0)`.
+pub fn urdf_robot(model: &Model, catalog: &Catalog, name: &str) -> urdf_rs::Robot {
+    let mut links = Vec::new();
+    let mut joints = Vec::new();
     for (i, t) in model.link_types().iter().enumerate() {
         let size = catalog.link(t).map_or(Vector3::repeat(0.1), |l| {
-            let mut m = Vector3::repeat(0.0f64);
-            for p in &l.ports {
-                m = m.zip_map(&p.position, |a, b| a.max(b.abs()));
-            }
-            m.map(|x| (2.0 * x).max(1e-3))
+            l.port_half_extents().map(|x| (2.0 * x).max(1e-3))
         });
-        let _ = writeln!(
-            s,
-            "  <link name=\"v{}\"><!-- {t} --><visual><geometry><box size=\"{} {} {}\"/></geometry></visual></link>",
-            i + 1,
-            num(size.x),
-            num(size.y),
-            num(size.z)
-        );
+        links.push(urdf_rs::Link {
+            name: format!("v{}", i + 1),
+            inertial: urdf_rs::Inertial::default(),
+            visual: vec![urdf_rs::Visual {
+                name: Some(t.clone()),
+                origin: urdf_rs::Pose::default(),
+                geometry: urdf_rs::Geometry::Box { size: vec3(&size) },
+                material: None,
+            }],
+            collision: Vec::new(),
+        });
     }
     for d in model.dyads() {
-        let k = d.joint + 1;
         // A point of the successor's connecting line (the joint axis, in its frame):
         // the one nearest the successor's origin.
         let port_point = d.successor_line.nearest_point();
-        let axis = -d.successor_line.direction;
-        let joint_origin = d.initial * Translation3::from(port_point);
-        let axis_s = format!(
-            "<axis xyz=\"{} {} {}\"/>",
-            num(axis.x),
-            num(axis.y),
-            num(axis.z)
-        );
+        let axis = urdf_rs::Axis {
+            xyz: vec3(&-d.successor_line.direction),
+        };
         let mut parent = format!("v{}", d.predecessor + 1);
-        let mut frame = joint_origin;
-        if d.kind == JointKind::Helical {
-            let _ = writeln!(s, "  <!-- e{k} is helical ({}); URDF has no screw joint: exported as continuous, pitch lost -->", d.joint_type);
-        }
+        let mut frame = d.initial * Translation3::from(port_point);
+        let n_motions = d.motions.len();
         for (n, mo) in d.motions.iter().enumerate() {
-            let child = format!("e{k}_{n}");
-            let (ty, limit) = match (mo, d.kind) {
+            let child = format!("e{}_{n}", d.joint + 1);
+            let (joint_type, lim) = match (mo, d.kind) {
                 (Motion::Prismatic, _) => (
-                    "prismatic",
-                    format!(
-                        "<limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>",
-                        num(-d.joint_length),
-                        num(d.joint_length)
-                    ),
+                    urdf_rs::JointType::Prismatic,
+                    limit(-d.joint_length, d.joint_length),
                 ),
                 (_, JointKind::LimitedRevolute) => (
-                    "revolute",
-                    format!(
-                        "<limit lower=\"{}\" upper=\"{}\" effort=\"0\" velocity=\"0\"/>",
-                        num(-std::f64::consts::PI),
-                        num(std::f64::consts::PI)
-                    ),
+                    urdf_rs::JointType::Revolute,
+                    limit(-std::f64::consts::PI, std::f64::consts::PI),
                 ),
-                _ => ("continuous", String::new()),
+                _ => (
+                    urdf_rs::JointType::Continuous,
+                    urdf_rs::JointLimit::default(),
+                ),
             };
-            let _ = writeln!(s, "  <link name=\"{child}\"/>");
-            let _ = writeln!(
-                s,
-                "  <joint name=\"e{k}{}\" type=\"{ty}\"><parent link=\"{parent}\"/><child link=\"{child}\"/>{}{axis_s}{limit}</joint>",
-                if d.motions.len() > 1 { format!("_{n}") } else { String::new() },
-                origin(&frame)
-            );
+            links.push(urdf_rs::Link {
+                name: child.clone(),
+                inertial: urdf_rs::Inertial::default(),
+                visual: Vec::new(),
+                collision: Vec::new(),
+            });
+            joints.push(urdf_rs::Joint {
+                name: urdf_joint_name(d.joint, n, n_motions),
+                joint_type,
+                origin: origin(&frame),
+                parent: urdf_rs::LinkName { link: parent },
+                child: urdf_rs::LinkName {
+                    link: child.clone(),
+                },
+                axis: axis.clone(),
+                limit: lim,
+                calibration: None,
+                dynamics: None,
+                mimic: None,
+                safety_controller: None,
+            });
             parent = child;
             frame = Pose::identity();
         }
-        let _ = writeln!(
-            s,
-            "  <joint name=\"e{k}_mount\" type=\"fixed\"><parent link=\"{parent}\"/><child link=\"v{}\"/>{}</joint>",
-            d.successor + 1,
-            origin(&Pose::from_parts(Translation3::from(-port_point), nalgebra::Rotation3::identity()))
-        );
+        joints.push(urdf_rs::Joint {
+            name: format!("e{}_mount", d.joint + 1),
+            joint_type: urdf_rs::JointType::Fixed,
+            origin: origin(&Pose::from_parts(
+                Translation3::from(-port_point),
+                Rotation3::identity(),
+            )),
+            parent: urdf_rs::LinkName { link: parent },
+            child: urdf_rs::LinkName {
+                link: format!("v{}", d.successor + 1),
+            },
+            axis: urdf_rs::Axis::default(),
+            limit: urdf_rs::JointLimit::default(),
+            calibration: None,
+            dynamics: None,
+            mimic: None,
+            safety_controller: None,
+        });
     }
-    let _ = writeln!(s, "</robot>");
-    s
+    urdf_rs::Robot {
+        name: name.to_string(),
+        version: None,
+        links,
+        joints,
+        materials: Vec::new(),
+    }
+}
+
+/// The URDF text of `model` (see [`urdf_robot`]), written by `urdf-rs`, with an XML
+/// declaration and comments naming the source and any helical joint whose pitch
+/// the file cannot carry. Errors only if the writer fails.
+///
+/// ```
+/// use modrob_aim::{Aim, Catalog};
+/// use modrob_kinematics::{to_urdf, Model};
+/// let aim = Aim::parse("1 0 0 FB\n1 6 0 L\n0 1 8 L\n0 0 4 L\nR R R 0").unwrap();
+/// let c = Catalog::thesis();
+/// let text = to_urdf(&Model::new(&aim, &c, 0).unwrap(), &c, "arm").unwrap();
+/// let back = urdf_rs::read_from_string(&text).unwrap();
+/// assert_eq!(back.joints.iter().filter(|j| j.joint_type == urdf_rs::JointType::Continuous).count(), 3);
+/// ```
+pub fn to_urdf(model: &Model, catalog: &Catalog, name: &str) -> Result<String, KinematicsError> {
+    let robot = urdf_robot(model, catalog, name);
+    let body = urdf_rs::write_to_string(&robot).map_err(|e| KinematicsError::Urdf {
+        problem: e.to_string(),
+    })?;
+    let mut s = String::from("<?xml version=\"1.0\"?>\n");
+    s.push_str("<!-- Written by modrob-kinematics from an AIM; frames are the module frames of Chen (1994), Chapter 5. -->\n");
+    for d in model.dyads() {
+        if d.kind == JointKind::Helical {
+            s.push_str(&format!(
+                "<!-- e{} is helical ({}); URDF has no screw joint: exported as continuous, pitch lost -->\n",
+                d.joint + 1,
+                d.joint_type
+            ));
+        }
+    }
+    s.push_str(&body);
+    if !s.ends_with('\n') {
+        s.push('\n');
+    }
+    Ok(s)
 }

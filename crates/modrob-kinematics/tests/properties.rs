@@ -241,7 +241,8 @@ fn bad_input_is_an_error_or_an_answer() {
     )
     .unwrap();
     assert!(!s.converged);
-    // A tree is refused by the serial-only equivalence test with the branching link.
+    // A tree is refused by the serial-only equivalence test with the branching link
+    // (trees go through `tree_equivalent`).
     let tree = modrob_aim::Aim::parse("1 2 FB\n3 0 L\n0 4 L\nR R 0").unwrap();
     let tm = Model::new(&tree, &c, 0).unwrap();
     assert!(matches!(
@@ -252,6 +253,7 @@ fn bad_input_is_an_error_or_an_answer() {
             ..
         })
     ));
+    assert!(tree_equivalent(&tm, &tm, &c).unwrap().is_some());
 }
 
 /// A two-finger hand (5.3): both fingertips at once by the stacked Jacobian.

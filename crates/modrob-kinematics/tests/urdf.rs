@@ -1,5 +1,6 @@
-//! URDF export read back: the file's own forward kinematics (composed from its joint
-//! origins and axes, as a URDF loader does) equals the model's at random angles.
+//! URDF export read back with `urdf-rs`: the file's own forward kinematics, composed
+//! here from the parsed joints' origins, types and axes as a URDF loader does (not
+//! from modrob's twists), equals the model's (5.12), (5.13) at random angles.
 
 mod common;
 
@@ -9,85 +10,147 @@ use modrob_kinematics::*;
 use nalgebra::{Rotation3, Translation3, Unit, Vector3};
 use std::collections::HashMap;
 
-fn attr(s: &str, tag: &str, name: &str) -> Option<String> {
-    let t = s.find(&format!("<{tag} "))?;
-    let rest = &s[t..];
-    let a = rest.find(&format!("{name}=\""))? + name.len() + 2;
-    Some(rest[a..a + rest[a..].find('"')?].to_string())
+/// URDF's `rpy`: fixed-axis roll about x, then pitch about y, then yaw about z,
+/// `R = Rz(y) Ry(p) Rx(r)`.
+fn rpy(r: &[f64; 3]) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&Vector3::z_axis(), r[2])
+        * Rotation3::from_axis_angle(&Vector3::y_axis(), r[1])
+        * Rotation3::from_axis_angle(&Vector3::x_axis(), r[0])
 }
 
-fn vec3(s: &str) -> Vector3<f64> {
-    let v: Vec<f64> = s.split_whitespace().map(|x| x.parse().unwrap()).collect();
-    Vector3::new(v[0], v[1], v[2])
+/// The pose of `link` in the root link's frame: the product, root to `link`, of
+/// each joint's `origin · motion(value)`.
+fn urdf_pose(robot: &urdf_rs::Robot, link: &str, value: &HashMap<String, f64>) -> Pose {
+    let mut g = Pose::identity();
+    let mut at = link.to_string();
+    let mut guard = 0;
+    while let Some(j) = robot.joints.iter().find(|j| j.child.link == at) {
+        guard += 1;
+        assert!(guard <= robot.joints.len(), "the URDF has a cycle at {at}");
+        let o = Pose::from_parts(
+            Translation3::new(j.origin.xyz[0], j.origin.xyz[1], j.origin.xyz[2]),
+            rpy(&j.origin.rpy),
+        );
+        let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+        let motion = match j.joint_type {
+            urdf_rs::JointType::Fixed => Pose::identity(),
+            urdf_rs::JointType::Prismatic => Pose::from_parts(
+                Translation3::from(axis.normalize() * value[&j.name]),
+                Rotation3::identity(),
+            ),
+            urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => Pose::from_parts(
+                Translation3::identity(),
+                Rotation3::from_axis_angle(&Unit::new_normalize(axis), value[&j.name]),
+            ),
+            ref t => panic!("unexpected joint type {t:?} in {}", j.name),
+        };
+        g = o * motion * g;
+        at = j.parent.link.clone();
+    }
+    assert_eq!(at, "v1", "every link hangs from the base link v1");
+    g
 }
 
 #[test]
 fn urdf_forward_kinematics_matches() {
     let c = Catalog::thesis();
-    for seed in 0..30u64 {
-        let aim = common::random_tree(seed, 6, &["R", "P", "C", "Rl"], false);
+    for seed in 0..40u64 {
+        let aim = common::random_tree(seed, 7, &["R", "P", "C", "Rl"], false);
         let m = Model::new(&aim, &c, 0).unwrap();
-        let urdf = to_urdf(&m, &c, "robot");
-        assert!(urdf.starts_with("<?xml") && urdf.trim_end().ends_with("</robot>"));
-        let q = common::random_angles(seed, m.dof());
-        // name -> (parent, child, origin, type, axis)
-        let mut by_child: HashMap<String, (String, String, Pose, String, Vector3<f64>)> =
-            HashMap::new();
-        for line in urdf
-            .lines()
-            .filter(|l| l.trim_start().starts_with("<joint "))
-        {
-            let name = attr(line, "joint", "name").unwrap();
-            let ty = attr(line, "joint", "type").unwrap();
-            let parent = attr(line, "parent", "link").unwrap();
-            let child = attr(line, "child", "link").unwrap();
-            let xyz = vec3(&attr(line, "origin", "xyz").unwrap());
-            let rpy = vec3(&attr(line, "origin", "rpy").unwrap());
-            let o = Pose::from_parts(
-                Translation3::from(xyz),
-                Rotation3::from_euler_angles(rpy.x, rpy.y, rpy.z),
-            );
-            let axis = attr(line, "axis", "xyz").map_or(Vector3::z(), |a| vec3(&a));
-            by_child.insert(child.clone(), (name, parent, o, ty, axis));
+        let text = to_urdf(&m, &c, "robot").unwrap();
+        assert!(text.starts_with("<?xml") && text.trim_end().ends_with("</robot>"));
+        let robot = urdf_rs::read_from_string(&text).expect("urdf-rs reads the export");
+        assert_eq!(robot.name, "robot");
+        // One URDF link per module, one per joint motion; one URDF joint per motion
+        // and one mount per AIM joint.
+        assert_eq!(robot.links.len(), m.link_count() + m.dof());
+        assert_eq!(robot.joints.len(), m.dof() + m.joint_count());
+        let mut names = HashMap::new();
+        for d in m.dyads() {
+            for n in 0..d.motions.len() {
+                names.insert(
+                    urdf_joint_name(d.joint, n, d.motions.len()),
+                    d.first_variable + n,
+                );
+            }
         }
-        let value = |name: &str| -> f64 {
-            let rest = &name[1..];
-            let (k, n) = match rest.split_once('_') {
-                Some((k, n)) => (k.parse::<usize>().unwrap(), n.parse::<usize>().unwrap()),
-                None => (rest.parse().unwrap(), 0),
-            };
-            q[m.dyad_of_joint(k - 1).first_variable + n]
-        };
-        fn pose_of(
-            link: &str,
-            by_child: &HashMap<String, (String, String, Pose, String, Vector3<f64>)>,
-            value: &dyn Fn(&str) -> f64,
-        ) -> Pose {
-            let Some((name, parent, o, ty, axis)) = by_child.get(link) else {
-                return Pose::identity();
-            };
-            let motion = match ty.as_str() {
-                "fixed" => Pose::identity(),
-                "prismatic" => Pose::from_parts(
-                    Translation3::from(axis * value(name)),
-                    Rotation3::identity(),
-                ),
-                _ => Pose::from_parts(
-                    Translation3::identity(),
-                    Rotation3::from_axis_angle(&Unit::new_normalize(*axis), value(name)),
-                ),
-            };
-            pose_of(parent, by_child, value) * o * motion
+        for j in &robot.joints {
+            let movable = j.joint_type != urdf_rs::JointType::Fixed;
+            assert_eq!(movable, names.contains_key(&j.name), "joint {}", j.name);
         }
-        let mut d = Data::new(&m);
-        forward_kinematics(&m, &mut d, &q).unwrap();
-        for i in 0..m.link_count() {
-            let g = pose_of(&format!("v{}", i + 1), &by_child, &value);
-            assert!(
-                (g.to_homogeneous() - d.poses[i].to_homogeneous()).norm() < 1e-9,
-                "seed {seed} link v{}",
-                i + 1
-            );
+        let base = "v1".to_string();
+        for trial in 0..5u64 {
+            let q = common::random_angles(seed * 7 + trial, m.dof());
+            let value: HashMap<String, f64> =
+                names.iter().map(|(n, &c)| (n.clone(), q[c])).collect();
+            let mut d = Data::new(&m);
+            forward_kinematics(&m, &mut d, &q).unwrap();
+            for i in 0..m.link_count() {
+                let name = format!("v{}", i + 1);
+                let g = if name == base {
+                    Pose::identity()
+                } else {
+                    urdf_pose(&robot, &name, &value)
+                };
+                assert!(
+                    (g.to_homogeneous() - d.poses[i].to_homogeneous()).norm() < 1e-9,
+                    "seed {seed} trial {trial} link {name}\n{aim}"
+                );
+            }
         }
     }
+}
+
+/// Links are boxes of the module dimensions (Section 2.3): the prism L is
+/// a box bounding its ports; P joints are limited to ±JointLength.
+#[test]
+fn urdf_links_are_module_boxes_and_limits_are_written() {
+    let c = Catalog::thesis();
+    let aim = modrob_aim::Aim::parse("1 0 0 FB\n1 6 0 L\n0 1 8 L\n0 0 4 L\nR P R 0").unwrap();
+    let m = Model::new(&aim, &c, 0).unwrap();
+    let robot = urdf_rs::read_from_string(&to_urdf(&m, &c, "arm").unwrap()).unwrap();
+    let l2 = robot.links.iter().find(|l| l.name == "v2").unwrap();
+    let lt = c.link("L").unwrap();
+    let mut half = [0.0f64; 3];
+    for p in &lt.ports {
+        for (h, x) in half.iter_mut().zip(p.position.iter()) {
+            *h = h.max(x.abs());
+        }
+    }
+    match &l2.visual[0].geometry {
+        urdf_rs::Geometry::Box { size } => {
+            for (s, h) in size.iter().zip(&half) {
+                assert!((s - 2.0 * h).abs() < 1e-12);
+            }
+        }
+        g => panic!("v2 is drawn as {g:?}"),
+    }
+    let e2 = robot.joints.iter().find(|j| j.name == "e2").unwrap();
+    assert_eq!(e2.joint_type, urdf_rs::JointType::Prismatic);
+    let len = c.joint("P").unwrap().length;
+    assert!((e2.limit.lower + len).abs() < 1e-12 && (e2.limit.upper - len).abs() < 1e-12);
+    let e1 = robot.joints.iter().find(|j| j.name == "e1").unwrap();
+    assert_eq!(e1.joint_type, urdf_rs::JointType::Continuous);
+    // Axes are unit vectors.
+    for j in robot
+        .joints
+        .iter()
+        .filter(|j| j.joint_type != urdf_rs::JointType::Fixed)
+    {
+        let a = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+        assert!((a.norm() - 1.0).abs() < 1e-12, "{}", j.name);
+    }
+}
+
+/// A helical joint cannot be written: the file says so in a comment.
+#[test]
+fn urdf_notes_lost_pitch() {
+    let c = Catalog::thesis();
+    let aim = modrob_aim::Aim::parse("1 0 0 FB\n1 6 0 L\n0 1 8 L\n0 0 4 L\nR H R 0").unwrap();
+    let m = Model::new(&aim, &c, 0).unwrap();
+    let text = to_urdf(&m, &c, "screw").unwrap();
+    assert!(text.contains("e2 is helical"), "{text}");
+    let robot = urdf_rs::read_from_string(&text).unwrap();
+    let e2 = robot.joints.iter().find(|j| j.name == "e2").unwrap();
+    assert_eq!(e2.joint_type, urdf_rs::JointType::Continuous);
 }

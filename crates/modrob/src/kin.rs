@@ -62,11 +62,17 @@ pub struct UrdfArgs {
     pub output: Option<PathBuf>,
 }
 
-fn load(r: &RobotArgs) -> Result<(Catalog, Model), String> {
+/// The catalog, the AIM read from `--aim` and the 0-based base link.
+pub(crate) fn read_aim(r: &RobotArgs) -> Result<(Catalog, Aim, usize), String> {
     let catalog = r.common.load_catalog()?;
     let text = std::fs::read_to_string(&r.aim).map_err(|e| format!("{}: {e}", r.aim.display()))?;
     let aim = Aim::parse(&text).map_err(|e| format!("{}: {e}", r.aim.display()))?;
     let base = r.base.checked_sub(1).ok_or("--base counts links from 1")?;
+    Ok((catalog, aim, base))
+}
+
+fn load(r: &RobotArgs) -> Result<(Catalog, Model), String> {
+    let (catalog, aim, base) = read_aim(r)?;
     let model = Model::new(&aim, &catalog, base).map_err(|e| e.to_string())?;
     Ok((catalog, model))
 }
@@ -217,7 +223,7 @@ pub fn run_urdf(args: &UrdfArgs) -> Result<(), String> {
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("robot");
-    let text = to_urdf(&model, &catalog, name);
+    let text = to_urdf(&model, &catalog, name).map_err(|e| e.to_string())?;
     match &args.output {
         Some(p) => std::fs::write(p, text).map_err(|e| format!("{}: {e}", p.display())),
         None => emit(text.trim_end()),

@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Side-by-side run of modrob's forward kinematics and FK + spatial Jacobian of the
+# 6-DOF modular arm (fixtures/aims/arm-6r.aim) against the k crate and Pinocchio
+# (PyPI `pin`), all in this one run:
+#   1. modrob and k: the timed Rust example kin_side_by_side (k loads modrob's URDF;
+#      both are checked to agree before timing);
+#   2. the URDF exported by `modrob urdf`;
+#   3. Pinocchio in C++ (kin_pinocchio.cpp, built against the wheel's headers and
+#      libraries when g++ is present) and from Python (kin_pinocchio.py, which first
+#      checks Pinocchio's FK and WORLD Jacobian against `modrob fk/jacobian --json`).
+# Creates a scratch venv in benches/reference/.venv (git-ignored); never needed by CI.
+# Prints `uptime` before and after: the figures mean little on a loaded machine.
+#
+# usage: bash benches/reference/kin_pinocchio.sh [CALLS]
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+calls="${1:-200000}"
+venv="$here/.venv"
+target="${CARGO_TARGET_DIR:-$root/target}"
+out="$here/out"
+mkdir -p "$out"
+if [ ! -x "$venv/bin/python" ]; then
+    python3 -m venv "$venv"
+fi
+if ! "$venv/bin/python" -c 'import pinocchio' 2>/dev/null; then
+    "$venv/bin/pip" install --quiet pin
+fi
+echo "== $(date -u '+%Y-%m-%d %H:%M UTC'), load: $(uptime)"
+echo "== building modrob (release)"
+(cd "$root" && cargo build -q --release -p modrob -p modrob-benches --example kin_side_by_side)
+echo "== modrob and k (examples/kin_side_by_side, $calls calls per round)"
+"$target/release/examples/kin_side_by_side" "$calls" | tee "$out/kin_modrob.json"
+echo "== URDF: modrob urdf --aim fixtures/aims/arm-6r.aim -o $out/arm-6r.urdf"
+"$target/release/modrob" urdf --aim "$root/fixtures/aims/arm-6r.aim" -o "$out/arm-6r.urdf"
+cpp_json="-"
+if command -v g++ >/dev/null; then
+    # Headers the wheel does not carry: Eigen and urdfdom_headers (cmeel packages).
+    "$venv/bin/pip" install --quiet cmeel-eigen cmeel-urdfdom-headers
+    prefix="$("$venv/bin/python" -c 'import cmeel, sys; print(cmeel.__path__[0] + ".prefix")' 2>/dev/null || true)"
+    [ -d "$prefix" ] || prefix="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/cmeel.prefix"
+    if [ ! -x "$out/kin_pinocchio" ] || [ "$here/kin_pinocchio.cpp" -nt "$out/kin_pinocchio" ]; then
+        echo "== building kin_pinocchio.cpp (g++ -O3)"
+        g++ -O3 -DNDEBUG -std=c++17 \
+            -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 \
+            -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS -DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION \
+            -DPINOCCHIO_WITH_URDFDOM \
+            -I"$prefix/include" -I"$prefix/include/eigen3" -I"$prefix/include/urdfdom_headers" \
+            "$here/kin_pinocchio.cpp" -o "$out/kin_pinocchio" \
+            -L"$prefix/lib" -Wl,-rpath,"$prefix/lib" -lpinocchio_parsers -lpinocchio_default
+    fi
+    echo "== Pinocchio (C++), $calls calls per round"
+    "$out/kin_pinocchio" "$out/arm-6r.urdf" "$calls" | tee "$out/kin_pinocchio_cpp.json"
+    cpp_json="$out/kin_pinocchio_cpp.json"
+else
+    echo "== no g++: Pinocchio timed from Python only"
+fi
+echo "== Pinocchio $("$venv/bin/python" -c 'import pinocchio; print(pinocchio.__version__)') (Python), checked against modrob fk/jacobian"
+"$venv/bin/python" "$here/kin_pinocchio.py" "$out/arm-6r.urdf" "$target/release/modrob" \
+    "$root/fixtures/aims/arm-6r.aim" "$out/kin_modrob.json" "$cpp_json" "$((calls / 2))"
+echo "== done, load: $(uptime)"

@@ -1,0 +1,58 @@
+//! The 6-DOF modular arm of the kinematics benches and timed examples
+//! (`benches/kinematics.rs`, `examples/kin_side_by_side.rs`, `examples/kin_trac_ik.rs`),
+//! and reproducible joint-value samples.
+
+use modrob_aim::{Aim, Catalog};
+use modrob_kinematics::{KinematicsError, Model};
+
+/// The AIM of the arm: a fixed base and six prisms, axes alternating
+/// (`fixtures/aims/arm-6r.aim`).
+pub const ARM_6R: &str = include_str!("../../fixtures/aims/arm-6r.aim");
+
+/// The arm's kinematic model on the built-in thesis catalog, rooted at the base.
+pub fn arm_6r() -> Result<(Catalog, Model), String> {
+    let catalog = Catalog::thesis();
+    let aim = Aim::parse(ARM_6R).map_err(|e| format!("arm-6r.aim: {e}"))?;
+    let model = Model::new(&aim, &catalog, 0).map_err(|e: KinematicsError| e.to_string())?;
+    Ok((catalog, model))
+}
+
+/// A small reproducible generator (SplitMix64), so that benches need no extra
+/// dependency.
+#[derive(Clone, Debug)]
+pub struct SplitMix(pub u64);
+
+impl SplitMix {
+    /// The next value, uniform in `[0, 1)`.
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// `n` joint-value vectors uniform within `ranges` (the model's
+/// [`Model::variable_ranges`]), from `seed`.
+pub fn samples(ranges: &[(f64, f64)], n: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut g = SplitMix(seed);
+    (0..n)
+        .map(|_| {
+            ranges
+                .iter()
+                .map(|&(lo, hi)| lo + (hi - lo) * g.next_f64())
+                .collect()
+        })
+        .collect()
+}
+
+/// CPU time of the calling thread so far, in ns (`/proc/thread-self/schedstat`,
+/// Linux); `None` elsewhere. Timed examples divide it by the wall time of their
+/// loop to report how much of the machine they had: on a loaded machine the wall
+/// time per call overstates the cost by about the inverse of that fraction.
+pub fn thread_cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
