@@ -6,6 +6,9 @@
 //! them, with modrob's z_max, verdicts and per-call times, to FILE for
 //! `benches/reference/fc3d_scipy.py`, which solves the same LPs with
 //! `scipy.optimize.linprog(method="highs")` (see `benches/reference/fc3d_scipy.sh`).
+//! With `FC3D_PROFILE=dense|exact` it runs each of the same 1,000 grasps once through
+//! one test and exits: a fixed workload for
+//! `valgrind --tool=callgrind`, whose instruction counts do not depend on the load.
 
 use criterion::{black_box, Criterion};
 use modrob_grasp::spatial::{
@@ -134,8 +137,8 @@ fn side_by_side(path: &str) {
     let grasps: Vec<Grasp> = (0..1000).map(|_| random_grasp(&mut rng, 4, 100)).collect();
     let mut test = ForceClosureTest::new();
     let mut json = String::from("{\"wrenches\": \"unit\", \"grasps\": [\n");
-    let (mut dense_times, mut dense_fastest, mut exact_times) =
-        (Vec::new(), Vec::new(), Vec::new());
+    let (mut dense_times, mut dense_fastest) = (Vec::new(), Vec::new());
+    let (mut exact_times, mut exact_fastest) = (Vec::new(), Vec::new());
     for (i, g) in grasps.iter().enumerate() {
         // Per grasp: median and minimum of 21 calls of the whole test (wrenches, P,
         // LP); the minimum is the figure least disturbed by other load on the machine.
@@ -152,9 +155,20 @@ fn side_by_side(path: &str) {
         let t = median(&mut times);
         dense_times.push(t);
         dense_fastest.push(fastest);
-        let start = Instant::now();
-        let exact = test.test_exact(g, WrenchScaling::Raw).expect("exact");
-        exact_times.push(start.elapsed().as_secs_f64());
+        // Exact cones: median and minimum of 5 calls.
+        let mut times = Vec::with_capacity(5);
+        let mut exact = None;
+        for _ in 0..5 {
+            let start = Instant::now();
+            let r = test
+                .test_exact(black_box(g), WrenchScaling::Raw)
+                .expect("exact");
+            times.push(start.elapsed().as_secs_f64());
+            exact = Some(r);
+        }
+        let exact = exact.expect("ran");
+        exact_fastest.push(times.iter().copied().fold(f64::INFINITY, f64::min));
+        exact_times.push(median(&mut times));
         let z = report
             .z_max
             .map_or("null".to_string(), |z| format!("{z:.12e}"));
@@ -203,16 +217,42 @@ fn side_by_side(path: &str) {
         })
         .count();
     println!(
-        "modrob: 1000 grasps (4 contacts, m = 100, unit wrenches), {fc} force closure; \
-         dense simplex: median over grasps of the per-grasp median {:.2} µs, of the per-grasp \
-         minimum {:.2} µs; exact cones median {:.1} µs",
+        "modrob: 1000 grasps (4 contacts, m = 100, unit wrenches), {fc} force closure\n\
+         modrob dense simplex, whole test (21 calls per grasp): median over grasps of the \
+         per-grasp median {:.2} us, of the per-grasp minimum {:.2} us\n\
+         modrob exact cones, clarabel SOCP (5 calls per grasp): median over grasps of the \
+         per-grasp median {:.1} us, of the per-grasp minimum {:.1} us",
         median(&mut dense_times) * 1e6,
         median(&mut dense_fastest) * 1e6,
-        median(&mut exact_times) * 1e6
+        median(&mut exact_times) * 1e6,
+        median(&mut exact_fastest) * 1e6,
     );
 }
 
+/// One pass over the side-by-side grasps through one test, for callgrind.
+fn profile(which: &str) {
+    let mut rng = Rng(0xF00D_0000_0000_1000);
+    let grasps: Vec<Grasp> = (0..1000).map(|_| random_grasp(&mut rng, 4, 100)).collect();
+    let mut test = ForceClosureTest::new();
+    let (mut fc, mut sum) = (0, 0.0);
+    for g in &grasps {
+        let r = match which {
+            "dense" => test.test(black_box(g), dense()),
+            "exact" => test.test_exact(black_box(g), WrenchScaling::Raw),
+            other => panic!("FC3D_PROFILE must be dense or exact, not {other}"),
+        }
+        .expect("test");
+        fc += usize::from(r.force_closure);
+        sum += r.z_max.unwrap_or(0.0);
+    }
+    println!("FC3D_PROFILE={which}: {fc} of 1000 force closure, sum of z_max {sum:.12}");
+}
+
 fn main() {
+    if let Ok(which) = std::env::var("FC3D_PROFILE") {
+        profile(&which);
+        return;
+    }
     if let Ok(path) = std::env::var("FC3D_SIDE_BY_SIDE") {
         side_by_side(&path);
         return;

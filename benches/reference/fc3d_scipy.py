@@ -31,7 +31,7 @@ def wrenches(grasp):
     return np.vstack(out)
 
 
-def main(path):
+def main(path, repeats):
     data = json.load(open(path))
     assert data["wrenches"] == "unit"
     times, fastest, agree, zdiff = [], [], 0, []
@@ -43,7 +43,7 @@ def main(path):
         t = -p
         best = None
         call_times = []
-        for _ in range(3):
+        for _ in range(repeats):
             start = time.perf_counter()
             res = linprog(-t, A_ub=a, b_ub=np.ones(len(a)), bounds=[(None, None)] * 6, method="highs")
             call_times.append(time.perf_counter() - start)
@@ -74,10 +74,10 @@ def main(path):
     print(f"verdicts identical: {agree}/{n}; max |z_scipy - z_modrob| = {max(zdiff):.2e}")
     for d in disagreements[:10]:
         print(f"  disagreement: grasp {d[0]}: scipy z = {d[1]}, modrob z = {d[2]}")
-    print(f"median per call: modrob {ms * 1e6:.1f} us (whole test), scipy linprog(highs) {ss * 1e3:.3f} ms (LP only)")
-    print(f"ratio scipy / modrob: {ss / ms:.0f}x")
-    print(f"per-grasp fastest call, median: modrob {mf * 1e6:.1f} us, scipy {sf * 1e3:.3f} ms, ratio {sf / mf:.0f}x")
+    print(f"scipy: {repeats} calls per grasp")
+    print(f"per-grasp median, median over grasps: modrob {ms * 1e6:.1f} us (whole test), scipy linprog(highs) {ss * 1e3:.3f} ms (LP only), ratio {ss / ms:.0f}x")
+    print(f"per-grasp minimum, median over grasps: modrob {mf * 1e6:.1f} us, scipy {sf * 1e3:.3f} ms, ratio {sf / mf:.0f}x")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], int(sys.argv[2]) if len(sys.argv) > 2 else 5)

@@ -120,6 +120,9 @@ pub struct Antipodal3dArgs {
     /// Starting values of v per finger for the multi-start search.
     #[arg(long, default_value_t = 6)]
     pub starts_v: usize,
+    /// Also list saddles of E_3 (Prop. 7.8 makes them antipodal too; Table 7.2 omits them).
+    #[arg(long)]
+    pub saddles: bool,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -143,6 +146,7 @@ pub fn run_antipodal3d(args: &Antipodal3dArgs) -> Result<(), String> {
         mu: args.mu,
         starts_u: args.starts_u,
         starts_v: args.starts_v,
+        saddles: args.saddles,
         ..AntipodalOptions::default()
     };
     let grasps = antipodal_grasps(&surface, options);

@@ -266,6 +266,7 @@ const TABLE_OPTIONS: AntipodalOptions = AntipodalOptions {
     starts_u: 4,
     starts_v: 4,
     max_iterations: 3000,
+    saddles: false,
 };
 
 /// `docs/thesis/chapter7-spatial-antipodal.md`: a Table 7.2 for a shipped surface.

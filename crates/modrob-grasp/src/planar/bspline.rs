@@ -1,6 +1,8 @@
-//! Uniform cubic B-spline boundaries (7.3.1.4, eq. 7.23), closed and open.
+//! Uniform cubic B-spline boundaries (7.3.1.4, eq. 7.23), closed and open: the
+//! planar object boundary over the crate's one evaluator [`crate::bspline::UniformCubic`].
 
 use super::{curve::PlanarCurve, tol, PlanarError};
+use crate::bspline::{BsplineError, UniformCubic};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -16,10 +18,8 @@ use serde::{Deserialize, Serialize};
 /// for an open arc it is given ([`BSpline::open_with_side`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BSpline {
-    control: Vec<Vector2<f64>>,
-    closed: bool,
-    /// `[a, b, c, d]` of each segment (7.23).
-    coeffs: Vec<[Vector2<f64>; 4]>,
+    /// The curve itself (control points and the coefficients of 7.23).
+    spline: UniformCubic,
     orientation: f64,
     size: f64,
 }
@@ -86,50 +86,35 @@ impl BSpline {
     /// The file form of this spline.
     pub fn to_file(&self) -> BSplineFile {
         BSplineFile {
-            closed: self.closed,
-            control_points: self.control.iter().map(|p| [p.x, p.y]).collect(),
-            object_side: (!self.closed && self.orientation < 0.0).then(|| "right".to_string()),
+            closed: self.spline.is_closed(),
+            control_points: self.control_points().iter().map(|p| [p.x, p.y]).collect(),
+            object_side: (!self.spline.is_closed() && self.orientation < 0.0)
+                .then(|| "right".to_string()),
         }
     }
 
     fn build(points: &[[f64; 2]], closed: bool, side: f64) -> Result<Self, PlanarError> {
+        // The planar boundary asks for four control points either way.
         if points.len() < 4 {
             return Err(PlanarError::TooFewControlPoints { got: points.len() });
         }
-        for (i, p) in points.iter().enumerate() {
-            if !p[0].is_finite() || !p[1].is_finite() {
-                return Err(PlanarError::NonFiniteControlPoint {
-                    index: i + 1,
-                    x: p[0],
-                    y: p[1],
-                });
+        let spline = UniformCubic::new(points, closed).map_err(|e| match e {
+            BsplineError::TooFewControlPoints { got, .. } => {
+                PlanarError::TooFewControlPoints { got }
             }
-        }
-        let control: Vec<Vector2<f64>> = points.iter().map(|p| Vector2::new(p[0], p[1])).collect();
-        let m = control.len();
-        let segments = if closed { m } else { m - 3 };
-        let coeffs = (0..segments)
-            .map(|i| {
-                let p = |k: usize| control[(i + k) % m];
-                let (p0, p1, p2, p3) = (p(0), p(1), p(2), p(3));
-                [
-                    (-p0 + p1 * 3.0 - p2 * 3.0 + p3) / 6.0,
-                    (p0 * 3.0 - p1 * 6.0 + p2 * 3.0) / 6.0,
-                    (p2 - p0) / 2.0,
-                    (p0 + p1 * 4.0 + p2) / 6.0,
-                ]
-            })
-            .collect();
+            BsplineError::NonFinite { index, x, y } => {
+                PlanarError::NonFiniteControlPoint { index, x, y }
+            }
+        })?;
+        let control = spline.control_points();
         let (mut lo, mut hi) = (control[0], control[0]);
-        for p in &control {
+        for p in control {
             lo = lo.inf(p);
             hi = hi.sup(p);
         }
         let size = ((hi - lo).norm() / 2.0).max(f64::MIN_POSITIVE);
         let mut s = BSpline {
-            control,
-            closed,
-            coeffs,
+            spline,
             orientation: 1.0,
             size,
         };
@@ -149,7 +134,7 @@ impl BSpline {
     /// Rejects a spline whose tangent vanishes anywhere (a cusp or repeated points).
     fn check_regular(&self) -> Result<(), PlanarError> {
         let eps = tol::ZERO_TANGENT * self.size;
-        for (i, [a, b, c, _]) in self.coeffs.iter().enumerate() {
+        for (i, [a, b, c, _]) in self.spline.coefficients().iter().enumerate() {
             // p'(t) = 3a t² + 2b t + c; look at the ends, the roots of each
             // component, and a dense sample.
             let mut ts: Vec<f64> = (0..=32).map(|k| k as f64 / 32.0).collect();
@@ -180,7 +165,7 @@ impl BSpline {
             (0.930_568_155_797_026_3, 0.173_927_422_568_726_93),
         ];
         let mut area = 0.0;
-        for s in 0..self.coeffs.len() {
+        for s in 0..self.segments() {
             for &(t, w) in &G {
                 let p = self.point(s as f64 + t);
                 let d = self.derivative(s as f64 + t);
@@ -192,27 +177,19 @@ impl BSpline {
 
     /// The number of segments `n` (the domain is `[0, n]`).
     pub fn segments(&self) -> usize {
-        self.coeffs.len()
+        self.spline.segments()
     }
     /// The control points.
     pub fn control_points(&self) -> &[Vector2<f64>] {
-        &self.control
+        self.spline.control_points()
     }
     /// Eq. (7.23): the coefficients `[a_i, b_i, c_i, d_i]` of segment `i` (0-based).
     pub fn segment_coefficients(&self, i: usize) -> Option<[Vector2<f64>; 4]> {
-        self.coeffs.get(i).copied()
+        self.spline.segment_coefficients(i)
     }
-
-    /// Segment index and local parameter of a global `u`.
-    fn locate(&self, u: f64) -> (usize, f64) {
-        let n = self.coeffs.len();
-        let u = if self.closed {
-            u.rem_euclid(n as f64)
-        } else {
-            u.clamp(0.0, n as f64)
-        };
-        let i = (u.floor() as usize).min(n - 1);
-        (i, u - i as f64)
+    /// The shared evaluator underneath.
+    pub fn spline(&self) -> &UniformCubic {
+        &self.spline
     }
 }
 
@@ -234,25 +211,19 @@ fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<f64> {
 
 impl PlanarCurve for BSpline {
     fn domain(&self) -> (f64, f64) {
-        (0.0, self.coeffs.len() as f64)
+        (0.0, self.segments() as f64)
     }
     fn is_closed(&self) -> bool {
-        self.closed
+        self.spline.is_closed()
     }
     fn point(&self, u: f64) -> Vector2<f64> {
-        let (i, t) = self.locate(u);
-        let [a, b, c, d] = &self.coeffs[i];
-        ((a * t + b) * t + c) * t + d
+        self.spline.point(u)
     }
     fn derivative(&self, u: f64) -> Vector2<f64> {
-        let (i, t) = self.locate(u);
-        let [a, b, c, _] = &self.coeffs[i];
-        (a * (3.0 * t) + b * 2.0) * t + c
+        self.spline.derivative(u)
     }
     fn second_derivative(&self, u: f64) -> Vector2<f64> {
-        let (i, t) = self.locate(u);
-        let [a, b, _, _] = &self.coeffs[i];
-        a * (6.0 * t) + b * 2.0
+        self.spline.second_derivative(u)
     }
     fn size(&self) -> f64 {
         self.size

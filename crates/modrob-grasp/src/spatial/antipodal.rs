@@ -3,7 +3,7 @@
 //! grasps as critical points of the grasping energy E_3 (7.24).
 
 use super::surface::SphericalProduct;
-use nalgebra::Vector3;
+use nalgebra::{Matrix4, Vector3, Vector4};
 use serde::Serialize;
 
 /// The six subsets of D*_2 = I_u × I_v × I_u × I_v (thesis 7.3.2).
@@ -59,7 +59,8 @@ impl Subset {
 }
 
 use super::tolerance::{
-    ANTIPODAL, CLASSIFY_ENERGY, CLASSIFY_STEP, GEOMETRIC_ZERO, POLE, SAME_GRASP,
+    ANTIPODAL, CLASSIFY_ENERGY, CLASSIFY_STEP, CRITICAL_GRADIENT, GEOMETRIC_ZERO,
+    NEWTON_DIFFERENCE, POLE, SAME_GRASP,
 };
 
 /// The two-finger force-closure functions of a grasp (thesis 7.2.3 and 7.3.2): with
@@ -188,6 +189,11 @@ pub struct AntipodalOptions {
     pub starts_v: usize,
     /// Iteration limit of each local search.
     pub max_iterations: usize,
+    /// Also list saddles of E_3. Prop. 7.8 makes every critical point of E_3 in G*
+    /// an antipodal pair, saddles included (the face-centre pairs of a box are
+    /// saddles); Table 7.2 lists maxima and minima only, so the default is `false`.
+    /// Saddles are found by a damped Newton search for ∇E_3 = 0 from the same starts.
+    pub saddles: bool,
 }
 
 impl Default for AntipodalOptions {
@@ -197,9 +203,14 @@ impl Default for AntipodalOptions {
             starts_u: 5,
             starts_v: 6,
             max_iterations: 3000,
+            saddles: false,
         }
     }
 }
+
+/// Iteration cap of one Newton search for a critical point (it converges in tens of
+/// steps, linearly at the degenerate saddles of flat faces).
+const NEWTON_ITERATIONS: usize = 200;
 
 /// Which coordinates of q a local search may move (the others stay at a pole).
 #[derive(Clone, Copy)]
@@ -266,6 +277,88 @@ fn local_search(
         }
     }
     q
+}
+
+/// Damped Newton (Levenberg–Marquardt) search for ∇E_3 = 0 over the free
+/// coordinates, which finds critical points of every kind, saddles included. The
+/// Hessian is the central difference of the analytic gradient
+/// [`grasping_energy_gradient`]; the merit is ‖∇E_3‖². A free finger must stay off
+/// the poles (those are the subsets D*_22 … D*_26, searched with the finger held
+/// there). Returns the point when ‖∇E_3‖ ≤ [`CRITICAL_GRADIENT`] · size².
+fn newton_critical(
+    s: &SphericalProduct,
+    mut q: [f64; 4],
+    free: Free,
+    size2: f64,
+    max_iterations: usize,
+) -> Option<[f64; 4]> {
+    let (um, vm) = (s.u_max(), s.v_max());
+    let grad = |q: [f64; 4]| {
+        let g = grasping_energy_gradient(s, q);
+        Vector4::from_fn(|k, _| if free.0[k] { g[k] } else { 0.0 })
+    };
+    let inside = |q: &[f64; 4]| {
+        [0, 2]
+            .iter()
+            .all(|&k| !free.0[k] || (q[k] > POLE * um && q[k] < (1.0 - POLE) * um))
+    };
+    let step = |k: usize| if k % 2 == 0 { um } else { vm } * NEWTON_DIFFERENCE;
+    let mut f = grad(q);
+    let mut phi = f.norm_squared();
+    let mut lambda = 1e-6;
+    for _ in 0..max_iterations {
+        if phi.sqrt() <= CRITICAL_GRADIENT * size2 {
+            return Some(q);
+        }
+        let mut h = Matrix4::identity();
+        for k in (0..4).filter(|&k| free.0[k]) {
+            let (mut a, mut b) = (q, q);
+            a[k] += step(k);
+            b[k] -= step(k);
+            h.set_column(k, &((grad(a) - grad(b)) / (2.0 * step(k))));
+        }
+        for k in (0..4).filter(|&k| !free.0[k]) {
+            h.set_row(k, &Vector4::zeros().transpose());
+            h[(k, k)] = 1.0;
+        }
+        let jtj = h.transpose() * h;
+        let jtf = h.transpose() * f;
+        let scale = jtj.diagonal().amax().max(f64::MIN_POSITIVE);
+        let mut accepted = false;
+        while lambda < 1e12 {
+            let Some(d) = (jtj + Matrix4::identity() * (lambda * scale))
+                .lu()
+                .solve(&(-jtf))
+            else {
+                lambda *= 10.0;
+                continue;
+            };
+            let mut trial = q;
+            for k in 0..4 {
+                trial[k] += d[k];
+            }
+            for k in [1, 3] {
+                trial[k] = trial[k].rem_euclid(vm);
+            }
+            if inside(&trial) {
+                let ft = grad(trial);
+                let pt = ft.norm_squared();
+                if pt < phi {
+                    q = trial;
+                    f = ft;
+                    phi = pt;
+                    lambda = (lambda / 10.0).max(1e-12);
+                    accepted = true;
+                    break;
+                }
+            }
+            lambda *= 10.0;
+        }
+        if !accepted {
+            return None;
+        }
+    }
+    (phi.sqrt() <= CRITICAL_GRADIENT * size2).then_some(q)
 }
 
 /// Classifies a critical point by E_3 on its neighbours: each free coordinate moved by
@@ -358,10 +451,12 @@ pub fn is_antipodal(s: &SphericalProduct, q: [f64; 4]) -> bool {
 /// Antipodal grasps of a spherical-product surface (Prop. 7.8): local maxima and
 /// non-trivial minima of E_3 found by multi-start local search (gradient ascent and
 /// descent) in every subset D*_21 … D*_26 (a finger held at a pole for D*_22 …
-/// D*_25, both for D*_26), kept when they are antipodal, in the FC region G* for
-/// `options.mu`, and a maximum or minimum by sampling E_3 around them; listed once
-/// each (u_1 ≤ u_2), by decreasing E_3. Saddles of E_3 are dropped, as in the
-/// thesis' Table 7.2 (TRUST escapes them).
+/// D*_25, both for D*_26), kept when they are antipodal (7.14)–(7.16), in the FC
+/// region G* for `options.mu`, and a maximum or minimum by sampling E_3 around them;
+/// listed once each (u_1 ≤ u_2), by decreasing E_3. Saddles of E_3 are dropped, as in
+/// the thesis' Table 7.2 (TRUST escapes them), unless `options.saddles` asks for
+/// them; then a damped Newton search for ∇E_3 = 0 from the same starts adds the
+/// critical points of every kind.
 pub fn antipodal_grasps(s: &SphericalProduct, options: AntipodalOptions) -> Vec<AntipodalGrasp> {
     let (um, vm) = (s.u_max(), s.v_max());
     let us: Vec<f64> = (1..=options.starts_u)
@@ -381,7 +476,7 @@ pub fn antipodal_grasps(s: &SphericalProduct, options: AntipodalOptions) -> Vec<
             return;
         }
         let extremum = classify(s, q);
-        if extremum == Extremum::Saddle {
+        if extremum == Extremum::Saddle && !options.saddles {
             return;
         }
         let fc = two_finger_fc(s, q, options.mu);
@@ -434,6 +529,31 @@ pub fn antipodal_grasps(s: &SphericalProduct, options: AntipodalOptions) -> Vec<
                     options.max_iterations,
                 );
                 consider(q);
+            }
+        }
+    }
+    if options.saddles {
+        // Critical points of every kind: Newton on ∇E_3 = 0 from the same starts.
+        let size2 = s.size().powi(2);
+        let newton_iterations = options.max_iterations.min(NEWTON_ITERATIONS);
+        for (i, &(u1, v1)) in finger.iter().enumerate() {
+            for &(u2, v2) in &finger[i + 1..] {
+                let start = [u1, v1, u2, v2];
+                if let Some(q) =
+                    newton_critical(s, start, Free([true; 4]), size2, newton_iterations)
+                {
+                    consider(q);
+                }
+            }
+        }
+        for pole in [0.0, um] {
+            for &(u, v) in &finger {
+                let free = Free([false, false, true, true]);
+                if let Some(q) =
+                    newton_critical(s, [pole, 0.0, u, v], free, size2, newton_iterations)
+                {
+                    consider(q);
+                }
             }
         }
     }

@@ -73,19 +73,7 @@ fn solve(
     let mut solver = DefaultSolver::new(&p, &q, &a, b, cones, settings()?)
         .map_err(|e| SpatialError::Solver(format!("clarabel setup: {e:?}")))?;
     solver.solve();
-    let sol = &solver.solution;
-    match sol.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            let x = Vector6::from_column_slice(&sol.x);
-            Ok(ConicOutcome::Optimal { z: t.dot(&x), x })
-        }
-        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
-            Ok(ConicOutcome::Unbounded)
-        }
-        other => Err(SpatialError::Solver(format!(
-            "clarabel ended with {other:?}"
-        ))),
-    }
+    outcome(&solver.solution, t)
 }
 
 /// LP (2), maximise tᵀx subject to a_jᵀx ≤ 1, solved by clarabel.
@@ -105,43 +93,151 @@ pub fn solve_ray_lp_clarabel(
 /// interior point `p`: maximise tᵀx subject to, for every contact i and sign ±,
 /// μ‖(g_i2ᵀx, g_i3ᵀx)‖ ≤ 1 − (g_i1 − p)ᵀx ∓ γ n_iᵀx_m, where g_ik = [R_i e_k;
 /// r_i × R_i e_k] are the columns of the contact's wrench basis.
+///
+/// One-shot: builds a fresh [`ExactConeSolver`]; a workspace that tests many grasps
+/// keeps one instead.
 pub fn solve_exact_cone_clarabel(
     grasp: &Grasp,
     p: &Vector6<f64>,
     t: &Vector6<f64>,
 ) -> Result<ConicOutcome, SpatialError> {
-    let mu = grasp.mu();
-    let torsions: &[f64] = match grasp.model() {
-        ContactModel::PointWithFriction => &[0.0],
-        ContactModel::SoftFinger { .. } => &[1.0, -1.0],
-    };
-    let gamma = match grasp.model() {
-        ContactModel::PointWithFriction => 0.0,
-        ContactModel::SoftFinger { gamma } => gamma,
-    };
-    let mut rows = Vec::new();
-    let mut b = Vec::new();
-    let mut cones = Vec::new();
-    for c in grasp.contacts() {
-        let g = |k: usize| -> Vector6<f64> {
-            let s: Vector3<f64> = c.frame.column(k).into_owned();
-            let m = c.position.cross(&s);
-            Vector6::new(s.x, s.y, s.z, m.x, m.y, m.z)
-        };
-        let n = c.normal();
-        let torsion = Vector6::new(0.0, 0.0, 0.0, n.x, n.y, n.z);
-        let (g1, g2, g3) = (g(0), g(1), g(2));
-        for &sign in torsions {
-            // s = b − A x ∈ SOC(3): s_0 = 1 − (g1 − p + sign γ τ)ᵀx, s_1 = μ g2ᵀx, s_2 = μ g3ᵀx.
-            let head = g1 - p + torsion * (sign * gamma);
-            rows.push(arr(&head));
-            rows.push(arr(&(-mu * g2)));
-            rows.push(arr(&(-mu * g3)));
-            b.extend_from_slice(&[1.0, 0.0, 0.0]);
-            cones.push(SecondOrderConeT(3));
-        }
+    ExactConeSolver::default().solve(grasp, p, t)
+}
+
+/// A reusable clarabel solver for the exact-cone problem of
+/// [`solve_exact_cone_clarabel`]. The constraint matrix has one row per cone
+/// coordinate (3 per contact, twice that for soft fingers) and six dense columns, so
+/// its sparsity pattern depends only on the number of cones: the solver (KKT
+/// structure, symbolic factorisation, buffers) is built once per pattern and later
+/// grasps only overwrite A and q (clarabel's `update_A`, `update_q`). Every solve
+/// starts clarabel from its default initial point, as a fresh solver would; nothing
+/// is carried over between grasps but memory. Clarabel runs with
+/// [`exact_cone_settings`].
+#[derive(Default)]
+pub struct ExactConeSolver {
+    /// The solver and the number of second-order cones it was built for.
+    cached: Option<(usize, DefaultSolver<f64>)>,
+    /// A in clarabel's column-major (CSC) value order, all 6 × rows entries.
+    values: Vec<f64>,
+    /// Constraint rows, three per cone: [head; μ g_2; μ g_3] as in the module docs.
+    rows: Vec<[f64; 6]>,
+}
+
+impl std::fmt::Debug for ExactConeSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExactConeSolver")
+            .field("cones", &self.cached.as_ref().map(|c| c.0))
+            .finish_non_exhaustive()
     }
-    solve(&rows, &b, &cones, t)
+}
+
+impl Clone for ExactConeSolver {
+    /// A clone starts empty: the solver is rebuilt on its first use.
+    fn clone(&self) -> Self {
+        Self::default()
+    }
+}
+
+/// Clarabel settings of the exact-cone SOCP: the general settings with the tolerances
+/// of [`tolerance::CLARABEL_EXACT_EPS`] and without equilibration (the rows are
+/// already of unit scale: unit normals and tangents, moments of the object's size),
+/// which also keeps `update_A` exact across grasps.
+pub fn exact_cone_settings() -> Result<DefaultSettings<f64>, SpatialError> {
+    let eps = tolerance::CLARABEL_EXACT_EPS;
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(eps)
+        .tol_gap_rel(eps)
+        .tol_feas(eps)
+        .max_iter(200)
+        .presolve_enable(false)
+        .equilibrate_enable(false)
+        .input_sparse_dropzeros(false)
+        .build()
+        .map_err(|e| SpatialError::Solver(format!("clarabel settings: {e}")))
+}
+
+impl ExactConeSolver {
+    /// See [`solve_exact_cone_clarabel`].
+    pub fn solve(
+        &mut self,
+        grasp: &Grasp,
+        p: &Vector6<f64>,
+        t: &Vector6<f64>,
+    ) -> Result<ConicOutcome, SpatialError> {
+        let mu = grasp.mu();
+        let (torsions, gamma): (&[f64], f64) = match grasp.model() {
+            ContactModel::PointWithFriction => (&[0.0], 0.0),
+            ContactModel::SoftFinger { gamma } => (&[1.0, -1.0], gamma),
+        };
+        self.rows.clear();
+        for c in grasp.contacts() {
+            let g = |k: usize| -> Vector6<f64> {
+                let s: Vector3<f64> = c.frame.column(k).into_owned();
+                let m = c.position.cross(&s);
+                Vector6::new(s.x, s.y, s.z, m.x, m.y, m.z)
+            };
+            let n = c.normal();
+            let torsion = Vector6::new(0.0, 0.0, 0.0, n.x, n.y, n.z);
+            let (g1, g2, g3) = (g(0), g(1), g(2));
+            for &sign in torsions {
+                // s = b − A x ∈ SOC(3): s_0 = 1 − (g1 − p + sign γ τ)ᵀx, s_1 = μ g2ᵀx, s_2 = μ g3ᵀx.
+                let head = g1 - p + torsion * (sign * gamma);
+                self.rows.push(arr(&head));
+                self.rows.push(arr(&(-mu * g2)));
+                self.rows.push(arr(&(-mu * g3)));
+            }
+        }
+        let m = self.rows.len();
+        let cones = m / 3;
+        self.values.clear();
+        for c in 0..6 {
+            self.values.extend(self.rows.iter().map(|row| row[c]));
+        }
+        let q: Vec<f64> = t.iter().map(|x| -x).collect();
+        let reuse = matches!(&self.cached, Some((k, _)) if *k == cones);
+        if reuse {
+            if let Some((_, solver)) = self.cached.as_mut() {
+                solver
+                    .update_A(&self.values)
+                    .and_then(|()| solver.update_q(&q))
+                    .map_err(|e| SpatialError::Solver(format!("clarabel update: {e}")))?;
+            }
+        } else {
+            let colptr: Vec<usize> = (0..=6).map(|c| c * m).collect();
+            let rowval: Vec<usize> = (0..6).flat_map(|_| 0..m).collect();
+            let a = CscMatrix::new(m, 6, colptr, rowval, self.values.clone());
+            let b: Vec<f64> = (0..m).map(|r| if r % 3 == 0 { 1.0 } else { 0.0 }).collect();
+            let cone_list = vec![SecondOrderConeT(3); cones];
+            let zero = CscMatrix::<f64>::zeros((6, 6));
+            let solver = DefaultSolver::new(&zero, &q, &a, &b, &cone_list, exact_cone_settings()?)
+                .map_err(|e| SpatialError::Solver(format!("clarabel setup: {e:?}")))?;
+            self.cached = Some((cones, solver));
+        }
+        let Some((_, solver)) = self.cached.as_mut() else {
+            return Err(SpatialError::Solver("clarabel solver missing".into()));
+        };
+        solver.solve();
+        outcome(&solver.solution, t)
+    }
+}
+
+fn outcome(
+    sol: &clarabel::solver::DefaultSolution<f64>,
+    t: &Vector6<f64>,
+) -> Result<ConicOutcome, SpatialError> {
+    match sol.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => {
+            let x = Vector6::from_column_slice(&sol.x);
+            Ok(ConicOutcome::Optimal { z: t.dot(&x), x })
+        }
+        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => {
+            Ok(ConicOutcome::Unbounded)
+        }
+        other => Err(SpatialError::Solver(format!(
+            "clarabel ended with {other:?}"
+        ))),
+    }
 }
 
 fn arr(v: &Vector6<f64>) -> [f64; 6] {

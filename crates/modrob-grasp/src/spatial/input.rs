@@ -61,9 +61,23 @@ pub struct GraspInput {
 }
 
 impl GraspInput {
-    /// Parses the JSON text (malformed JSON and unknown fields are errors).
+    /// Parses the JSON text (malformed JSON and unknown fields are errors). When the
+    /// text is JSON but one of the contacts is malformed (a missing or unknown
+    /// field, a string for a number, …), the error names that contact, 1-based.
     pub fn from_json(text: &str) -> Result<Self, SpatialError> {
-        serde_json::from_str(text).map_err(|e| SpatialError::Parse(e.to_string()))
+        serde_json::from_str(text).map_err(|e| {
+            let value: Option<serde_json::Value> = serde_json::from_str(text).ok();
+            let contacts = value
+                .as_ref()
+                .and_then(|v| v.get("contacts"))
+                .and_then(|c| c.as_array());
+            for (i, c) in contacts.into_iter().flatten().enumerate() {
+                if let Err(ce) = ContactInput::deserialize(c) {
+                    return SpatialError::Parse(format!("contact {}: {ce}", i + 1));
+                }
+            }
+            SpatialError::Parse(e.to_string())
+        })
     }
 
     /// Checks shapes and values and builds the [`Grasp`].

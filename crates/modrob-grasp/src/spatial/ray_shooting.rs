@@ -1,14 +1,12 @@
 //! The ray-shooting force-closure test (Liu 1999) with Zheng & Qian's shortcut:
 //! the grasp is force closure iff z_max(−P) < 1 (Thm. 2).
 
-use super::conic::{solve_exact_cone_clarabel, solve_ray_lp_clarabel, ConicOutcome};
+use super::conic::{solve_ray_lp_clarabel, ConicOutcome, ExactConeSolver};
 use super::contact::Grasp;
 use super::error::SpatialError;
-use super::simplex::{solve_ray_lp, DenseOutcome};
+use super::simplex::{solve_ray_lp_shifted, DenseOutcome};
 use super::tolerance;
-use super::wrench::{
-    centroid, edge_table, primitive_wrenches_with_table, raw_centroid, WrenchScaling,
-};
+use super::wrench::{edge_table, primitive_wrenches_with_table, raw_centroid, WrenchScaling};
 use nalgebra::{Matrix6, SymmetricEigen, Vector6};
 use serde::Serialize;
 
@@ -120,6 +118,8 @@ pub struct ForceClosureTest {
     wrenches: Vec<Vector6<f64>>,
     cols: Vec<Vector6<f64>>,
     table: Vec<(f64, f64)>,
+    /// The clarabel SOCP of [`Self::test_exact`], built once per number of cones.
+    exact: ExactConeSolver,
 }
 
 /// Affine rank of a point set about `p`: eigenvalues of Σ (w − p)(w − p)ᵀ above
@@ -166,8 +166,14 @@ impl ForceClosureTest {
     /// handling the degenerate cases explicitly (see [`Reason`]).
     pub fn test(&mut self, grasp: &Grasp, options: Options) -> Result<Report, SpatialError> {
         self.build_wrenches(grasp, options.scaling, grasp.sides());
-        let p = centroid(&self.wrenches);
+        // P and max_j ‖w_j‖_∞ in one pass.
+        let (mut sum, mut big) = (Vector6::zeros(), 0.0f64);
+        for w in &self.wrenches {
+            sum += w;
+            big = big.max(w.amax());
+        }
         let n = self.wrenches.len();
+        let p = if n == 0 { sum } else { sum / n as f64 };
         let mut report = Report {
             z_max: None,
             force_closure: false,
@@ -186,13 +192,15 @@ impl ForceClosureTest {
         if pn <= tolerance::CENTROID_AT_ORIGIN {
             return Ok(self.at_origin(report, &p));
         }
-        self.cols.clear();
-        self.cols.extend(self.wrenches.iter().map(|w| w - p));
         // Lemma 2: the ray does not depend on |t|; solve with a unit t and rescale.
         let t = -p / pn;
+        let mut on_facet = None;
         let (solved, solver) = match options.solver {
-            LpSolver::Dense => match solve_ray_lp(&self.cols, &t) {
-                DenseOutcome::Optimal { z, x, .. } => {
+            LpSolver::Dense => match solve_ray_lp_shifted(&self.wrenches, &p, &t, big + p.amax()) {
+                DenseOutcome::Optimal {
+                    z, x, on_facet: f, ..
+                } => {
+                    on_facet = Some(f);
                     (ConicOutcome::Optimal { z, x }, LpSolver::Dense)
                 }
                 DenseOutcome::Unbounded { .. } => {
@@ -211,9 +219,7 @@ impl ForceClosureTest {
                     };
                     return Ok(report);
                 }
-                DenseOutcome::Failed => {
-                    (solve_ray_lp_clarabel(&self.cols, &t)?, LpSolver::Clarabel)
-                }
+                DenseOutcome::Failed => (self.clarabel_lp(&p, &t)?, LpSolver::Clarabel),
             },
             LpSolver::Clarabel => {
                 // Clarabel does not see the rank of the columns: a rank-deficient set
@@ -223,11 +229,22 @@ impl ForceClosureTest {
                     report.reason = Reason::RankDeficient { rank };
                     return Ok(report);
                 }
-                (solve_ray_lp_clarabel(&self.cols, &t)?, LpSolver::Clarabel)
+                (self.clarabel_lp(&p, &t)?, LpSolver::Clarabel)
             }
         };
         report.solver = Some(solver);
-        self.finish(report, solved, &p)
+        self.finish(report, solved, &p, on_facet)
+    }
+
+    /// LP (2) for the columns w_j − P by clarabel.
+    fn clarabel_lp(
+        &mut self,
+        p: &Vector6<f64>,
+        t: &Vector6<f64>,
+    ) -> Result<ConicOutcome, SpatialError> {
+        self.cols.clear();
+        self.cols.extend(self.wrenches.iter().map(|w| w - p));
+        solve_ray_lp_clarabel(&self.cols, t)
     }
 
     /// The same test with exact Coulomb cones (no linearisation), solved by clarabel's
@@ -271,8 +288,8 @@ impl ForceClosureTest {
             return Ok(self.at_origin(report, &p));
         }
         let t = -p / pn;
-        let solved = solve_exact_cone_clarabel(grasp, &p, &t)?;
-        self.finish(report, solved, &p)
+        let solved = self.exact.solve(grasp, &p, &t)?;
+        self.finish(report, solved, &p, None)
     }
 
     fn at_origin(&self, mut report: Report, p: &Vector6<f64>) -> Report {
@@ -292,6 +309,7 @@ impl ForceClosureTest {
         mut report: Report,
         solved: ConicOutcome,
         p: &Vector6<f64>,
+        on_facet: Option<usize>,
     ) -> Result<Report, SpatialError> {
         let pn = p.norm();
         match solved {
@@ -308,14 +326,21 @@ impl ForceClosureTest {
                 report.reason = Reason::RayShooting;
                 report.z_max = Some(z_max);
                 report.force_closure = z_max < 1.0 - tolerance::VERDICT_MARGIN;
-                report.liu = Some(self.liu_steps(&x, p, report.exact));
+                report.liu = Some(self.liu_steps(&x, p, report.exact, on_facet));
                 Ok(report)
             }
         }
     }
 
     /// Liu's steps from the optimal E: eq. (3) meets the ray P + s(−P) at s = 1/(Eᵀ(−P)).
-    fn liu_steps(&self, e: &Vector6<f64>, p: &Vector6<f64>, exact: bool) -> LiuSteps {
+    /// `on_facet` is the facet's vertex count when the solver already counted it.
+    fn liu_steps(
+        &self,
+        e: &Vector6<f64>,
+        p: &Vector6<f64>,
+        exact: bool,
+        on_facet: Option<usize>,
+    ) -> LiuSteps {
         let t = -p;
         let et = e.dot(&t);
         let q = p + t / et;
@@ -325,6 +350,8 @@ impl ForceClosureTest {
         // hyperplane does not depend on |t| (Lemma 2).
         let facet_wrenches = if exact {
             0
+        } else if let Some(count) = on_facet {
+            count
         } else {
             self.wrenches
                 .iter()

@@ -34,6 +34,9 @@ pub enum DenseOutcome {
         basis: [usize; 6],
         /// Simplex pivots (both phases).
         iterations: usize,
+        /// Columns with a_jᵀx = 1 (within [`tolerance::FACET`]): the vertices of
+        /// Liu's facet F.
+        on_facet: usize,
     },
     /// The dual is infeasible: t is not in the cone of the a_j, so LP (2) is unbounded.
     Unbounded {
@@ -49,12 +52,16 @@ pub enum DenseOutcome {
 const REFACTOR_EVERY: usize = 32;
 /// Columns priced per partial-pricing block.
 pub const PRICING_BLOCK: usize = 48;
+
 const DEGENERATE_RUN_FOR_BLAND: usize = 30;
 
 struct State<'a> {
+    /// The points w_j; the LP's columns are a_j = w_j − shift.
     cols: &'a [Vector6<f64>],
+    shift: Vector6<f64>,
     /// Where the next partial-pricing scan starts.
     cursor: usize,
+
     sign: [f64; 6],
     basis: [usize; 6],
     binv: Matrix6<f64>,
@@ -66,7 +73,7 @@ impl State<'_> {
     fn column(&self, j: usize) -> Vector6<f64> {
         let n = self.cols.len();
         if j < n {
-            self.cols[j]
+            self.cols[j] - self.shift
         } else {
             let mut e = Vector6::zeros();
             e[j - n] = self.sign[j - n];
@@ -120,7 +127,8 @@ impl State<'_> {
     /// Chooses the entering real column, or `None` at optimality. Phase 1 prices
     /// cost 0 for real columns; phase 2 cost 1.
     fn price(&mut self, y: &Vector6<f64>, phase_two: bool, bland: bool) -> Option<usize> {
-        let c = if phase_two { 1.0 } else { 0.0 };
+        // Reduced cost of a_j = w_j − shift: c − yᵀa_j = (c + yᵀshift) − yᵀw_j.
+        let c = if phase_two { 1.0 } else { 0.0 } + y.dot(&self.shift);
         let n = self.cols.len();
         if bland {
             // Bland's rule: the lowest-index improving column.
@@ -137,26 +145,61 @@ impl State<'_> {
         while scanned < n {
             let start = self.cursor;
             let len = block.min(n - scanned);
+            let end = start + len;
             let mut best = -tolerance::SIMPLEX_OPTIMALITY;
             let mut entering = None;
-            for step in 0..len {
-                let mut j = start + step;
-                if j >= n {
-                    j -= n;
-                }
-                let r = c - y.dot(&self.cols[j]);
-                if r < best && !self.basis.contains(&j) {
-                    best = r;
-                    entering = Some(j);
-                }
+            // The block as at most two contiguous runs (it may wrap past column n − 1).
+            self.scan(c, y, start..end.min(n), &mut best, &mut entering);
+            if end > n {
+                self.scan(c, y, 0..end - n, &mut best, &mut entering);
             }
             scanned += len;
-            self.cursor = (start + len) % n;
+            self.cursor = end % n;
             if entering.is_some() {
                 return entering;
             }
         }
         None
+    }
+
+    /// Prices the contiguous run `range` of real columns: the reduced cost
+    /// c − yᵀw_j of each, keeping the most negative one below `best` that is not basic.
+    #[inline(always)]
+    fn scan(
+        &self,
+        c: f64,
+        y: &Vector6<f64>,
+        range: std::ops::Range<usize>,
+        best: &mut f64,
+        entering: &mut Option<usize>,
+    ) {
+        let (y0, y1, y2, y3, y4, y5) = (y[0], y[1], y[2], y[3], y[4], y[5]);
+        let first = range.start;
+        let cols = self.cols;
+        let Some(run) = cols.get(range) else {
+            return;
+        };
+        for (k, w) in run.iter().enumerate() {
+            let r =
+                c - ((y0 * w[0] + y1 * w[1]) + (y2 * w[2] + y3 * w[3]) + (y4 * w[4] + y5 * w[5]));
+            if r < *best {
+                let j = first + k;
+                if !self.basis.contains(&j) {
+                    *best = r;
+                    *entering = Some(j);
+                }
+            }
+        }
+    }
+
+    /// The real columns with |1 − yᵀa_j| < [`tolerance::FACET`]: the wrenches on
+    /// Liu's facet hyperplane at the optimum.
+    fn count_on_facet(&self, y: &Vector6<f64>) -> usize {
+        let c = 1.0 + y.dot(&self.shift);
+        self.cols
+            .iter()
+            .filter(|w| (c - y.dot(w)).abs() < tolerance::FACET)
+            .count()
     }
 
     /// Ratio test: the leaving basis row for direction d, or `None` if unbounded.
@@ -204,12 +247,149 @@ fn one_norm(m: &Matrix6<f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The two phases of the simplex: phase 1 minimises the sum of the artificial
+/// variables (cost 0 on real columns), phase 2 minimises 1ᵀλ (cost 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    One,
+    Two,
+}
+
+/// Iteration bookkeeping shared by both phases.
+struct Counters {
+    iterations: usize,
+    max_iterations: usize,
+    feasibility: f64,
+}
+
+impl State<'_> {
+    /// The simplex multipliers y = B⁻ᵀ c_B of the phase's cost, or `None` in phase 1
+    /// when no artificial is basic any more (the phase is over).
+    fn multipliers(&self, phase: Phase) -> Option<Vector6<f64>> {
+        match phase {
+            Phase::One => {
+                let mut cb = Vector6::zeros();
+                for k in 0..6 {
+                    if self.is_artificial(self.basis[k]) {
+                        cb[k] = 1.0;
+                    }
+                }
+                (cb != Vector6::zeros()).then(|| self.binv.tr_mul(&cb))
+            }
+            Phase::Two => Some(self.binv.tr_mul(&Vector6::repeat(1.0))),
+        }
+    }
+
+    /// Pivots until the phase's pricing finds no improving column. Phase 2 accepts
+    /// an optimum only after refactorising B⁻¹ from the basis columns and finding the
+    /// refreshed x_B feasible (the reduced costs just priced differ from the
+    /// refreshed ones by rounding only); otherwise it keeps pivoting, a few times.
+    fn run_phase(&mut self, phase: Phase, count: &mut Counters) -> Result<(), DenseOutcome> {
+        let mut degenerate_run = 0;
+        let mut since_refactor = 0;
+        let mut checks = 0;
+        loop {
+            if count.iterations > count.max_iterations {
+                return Err(DenseOutcome::Failed);
+            }
+            let Some(y) = self.multipliers(phase) else {
+                return Ok(());
+            };
+            let bland = degenerate_run > DEGENERATE_RUN_FOR_BLAND;
+            let Some(q) = self.price(&y, phase == Phase::Two, bland) else {
+                if phase == Phase::One {
+                    return Ok(());
+                }
+                if since_refactor != 0 {
+                    since_refactor = 0;
+                    if !self.refactor() {
+                        return Err(DenseOutcome::RankDeficient);
+                    }
+                }
+                if self.xb.min() < -count.feasibility {
+                    checks += 1;
+                    if checks > 3 {
+                        return Err(DenseOutcome::Failed);
+                    }
+                    continue;
+                }
+                return Ok(());
+            };
+            let d = self.binv * self.column(q);
+            // Phase 2's objective is bounded below by 0, and phase 1's by 0 too: an
+            // unbounded ratio test is numerical trouble in either.
+            let Some(r) = self.ratio(&d, bland) else {
+                return Err(DenseOutcome::Failed);
+            };
+            let theta = self.xb[r].max(0.0) / d[r];
+            degenerate_run = if theta <= tolerance::SIMPLEX_DEGENERATE_STEP {
+                degenerate_run + 1
+            } else {
+                0
+            };
+            self.pivot(r, q, &d);
+            count.iterations += 1;
+            since_refactor += 1;
+            if since_refactor >= REFACTOR_EVERY {
+                since_refactor = 0;
+                if !self.refactor() {
+                    return Err(DenseOutcome::RankDeficient);
+                }
+            }
+        }
+    }
+
+    /// After phase 1: pivots the remaining (zero-level) artificials out of the
+    /// basis, each against the real column with the largest |row_r(B⁻¹) a_j|.
+    fn drive_out_artificials(&mut self, count: &mut Counters) -> Result<(), DenseOutcome> {
+        for r in 0..6 {
+            if !self.is_artificial(self.basis[r]) {
+                continue;
+            }
+            let row = self.binv.row(r).transpose();
+            let offset = row.dot(&self.shift);
+            let mut best = (tolerance::SIMPLEX_PIVOT, None);
+            for (j, w) in self.cols.iter().enumerate() {
+                let v = (row.dot(w) - offset).abs();
+                if v > best.0 && !self.basis.contains(&j) {
+                    best = (v, Some(j));
+                }
+            }
+            let Some(q) = best.1 else {
+                return Err(DenseOutcome::RankDeficient);
+            };
+            let d = self.binv * self.column(q);
+            self.pivot(r, q, &d);
+            count.iterations += 1;
+        }
+        if self.refactor() {
+            Ok(())
+        } else {
+            Err(DenseOutcome::RankDeficient)
+        }
+    }
+}
+
 /// Solves LP (2), maximise tᵀx subject to a_jᵀx ≤ 1 for every column a_j, through
 /// its dual by the dense two-phase simplex described in the module docs.
 ///
 /// No allocation: the working set is a 6 × 6 basis inverse and three 6-vectors.
 pub fn solve_ray_lp(cols: &[Vector6<f64>], t: &Vector6<f64>) -> DenseOutcome {
-    let n = cols.len();
+    let scale = cols.iter().map(|a| a.amax()).fold(0.0, f64::max);
+    solve_ray_lp_shifted(cols, &Vector6::zeros(), t, scale)
+}
+
+/// [`solve_ray_lp`] for the columns a_j = w_j − shift, without forming them (the
+/// ray-shooting test passes the wrenches and P). `scale` bounds max_j ‖a_j‖_∞ from
+/// above (it sets the feasibility tolerance); the outcome's `on_facet` counts the
+/// a_j with a_jᵀx = 1 (within [`tolerance::FACET`]), the vertices of Liu's facet.
+pub fn solve_ray_lp_shifted(
+    points: &[Vector6<f64>],
+    shift: &Vector6<f64>,
+    t: &Vector6<f64>,
+    scale: f64,
+) -> DenseOutcome {
+    let n = points.len();
     let mut sign = [1.0; 6];
     for k in 0..6 {
         if t[k] < 0.0 {
@@ -217,7 +397,8 @@ pub fn solve_ray_lp(cols: &[Vector6<f64>], t: &Vector6<f64>) -> DenseOutcome {
         }
     }
     let mut st = State {
-        cols,
+        cols: points,
+        shift: *shift,
         cursor: 0,
         sign,
         basis: [n, n + 1, n + 2, n + 3, n + 4, n + 5],
@@ -225,142 +406,36 @@ pub fn solve_ray_lp(cols: &[Vector6<f64>], t: &Vector6<f64>) -> DenseOutcome {
         xb: t.abs(),
         t: *t,
     };
-    let scale = cols
-        .iter()
-        .map(|a| a.amax())
-        .fold(t.amax(), f64::max)
-        .max(f64::MIN_POSITIVE);
-    let feasibility = tolerance::SIMPLEX_FEASIBILITY * t.amax().max(1.0) / scale.min(1.0);
-    let max_iterations = 10_000 + 20 * n;
-    let mut iterations = 0;
-    let mut degenerate_run = 0;
-    let mut since_refactor = 0;
-
-    // Phase 1: minimise the sum of the artificials.
-    loop {
-        if iterations > max_iterations {
-            return DenseOutcome::Failed;
-        }
-        let mut cb = Vector6::zeros();
-        for k in 0..6 {
-            if st.is_artificial(st.basis[k]) {
-                cb[k] = 1.0;
-            }
-        }
-        if cb.iter().all(|&c| c == 0.0) {
-            break;
-        }
-        let y = st.binv.tr_mul(&cb);
-        let bland = degenerate_run > DEGENERATE_RUN_FOR_BLAND;
-        let Some(q) = st.price(&y, false, bland) else {
-            break;
-        };
-        let d = st.binv * st.column(q);
-        let Some(r) = st.ratio(&d, bland) else {
-            return DenseOutcome::Failed;
-        };
-        let theta = st.xb[r].max(0.0) / d[r];
-        degenerate_run = if theta <= tolerance::SIMPLEX_DEGENERATE_STEP {
-            degenerate_run + 1
-        } else {
-            0
-        };
-        st.pivot(r, q, &d);
-        iterations += 1;
-        since_refactor += 1;
-        if since_refactor >= REFACTOR_EVERY {
-            since_refactor = 0;
-            if !st.refactor() {
-                return DenseOutcome::RankDeficient;
-            }
-        }
+    let scale = scale.max(t.amax()).max(f64::MIN_POSITIVE);
+    let mut count = Counters {
+        iterations: 0,
+        max_iterations: 10_000 + 20 * n,
+        feasibility: tolerance::SIMPLEX_FEASIBILITY * t.amax().max(1.0) / scale.min(1.0),
+    };
+    if let Err(outcome) = st.run_phase(Phase::One, &mut count) {
+        return outcome;
     }
     let residual: f64 = (0..6)
         .filter(|&k| st.is_artificial(st.basis[k]))
         .map(|k| st.xb[k].max(0.0))
         .sum();
-    if residual > feasibility {
-        return DenseOutcome::Unbounded { iterations };
+    if residual > count.feasibility {
+        return DenseOutcome::Unbounded {
+            iterations: count.iterations,
+        };
     }
-    // Drive the remaining (zero-level) artificials out of the basis.
-    for r in 0..6 {
-        if !st.is_artificial(st.basis[r]) {
-            continue;
-        }
-        let row = st.binv.row(r).transpose();
-        let mut best = (tolerance::SIMPLEX_PIVOT, None);
-        for (j, a) in cols.iter().enumerate() {
-            let v = row.dot(a).abs();
-            if v > best.0 && !st.basis.contains(&j) {
-                best = (v, Some(j));
-            }
-        }
-        let Some(q) = best.1 else {
-            return DenseOutcome::RankDeficient;
-        };
-        let d = st.binv * st.column(q);
-        st.pivot(r, q, &d);
-        iterations += 1;
+    if let Err(outcome) = st
+        .drive_out_artificials(&mut count)
+        .and_then(|()| st.run_phase(Phase::Two, &mut count))
+    {
+        return outcome;
     }
-    if !st.refactor() {
-        return DenseOutcome::RankDeficient;
-    }
-
-    // Phase 2: minimise 1ᵀλ.
-    let ones = Vector6::repeat(1.0);
-    let mut degenerate_run = 0;
-    let mut since_refactor = 0;
-    let mut checks = 0;
-    loop {
-        if iterations > max_iterations {
-            return DenseOutcome::Failed;
-        }
-        let y = st.binv.tr_mul(&ones);
-        let bland = degenerate_run > DEGENERATE_RUN_FOR_BLAND;
-        let Some(q) = st.price(&y, true, bland) else {
-            // Candidate optimum: refactorise B⁻¹ from the basis columns (the reduced
-            // costs just priced differ from the refreshed ones by rounding only) and
-            // accept if the refreshed x_B is feasible; otherwise keep pivoting.
-            if since_refactor != 0 {
-                since_refactor = 0;
-                if !st.refactor() {
-                    return DenseOutcome::RankDeficient;
-                }
-            }
-            if st.xb.min() < -feasibility {
-                checks += 1;
-                if checks > 3 {
-                    return DenseOutcome::Failed;
-                }
-                continue;
-            }
-            let y = st.binv.tr_mul(&ones);
-            return DenseOutcome::Optimal {
-                z: y.dot(t),
-                x: y,
-                basis: st.basis,
-                iterations,
-            };
-        };
-        let d = st.binv * st.column(q);
-        let Some(r) = st.ratio(&d, bland) else {
-            // The dual objective is bounded below by 0, so this is numerical trouble.
-            return DenseOutcome::Failed;
-        };
-        let theta = st.xb[r].max(0.0) / d[r];
-        degenerate_run = if theta <= tolerance::SIMPLEX_DEGENERATE_STEP {
-            degenerate_run + 1
-        } else {
-            0
-        };
-        st.pivot(r, q, &d);
-        iterations += 1;
-        since_refactor += 1;
-        if since_refactor >= REFACTOR_EVERY {
-            since_refactor = 0;
-            if !st.refactor() {
-                return DenseOutcome::RankDeficient;
-            }
-        }
+    let y = st.binv.tr_mul(&Vector6::repeat(1.0));
+    DenseOutcome::Optimal {
+        z: y.dot(t),
+        x: y,
+        basis: st.basis,
+        iterations: count.iterations,
+        on_facet: st.count_on_facet(&y),
     }
 }

@@ -8,25 +8,45 @@
 use super::contact::Contact;
 use super::error::SpatialError;
 use super::tolerance::{GEOMETRIC_ZERO, SURFACE_REGULARITY, SURFACE_SLOPE};
+use crate::bspline::UniformCubic;
 use nalgebra::{Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
-/// A planar parametric curve with its derivative.
+/// A planar curve of a spherical product (7.26), (7.27), as written in the JSON form.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Curve {
-    /// Barr's superquadric curve [a_1 C(θ)^ε, a_2 S(θ)^ε] with signed powers, where
-    /// for a profile C = sin u, S = cos u on u ∈ [0, π] (pole to pole) and for a
-    /// section C = cos v, S = sin v on v ∈ [0, 2π]. Only ε = 1 is regular (R-1)
-    /// everywhere in this parameterisation; other exponents are rejected.
+    /// Barr's superquadric curve, the superellipse
+    /// |x/a_1|^{2/ε} + |y/a_2|^{2/ε} = 1 of the signed-power curve
+    /// [a_1 C(η)^ε, a_2 S(η)^ε].
+    ///
+    /// Barr's angle η is not a regular parameter when ε ≠ 1: d/dη cos^ε η vanishes
+    /// (ε > 1) or blows up (ε < 1) where cos η = 0, so (R-1) fails on the axes. The
+    /// curve itself is C¹ for every 0 < ε < 2, so it is reparameterised by the polar
+    /// angle θ of the point (X, Y) = (x/a_1, y/a_2) on the unit superellipse
+    /// |X|^p + |Y|^p = 1, p = 2/ε:
+    ///
+    /// ```text
+    /// (X, Y) = ρ(θ) (cos θ, sin θ),   ρ(θ) = (|cos θ|^p + |sin θ|^p)^(−1/p),
+    /// ρ′(θ) = −ρ² [ (ρ|cos θ|)^(p−1) (−sgn(cos θ) sin θ) + (ρ|sin θ|)^(p−1) sgn(sin θ) cos θ ],
+    /// ```
+    ///
+    /// which is regular (‖(X′, Y′)‖² = ρ′² + ρ² > 0) and makes (R-3) hold with
+    /// g_1 g_2′ − g_1′ g_2 = a_1 a_2 ρ² > 0. For ε = 1 (ρ ≡ 1) it is Barr's ellipse
+    /// (a_1 cos θ, a_2 sin θ) itself. A profile runs pole to pole, θ = π/2 − u for
+    /// u ∈ [0, π] (f(0) = (0, a_2), f(π) = (0, −a_2), with zero end slopes (R-2)); a
+    /// section is closed, θ = v ∈ [0, 2π). For ε ≥ 2 the curve has corners on the
+    /// axes (the diamond at ε = 2), no regular parameterisation exists, and (R-1)
+    /// rejects it.
     Superquadric {
         /// Semi-axes [a_1, a_2].
         axes: [f64; 2],
-        /// Exponent ε > 0.
+        /// Exponent ε, 0 < ε < 2 (ε < 1 boxes, ε = 1 ellipses, 1 < ε < 2 pinched).
         epsilon: f64,
     },
-    /// A uniform cubic B-spline: open (profile, m segments on [0, m], m + 3 control
-    /// points) or closed (section, n segments on [0, n], n control points).
+    /// A uniform cubic B-spline ([`crate::bspline::UniformCubic`]): open (profile, m
+    /// segments on [0, m], m + 3 control points) or closed (section, n segments on
+    /// [0, n], n ≥ 3 control points).
     Bspline {
         /// Control points.
         control: Vec<[f64; 2]>,
@@ -40,34 +60,37 @@ enum Role {
     Section,
 }
 
-fn spow(x: f64, e: f64) -> f64 {
-    x.signum() * x.abs().powf(e)
+/// A checked curve, ready to evaluate.
+#[derive(Debug, Clone, PartialEq)]
+enum Evaluator {
+    /// The polar-angle superellipse of [`Curve::Superquadric`]; `p = 2/ε`.
+    Superquadric { axes: [f64; 2], p: f64 },
+    /// The shared uniform cubic B-spline evaluator.
+    Bspline(UniformCubic),
 }
 
-fn dspow(x: f64, dx: f64, e: f64) -> f64 {
-    if e == 1.0 {
-        dx
+/// The point (X, Y) of the unit superellipse |X|^p + |Y|^p = 1 at polar angle θ,
+/// given as (cos θ, sin θ), and its θ-derivative (see [`Curve::Superquadric`]).
+fn unit_superellipse(c: f64, s: f64, p: f64) -> (Vector2<f64>, Vector2<f64>) {
+    let (rho, drho) = if p == 2.0 {
+        (1.0, 0.0)
     } else {
-        e * x.abs().powf(e - 1.0) * dx
-    }
-}
-
-/// Uniform cubic B-spline basis and its derivative at local parameter t ∈ [0, 1].
-fn basis(t: f64) -> ([f64; 4], [f64; 4]) {
-    let (t2, t3) = (t * t, t * t * t);
-    let b = [
-        (1.0 - t).powi(3) / 6.0,
-        (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0,
-        (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0,
-        t3 / 6.0,
-    ];
-    let d = [
-        -(1.0 - t).powi(2) / 2.0,
-        (9.0 * t2 - 12.0 * t) / 6.0,
-        (-9.0 * t2 + 6.0 * t + 3.0) / 6.0,
-        t2 / 2.0,
-    ];
-    (b, d)
+        let (a, b) = (c.abs(), s.abs());
+        let (big, small) = (a.max(b), a.min(b));
+        // ρ = 1 / (big · (1 + (small/big)^p)^(1/p)), free of overflow for large p.
+        let rho = 1.0 / (big * (1.0 + (small / big).powf(p)).powf(1.0 / p));
+        let (ra, rb) = ((rho * a).min(1.0), (rho * b).min(1.0));
+        let da = if c < 0.0 { s } else { -s };
+        let db = if s < 0.0 { -c } else { c };
+        (
+            rho,
+            -rho * rho * (ra.powf(p - 1.0) * da + rb.powf(p - 1.0) * db),
+        )
+    };
+    (
+        Vector2::new(rho * c, rho * s),
+        Vector2::new(drho * c - rho * s, drho * s + rho * c),
+    )
 }
 
 impl Curve {
@@ -80,53 +103,8 @@ impl Curve {
         }
     }
 
-    /// Point and derivative at parameter `x` (clamped to the profile domain, wrapped
-    /// for sections).
-    fn eval(&self, role: Role, x: f64) -> (Vector2<f64>, Vector2<f64>) {
-        match self {
-            Curve::Superquadric { axes, epsilon } => {
-                let (c, s, dc, ds) = match role {
-                    Role::Profile => (x.sin(), x.cos(), x.cos(), -x.sin()),
-                    Role::Section => (x.cos(), x.sin(), -x.sin(), x.cos()),
-                };
-                (
-                    Vector2::new(axes[0] * spow(c, *epsilon), axes[1] * spow(s, *epsilon)),
-                    Vector2::new(
-                        axes[0] * dspow(c, dc, *epsilon),
-                        axes[1] * dspow(s, ds, *epsilon),
-                    ),
-                )
-            }
-            Curve::Bspline { control } => {
-                let n = control.len();
-                let (segment, t) = match role {
-                    Role::Profile => {
-                        let m = n - 3;
-                        let x = x.clamp(0.0, m as f64);
-                        let i = (x.floor() as usize).min(m - 1);
-                        (i, x - i as f64)
-                    }
-                    Role::Section => {
-                        let x = x.rem_euclid(n as f64);
-                        let i = (x.floor() as usize).min(n - 1);
-                        (i, x - i as f64)
-                    }
-                };
-                let (b, d) = basis(t);
-                let mut p = Vector2::zeros();
-                let mut dp = Vector2::zeros();
-                for k in 0..4 {
-                    let c = control[(segment + k) % n];
-                    let c = Vector2::new(c[0], c[1]);
-                    p += c * b[k];
-                    dp += c * d[k];
-                }
-                (p, dp)
-            }
-        }
-    }
-
-    fn check_shape(&self, role: Role) -> Result<(), String> {
+    /// Checks the numbers and builds the evaluator.
+    fn evaluator(&self, role: Role) -> Result<Evaluator, String> {
         match self {
             Curve::Superquadric { axes, epsilon } => {
                 if !(axes.iter().all(|a| a.is_finite() && *a > 0.0)) {
@@ -135,29 +113,69 @@ impl Curve {
                 if !(epsilon.is_finite() && *epsilon > 0.0) {
                     return Err(format!("superquadric epsilon = {epsilon} must be positive"));
                 }
-            }
-            Curve::Bspline { control } => {
-                let need = match role {
-                    Role::Profile => 4,
-                    Role::Section => 3,
-                };
-                if control.len() < need {
+                if *epsilon >= 2.0 {
                     return Err(format!(
-                        "a {} B-spline needs at least {need} control points, got {}",
-                        if role == Role::Profile {
-                            "profile (open)"
-                        } else {
-                            "section (closed)"
-                        },
-                        control.len()
+                        "(R-1): a superquadric curve with epsilon = {epsilon} >= 2 has corners \
+                         on its axes (|x|^(2/e) + |y|^(2/e) = 1 is not C1 there), so it has no \
+                         regular parameterisation; use 0 < epsilon < 2"
                     ));
                 }
-                if control.iter().flatten().any(|x| !x.is_finite()) {
-                    return Err("B-spline control points must be finite".into());
-                }
+                Ok(Evaluator::Superquadric {
+                    axes: *axes,
+                    p: 2.0 / epsilon,
+                })
+            }
+            Curve::Bspline { control } => {
+                let closed = role == Role::Section;
+                UniformCubic::new(control, closed)
+                    .map(Evaluator::Bspline)
+                    .map_err(|e| {
+                        format!(
+                            "{} B-spline: {e}",
+                            if closed {
+                                "section (closed)"
+                            } else {
+                                "profile (open)"
+                            }
+                        )
+                    })
             }
         }
-        Ok(())
+    }
+}
+
+impl Evaluator {
+    /// Point and derivative at parameter `x` (clamped to the profile domain, wrapped
+    /// for sections).
+    fn eval(&self, role: Role, x: f64) -> (Vector2<f64>, Vector2<f64>) {
+        match self {
+            Evaluator::Superquadric { axes, p } => {
+                let (point, d) = match role {
+                    Role::Profile => {
+                        // θ = π/2 − u: (cos θ, sin θ) = (sin u, cos u), dθ/du = −1. The
+                        // poles are exact, so the end slopes (R-2) are exactly zero.
+                        let (c, s) = if x <= 0.0 {
+                            (0.0, 1.0)
+                        } else if x >= std::f64::consts::PI {
+                            (0.0, -1.0)
+                        } else {
+                            x.sin_cos()
+                        };
+                        let (q, dq) = unit_superellipse(c, s, *p);
+                        (q, -dq)
+                    }
+                    Role::Section => {
+                        let (s, c) = x.sin_cos();
+                        unit_superellipse(c, s, *p)
+                    }
+                };
+                (
+                    Vector2::new(axes[0] * point.x, axes[1] * point.y),
+                    Vector2::new(axes[0] * d.x, axes[1] * d.y),
+                )
+            }
+            Evaluator::Bspline(spline) => spline.point_and_derivative(x),
+        }
     }
 }
 
@@ -181,8 +199,14 @@ pub struct SurfaceInput {
 pub struct SphericalProduct {
     profile: Curve,
     section: Curve,
+    /// The evaluator of `profile`.
+    f: Evaluator,
+    /// The evaluator of `section`.
+    g: Evaluator,
     /// ±1: the sign that makes (7.28) point outward.
     sign: f64,
+    /// The largest ‖s(u, v)‖ on a sampling grid: the object's size.
+    size: f64,
 }
 
 /// A point of a surface with its frame data.
@@ -203,13 +227,27 @@ impl SphericalProduct {
     /// the axis f_1 = 0 only at its ends, with zero slope there, and (R-3)
     /// g_1 g_2' − g_1' g_2 ≠ 0, by dense sampling.
     pub fn new(profile: Curve, section: Curve) -> Result<Self, SpatialError> {
+        let f = profile
+            .evaluator(Role::Profile)
+            .map_err(|e| SpatialError::Surface(format!("profile: {e}")))?;
+        let g = section
+            .evaluator(Role::Section)
+            .map_err(|e| SpatialError::Surface(format!("section: {e}")))?;
         let mut s = Self {
             profile,
             section,
+            f,
+            g,
             sign: 1.0,
+            size: 1.0,
         };
         s.check().map_err(SpatialError::Surface)?;
         s.sign = s.orientation();
+        let (um, vm) = (s.u_max(), s.v_max());
+        s.size = (0..=32)
+            .flat_map(|i| (0..32).map(move |j| (um * i as f64 / 32.0, vm * j as f64 / 32.0)))
+            .map(|(u, v)| s.point(u, v).position.norm())
+            .fold(0.0, f64::max);
         Ok(s)
     }
 
@@ -233,24 +271,24 @@ impl SphericalProduct {
         self.profile.domain(Role::Profile)
     }
 
+    /// The object's size: the largest distance of a surface point from the origin
+    /// (sampled), the length scale of the antipodal-grasp tolerances.
+    pub fn size(&self) -> f64 {
+        self.size
+    }
+
     /// The section period v_max (n for a closed B-spline of n segments, 2π for a superquadric).
     pub fn v_max(&self) -> f64 {
         self.section.domain(Role::Section)
     }
 
     fn check(&self) -> Result<(), String> {
-        self.profile
-            .check_shape(Role::Profile)
-            .map_err(|e| format!("profile: {e}"))?;
-        self.section
-            .check_shape(Role::Section)
-            .map_err(|e| format!("section: {e}"))?;
         let (um, vm) = (self.u_max(), self.v_max());
         let nu = (CHECK_SAMPLES as f64 * um.max(1.0)) as usize;
         let nv = (CHECK_SAMPLES as f64 * vm.max(1.0)) as usize;
         let scale_f = (0..=nu)
             .map(|i| {
-                self.profile
+                self.f
                     .eval(Role::Profile, um * i as f64 / nu as f64)
                     .0
                     .amax()
@@ -258,7 +296,7 @@ impl SphericalProduct {
             .fold(0.0, f64::max);
         let scale_g = (0..=nv)
             .map(|i| {
-                self.section
+                self.g
                     .eval(Role::Section, vm * i as f64 / nv as f64)
                     .0
                     .amax()
@@ -271,7 +309,7 @@ impl SphericalProduct {
         let mut sign = 0.0;
         for i in 0..=nu {
             let u = um * i as f64 / nu as f64;
-            let (p, d) = self.profile.eval(Role::Profile, u);
+            let (p, d) = self.f.eval(Role::Profile, u);
             if !(d.iter().all(|x| x.is_finite()) && d.norm() > SURFACE_REGULARITY * scale_f) {
                 return Err(format!("(R-1): the profile f is not regular at u = {u:.4}"));
             }
@@ -302,7 +340,7 @@ impl SphericalProduct {
         let mut wsign = 0.0;
         for i in 0..nv {
             let v = vm * i as f64 / nv as f64;
-            let (p, d) = self.section.eval(Role::Section, v);
+            let (p, d) = self.g.eval(Role::Section, v);
             if !(d.iter().all(|x| x.is_finite()) && d.norm() > SURFACE_REGULARITY * scale_g) {
                 return Err(format!("(R-1): the section g is not regular at v = {v:.4}"));
             }
@@ -325,8 +363,8 @@ impl SphericalProduct {
     /// is fixed once so that the normal points away from the z-axis at the widest
     /// point of the profile.
     pub fn point(&self, u: f64, v: f64) -> SurfacePoint {
-        let (f, df) = self.profile.eval(Role::Profile, u);
-        let (g, dg) = self.section.eval(Role::Section, v);
+        let (f, df) = self.f.eval(Role::Profile, u);
+        let (g, dg) = self.g.eval(Role::Section, v);
         let position = Vector3::new(f.x * g.x, f.x * g.y, f.y);
         let su = Vector3::new(df.x * g.x, df.x * g.y, df.y);
         let sv = Vector3::new(f.x * dg.x, f.x * dg.y, 0.0);
@@ -347,14 +385,14 @@ impl SphericalProduct {
         let (mut best_u, mut best) = (um / 2.0, 0.0);
         for i in 1..64 {
             let u = um * i as f64 / 64.0;
-            let x = self.profile.eval(Role::Profile, u).0.x.abs();
+            let x = self.f.eval(Role::Profile, u).0.x.abs();
             if x > best {
                 best = x;
                 best_u = u;
             }
         }
-        let (f, df) = self.profile.eval(Role::Profile, best_u);
-        let (g, dg) = self.section.eval(Role::Section, 0.0);
+        let (f, df) = self.f.eval(Role::Profile, best_u);
+        let (g, dg) = self.g.eval(Role::Section, 0.0);
         // Horizontal part of the reduced normal dotted with the horizontal position:
         // (−f_2' g_2', f_2' g_1') · f_1 (g_1, g_2) = −f_1 f_2' (g_1 g_2' − g_1' g_2),
         // non-zero at the widest point (f_1' = 0 there, so f_2' ≠ 0 by (R-1)).

@@ -468,6 +468,28 @@ fn bad_input_is_an_error_naming_the_contact() {
         "{e}"
     );
     assert!(matches!(bad("{\"mu\": 0.3,"), SpatialError::Parse(_)));
+    // A malformed contact is named.
+    for second in [
+        r#"{"position": "here", "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#,
+        r#"{"frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#,
+        r#"{"position": [0, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "normal": 1}"#,
+        r#"{"position": [0, null, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#,
+    ] {
+        let e = bad(&two(second));
+        assert!(matches!(e, SpatialError::Parse(_)), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("malformed grasp input: contact 2: "),
+            "{e}"
+        );
+    }
+    // NaN is not JSON: a parse error, never a panic.
+    assert!(matches!(
+        bad(&two(
+            r#"{"position": [NaN, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#
+        )),
+        SpatialError::Parse(_)
+    ));
     assert!(matches!(
         bad(r#"{"mu": 0.3, "sides": 10, "contacts": [], "extra": 1}"#),
         SpatialError::Parse(_)
@@ -476,6 +498,54 @@ fn bad_input_is_an_error_naming_the_contact() {
         bad(r#"{"mu": 0.3, "sides": -4, "contacts": []}"#),
         SpatialError::Parse(_)
     ));
+    // The rotation tolerance is stated (FRAME_ORTHONORMALITY) and applied both ways:
+    // a frame off by a third of it is used as given, one off by three times is refused.
+    let tilted = |eps: f64| {
+        let mut c = contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]);
+        c.frame[(0, 0)] *= 1.0 + eps;
+        Grasp::new(0.3, 10, ContactModel::PointWithFriction, vec![c])
+    };
+    let tol = tolerance::FRAME_ORTHONORMALITY;
+    assert!(tilted(tol / 3.0 / 2.0).is_ok());
+    match tilted(3.0 * tol / 2.0) {
+        Err(SpatialError::NotRotation {
+            contact: 1,
+            deviation,
+            tolerance,
+            ..
+        }) => {
+            assert!(deviation > tol && tolerance == tol, "{deviation}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // NaN in a frame through the library API.
+    let mut c = contact([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
+    c.frame[(2, 1)] = f64::NAN;
+    assert_eq!(
+        Grasp::new(0.3, 10, ContactModel::PointWithFriction, vec![c]),
+        Err(SpatialError::NotFinite {
+            contact: 1,
+            field: "frame"
+        })
+    );
+    // Infinite μ and absurd pyramid sides.
+    assert!(matches!(
+        Grasp::new(f64::INFINITY, 10, ContactModel::PointWithFriction, vec![c]),
+        Err(SpatialError::Friction(_))
+    ));
+    assert_eq!(
+        Grasp::new(
+            0.3,
+            contact::MAX_SIDES + 1,
+            ContactModel::PointWithFriction,
+            vec![c]
+        ),
+        Err(SpatialError::Sides(contact::MAX_SIDES + 1))
+    );
+    assert_eq!(
+        Grasp::new(0.3, 10, ContactModel::PointWithFriction, vec![]),
+        Err(SpatialError::NoContacts)
+    );
     // NaN through the library API.
     let mut c = contact([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]);
     c.position.y = f64::NAN;
@@ -540,4 +610,72 @@ fn soft_finger_json_and_bad_gamma() {
 
 fn bad_gamma(text: &str) -> SpatialError {
     GraspInput::from_json(text).unwrap().to_grasp().unwrap_err()
+}
+
+#[test]
+fn one_workspace_gives_the_results_of_fresh_ones() {
+    // The workspace keeps its buffers and its clarabel SOCP between grasps of
+    // different sizes and contact models; each result must equal a fresh test's.
+    let mut grasps: Vec<Grasp> = [
+        "zq-example1-mu03.json",
+        "zq-example2-four-fingers.json",
+        "zq-example1-mu05.json",
+        "zq-example2-three-fingers.json",
+    ]
+    .iter()
+    .map(|f| fixture(f).to_grasp().unwrap())
+    .collect();
+    let soft = GraspInput::from_json(
+        r#"{"mu": 0.5, "sides": 16, "gamma": 0.1, "contacts": [
+            {"position": [1, 0, 0], "frame": [[-1, 0, 0], [0, 1, 0], [0, 0, -1]]},
+            {"position": [-1, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}]}"#,
+    )
+    .unwrap()
+    .to_grasp()
+    .unwrap();
+    grasps.push(soft);
+    grasps.push(grasps[1].clone());
+    let mut shared = ForceClosureTest::new();
+    for g in &grasps {
+        for scaling in [WrenchScaling::Unit, WrenchScaling::Raw] {
+            let options = Options {
+                scaling,
+                solver: LpSolver::Dense,
+            };
+            assert_eq!(
+                shared.test(g, options).unwrap(),
+                ForceClosureTest::new().test(g, options).unwrap()
+            );
+        }
+        let reused = shared.test_exact(g, WrenchScaling::Raw).unwrap();
+        let fresh = ForceClosureTest::new()
+            .test_exact(g, WrenchScaling::Raw)
+            .unwrap();
+        assert_eq!(reused.force_closure, fresh.force_closure);
+        let (a, b) = (reused.z_max.unwrap(), fresh.z_max.unwrap());
+        assert!((a - b).abs() <= 1e-9 * a.max(1.0), "{a} vs {b}");
+    }
+}
+
+#[test]
+fn liu_facet_count_of_the_dense_simplex_matches_a_direct_count() {
+    // The dense simplex counts the wrenches on the facet during its last pricing pass;
+    // clarabel's path counts them directly from E. Both name the same facet F.
+    for f in ["zq-example1-mu05.json", "zq-example2-four-fingers.json"] {
+        let g = fixture(f).to_grasp().unwrap();
+        let dense = force_closure(&g, options(WrenchScaling::Unit, LpSolver::Dense)).unwrap();
+        let mut w = Vec::new();
+        primitive_wrenches(&g, WrenchScaling::Unit, &mut w);
+        let p = centroid(&w);
+        let e = Vector6::from(dense.liu.unwrap().facet);
+        let direct = w
+            .iter()
+            .filter(|x| ((*x - p).dot(&e) - 1.0).abs() < tolerance::FACET)
+            .count();
+        assert_eq!(dense.liu.unwrap().facet_wrenches, direct, "{f}");
+        assert!(
+            direct >= 6,
+            "{f}: a facet of a 6-D hull has at least 6 vertices"
+        );
+    }
 }

@@ -36,8 +36,14 @@ pub const SIMPLEX_CONDITION: f64 = 1e12;
 /// meets ∂H(W) at the origin itself (z_max = 1) is not force closure.
 pub const VERDICT_MARGIN: f64 = 1e-9;
 
-/// Clarabel's primal/dual tolerances for the general LP and the exact-cone SOCP.
+/// Clarabel's primal/dual tolerances for the general LP (the cross-check of the
+/// dense simplex).
 pub const CLARABEL_EPS: f64 = 1e-10;
+
+/// Clarabel's primal/dual tolerances for the exact-cone SOCP: z_max to about this
+/// relative accuracy, far below [`VERDICT_MARGIN`]'s neighbourhood of the boundary
+/// that any solver tolerance leaves undecided.
+pub const CLARABEL_EXACT_EPS: f64 = 1e-10;
 
 /// Simplex steps θ at most this count as degenerate (also the tie width of the
 /// ratio test).
@@ -72,3 +78,11 @@ pub const SAME_GRASP: f64 = 1e-5;
 pub const CLASSIFY_STEP: f64 = 1e-3;
 /// See [`CLASSIFY_STEP`].
 pub const CLASSIFY_ENERGY: f64 = 1e-13;
+
+/// A critical point of E_3 (Newton search for saddles): ‖∇E_3‖ at most this times
+/// the object's size squared.
+pub const CRITICAL_GRADIENT: f64 = 1e-11;
+
+/// Step, as a fraction of each parameter domain, of the central differences of ∇E_3
+/// that make the Hessian of the Newton search.
+pub const NEWTON_DIFFERENCE: f64 = 1e-6;
