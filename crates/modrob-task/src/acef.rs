@@ -2,9 +2,15 @@
 //! the workspace check by NIK with an iteration cap and restarts (6.4.1), the TEC
 //! at every task point, the total performance μ (6.1), the structural preference Φ
 //! (6.3) and `Ψ = Φ·μ` (Def. 6.5).
+//!
+//! Before any NIK is run, the [`ReachBound`] of the chain rules out task points
+//! that it proves out of reach (no joint values come within the NIK's tolerance);
+//! it only ever rules out points the NIK could not reach either, so Ψ is the same
+//! with and without it ([`WorkspaceCheck::reach_bound`], off by default).
 
 use crate::error::TaskError;
 use crate::preference::Preference;
+use crate::reach::ReachBound;
 use crate::task::{measures, total_performance, Criterion, JacobianMeasures, TaskPoint, TaskSpec};
 use crate::tolerance;
 use modrob_aim::{Aim, Catalog};
@@ -29,6 +35,13 @@ pub struct WorkspaceCheck {
     /// `b − 1` seeded random postures and takes the largest TEC among the solutions
     /// that converge, so μ_i no longer depends on which branch the NIK lands on.
     pub branches: usize,
+    /// Rule out task points the reach bound ([`ReachBound`]) proves out of reach
+    /// before running the NIK there (6.4: a point out of reach makes Ψ = 0). Ψ is the
+    /// same either way; `false` (the default) runs the NIK at every point, as the
+    /// thesis does. Off by default: on Table 6.2 the points the NIK misses lie inside
+    /// the triangle-inequality reach of the chains, and proving them out of reach
+    /// costs more than the NIK saved (docs/benchmarks.md, "Task optimiser").
+    pub reach_bound: bool,
 }
 
 impl Default for WorkspaceCheck {
@@ -39,6 +52,7 @@ impl Default for WorkspaceCheck {
             restarts: tolerance::IK_RESTARTS,
             seed: 0,
             branches: 1,
+            reach_bound: false,
         }
     }
 }
@@ -92,6 +106,9 @@ pub struct PointEvaluation {
     pub measures: Option<JacobianMeasures>,
     /// The TEC `μ_i` (0 when not reached).
     pub value: f64,
+    /// The point was ruled out by the reach bound ([`ReachBound`]): it is proved out
+    /// of reach, no NIK was run, and `angles` is empty.
+    pub ruled_out: bool,
 }
 
 /// One configuration's ACEF in detail.
@@ -166,6 +183,13 @@ impl<'c> Acef<'c> {
     /// Errors when the AIM is not a serial chain from the base or does not fit the
     /// catalog.
     pub fn evaluate(&self, aim: &Aim) -> Result<Evaluation, TaskError> {
+        self.evaluate_with(aim, true)
+    }
+
+    /// [`Acef::evaluate`]; with `detail` false, a configuration the reach bound rules
+    /// out at some point returns at once with no points (Ψ = 0 is all a search needs),
+    /// else the NIK runs in task order up to the first point out of reach.
+    fn evaluate_with(&self, aim: &Aim, detail: bool) -> Result<Evaluation, TaskError> {
         let phi = self.preference.structural_preference(self.catalog, aim)?;
         if phi == 0 {
             return Ok(Evaluation {
@@ -187,11 +211,44 @@ impl<'c> Acef<'c> {
                 ends.len()
             )));
         };
+        // The first task point the reach bound proves out of reach (6.4).
+        let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
+        let cut = if self.check.reach_bound {
+            ReachBound::new(&model, end).and_then(|b| {
+                self.task
+                    .points()
+                    .iter()
+                    .position(|p| b.proves_unreachable(&p.position(), threshold))
+            })
+        } else {
+            None
+        };
+        let ruled_out = |mut points: Vec<PointEvaluation>| {
+            points.push(PointEvaluation {
+                reached: false,
+                angles: Vec::new(),
+                measures: None,
+                value: 0.0,
+                ruled_out: true,
+            });
+            Evaluation {
+                phi,
+                points,
+                mu: 0.0,
+                psi: 0.0,
+            }
+        };
+        if cut.is_some() && !detail {
+            return Ok(ruled_out(Vec::new()));
+        }
         let mut data = Data::new(&model);
         let options = self.check.options();
         let mut points = Vec::with_capacity(self.task.points().len());
         let mut values = Vec::with_capacity(self.task.points().len());
-        for p in self.task.points() {
+        for (i, p) in self.task.points().iter().enumerate() {
+            if cut == Some(i) {
+                return Ok(ruled_out(points));
+            }
             let s = solve_ik(&model, &mut data, end, &p.ik_target(), None, &options)?;
             if !s.converged {
                 points.push(PointEvaluation {
@@ -199,6 +256,7 @@ impl<'c> Acef<'c> {
                     angles: s.angles,
                     measures: None,
                     value: 0.0,
+                    ruled_out: false,
                 });
                 return Ok(Evaluation {
                     phi,
@@ -242,6 +300,7 @@ impl<'c> Acef<'c> {
                 angles: best.1,
                 measures: Some(best.0),
                 value,
+                ruled_out: false,
             });
         }
         let mu = total_performance(&values);
@@ -255,7 +314,7 @@ impl<'c> Acef<'c> {
 
     /// Ψ(A), eq. (6.5).
     pub fn psi(&self, aim: &Aim) -> Result<f64, TaskError> {
-        Ok(self.evaluate(aim)?.psi)
+        Ok(self.evaluate_with(aim, false)?.psi)
     }
 
     /// The TEC of every reachable point (for multi-objective searches): `None` when

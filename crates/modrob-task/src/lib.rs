@@ -10,6 +10,7 @@
 //!   patterns and the structural preference Φ (Def. 6.3).
 //! - [`acef`]: the ACEF `Ψ = Φ·μ` (Def. 6.5) with the workspace check by NIK with an
 //!   iteration cap and restarts (6.4.1).
+//! - [`reach`]: a sound reach bound that rules out task points before the NIK runs.
 //! - [`space`]: the structure specification (6.3), the RobotEnumerate space and the
 //!   assembly strings of 6.5.1.
 //! - [`search`]: search strategies behind one trait [`search::Search`]:
@@ -37,6 +38,7 @@ pub mod acef;
 pub mod error;
 pub mod escalate;
 pub mod preference;
+pub mod reach;
 pub mod search;
 pub mod space;
 pub mod spec;

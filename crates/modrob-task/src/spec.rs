@@ -23,6 +23,7 @@
 //! restarts = 8
 //! seed = 0
 //! branches = 1                     # IK branches compared per point (1 = the NIK's first solution)
+//! reach_bound = false              # rule out points proved out of reach before the NIK (same Ψ)
 //!
 //! [search]
 //! method = "exhaustive"            # exhaustive | ga | sa | nsga2
@@ -89,9 +90,12 @@ struct RawCheck {
     restarts: Option<usize>,
     seed: Option<u64>,
     branches: Option<usize>,
+    reach_bound: Option<bool>,
 }
 
-#[derive(Deserialize, Default)]
+/// The `[search]` table as written; kept in [`TaskFile`] so that `--search` can
+/// switch the method and keep the file's parameters.
+#[derive(Deserialize, Default, Clone, Debug)]
 #[serde(deny_unknown_fields)]
 struct RawSearch {
     method: Option<String>,
@@ -159,21 +163,7 @@ pub struct TaskFile {
     pub check: WorkspaceCheck,
     /// The search.
     pub search: SearchSpec,
-    raw_search: RawSearchCopy,
-}
-
-#[derive(Clone, Debug, Default)]
-struct RawSearchCopy {
-    seed: Option<u64>,
-    population: Option<usize>,
-    p_cross: Option<f64>,
-    p_mutate: Option<f64>,
-    generations: Option<usize>,
-    chains: Option<usize>,
-    iterations: Option<usize>,
-    t_start: Option<f64>,
-    t_end: Option<f64>,
-    objectives: Option<Vec<Objective>>,
+    raw_search: RawSearch,
 }
 
 impl TaskFile {
@@ -234,31 +224,12 @@ impl TaskFile {
             restarts: ck.restarts.unwrap_or(d.restarts),
             seed: ck.seed.unwrap_or(d.seed),
             branches: ck.branches.unwrap_or(d.branches),
+            reach_bound: ck.reach_bound.unwrap_or(d.reach_bound),
         };
         check.validate()?;
         let rs = raw.search.unwrap_or_default();
-        let objectives = match &rs.objectives {
-            None => None,
-            Some(list) => Some(
-                list.iter()
-                    .map(|s| Objective::parse(s))
-                    .collect::<Result<Vec<_>, _>>()?,
-            ),
-        };
-        let copy = RawSearchCopy {
-            seed: rs.seed,
-            population: rs.population,
-            p_cross: rs.p_cross,
-            p_mutate: rs.p_mutate,
-            generations: rs.generations,
-            chains: rs.chains,
-            iterations: rs.iterations,
-            t_start: rs.t_start,
-            t_end: rs.t_end,
-            objectives,
-        };
-        let method = rs.method.unwrap_or_else(|| "exhaustive".into());
-        let search = build_search(&method, &copy, None)?;
+        let method = rs.method.clone().unwrap_or_else(|| "exhaustive".into());
+        let search = build_search(&method, &rs, None)?;
         Ok(TaskFile {
             structure,
             rules,
@@ -267,7 +238,7 @@ impl TaskFile {
             criterion,
             check,
             search,
-            raw_search: copy,
+            raw_search: rs,
         })
     }
 
@@ -310,12 +281,18 @@ impl TaskFile {
     }
 }
 
-fn build_search(
-    method: &str,
-    r: &RawSearchCopy,
-    seed: Option<u64>,
-) -> Result<SearchSpec, TaskError> {
+/// The search `method` with the parameters of `r` (Example 6.6's or the method's
+/// defaults where absent) and `seed` overriding `r`'s, validated.
+fn build_search(method: &str, r: &RawSearch, seed: Option<u64>) -> Result<SearchSpec, TaskError> {
     let seed = seed.or(r.seed).unwrap_or(1);
+    let objectives = match &r.objectives {
+        None => None,
+        Some(list) => Some(
+            list.iter()
+                .map(|s| Objective::parse(s))
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+    };
     let spec = match method {
         "exhaustive" => SearchSpec::Exhaustive,
         "ga" => {
@@ -345,7 +322,7 @@ fn build_search(
                 generations: r.generations.unwrap_or(d.generations),
                 p_cross: r.p_cross.unwrap_or(d.p_cross),
                 p_mutate: r.p_mutate.unwrap_or(d.p_mutate),
-                objectives: r.objectives.clone().unwrap_or(d.objectives),
+                objectives: objectives.unwrap_or(d.objectives),
                 seed,
             })
         }

@@ -51,6 +51,14 @@ impl TaskPoint {
         }
     }
 
+    /// The end link's origin this point asks for (the position part of a pose).
+    pub fn position(&self) -> Vector3<f64> {
+        match *self {
+            TaskPoint::Position(p) => p,
+            TaskPoint::Pose([x, y, z, ..]) => Vector3::new(x, y, z),
+        }
+    }
+
     /// Rows of the Jacobian the TEC is taken of: 3 for a position (`J^e`, 5.71), 6
     /// for a pose (`J^E`, 5.69).
     pub fn rows(&self) -> usize {

@@ -16,6 +16,12 @@ pub const IK_TOLERANCE: f64 = 1e-6;
 /// Workspace check (6.4.1): seeded random restarts after the zero posture.
 pub const IK_RESTARTS: usize = 8;
 
+/// The reach bound (`crate::reach`) rules out a task point only when it proves
+/// every reachable position farther than the NIK's tolerance plus this margin (in
+/// catalog length units), which covers the round-off of the bound and of the
+/// forward kinematics.
+pub const REACH_MARGIN: f64 = 1e-9;
+
 /// Singular values at or below this (relative to the largest) make a Jacobian
 /// singular: the condition number is then infinite and the conditioning index 0.
 pub const SINGULAR: f64 = 1e-12;

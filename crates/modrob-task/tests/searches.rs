@@ -371,3 +371,124 @@ fn task_files() {
     assert_eq!(f.search.name(), "ga");
     assert!(f.with_search(Some("annealing"), None).is_err());
 }
+
+#[test]
+fn the_reach_bound_changes_no_psi_and_rules_points_out() {
+    let c = Catalog::thesis();
+    let map = || Preference::builtin(&["different-ends"]).unwrap();
+    // A point beyond every 3-DOF chain, then Table 6.2: the NIK and the bound must
+    // agree on every configuration's Ψ, and the bound must rule the far point out.
+    let mut pts: Vec<TaskPoint> = TaskSpec::table_6_2().points().to_vec();
+    pts.insert(
+        0,
+        TaskPoint::from_coordinates(0, &[0.0, 0.0, 30.0]).unwrap(),
+    );
+    for task in [TaskSpec::table_6_2(), TaskSpec::new(pts).unwrap()] {
+        let values = |reach_bound: bool| {
+            let check = WorkspaceCheck {
+                reach_bound,
+                ..WorkspaceCheck::default()
+            };
+            let a = Acef::new(&c, task.clone(), Criterion::Manipulability, map(), check).unwrap();
+            let p = Problem::new(a, &Structure::serial_r(3)).unwrap();
+            let all = exhaustive_all(&p).unwrap();
+            let ruled_out = p
+                .configurations()
+                .iter()
+                .filter(|cfg| {
+                    let e = p.acef().evaluate(&p.aim(cfg).unwrap()).unwrap();
+                    e.points.iter().any(|x| x.ruled_out)
+                })
+                .count();
+            (all, ruled_out)
+        };
+        let ((with, ruled), (without, none)) = (values(true), values(false));
+        assert_eq!(with.len(), 98);
+        assert_eq!(with, without, "Ψ with and without the reach bound");
+        assert_eq!(none, 0);
+        if task.points().len() == 7 {
+            assert!(with.iter().all(|x| x.1 == 0.0));
+            assert_eq!(
+                ruled, 98,
+                "the point at height 30 is out of every chain's reach"
+            );
+            let a = Acef::new(
+                &c,
+                task.clone(),
+                Criterion::Manipulability,
+                map(),
+                WorkspaceCheck {
+                    reach_bound: true,
+                    ..WorkspaceCheck::default()
+                },
+            )
+            .unwrap();
+            let p = Problem::new(a, &Structure::serial_r(3)).unwrap();
+            let e = p
+                .acef()
+                .evaluate(&p.aim(&p.configurations()[0]).unwrap())
+                .unwrap();
+            assert_eq!(e.points.len(), 1, "no NIK after a point ruled out");
+            assert!(e.points[0].ruled_out && e.points[0].angles.is_empty());
+        }
+    }
+}
+
+#[test]
+fn observers_see_progress_and_change_nothing() {
+    use modrob_task::search::Progress;
+    use std::sync::Mutex;
+    let c = Catalog::thesis();
+    let p = example_6_6(&c, true);
+    let searches: Vec<Box<dyn Search>> = vec![
+        Box::new(Exhaustive),
+        Box::new(Ga(GaParams::example_6_6(4))),
+        Box::new(Sa(SaParams {
+            seed: 4,
+            ..SaParams::default()
+        })),
+        Box::new(Nsga2(Nsga2Params {
+            seed: 4,
+            ..Nsga2Params::default()
+        })),
+    ];
+    for s in &searches {
+        let seen: Mutex<Vec<Progress>> = Mutex::new(Vec::new());
+        let watch = |x: Progress| seen.lock().unwrap().push(x);
+        let observed = s.run_observed(&p, &watch).unwrap();
+        assert_eq!(observed, s.run(&p).unwrap(), "{}", s.name());
+        let seen = seen.into_inner().unwrap();
+        let last = seen.last().expect("some progress");
+        assert_eq!(last.done, last.total, "{}", s.name());
+        assert!(seen
+            .windows(2)
+            .all(|w| w[0].done <= w[1].done && w[0].best <= w[1].best));
+        assert!(same_fitness(
+            last.best,
+            observed.best.as_ref().map_or(0.0, |b| b.fitness)
+        ));
+        assert_eq!(last.evaluations, observed.evaluations, "{}", s.name());
+    }
+}
+
+#[test]
+fn task_files_with_bad_modules_or_dof_are_refused() {
+    let c = Catalog::thesis();
+    let problem = |src: &str| -> Result<(), TaskError> {
+        let f = TaskFile::parse(src, "t.toml")?;
+        Problem::new(f.acef(&c)?, &f.structure).map(|_| ())
+    };
+    let e = problem("[structure]\nlinks = [\"L\", \"Q\", \"L\"]").unwrap_err();
+    assert!(e.to_string().contains('Q'), "{e}");
+    let e = problem("[structure]\njoints = [\"R\", \"R\", \"Z\"]").unwrap_err();
+    assert!(e.to_string().contains('Z'), "{e}");
+    assert!(matches!(
+        problem("[structure]\ndof = 5"),
+        Err(TaskError::Dof {
+            dof: 5,
+            inventory: 3,
+            ..
+        })
+    ));
+    assert!(problem("[workspace_check]\nreach_bound = true").is_ok());
+}

@@ -101,3 +101,25 @@ fn bad_input_is_reported() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn progress_bar_on_request_and_the_same_answer() {
+    let (ok, out, err) = modrob(&["optimize", "--json", "--progress"]);
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("72/72 configurations") && err.contains("100%"),
+        "{err}"
+    );
+    let (_, quiet, qerr) = modrob(&["optimize", "--json"]);
+    assert!(
+        qerr.is_empty(),
+        "no bar when stderr is not a terminal: {qerr}"
+    );
+    let best = |s: &str| {
+        let v: serde_json::Value = serde_json::from_str(s).unwrap();
+        (v["best"].clone(), v["evaluations"].clone())
+    };
+    assert_eq!(best(&out), best(&quiet));
+    let (ok, _, err) = modrob(&["optimize", "--search", "ga", "--seed", "3", "--progress"]);
+    assert!(ok && err.contains("11/11 generations"), "{err}");
+}

@@ -1,7 +1,7 @@
 //! Exhaustive search (6.5): Ψ of every distinct configuration RobotEnumerate
 //! lists — the ground truth the other searches are measured against.
 
-use super::{pick_best, scored, stats, Scored, Search, SearchOutcome};
+use super::{pick_best, scored, stats, Observer, Progress, Quiet, Scored, Search, SearchOutcome};
 use crate::error::TaskError;
 use crate::space::{Configuration, Problem};
 use rayon::prelude::*;
@@ -13,14 +13,41 @@ pub struct Exhaustive;
 /// Ψ of every configuration of `problem`, in RobotEnumerate's order (parallel,
 /// deterministic).
 pub fn exhaustive_all(problem: &Problem) -> Result<Vec<(Configuration, f64)>, TaskError> {
+    exhaustive_all_observed(problem, &Quiet)
+}
+
+/// Configurations per batch between two progress reports of the exhaustive search
+/// (each batch is evaluated in parallel).
+const BATCH: usize = 256;
+
+/// [`exhaustive_all`], reporting progress to `observer` after every batch of
+/// configurations. The values and their order do not depend on the observer or on
+/// the thread count.
+pub fn exhaustive_all_observed(
+    problem: &Problem,
+    observer: &dyn Observer,
+) -> Result<Vec<(Configuration, f64)>, TaskError> {
     let configs = problem.configurations();
-    let values: Vec<Result<f64, TaskError>> =
-        configs.par_iter().map(|c| problem.fitness(c)).collect();
-    configs
-        .into_iter()
-        .zip(values)
-        .map(|(c, v)| v.map(|v| (c, v)))
-        .collect()
+    let total = configs.len() as u64;
+    let mut out = Vec::with_capacity(configs.len());
+    let mut best = 0.0f64;
+    for chunk in configs.chunks(BATCH) {
+        let values: Vec<Result<f64, TaskError>> =
+            chunk.par_iter().map(|c| problem.fitness(c)).collect();
+        for (c, v) in chunk.iter().zip(values) {
+            let v = v?;
+            best = best.max(v);
+            out.push((c.clone(), v));
+        }
+        observer.progress(Progress {
+            done: out.len() as u64,
+            total,
+            unit: "configurations",
+            best,
+            evaluations: out.len() as u64,
+        });
+    }
+    Ok(out)
 }
 
 impl Search for Exhaustive {
@@ -30,8 +57,12 @@ impl Search for Exhaustive {
 
     /// The configuration of largest Ψ (the least configuration among equals, within
     /// [`crate::tolerance::FITNESS_EQUAL`]).
-    fn run(&self, problem: &Problem) -> Result<SearchOutcome, TaskError> {
-        let all = exhaustive_all(problem)?;
+    fn run_observed(
+        &self,
+        problem: &Problem,
+        observer: &dyn Observer,
+    ) -> Result<SearchOutcome, TaskError> {
+        let all = exhaustive_all_observed(problem, observer)?;
         let values: Vec<f64> = all.iter().map(|x| x.1).collect();
         let best: Option<Scored> = match pick_best(all.iter().map(|(c, v)| (c, *v))) {
             Some((c, v)) => Some(scored(problem, c, v)?),

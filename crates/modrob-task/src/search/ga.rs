@@ -6,8 +6,8 @@
 //! final generation (6.5.2); the best ever evaluated is reported too.
 
 use super::{
-    bit_string, check_probability, pick_best, scored, stats, stream, Evaluator, Member, Search,
-    SearchOutcome,
+    check_operators, final_population, scored_best, stats, stream, Evaluator, Observer, Progress,
+    Search, SearchOutcome,
 };
 use crate::error::TaskError;
 use crate::space::{Configuration, Problem};
@@ -58,15 +58,7 @@ impl GaParams {
 
     /// Refuses an empty population and probabilities outside [0, 1].
     pub fn validate(&self) -> Result<(), TaskError> {
-        if self.population == 0 {
-            return Err(TaskError::Parameter {
-                name: "population",
-                value: "0".into(),
-                expected: "at least 1 string",
-            });
-        }
-        check_probability("p_cross", self.p_cross)?;
-        check_probability("p_mutate", self.p_mutate)
+        check_operators(self.population, self.p_cross, self.p_mutate)
     }
 }
 
@@ -124,11 +116,24 @@ impl Search for Ga {
         "ga"
     }
 
-    fn run(&self, problem: &Problem) -> Result<SearchOutcome, TaskError> {
+    fn run_observed(
+        &self,
+        problem: &Problem,
+        observer: &dyn Observer,
+    ) -> Result<SearchOutcome, TaskError> {
         let p = &self.0;
         p.validate()?;
         let len = problem.string_length();
         let mut eval = Evaluator::new(problem);
+        let report = |done: usize, eval: &Evaluator| {
+            observer.progress(Progress {
+                done: done as u64,
+                total: p.generations as u64 + 1,
+                unit: "generations",
+                best: eval.best().map_or(0.0, |b| b.1),
+                evaluations: eval.evaluations,
+            })
+        };
         // Initial population PopInitial: one stream per redraw; redrawn while all
         // fitness values are 0 (6.5.2).
         let mut pop: Vec<Vec<bool>> = Vec::new();
@@ -146,6 +151,7 @@ impl Search for Ga {
             }
         }
         let mut history = vec![stats(0, &fit)];
+        report(1, &eval);
         for g in 1..=p.generations {
             let mut rng = stream(p.seed, g as u64);
             let pool: Vec<Vec<bool>> = roulette(&mut rng, &fit, p.population)
@@ -172,29 +178,10 @@ impl Search for Ga {
                 pop.iter().map(|s| problem.decode(s)).collect();
             fit = eval.batch(&configs)?;
             history.push(stats(g, &fit));
+            report(g + 1, &eval);
         }
-        let population: Vec<Member> = pop
-            .iter()
-            .zip(&fit)
-            .map(|(s, &f)| Member {
-                string: bit_string(s),
-                configuration: problem.decode(s),
-                fitness: f,
-            })
-            .collect();
-        let final_best = pick_best(
-            population
-                .iter()
-                .filter_map(|m| m.configuration.as_ref().map(|c| (c, m.fitness))),
-        );
-        let best = match eval.best() {
-            Some((c, v)) => Some(scored(problem, c, v)?),
-            None => None,
-        };
-        let final_best = match final_best {
-            Some((c, v)) => Some(scored(problem, c, v)?),
-            None => None,
-        };
+        let (population, final_best) = final_population(problem, &pop, fit)?;
+        let best = scored_best(problem, eval.best())?;
         Ok(SearchOutcome {
             search: "ga",
             best,

@@ -18,7 +18,7 @@ mod ga;
 mod nsga2;
 mod sa;
 
-pub use exhaustive::{exhaustive_all, Exhaustive};
+pub use exhaustive::{exhaustive_all, exhaustive_all_observed, Exhaustive};
 pub use ga::{Ga, GaParams};
 pub use nsga2::{dominates as nsga2_dominates, Nsga2, Nsga2Params, Objective};
 pub use sa::{Sa, SaParams};
@@ -77,12 +77,60 @@ pub struct SearchOutcome {
     pub front: Vec<(Configuration, Vec<f64>)>,
 }
 
+/// How far a running search has got: `done` of `total` units (configurations for
+/// the exhaustive search, generations for the GA and NSGA-II, chains for SA) and
+/// the largest Ψ evaluated so far.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    /// Units finished.
+    pub done: u64,
+    /// Units in the whole search.
+    pub total: u64,
+    /// What a unit is (`configurations`, `generations`, `chains`).
+    pub unit: &'static str,
+    /// The largest Ψ (6.5) evaluated so far.
+    pub best: f64,
+    /// Distinct ACEF evaluations so far.
+    pub evaluations: u64,
+}
+
+/// Watches a search's [`Progress`] (the command line draws a progress bar with it).
+/// Called between batches of ACEF evaluations, possibly from several threads; what
+/// it does never changes the search's result.
+pub trait Observer: Sync {
+    /// Called after each batch with the progress so far.
+    fn progress(&self, progress: Progress);
+}
+
+/// The observer that ignores progress.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Quiet;
+
+impl Observer for Quiet {
+    fn progress(&self, _: Progress) {}
+}
+
+impl<F: Fn(Progress) + Sync> Observer for F {
+    fn progress(&self, progress: Progress) {
+        self(progress)
+    }
+}
+
 /// A search strategy over a [`Problem`].
 pub trait Search {
     /// The name used on the command line.
     fn name(&self) -> &'static str;
-    /// Runs the search.
-    fn run(&self, problem: &Problem) -> Result<SearchOutcome, TaskError>;
+    /// Runs the search, reporting its progress to `observer`; the outcome does not
+    /// depend on the observer.
+    fn run_observed(
+        &self,
+        problem: &Problem,
+        observer: &dyn Observer,
+    ) -> Result<SearchOutcome, TaskError>;
+    /// Runs the search quietly.
+    fn run(&self, problem: &Problem) -> Result<SearchOutcome, TaskError> {
+        self.run_observed(problem, &Quiet)
+    }
 }
 
 /// Whether two ACEF values are equal within [`tolerance::FITNESS_EQUAL`].
@@ -175,6 +223,57 @@ pub(crate) fn stats(generation: usize, fitness: &[f64]) -> GenerationStats {
         average: fitness.iter().sum::<f64>() / n,
         maximum: fitness.iter().copied().fold(0.0, f64::max),
     }
+}
+
+/// The operator parameters the thesis' GA and NSGA-II share (6.5.2): a population
+/// of at least one string and crossover and mutation probabilities in [0, 1].
+pub(crate) fn check_operators(
+    population: usize,
+    p_cross: f64,
+    p_mutate: f64,
+) -> Result<(), TaskError> {
+    if population == 0 {
+        return Err(TaskError::Parameter {
+            name: "population",
+            value: "0".into(),
+            expected: "at least 1 string",
+        });
+    }
+    check_probability("p_cross", p_cross)?;
+    check_probability("p_mutate", p_mutate)
+}
+
+/// The final population of a string search as [`Member`]s, and the best of it
+/// (the thesis' answer, 6.5.2).
+pub(crate) fn final_population(
+    problem: &Problem,
+    strings: &[Vec<bool>],
+    fitness: impl IntoIterator<Item = f64>,
+) -> Result<(Vec<Member>, Option<Scored>), TaskError> {
+    let members: Vec<Member> = strings
+        .iter()
+        .zip(fitness)
+        .map(|(s, f)| Member {
+            string: bit_string(s),
+            configuration: problem.decode(s),
+            fitness: f,
+        })
+        .collect();
+    let best = pick_best(
+        members
+            .iter()
+            .filter_map(|m| m.configuration.as_ref().map(|c| (c, m.fitness))),
+    );
+    let best = scored_best(problem, best)?;
+    Ok((members, best))
+}
+
+/// [`scored`] of a best configuration, if any.
+pub(crate) fn scored_best(
+    problem: &Problem,
+    best: Option<(Configuration, f64)>,
+) -> Result<Option<Scored>, TaskError> {
+    best.map(|(c, v)| scored(problem, c, v)).transpose()
 }
 
 pub(crate) fn check_probability(name: &'static str, p: f64) -> Result<(), TaskError> {

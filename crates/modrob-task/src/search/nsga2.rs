@@ -13,8 +13,8 @@
 
 use super::ga::{mate, random_string};
 use super::{
-    bit_string, check_probability, pick_best, scored, stats, stream, GenerationStats, Member,
-    Search, SearchOutcome,
+    check_operators, final_population, pick_best, scored_best, stats, stream, GenerationStats,
+    Observer, Progress, Search, SearchOutcome,
 };
 use crate::error::TaskError;
 use crate::space::{Configuration, Problem};
@@ -84,13 +84,6 @@ impl Default for Nsga2Params {
 impl Nsga2Params {
     /// Refuses an empty population or objective list and probabilities outside [0, 1].
     pub fn validate(&self) -> Result<(), TaskError> {
-        if self.population == 0 {
-            return Err(TaskError::Parameter {
-                name: "population",
-                value: "0".into(),
-                expected: "at least 1 string",
-            });
-        }
         if self.objectives.is_empty() {
             return Err(TaskError::Parameter {
                 name: "objectives",
@@ -98,8 +91,7 @@ impl Nsga2Params {
                 expected: "at least one objective",
             });
         }
-        check_probability("p_cross", self.p_cross)?;
-        check_probability("p_mutate", self.p_mutate)
+        check_operators(self.population, self.p_cross, self.p_mutate)
     }
 }
 
@@ -253,9 +245,22 @@ impl Search for Nsga2 {
         "nsga2"
     }
 
-    fn run(&self, problem: &Problem) -> Result<SearchOutcome, TaskError> {
+    fn run_observed(
+        &self,
+        problem: &Problem,
+        observer: &dyn Observer,
+    ) -> Result<SearchOutcome, TaskError> {
         let p = &self.0;
         p.validate()?;
+        let report = |done: usize, memo: &Memo| {
+            observer.progress(Progress {
+                done: done as u64,
+                total: p.generations as u64 + 1,
+                unit: "generations",
+                best: memo.cache.values().map(|v| v.0).fold(0.0, f64::max),
+                evaluations: memo.cache.len() as u64,
+            })
+        };
         let len = problem.string_length();
         let mut memo = Memo {
             problem,
@@ -269,6 +274,7 @@ impl Search for Nsga2 {
         let mut val = memo.batch(&pop)?;
         let mut history: Vec<GenerationStats> =
             vec![stats(0, &val.iter().map(|x| x.0).collect::<Vec<_>>())];
+        report(1, &memo);
         for g in 1..=p.generations {
             let mut rng = stream(p.seed, g as u64);
             let objs: Vec<Vec<f64>> = val.iter().map(|x| x.1.clone()).collect();
@@ -325,6 +331,7 @@ impl Search for Nsga2 {
             pop = keep.iter().map(|&i| all[i].clone()).collect();
             val = keep.iter().map(|&i| all_val[i].clone()).collect();
             history.push(stats(g, &val.iter().map(|x| x.0).collect::<Vec<_>>()));
+            report(g + 1, &memo);
         }
         // The non-dominated set of everything evaluated (distinct configurations).
         let mut seen: Vec<(Configuration, (f64, Vec<f64>))> = memo
@@ -342,29 +349,11 @@ impl Search for Nsga2 {
                     .collect()
             })
             .unwrap_or_default();
-        let best = pick_best(seen.iter().map(|(c, (psi, _))| (c, *psi)));
-        let population: Vec<Member> = pop
-            .iter()
-            .zip(&val)
-            .map(|(s, v)| Member {
-                string: bit_string(s),
-                configuration: problem.decode(s),
-                fitness: v.0,
-            })
-            .collect();
-        let final_best = pick_best(
-            population
-                .iter()
-                .filter_map(|m| m.configuration.as_ref().map(|c| (c, m.fitness))),
-        );
-        let best = match best {
-            Some((c, v)) => Some(scored(problem, c, v)?),
-            None => None,
-        };
-        let final_best = match final_best {
-            Some((c, v)) => Some(scored(problem, c, v)?),
-            None => None,
-        };
+        let best = scored_best(
+            problem,
+            pick_best(seen.iter().map(|(c, (psi, _))| (c, *psi))),
+        )?;
+        let (population, final_best) = final_population(problem, &pop, val.iter().map(|v| v.0))?;
         Ok(SearchOutcome {
             search: "nsga2",
             best,

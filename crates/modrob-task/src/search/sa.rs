@@ -7,7 +7,9 @@
 //! Metropolis rule `exp(ΔΨ / (T·s))`, where `s` is the best Ψ the chain has seen
 //! (1 while it is 0), and `T` cools geometrically from `t_start` to `t_end`.
 
-use super::{pick_best, scored, stats, stream, GenerationStats, Search, SearchOutcome};
+use super::{
+    pick_best, scored, stats, stream, GenerationStats, Observer, Progress, Search, SearchOutcome,
+};
 use crate::error::TaskError;
 use crate::space::{Configuration, Problem};
 use rand::Rng;
@@ -147,12 +149,33 @@ impl Search for Sa {
         "sa"
     }
 
-    fn run(&self, problem: &Problem) -> Result<SearchOutcome, TaskError> {
+    fn run_observed(
+        &self,
+        problem: &Problem,
+        observer: &dyn Observer,
+    ) -> Result<SearchOutcome, TaskError> {
         let p = &self.0;
         p.validate()?;
+        // Chains finish in any order; the count and the best so far are only shown.
+        let done = std::sync::Mutex::new((0u64, 0.0f64, 0u64));
         let chains: Vec<Result<Chain, TaskError>> = (0..p.chains)
             .into_par_iter()
-            .map(|c| run_chain(problem, p, c))
+            .map(|c| {
+                let chain = run_chain(problem, p, c);
+                if let (Ok(ch), Ok(mut d)) = (&chain, done.lock()) {
+                    d.0 += 1;
+                    d.1 = d.1.max(ch.best.1);
+                    d.2 += ch.evaluations;
+                    observer.progress(Progress {
+                        done: d.0,
+                        total: p.chains as u64,
+                        unit: "chains",
+                        best: d.1,
+                        evaluations: d.2,
+                    });
+                }
+                chain
+            })
             .collect();
         let chains = chains.into_iter().collect::<Result<Vec<_>, _>>()?;
         let best = pick_best(chains.iter().map(|ch| (&ch.best.0, ch.best.1)));

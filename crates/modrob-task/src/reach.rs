@@ -1,0 +1,262 @@
+//! A sound reach bound for the workspace check (6.4.1): before the NIK is run at a
+//! task point, prove — when it can be proved cheaply — that no joint values put the
+//! end link's origin within the NIK's tolerance of the point, so the NIK would not
+//! converge there and the ACEF is 0 (6.4: "there is no need to proceed").
+//!
+//! For a serial chain of revolute joints (R, limited R: the NIK ignores limits) with
+//! dyads `T_{i−1,i}(θ_i) = e^{ξ̂_i θ_i} T_{i−1,i}(0)` (5.12), let `L_i(y)` be the
+//! distance from a point `y` of frame `i` to the set of positions the end link's
+//! origin can take when joints `i+1, …, n` move. Then
+//!
+//! - `L_n(y) = |y|` (the end link's frame), and `L_{n−1}(y)` is the distance from
+//!   `y` to the circle the end link's origin runs over about joint `n`'s axis, in
+//!   closed form;
+//! - `L_{i−1}(y) = min_θ L_i(T_{i−1,i}(0)⁻¹ e^{−ξ̂_i θ} y)`: the argument runs over a
+//!   circle of radius `ρ` = the distance of `y` from joint `i`'s axis;
+//! - `L_i` is a distance to a set, so 1-Lipschitz: on an arc of half-width `h` the
+//!   argument stays within the chord `2ρ sin(h/2)` of the arc's midpoint, and
+//!   `L_{i−1}(y) > t` follows when `L_i(z_mid) > t + 2ρ sin(h/2)` on every arc;
+//! - cheap shortcuts: `L_i(y) ≥ |y| − S_i` and `L_i(y) ≥ m_i − |y|`, with `S_i` an
+//!   upper and `m_i` a lower bound on `|p_end|` in frame `i` (triangle inequality
+//!   over the dyads: the origin of frame `i` seen from frame `i−1` runs over a circle
+//!   about joint `i`'s axis, whose farthest and nearest points from the origin are
+//!   exact).
+//!
+//! [`ReachBound::proves_unreachable`] decides `L_0(p) > t` by branch and bound over
+//! the arcs, depth first, with a fixed budget of arc evaluations; it answers `true`
+//! only when the inequality is proved, so every point it rules out is one the NIK
+//! cannot reach, and the ACEF is the same with and without it. Prismatic, helical
+//! and cylindrical joints move the chain without bound, so chains with one have no
+//! reach bound ([`ReachBound::new`] returns `None`).
+
+use modrob_kinematics::ports::Motion;
+use modrob_kinematics::Model;
+use nalgebra::{Matrix3, Vector3};
+
+/// One revolute dyad of the chain, as the bound uses it.
+#[derive(Clone, Debug)]
+struct Joint {
+    /// The point of the axis nearest the origin of the predecessor frame.
+    q0: Vector3<f64>,
+    /// The axis' unit direction (predecessor frame).
+    w: Vector3<f64>,
+    /// `T(0)`'s rotation transposed: maps predecessor-frame vectors to the successor frame.
+    r0t: Matrix3<f64>,
+    /// `T(0)`'s translation (predecessor frame).
+    t0: Vector3<f64>,
+}
+
+/// The reach bound of a serial revolute chain from the base to one end link.
+#[derive(Clone, Debug)]
+pub struct ReachBound {
+    joints: Vec<Joint>,
+    /// `outer[i]`: upper bound on `|p_end|` in frame `i` (`outer[n] = 0`).
+    outer: Vec<f64>,
+    /// `inner[i]`: lower bound on `|p_end|` in frame `i` (`inner[n] = 0`).
+    inner: Vec<f64>,
+    budget: usize,
+    give_up: f64,
+}
+
+/// Arc evaluations [`ReachBound::proves_unreachable`] may spend on one point before
+/// it gives up (and the NIK decides).
+pub const REACH_BUDGET: usize = 4096;
+
+/// The search gives up when sampled joint values come this near the point (catalog
+/// length units).
+pub const GIVE_UP: f64 = 0.05;
+
+/// Arcs smaller than this half-width (radians) are not split further.
+const MIN_HALF_WIDTH: f64 = std::f64::consts::PI / 4096.0;
+
+/// Arcs the circle of a joint is first cut into.
+const FIRST_ARCS: usize = 4;
+
+impl ReachBound {
+    /// The bound of the chain from `model`'s base to link `end` (0-based); `None` when
+    /// a joint on the way is not purely revolute (its translation is unbounded) or
+    /// `end` is not reached from the base.
+    pub fn new(model: &Model, end: usize) -> Option<Self> {
+        let mut path = Vec::new();
+        let mut at = end;
+        while at != model.base() {
+            let d = model.parent_dyad(at)?;
+            if d.motions.as_slice() != [Motion::Revolute] {
+                return None;
+            }
+            path.push(d);
+            at = d.predecessor;
+        }
+        path.reverse();
+        let joints: Vec<Joint> = path
+            .iter()
+            .map(|d| Joint {
+                q0: d.line.nearest_point(),
+                w: d.line.direction,
+                r0t: d.initial.rotation.matrix().transpose(),
+                t0: d.initial.translation.vector,
+            })
+            .collect();
+        let n = joints.len();
+        let (mut outer, mut inner) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+        for i in (0..n).rev() {
+            // The successor's origin seen from the predecessor runs over a circle
+            // about the axis: centre offset `a` along it, radius `r` from it.
+            let j = &joints[i];
+            let d = j.t0 - j.q0;
+            let a = d.dot(&j.w);
+            let r = (d - j.w * a).norm();
+            let far = (a * a + (j.q0.norm() + r).powi(2)).sqrt();
+            let near = (a * a + (j.q0.norm() - r).powi(2)).sqrt();
+            outer[i] = far + outer[i + 1];
+            inner[i] = (near - outer[i + 1]).max(inner[i + 1] - far).max(0.0);
+        }
+        Some(ReachBound {
+            joints,
+            outer,
+            inner,
+            budget: REACH_BUDGET,
+            give_up: GIVE_UP,
+        })
+    }
+
+    /// The same bound with another budget of arc evaluations per point, and another
+    /// give-up distance: the search stops, unproved, as soon as it meets joint values
+    /// that put the end link within `give_up` of the point (a point that near is
+    /// likely reachable and would need fine arcs to rule out).
+    pub fn with_budget(mut self, budget: usize, give_up: f64) -> Self {
+        self.budget = budget;
+        self.give_up = give_up;
+        self
+    }
+
+    /// An upper bound on the distance from the base frame's origin to the end link's
+    /// origin, over all joint values.
+    pub fn max_reach(&self) -> f64 {
+        self.outer[0]
+    }
+
+    /// A lower bound on that distance.
+    pub fn min_reach(&self) -> f64 {
+        self.inner[0]
+    }
+
+    /// Whether it is proved that no joint values put the end link's origin within
+    /// `tolerance` of `p` (base frame). `false` means "not proved", not "reachable".
+    pub fn proves_unreachable(&self, p: &Vector3<f64>, tolerance: f64) -> bool {
+        let mut budget = self.budget;
+        self.prove(0, p, tolerance, &mut budget)
+    }
+
+    /// `L_i(y) > t`, proved within `budget` arc evaluations.
+    fn prove(&self, i: usize, y: &Vector3<f64>, t: f64, budget: &mut usize) -> bool {
+        let r = y.norm();
+        if r - self.outer[i] > t || self.inner[i] - r > t {
+            return true;
+        }
+        let Some(j) = self.joints.get(i) else {
+            // Frame n (a chain with no joint): r is the distance itself.
+            return r > t;
+        };
+        if i + 1 == self.joints.len() {
+            // The last joint: the end link's origin runs over a circle about its
+            // axis, and the distance from y to a circle is exact. y is the target
+            // seen at the sampled values of the joints before, so a near circle
+            // means those values nearly reach it: give up.
+            let d = j.t0 - j.q0;
+            let centre = j.q0 + j.w * d.dot(&j.w);
+            let radius = (j.t0 - centre).norm();
+            let e = y - centre;
+            let a = e.dot(&j.w);
+            let rho = (e - j.w * a).norm();
+            let dist = (a * a + (rho - radius).powi(2)).sqrt();
+            if dist <= self.give_up {
+                *budget = 0;
+            }
+            return dist > t;
+        }
+        // y = q0 + a·w + u with u ⊥ w; rotated by φ about the axis it is
+        // q0 + a·w + u cos φ + (w × u) sin φ; in the successor frame
+        // z(φ) = R0ᵀ(q0 + a·w − t0) + R0ᵀu cos φ + R0ᵀ(w × u) sin φ.
+        let d = y - j.q0;
+        let a = d.dot(&j.w);
+        let u = d - j.w * a;
+        let rho = u.norm();
+        let centre = j.r0t * (j.q0 + j.w * a - j.t0);
+        if rho <= 1e-12 {
+            if *budget == 0 {
+                return false;
+            }
+            *budget -= 1;
+            return self.prove(i + 1, &centre, t + rho, budget);
+        }
+        let (cu, cv) = (j.r0t * u, j.r0t * j.w.cross(&u));
+        let h0 = std::f64::consts::PI / FIRST_ARCS as f64;
+        let mut arcs: Vec<(f64, f64)> = (0..FIRST_ARCS)
+            .map(|k| ((2 * k + 1) as f64 * h0, h0))
+            .collect();
+        while let Some((phi, h)) = arcs.pop() {
+            if *budget == 0 {
+                return false;
+            }
+            *budget -= 1;
+            let z = centre + cu * phi.cos() + cv * phi.sin();
+            let chord = 2.0 * rho * (h / 2.0).sin();
+            if self.prove(i + 1, &z, t + chord, budget) {
+                continue;
+            }
+            if h <= MIN_HALF_WIDTH {
+                return false;
+            }
+            arcs.push((phi - h / 2.0, h / 2.0));
+            arcs.push((phi + h / 2.0, h / 2.0));
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use modrob_aim::{Aim, Catalog};
+    use modrob_kinematics::{forward_kinematics, Data};
+    use rand::{Rng, SeedableRng};
+
+    fn model(text: &str) -> (Model, usize) {
+        let aim = Aim::parse(text).unwrap();
+        let m = Model::new(&aim, &Catalog::thesis(), 0).unwrap();
+        let end = m.end_links()[0];
+        (m, end)
+    }
+
+    /// The bound never rules out a point some joint values reach (soundness), and
+    /// does rule out points far outside and deep inside the workspace.
+    #[test]
+    fn never_rules_out_a_reached_point() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for text in [
+            "1 0 0 FB\n1 6 0 L\n0 1 8 L\n0 0 4 L\nR R R 0",
+            "1 0 0 FB\n1 4 0 L\n0 1 4 L\n0 0 1 L\nR R R 0",
+            "1 0 0 0 FB\n1 10 0 0 L\n0 1 8 0 L\n0 0 1 10 L\n0 0 0 9 L\nR R R R 0",
+        ] {
+            let (m, end) = model(text);
+            let b = ReachBound::new(&m, end).unwrap();
+            let mut data = Data::new(&m);
+            for _ in 0..300 {
+                let q: Vec<f64> = (0..m.dof()).map(|_| rng.gen_range(-3.2..3.2)).collect();
+                forward_kinematics(&m, &mut data, &q).unwrap();
+                let p = data.origin(end).unwrap();
+                assert!(!b.proves_unreachable(&p, 1e-6), "{text}: {q:?} reaches {p}");
+                assert!(p.norm() <= b.max_reach() + 1e-9 && p.norm() >= b.min_reach() - 1e-9);
+            }
+            let far = Vector3::new(b.max_reach() + 0.1, 0.0, 0.0);
+            assert!(b.proves_unreachable(&far, 1e-6));
+        }
+    }
+
+    #[test]
+    fn prismatic_chains_have_no_bound() {
+        let (m, end) = model("1 0 0 FB\n1 6 0 L\n0 1 8 L\n0 0 4 L\nR P R 0");
+        assert!(ReachBound::new(&m, end).is_none());
+    }
+}

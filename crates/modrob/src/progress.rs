@@ -1,0 +1,110 @@
+//! A small progress bar on stderr for long searches (`modrob optimize`): it draws
+//! the [`Progress`] a search reports through its [`Observer`] (thesis 6.5: the
+//! evaluations of the ACEF are the long part). Drawing never changes a result.
+
+use modrob_task::search::{Observer, Progress};
+use std::io::Write as _;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// Width of the bar in characters.
+const WIDTH: usize = 30;
+
+/// Least time between two redraws.
+const REDRAW: Duration = Duration::from_millis(100);
+
+/// A progress bar on stderr: `label [#####·····] 45% 2150/4802 configurations, best Ψ 2.3486, 1.2 s`.
+pub struct Bar {
+    label: String,
+    start: Instant,
+    /// When the bar was last drawn and how wide the line was.
+    last: Mutex<(Option<Instant>, usize)>,
+}
+
+impl Bar {
+    /// A bar that starts now, each line prefixed with `label`.
+    pub fn new(label: impl Into<String>) -> Self {
+        Bar {
+            label: label.into(),
+            start: Instant::now(),
+            last: Mutex::new((None, 0)),
+        }
+    }
+
+    /// The line drawn for `p` after `elapsed`.
+    pub fn line(&self, p: &Progress, elapsed: Duration) -> String {
+        let frac = if p.total == 0 {
+            1.0
+        } else {
+            (p.done as f64 / p.total as f64).clamp(0.0, 1.0)
+        };
+        let filled = (frac * WIDTH as f64).round() as usize;
+        format!(
+            "{} [{}{}] {:3.0}% {}/{} {}, best Ψ {:.4}, {:.1} s",
+            self.label,
+            "#".repeat(filled),
+            "·".repeat(WIDTH - filled),
+            frac * 100.0,
+            p.done,
+            p.total,
+            p.unit,
+            p.best,
+            elapsed.as_secs_f64()
+        )
+    }
+
+    /// Erases the bar's line.
+    pub fn finish(&self) {
+        if let Ok(last) = self.last.lock() {
+            if last.1 > 0 {
+                eprint!("\r{}\r", " ".repeat(last.1));
+                let _ = std::io::stderr().flush();
+            }
+        }
+    }
+}
+
+impl Observer for Bar {
+    fn progress(&self, p: Progress) {
+        let Ok(mut last) = self.last.lock() else {
+            return;
+        };
+        let now = Instant::now();
+        let due = last.0.map_or(true, |t| now.duration_since(t) >= REDRAW);
+        if !due && p.done < p.total {
+            return;
+        }
+        let line = self.line(&p, now.duration_since(self.start));
+        let width = line.chars().count();
+        let pad = last.1.saturating_sub(width);
+        eprint!("\r{line}{}", " ".repeat(pad));
+        let _ = std::io::stderr().flush();
+        *last = (Some(now), width.max(last.1));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_line_shows_the_fraction_done() {
+        let bar = Bar::new("ga");
+        let p = Progress {
+            done: 5,
+            total: 11,
+            unit: "generations",
+            best: 2.34856,
+            evaluations: 20,
+        };
+        let line = bar.line(&p, Duration::from_millis(1500));
+        assert!(line.starts_with("ga ["), "{line}");
+        assert!(
+            line.contains(" 45% 5/11 generations, best Ψ 2.3486, 1.5 s"),
+            "{line}"
+        );
+        assert_eq!(line.matches('#').count(), 14);
+        let full = bar.line(&Progress { done: 11, ..p }, Duration::ZERO);
+        assert!(full.contains("100%") && !full.contains('·'), "{full}");
+    }
+}
