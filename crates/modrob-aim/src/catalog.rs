@@ -234,6 +234,17 @@ impl LinkType {
     pub fn port_count(&self) -> usize {
         self.ports.len()
     }
+
+    /// Half the sides of the box about the module origin that bounds every port
+    /// centre: `max |p_k|` per axis over the ports. For the thesis modules this is
+    /// the module itself (Section 2.3, Figs. 2.5, 2.6): LinkWidth/2 × LinkWidth/2 ×
+    /// LinkLength/2 for the prism, LinkHeight/2 on every axis for the cube. The URDF
+    /// export and the drawings take their link shapes from it.
+    pub fn port_half_extents(&self) -> Vector3<f64> {
+        self.ports.iter().fold(Vector3::zeros(), |m, p| {
+            m.zip_map(&p.position, |a, b| a.max(b.abs()))
+        })
+    }
 }
 
 fn validate_ports(

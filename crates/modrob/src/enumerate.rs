@@ -43,6 +43,13 @@ pub struct Args {
     /// Refuse to list more configurations than this.
     #[arg(long, default_value_t = 10_000_000)]
     pub max: u64,
+    /// Also write a browsable gallery (DIR/index.html, a page per 1000 configurations):
+    /// one card per configuration with its drawing, AIM, hashed AIM and rule verdicts.
+    #[arg(long, value_name = "DIR")]
+    pub gallery: Option<std::path::PathBuf>,
+    /// Refuse a gallery of more configurations than this.
+    #[arg(long, default_value_t = crate::gallery::DEFAULT_LIMIT)]
+    pub gallery_max: usize,
     #[command(flatten)]
     pub common: CommonArgs,
 }
@@ -87,6 +94,9 @@ pub fn run(args: &Args) -> Result<(), String> {
     let e = Enumeration::new(&catalog, &inventory, &topology, &rules, args.keyed_p)
         .map_err(|e| e.to_string())?;
     let count = e.count();
+    if let Some(dir) = &args.gallery {
+        write_gallery(args, &e, &catalog, &count.distinct, dir)?;
+    }
     if !args.list {
         let classes = if args.kinematic_classes {
             if count.distinct > BigUint::from(args.max) {
@@ -161,4 +171,53 @@ pub fn run(args: &Args) -> Result<(), String> {
         eprintln!("\rlisted {listed} / {total}");
     }
     Ok(())
+}
+
+/// `--gallery DIR`: every configuration's card, in RobotEnumerate's order.
+fn write_gallery(
+    args: &Args,
+    e: &Enumeration,
+    catalog: &modrob_aim::Catalog,
+    distinct: &BigUint,
+    dir: &std::path::Path,
+) -> Result<(), String> {
+    let count = u128::try_from(distinct).unwrap_or(u128::MAX);
+    let mut hint = String::from("narrow the enumeration");
+    if args.rule.is_empty() {
+        hint += " with --rule different-ends or --rule no-collinear";
+    }
+    if args.topology == "all" {
+        hint += ", or with --topology serial or star";
+    }
+    hint += &format!(", or raise --gallery-max (now {})", args.gallery_max);
+    modrob_draw::gallery::check_limit(count, args.gallery_max, &hint).map_err(|e| e.to_string())?;
+    let maker = crate::gallery::CardMaker::new(catalog, &args.rule)?;
+    let cards = e
+        .aims()
+        .enumerate()
+        .map(|(k, aim)| maker.card(&aim, format!("configuration {}", k + 1), &[]))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut description = format!(
+        "RobotEnumerate (thesis 4.3): {} distinct configurations of LINK = {{{}}}, JOINT = {{{}}}",
+        cards.len(),
+        args.links.join(", "),
+        args.joints.join(", ")
+    );
+    if let Some(b) = &args.base {
+        description += &format!(", fixed base {b}");
+    }
+    description += &format!("; topology {}", args.topology);
+    if !args.rule.is_empty() {
+        description += &format!("; filtered by {}", args.rule.join(", "));
+    }
+    description += ". Drawn at the zero posture (iso view, base dark); reach is the farthest link origin from the base's.";
+    crate::gallery::write(
+        dir,
+        &modrob_draw::gallery::Gallery {
+            title: "modrob enumerate".into(),
+            description,
+            cards,
+            sort: None,
+        },
+    )
 }

@@ -5,7 +5,9 @@
 
 mod aim;
 mod common;
+mod draw;
 mod enumerate;
+mod gallery;
 mod grasp;
 mod grasp2d;
 mod grasp3d;
@@ -13,6 +15,7 @@ mod group;
 mod kin;
 mod optimize;
 mod patterns;
+mod progress;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -45,6 +48,8 @@ enum Command {
     Ik(kin::IkArgs),
     /// URDF export of an AIM.
     Urdf(kin::UrdfArgs),
+    /// A drawing of an AIM's robot in a posture (SVG or PNG), or with --graph its kinematic graph.
+    Draw(draw::Args),
     /// A task-optimal assembly configuration (thesis Ch. 6); Example 6.6 with no arguments.
     Optimize(optimize::Args),
 }
@@ -61,6 +66,7 @@ fn main() -> ExitCode {
         Command::Jacobian(args) => kin::run_jacobian(&args),
         Command::Ik(args) => kin::run_ik(&args),
         Command::Urdf(args) => kin::run_urdf(&args),
+        Command::Draw(args) => draw::run(&args),
         Command::Optimize(args) => optimize::run(&args),
     };
     match result {

@@ -5,7 +5,7 @@
 
 use crate::common::{emit, print_json, CommonArgs};
 use modrob_task::escalate::escalate;
-use modrob_task::search::{GenerationStats, SearchOutcome};
+use modrob_task::search::{GenerationStats, Observer, Quiet, SearchOutcome};
 use modrob_task::space::Problem;
 use modrob_task::spec::TaskFile;
 use serde_json::json;
@@ -27,6 +27,16 @@ pub struct Args {
     /// Write the average and maximum fitness per generation (as Fig. 6.10) to this SVG file.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Draw a progress bar on stderr even when stderr is not a terminal (it is drawn
+    /// on a terminal anyway, unless --json).
+    #[arg(long)]
+    pub progress: bool,
+    /// Write a gallery of the best configurations found, best first (DIR/index.html).
+    #[arg(long, value_name = "DIR")]
+    pub gallery: Option<PathBuf>,
+    /// How many configurations the gallery shows.
+    #[arg(long, default_value_t = 24)]
+    pub gallery_top: usize,
     #[command(flatten)]
     pub common: CommonArgs,
 }
@@ -47,13 +57,9 @@ pub fn run(args: &Args) -> Result<(), String> {
     file.with_search(args.search.as_deref(), args.seed)
         .map_err(|e| e.to_string())?;
     let strategy = file.search.strategy();
-    let progress = std::io::stderr().is_terminal() && !args.common.json;
-    if progress {
-        eprint!(
-            "modrob optimize: {} search on {name} …\r",
-            file.search.name()
-        );
-    }
+    let show = args.progress || (std::io::stderr().is_terminal() && !args.common.json);
+    let bar = crate::progress::Bar::new(format!("{} on {name}", file.search.name()));
+    let observer: &dyn Observer = if show { &bar } else { &Quiet };
     let start = std::time::Instant::now();
     let problem = Problem::new(
         file.acef(&catalog).map_err(|e| e.to_string())?,
@@ -61,7 +67,9 @@ pub fn run(args: &Args) -> Result<(), String> {
     )
     .map_err(|e| e.to_string())?;
     let space = problem.configurations().len();
-    let outcome: SearchOutcome = strategy.run(&problem).map_err(|e| e.to_string())?;
+    let outcome: SearchOutcome = strategy
+        .run_observed(&problem, observer)
+        .map_err(|e| e.to_string())?;
     let solved = outcome.best.as_ref().is_some_and(|b| b.fitness > 0.0);
     let dof: usize = file.structure.inventory.joints.len();
     let escalation = match file.max_dof {
@@ -77,8 +85,8 @@ pub fn run(args: &Args) -> Result<(), String> {
         _ => None,
     };
     let seconds = start.elapsed().as_secs_f64();
-    if progress {
-        eprint!("{:60}\r", "");
+    if show {
+        bar.finish();
     }
     if let Some(path) = &args.plot {
         std::fs::write(
@@ -86,6 +94,16 @@ pub fn run(args: &Args) -> Result<(), String> {
             svg(&outcome.history, &format!("{} on {name}", outcome.search)),
         )
         .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    if let Some(dir) = &args.gallery {
+        crate::gallery::optimize_gallery(
+            dir,
+            &problem,
+            &outcome,
+            &file.rules,
+            &name,
+            args.gallery_top,
+        )?;
     }
     let (best, evaluations, search) = match escalation.as_ref().and_then(|e| e.steps.last()) {
         Some(step) if step.best.as_ref().is_some_and(|b| b.fitness > 0.0) => (

@@ -12,6 +12,7 @@ mod chapter4_aim;
 mod chapter5;
 mod chapter6;
 mod chapter7;
+mod figures;
 mod section4_3;
 mod zheng_qian;
 
@@ -52,6 +53,7 @@ fn all_pages() -> Result<Vec<Page>, String> {
     pages.extend(chapter6::pages()?);
     pages.extend(chapter7::pages()?);
     pages.extend(zheng_qian::pages()?);
+    pages.extend(figures::pages()?);
     Ok(pages)
 }
 

@@ -1,0 +1,58 @@
+//! Errors of modrob-draw: values that say what was wrong and where.
+
+use modrob_aim::{AimError, CatalogError};
+use modrob_kinematics::KinematicsError;
+
+/// Why a drawing or a gallery cannot be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DrawError {
+    /// The robot cannot be built or posed (an AIM that does not validate, the wrong
+    /// number of joint values, …).
+    #[error(transparent)]
+    Kinematics(#[from] KinematicsError),
+    /// The AIM is not valid.
+    #[error("the AIM is not valid for this catalog: {0}")]
+    Aim(#[from] AimError),
+    /// A module name the catalog lacks.
+    #[error(transparent)]
+    Catalog(#[from] CatalogError),
+    /// A picture size that cannot be rasterised.
+    #[error("a picture of {width} × {height} pixels cannot be drawn; give sizes from 1 to 16384")]
+    Size {
+        /// Width asked for.
+        width: u32,
+        /// Height asked for.
+        height: u32,
+    },
+    /// The PNG encoder failed.
+    #[error("cannot encode the PNG: {0}")]
+    Encode(String),
+    /// A file or directory that cannot be written.
+    #[error("cannot write {path}: {message}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The operating system's reason.
+        message: String,
+    },
+    /// A gallery of more configurations than the limit.
+    #[error("{count} configurations are more than the gallery's limit of {limit}; {hint}")]
+    TooMany {
+        /// Configurations asked for.
+        count: String,
+        /// The limit.
+        limit: usize,
+        /// What to do about it (a filter to add, a limit to raise).
+        hint: String,
+    },
+}
+
+impl DrawError {
+    /// An I/O error on `path`.
+    pub fn io(path: &std::path::Path, e: &std::io::Error) -> Self {
+        DrawError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        }
+    }
+}

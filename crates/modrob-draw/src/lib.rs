@@ -1,0 +1,51 @@
+//! # modrob-draw
+//!
+//! Pictures of modular robots (Chen 1994): what a designer looks at instead of
+//! reading assembly incidence matrices.
+//!
+//! - [`robot`]: [`draw_robot`] draws an assembled robot in a posture, as the
+//!   thesis' Figs. 4.10, 4.12–4.15, 5.12 and 5.13: every link module as its solid
+//!   (the prism and cube as boxes of the catalog's dimensions, Section 2.3; a user
+//!   link as the box of its ports cut by its port faces, [`solid`]), every joint
+//!   module as a cylinder along its axis coloured by joint type ([`colour`]), the
+//!   base marked, optional link, joint and port labels; hidden surfaces by the
+//!   painter's algorithm over convex parts. Poses come from modrob-kinematics.
+//! - [`graph`]: [`graph::draw_graph`] draws a kinematic graph (Section 3.5, Figs. 3.5,
+//!   3.6, 4.9).
+//! - [`picture`]: the flat [`Picture`] both produce, written as SVG
+//!   ([`Picture::to_svg`]) or PNG ([`Picture::to_png`], rasterised by tiny-skia with
+//!   an embedded 8×8 bitmap font: no system font or graphics library).
+//! - [`gallery`]: static, self-contained HTML pages with one card per
+//!   configuration (drawing, AIM, hashed AIM, rule verdicts, scores), sortable and
+//!   filterable by a small inline script.
+//! - [`view`]: the iso, front and top views, in the thesis' world frame.
+//!
+//! Output is deterministic byte for byte: coordinates are rounded to a tenth of a
+//! pixel and nothing depends on hashing or threads.
+//!
+//! ```
+//! use modrob_aim::{Aim, Catalog};
+//! use modrob_draw::{draw_robot, DrawOptions, View};
+//! // A configuration of Example 4.18 at its zero posture, seen from the front.
+//! let aim = Aim::parse("1 0 0 FB\n1 2 0 L\n0 1 2 L\n0 0 1 L\nR R R 0").unwrap();
+//! let options = DrawOptions { view: View::Front, labels: true, ..DrawOptions::default() };
+//! let picture = draw_robot(&aim, &Catalog::thesis(), 0, &[0.0; 3], &options).unwrap();
+//! assert!(picture.to_svg().starts_with("<svg"));
+//! assert!(picture.to_png().unwrap().starts_with(b"\x89PNG"));
+//! ```
+
+pub mod colour;
+pub mod error;
+pub mod gallery;
+pub mod graph;
+pub mod picture;
+mod raster;
+pub mod robot;
+pub mod solid;
+pub mod tolerance;
+pub mod view;
+
+pub use error::DrawError;
+pub use picture::{Item, Picture};
+pub use robot::{draw_posed, draw_robot, DrawOptions};
+pub use view::View;

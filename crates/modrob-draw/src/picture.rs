@@ -1,0 +1,376 @@
+//! A flat picture: polygons, lines, circles and text in pixel coordinates (y down),
+//! in painting order, grouped by the robot part they draw. [`Picture::to_svg`] and
+//! [`Picture::to_png`] write it; both are deterministic byte for byte.
+
+use crate::colour::{Rgb, INK, PAPER};
+use crate::error::DrawError;
+use std::fmt::Write as _;
+
+/// How text is placed relative to its anchor point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Anchor {
+    /// The anchor is the start of the text.
+    Start,
+    /// The anchor is the middle of the text.
+    Middle,
+}
+
+/// One thing drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Item {
+    /// A filled polygon with an outline.
+    Polygon {
+        /// Corners in pixels.
+        points: Vec<(f64, f64)>,
+        /// Fill colour.
+        fill: Rgb,
+        /// Outline colour.
+        stroke: Rgb,
+        /// Outline width in pixels.
+        stroke_width: f64,
+    },
+    /// A straight line.
+    Line {
+        /// Start.
+        from: (f64, f64),
+        /// End.
+        to: (f64, f64),
+        /// Colour.
+        stroke: Rgb,
+        /// Width in pixels.
+        width: f64,
+    },
+    /// A filled circle with an outline.
+    Circle {
+        /// Centre.
+        centre: (f64, f64),
+        /// Radius in pixels.
+        radius: f64,
+        /// Fill colour.
+        fill: Rgb,
+        /// Outline colour.
+        stroke: Rgb,
+        /// Outline width in pixels.
+        stroke_width: f64,
+    },
+    /// A line of text; its anchor is on the baseline's vertical middle of the glyphs.
+    Text {
+        /// Anchor point.
+        at: (f64, f64),
+        /// The text.
+        text: String,
+        /// Glyph height in pixels.
+        size: f64,
+        /// Colour.
+        fill: Rgb,
+        /// Where the anchor is.
+        anchor: Anchor,
+    },
+    /// Items that draw one part (a link, a joint, an edge of a graph).
+    Group {
+        /// The SVG class, e.g. `link`, `joint revolute`, `base`.
+        class: String,
+        /// A tooltip, e.g. `e1: R (revolute), v1 port 1 – v2 port 6`.
+        title: String,
+        /// The items.
+        items: Vec<Item>,
+    },
+}
+
+/// A picture of `width × height` pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Picture {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Items in painting order (later items cover earlier ones).
+    pub items: Vec<Item>,
+}
+
+/// A number as the SVG prints it: at most one decimal, no `-0`, no trailing `.0`.
+pub fn num(x: f64) -> String {
+    let r = (x * 10.0).round() / 10.0;
+    let r = if r == 0.0 { 0.0 } else { r };
+    if r.fract() == 0.0 {
+        format!("{}", r as i64)
+    } else {
+        format!("{r:.1}")
+    }
+}
+
+/// `text` with `&`, `<`, `>` and `"` escaped for XML.
+pub fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn svg_item(out: &mut String, item: &Item, depth: usize) {
+    let pad = " ".repeat(depth);
+    match item {
+        Item::Polygon {
+            points,
+            fill,
+            stroke,
+            stroke_width,
+        } => {
+            let pts: Vec<String> = points
+                .iter()
+                .map(|(x, y)| format!("{},{}", num(*x), num(*y)))
+                .collect();
+            let _ = writeln!(
+                out,
+                "{pad}<polygon points=\"{}\" fill=\"{}\" stroke=\"{}\" stroke-width=\"{}\"/>",
+                pts.join(" "),
+                fill.hex(),
+                stroke.hex(),
+                num(*stroke_width)
+            );
+        }
+        Item::Line {
+            from,
+            to,
+            stroke,
+            width,
+        } => {
+            let _ = writeln!(
+                out,
+                "{pad}<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"{}\"/>",
+                num(from.0),
+                num(from.1),
+                num(to.0),
+                num(to.1),
+                stroke.hex(),
+                num(*width)
+            );
+        }
+        Item::Circle {
+            centre,
+            radius,
+            fill,
+            stroke,
+            stroke_width,
+        } => {
+            let _ = writeln!(
+                out,
+                "{pad}<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"{}\" stroke=\"{}\" stroke-width=\"{}\"/>",
+                num(centre.0),
+                num(centre.1),
+                num(*radius),
+                fill.hex(),
+                stroke.hex(),
+                num(*stroke_width)
+            );
+        }
+        Item::Text {
+            at,
+            text,
+            size,
+            fill,
+            anchor,
+        } => {
+            let a = match anchor {
+                Anchor::Start => "",
+                Anchor::Middle => " text-anchor=\"middle\"",
+            };
+            // The anchor is the glyphs' vertical middle; SVG's y is the baseline.
+            let _ = writeln!(
+                out,
+                "{pad}<text x=\"{}\" y=\"{}\" font-size=\"{}\" fill=\"{}\"{a}>{}</text>",
+                num(at.0),
+                num(at.1 + size * 0.35),
+                num(*size),
+                fill.hex(),
+                escape(text)
+            );
+        }
+        Item::Group {
+            class,
+            title,
+            items,
+        } => {
+            let _ = writeln!(out, "{pad}<g class=\"{}\">", escape(class));
+            if !title.is_empty() {
+                let _ = writeln!(out, "{pad} <title>{}</title>", escape(title));
+            }
+            for i in items {
+                svg_item(out, i, depth + 1);
+            }
+            let _ = writeln!(out, "{pad}</g>");
+        }
+    }
+}
+
+impl Picture {
+    /// The picture as a standalone SVG document (white background, sans-serif text).
+    pub fn to_svg(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" stroke-linejoin=\"round\">",
+            w = self.width,
+            h = self.height
+        );
+        let _ = writeln!(
+            out,
+            "<rect class=\"paper\" width=\"{}\" height=\"{}\" fill=\"{}\"/>",
+            self.width,
+            self.height,
+            PAPER.hex()
+        );
+        for i in &self.items {
+            svg_item(&mut out, i, 0);
+        }
+        out.push_str("</svg>\n");
+        out
+    }
+
+    /// Every item, groups opened, in painting order.
+    pub fn flat_items(&self) -> Vec<&Item> {
+        fn walk<'a>(items: &'a [Item], out: &mut Vec<&'a Item>) {
+            for i in items {
+                match i {
+                    Item::Group { items, .. } => walk(items, out),
+                    other => out.push(other),
+                }
+            }
+        }
+        let mut out = Vec::new();
+        walk(&self.items, &mut out);
+        out
+    }
+
+    /// The picture as a PNG image, rasterised with anti-aliasing by tiny-skia; text
+    /// in the public-domain 8×8 bitmap font of the `font8x8` crate (no system font).
+    /// Characters the font lacks are drawn as `?`.
+    pub fn to_png(&self) -> Result<Vec<u8>, DrawError> {
+        crate::raster::png(self)
+    }
+
+    /// Draws `text` of height `size` with `INK` at `at`, centred: a helper for
+    /// captions.
+    pub fn caption(at: (f64, f64), text: &str, size: f64) -> Item {
+        Item::Text {
+            at,
+            text: text.to_string(),
+            size,
+            fill: INK,
+            anchor: Anchor::Middle,
+        }
+    }
+}
+
+impl Item {
+    /// The item moved by `(dx, dy)` pixels.
+    pub fn translated(&self, dx: f64, dy: f64) -> Item {
+        let m = |p: &(f64, f64)| (p.0 + dx, p.1 + dy);
+        match self {
+            Item::Polygon {
+                points,
+                fill,
+                stroke,
+                stroke_width,
+            } => Item::Polygon {
+                points: points.iter().map(m).collect(),
+                fill: *fill,
+                stroke: *stroke,
+                stroke_width: *stroke_width,
+            },
+            Item::Line {
+                from,
+                to,
+                stroke,
+                width,
+            } => Item::Line {
+                from: m(from),
+                to: m(to),
+                stroke: *stroke,
+                width: *width,
+            },
+            Item::Circle {
+                centre,
+                radius,
+                fill,
+                stroke,
+                stroke_width,
+            } => Item::Circle {
+                centre: m(centre),
+                radius: *radius,
+                fill: *fill,
+                stroke: *stroke,
+                stroke_width: *stroke_width,
+            },
+            Item::Text {
+                at,
+                text,
+                size,
+                fill,
+                anchor,
+            } => Item::Text {
+                at: m(at),
+                text: text.clone(),
+                size: *size,
+                fill: *fill,
+                anchor: *anchor,
+            },
+            Item::Group {
+                class,
+                title,
+                items,
+            } => Item::Group {
+                class: class.clone(),
+                title: title.clone(),
+                items: items.iter().map(|i| i.translated(dx, dy)).collect(),
+            },
+        }
+    }
+}
+
+/// A sheet of pictures in a grid of `columns` (as the thesis' multi-robot
+/// figures), each cell as large as the largest picture, with an optional title on
+/// top. Each picture becomes a group of class `cell`.
+pub fn sheet(pictures: &[Picture], columns: usize, title: Option<&str>) -> Picture {
+    let columns = columns.max(1).min(pictures.len().max(1));
+    let cw = pictures.iter().map(|p| p.width).max().unwrap_or(1);
+    let ch = pictures.iter().map(|p| p.height).max().unwrap_or(1);
+    let top = if title.is_some() { 28 } else { 0 };
+    let rows = pictures.len().div_ceil(columns).max(1) as u32;
+    let mut items = Vec::with_capacity(pictures.len() + 1);
+    if let Some(t) = title {
+        items.push(Picture::caption(
+            (f64::from(cw * columns as u32) / 2.0, 14.0),
+            t,
+            14.0,
+        ));
+    }
+    for (k, p) in pictures.iter().enumerate() {
+        let (col, row) = ((k % columns) as u32, (k / columns) as u32);
+        let (dx, dy) = (f64::from(col * cw), f64::from(top + row * ch));
+        items.push(Item::Group {
+            class: "cell".into(),
+            title: String::new(),
+            items: p.items.iter().map(|i| i.translated(dx, dy)).collect(),
+        });
+    }
+    Picture {
+        width: cw * columns as u32,
+        height: top + ch * rows,
+        items,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_short_and_stable() {
+        assert_eq!(num(1.0), "1");
+        assert_eq!(num(-0.04), "0");
+        assert_eq!(num(2.25), "2.3");
+        assert_eq!(num(-3.5), "-3.5");
+        assert_eq!(escape("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
+    }
+}

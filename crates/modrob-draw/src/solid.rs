@@ -1,0 +1,375 @@
+//! Convex solids: the shapes of link and joint modules (Section 2.3).
+//!
+//! A link module is the box bounding its port centres
+//! ([`LinkType::port_half_extents`], the shape the URDF export uses too) cut by the
+//! plane of every port face, so that the thesis' prism and cube come out as their
+//! LinkWidth × LinkWidth × LinkLength and LinkHeight³ boxes and a user's hexagonal
+//! prism as a hexagonal prism. Along an axis where no port face bounds the box, it
+//! is widened by the joint radius so that ports do not sit on an edge. A joint
+//! module is a cylinder (a prism over a regular polygon) along its axis from one
+//! port centre to the other.
+
+use crate::tolerance;
+use modrob_aim::LinkType;
+use modrob_kinematics::Pose;
+use nalgebra::{Point3, Vector3};
+
+/// A planar convex face: its corners in order (counter-clockwise seen from outside)
+/// and its outward unit normal.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Face {
+    /// Corners, counter-clockwise seen from outside.
+    pub vertices: Vec<Vector3<f64>>,
+    /// Outward unit normal.
+    pub normal: Vector3<f64>,
+}
+
+impl Face {
+    /// The offset `d` of the face's plane `n·x = d`.
+    pub fn offset(&self) -> f64 {
+        self.vertices.first().map_or(0.0, |v| self.normal.dot(v))
+    }
+
+    /// The mean of the corners.
+    pub fn centroid(&self) -> Vector3<f64> {
+        let n = self.vertices.len().max(1) as f64;
+        self.vertices.iter().sum::<Vector3<f64>>() / n
+    }
+}
+
+/// A convex polyhedron as its faces.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Solid {
+    /// The faces, outward normals.
+    pub faces: Vec<Face>,
+}
+
+impl Solid {
+    /// The box `[-h, h]` on every axis.
+    pub fn cuboid(h: &Vector3<f64>) -> Solid {
+        let c = |sx: f64, sy: f64, sz: f64| Vector3::new(sx * h.x, sy * h.y, sz * h.z);
+        let quad = |n: Vector3<f64>, v: [Vector3<f64>; 4]| Face {
+            vertices: v.to_vec(),
+            normal: n,
+        };
+        Solid {
+            faces: vec![
+                quad(
+                    Vector3::x(),
+                    [
+                        c(1., -1., -1.),
+                        c(1., 1., -1.),
+                        c(1., 1., 1.),
+                        c(1., -1., 1.),
+                    ],
+                ),
+                quad(
+                    -Vector3::x(),
+                    [
+                        c(-1., -1., -1.),
+                        c(-1., -1., 1.),
+                        c(-1., 1., 1.),
+                        c(-1., 1., -1.),
+                    ],
+                ),
+                quad(
+                    Vector3::y(),
+                    [
+                        c(-1., 1., -1.),
+                        c(-1., 1., 1.),
+                        c(1., 1., 1.),
+                        c(1., 1., -1.),
+                    ],
+                ),
+                quad(
+                    -Vector3::y(),
+                    [
+                        c(-1., -1., -1.),
+                        c(1., -1., -1.),
+                        c(1., -1., 1.),
+                        c(-1., -1., 1.),
+                    ],
+                ),
+                quad(
+                    Vector3::z(),
+                    [
+                        c(-1., -1., 1.),
+                        c(1., -1., 1.),
+                        c(1., 1., 1.),
+                        c(-1., 1., 1.),
+                    ],
+                ),
+                quad(
+                    -Vector3::z(),
+                    [
+                        c(-1., -1., -1.),
+                        c(-1., 1., -1.),
+                        c(1., 1., -1.),
+                        c(1., -1., -1.),
+                    ],
+                ),
+            ],
+        }
+    }
+
+    /// The part of the solid with `normal·x ≤ offset` (`normal` unit). A plane that
+    /// does not cut the solid leaves it as it is.
+    pub fn clipped(&self, normal: &Vector3<f64>, offset: f64) -> Solid {
+        let s = |v: &Vector3<f64>| normal.dot(v) - offset;
+        if self
+            .faces
+            .iter()
+            .flat_map(|f| &f.vertices)
+            .all(|v| s(v) <= tolerance::CLIP)
+        {
+            return self.clone();
+        }
+        let mut faces = Vec::with_capacity(self.faces.len() + 1);
+        let mut on_plane: Vec<Vector3<f64>> = Vec::new();
+        for f in &self.faces {
+            let n = f.vertices.len();
+            let mut out = Vec::with_capacity(n + 1);
+            for k in 0..n {
+                let (a, b) = (f.vertices[k], f.vertices[(k + 1) % n]);
+                let (sa, sb) = (s(&a), s(&b));
+                if sa <= tolerance::CLIP {
+                    out.push(a);
+                    if sa.abs() <= tolerance::CLIP {
+                        on_plane.push(a);
+                    }
+                }
+                if (sa < -tolerance::CLIP && sb > tolerance::CLIP)
+                    || (sa > tolerance::CLIP && sb < -tolerance::CLIP)
+                {
+                    let p = a + (b - a) * (sa / (sa - sb));
+                    out.push(p);
+                    on_plane.push(p);
+                }
+            }
+            if out.len() >= 3 {
+                faces.push(Face {
+                    vertices: out,
+                    normal: f.normal,
+                });
+            }
+        }
+        if let Some(cap) = convex_polygon(on_plane, normal) {
+            faces.push(cap);
+        }
+        Solid { faces }
+    }
+
+    /// The solid moved by `pose`.
+    pub fn transformed(&self, pose: &Pose) -> Solid {
+        Solid {
+            faces: self
+                .faces
+                .iter()
+                .map(|f| Face {
+                    vertices: f
+                        .vertices
+                        .iter()
+                        .map(|v| (pose * Point3::from(*v)).coords)
+                        .collect(),
+                    normal: pose.rotation * f.normal,
+                })
+                .collect(),
+        }
+    }
+
+    /// Every corner, once per face it belongs to.
+    pub fn vertices(&self) -> impl Iterator<Item = &Vector3<f64>> {
+        self.faces.iter().flat_map(|f| f.vertices.iter())
+    }
+
+    /// The mean of the face centroids.
+    pub fn centroid(&self) -> Vector3<f64> {
+        let n = self.faces.len().max(1) as f64;
+        self.faces.iter().map(Face::centroid).sum::<Vector3<f64>>() / n
+    }
+}
+
+/// The points (all on the plane with unit normal `normal`) as a convex polygon,
+/// counter-clockwise about `normal`; `None` when they span no area.
+fn convex_polygon(mut points: Vec<Vector3<f64>>, normal: &Vector3<f64>) -> Option<Face> {
+    let mut unique: Vec<Vector3<f64>> = Vec::with_capacity(points.len());
+    for p in points.drain(..) {
+        if unique
+            .iter()
+            .all(|q| (q - p).norm() > tolerance::CLIP * 1e3)
+        {
+            unique.push(p);
+        }
+    }
+    if unique.len() < 3 {
+        return None;
+    }
+    let c = unique.iter().sum::<Vector3<f64>>() / unique.len() as f64;
+    let u = (unique[0] - c).normalize();
+    let v = normal.cross(&u);
+    unique.sort_by(|a, b| {
+        let (da, db) = (a - c, b - c);
+        da.dot(&v)
+            .atan2(da.dot(&u))
+            .total_cmp(&db.dot(&v).atan2(db.dot(&u)))
+    });
+    Some(Face {
+        vertices: unique,
+        normal: *normal,
+    })
+}
+
+/// The solid of link type `link` in its module frame: the box of its port centres,
+/// widened by `pad` along axes no port face bounds, cut by every port face's plane.
+///
+/// ```
+/// use modrob_aim::Catalog;
+/// use modrob_draw::solid::link_solid;
+/// // The thesis prism L: a 1 × 1 × 4 box (LinkWidth, LinkLength of Section 2.3).
+/// let prism = link_solid(Catalog::thesis().link("L").unwrap(), 0.35);
+/// assert_eq!(prism.faces.len(), 6);
+/// let zmax = prism.vertices().map(|v| v.z).fold(f64::MIN, f64::max);
+/// assert!((zmax - 2.0).abs() < 1e-12);
+/// ```
+pub fn link_solid(link: &LinkType, pad: f64) -> Solid {
+    let mut h = link.port_half_extents();
+    for axis in 0..3 {
+        let bounded = |sign: f64| {
+            link.ports.iter().any(|p| {
+                sign * p.normal[axis] > 1.0 - tolerance::SEPARATION
+                    && (sign * p.position[axis] - h[axis]).abs() <= tolerance::SEPARATION
+            })
+        };
+        if !(bounded(1.0) && bounded(-1.0)) {
+            h[axis] += pad;
+        }
+        h[axis] = h[axis].max(pad);
+    }
+    let mut solid = Solid::cuboid(&h);
+    for p in &link.ports {
+        solid = solid.clipped(&p.normal, p.normal.dot(&p.position));
+    }
+    solid
+}
+
+/// A cylinder of radius `radius` with `sides` flat sides, its axis from `from`
+/// along the unit vector `axis` for `length` (at least
+/// [`tolerance::MIN_JOINT_LENGTH`]). `reference` (not parallel to `axis`) fixes where
+/// the first side starts.
+pub fn cylinder(
+    from: &Vector3<f64>,
+    axis: &Vector3<f64>,
+    length: f64,
+    radius: f64,
+    sides: usize,
+    reference: &Vector3<f64>,
+) -> Solid {
+    let sides = sides.max(3);
+    let length = length.max(tolerance::MIN_JOINT_LENGTH);
+    let mut u = reference - axis * axis.dot(reference);
+    if u.norm() < tolerance::SEPARATION {
+        u = if axis.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        u -= axis * axis.dot(&u);
+    }
+    let u = u.normalize();
+    let v = axis.cross(&u);
+    let to = from + axis * length;
+    let ring = |c: &Vector3<f64>| -> Vec<Vector3<f64>> {
+        (0..sides)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / sides as f64;
+                c + (u * t.cos() + v * t.sin()) * radius
+            })
+            .collect()
+    };
+    let (a, b) = (ring(from), ring(&to));
+    let mut faces = Vec::with_capacity(sides + 2);
+    for k in 0..sides {
+        let k1 = (k + 1) % sides;
+        let t = std::f64::consts::TAU * (k as f64 + 0.5) / sides as f64;
+        faces.push(Face {
+            vertices: vec![a[k], a[k1], b[k1], b[k]],
+            normal: u * t.cos() + v * t.sin(),
+        });
+    }
+    faces.push(Face {
+        vertices: b.clone(),
+        normal: *axis,
+    });
+    faces.push(Face {
+        vertices: a.into_iter().rev().collect(),
+        normal: -axis,
+    });
+    Solid { faces }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use modrob_aim::Catalog;
+
+    #[test]
+    fn thesis_cube_and_prism_are_their_boxes() {
+        let c = Catalog::thesis();
+        for (name, h) in [("L", [0.5, 0.5, 2.0]), ("B", [0.5, 0.5, 0.5])] {
+            let s = link_solid(c.link(name).unwrap(), 0.35);
+            assert_eq!(s.faces.len(), 6, "{name}");
+            for k in 0..3 {
+                let max = s.vertices().map(|v| v[k]).fold(f64::MIN, f64::max);
+                assert!((max - h[k]).abs() < 1e-12, "{name} axis {k}: {max}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_hexagonal_prism_is_hexagonal() {
+        let mut src = String::from("[[link]]\nname = \"HEX\"\nports = [\n");
+        for k in 0..6 {
+            let t = std::f64::consts::TAU * k as f64 / 6.0;
+            for z in [1.0, -1.0] {
+                src += &format!(
+                    "{{ position = [{}, {}, {z}], normal = [{}, {}, 0.0] }},\n",
+                    t.cos(),
+                    t.sin(),
+                    t.cos(),
+                    t.sin()
+                );
+            }
+        }
+        src += "]\n";
+        let c = Catalog::from_toml_str(&src, "hex.toml").unwrap();
+        let s = link_solid(c.link("HEX").unwrap(), 0.3);
+        // Six sides and two ends; the ends widened beyond the ports at z = ±1.
+        assert_eq!(s.faces.len(), 8);
+        let zmax = s.vertices().map(|v| v.z).fold(f64::MIN, f64::max);
+        assert!((zmax - 1.3).abs() < 1e-9);
+        let hexagons = s.faces.iter().filter(|f| f.vertices.len() == 6).count();
+        assert_eq!(hexagons, 2);
+        // Every face normal points away from the centre.
+        for f in &s.faces {
+            assert!(f.normal.dot(&f.centroid()) > 0.0);
+        }
+    }
+
+    #[test]
+    fn cylinder_faces_point_outwards() {
+        let s = cylinder(
+            &Vector3::new(1.0, 0.0, 0.0),
+            &Vector3::x(),
+            2.0,
+            0.5,
+            12,
+            &Vector3::z(),
+        );
+        assert_eq!(s.faces.len(), 14);
+        let c = s.centroid();
+        assert!((c - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-9);
+        for f in &s.faces {
+            assert!(f.normal.dot(&(f.centroid() - c)) > 0.0);
+        }
+    }
+}

@@ -1,0 +1,22 @@
+//! Every floating-point tolerance of this crate, in one place (architecture choice 4).
+//!
+//! Drawings are geometry only; these decide which faces are seen and which solid
+//! hides which. Lengths are in the catalog's units (the thesis' modules are of size
+//! 1–10).
+
+/// A face is seen when the cosine between its outward normal and the direction
+/// towards the viewer exceeds this; faces edge-on to the viewer are left out.
+pub const FACING: f64 = 1e-9;
+
+/// A point lies on the outer side of a face's plane (or on it) when its signed
+/// distance is at least `-SEPARATION`: a joint's end cap on a link's port face
+/// counts as outside the link.
+pub const SEPARATION: f64 = 1e-6;
+
+/// A point lies on a clipping plane when its distance is below this; clipped
+/// polygons with fewer than three points this far apart are dropped.
+pub const CLIP: f64 = 1e-9;
+
+/// A joint shorter than this (JointLength 0 in a catalog, or a prismatic joint
+/// pushed in) is drawn as a disc this thick.
+pub const MIN_JOINT_LENGTH: f64 = 1e-3;

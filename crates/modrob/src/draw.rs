@@ -1,0 +1,131 @@
+//! `modrob draw --aim FILE [--angles …] [--view iso|front|top] -o robot.svg|robot.png`:
+//! a drawing of the assembled robot in a posture (the thesis' Figs. 4.10–4.15,
+//! 5.12, 5.13), or with `--graph` its kinematic graph (Figs. 3.5, 3.6, 4.9), through
+//! modrob-draw.
+
+use crate::common::print_json;
+use crate::kin::{read_aim, RobotArgs};
+use modrob_draw::graph::{draw_graph, GraphOptions};
+use modrob_draw::{draw_robot, DrawOptions, Picture, View};
+use std::path::{Path, PathBuf};
+
+/// Arguments of `modrob draw`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Joint values in AIM column order, comma separated (a C joint takes two);
+    /// the zero posture when omitted.
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub angles: Vec<f64>,
+    /// iso, front or top (in the thesis' world frame: the base frame turned half a turn about x).
+    #[arg(long, default_value = "iso")]
+    pub view: String,
+    /// Output file: .svg or .png.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+    /// Draw the kinematic graph (links as vertices, joints as edges, ports at their ends) instead.
+    #[arg(long)]
+    pub graph: bool,
+    /// Label links v1… and joints e1….
+    #[arg(long)]
+    pub labels: bool,
+    /// Label the ports seen on every link with their numbers.
+    #[arg(long)]
+    pub port_labels: bool,
+    /// Width in pixels (robot drawings).
+    #[arg(long, default_value_t = 640)]
+    pub width: u32,
+    /// Height in pixels (robot drawings).
+    #[arg(long, default_value_t = 520)]
+    pub height: u32,
+}
+
+/// The output format named by a file's extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// `.svg`
+    Svg,
+    /// `.png`
+    Png,
+}
+
+/// The format of `path` from its extension, or an error naming the path.
+pub fn format_of(path: &Path) -> Result<Format, String> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("svg") => Ok(Format::Svg),
+        Some("png") => Ok(Format::Png),
+        _ => Err(format!(
+            "{}: give an output file ending in .svg or .png",
+            path.display()
+        )),
+    }
+}
+
+/// Writes `picture` to `path` in `format`.
+pub fn write_picture(picture: &Picture, path: &Path, format: Format) -> Result<(), String> {
+    let bytes = match format {
+        Format::Svg => picture.to_svg().into_bytes(),
+        Format::Png => picture.to_png().map_err(|e| e.to_string())?,
+    };
+    std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Runs `modrob draw`.
+pub fn run(args: &Args) -> Result<(), String> {
+    let format = format_of(&args.output)?;
+    let view = View::parse(&args.view)
+        .ok_or_else(|| format!("unknown view `{}`; expected iso, front or top", args.view))?;
+    let (catalog, aim, base) = read_aim(&args.robot)?;
+    let picture = if args.graph {
+        aim.validate(&catalog)
+            .map_err(|e| format!("{}: {e}", args.robot.aim.display()))?;
+        let options = GraphOptions {
+            catalog: Some(catalog.clone()),
+            ..GraphOptions::default()
+        };
+        draw_graph(&aim, base, &options).map_err(|e| e.to_string())?
+    } else {
+        let dof: usize = aim
+            .joint_types()
+            .iter()
+            .map(|j| catalog.joint(j).map(|t| t.kind.dof()).unwrap_or(1))
+            .sum();
+        let q = if args.angles.is_empty() {
+            vec![0.0; dof]
+        } else {
+            args.angles.clone()
+        };
+        let options = DrawOptions {
+            view,
+            width: args.width,
+            height: args.height,
+            labels: args.labels,
+            port_labels: args.port_labels,
+            ..DrawOptions::default()
+        };
+        draw_robot(&aim, &catalog, base, &q, &options).map_err(|e| e.to_string())?
+    };
+    write_picture(&picture, &args.output, format)?;
+    if args.robot.common.json {
+        print_json(&serde_json::json!({
+            "output": args.output.display().to_string(),
+            "format": if format == Format::Svg { "svg" } else { "png" },
+            "width": picture.width,
+            "height": picture.height,
+            "kind": if args.graph { "graph" } else { "robot" },
+        }))
+    } else {
+        crate::out!(
+            "wrote {} ({} × {} pixels)",
+            args.output.display(),
+            picture.width,
+            picture.height
+        )
+    }
+}
