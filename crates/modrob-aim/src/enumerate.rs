@@ -22,6 +22,7 @@
 //! kept for tests.
 
 use crate::aim::{Aim, End, Entry};
+use crate::canon::Canonizer;
 use crate::catalog::{Catalog, JointType, LinkType, SymmetrySource};
 use crate::patterns::{JointPattern, Labelling, PatternRequest};
 use crate::rules::PatternRule;
@@ -841,6 +842,7 @@ pub fn brute_force(
     rules: &[Box<dyn PatternRule>],
 ) -> Result<(HashSet<Aim>, u64), EnumerateError> {
     let e = Enumeration::new(catalog, inventory, topology, rules, false)?;
+    let canonizer = Canonizer::new(catalog);
     let mut seen = HashSet::new();
     let mut generated = 0u64;
     for s in &e.specialised {
@@ -874,8 +876,8 @@ pub fn brute_force(
                 .collect();
             let aim = Aim::new(s.link_types.clone(), s.joint_types.clone(), ends)
                 .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
-            let canon = aim
-                .canonical_form(catalog)
+            let canon = canonizer
+                .canonical_form(&aim)
                 .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
             seen.insert(canon);
         }

@@ -159,43 +159,50 @@ fn bad_inventories() {
     assert!(e.count().distinct > BigUint::from(0u32));
 }
 
-/// Every inventory of up to three links drawn from {L, B} (free flying) or {L, B}
-/// with a fixed base FB, joints from {R, P, H}: the fast path lists exactly the
-/// brute-force classes, without repeats, and the count agrees.
-#[test]
-fn every_inventory_of_up_to_three_links() {
+/// Every multiset of `k` items from `alphabet`, as sorted lists.
+fn multisets(alphabet: &[&'static str], k: usize) -> Vec<Vec<&'static str>> {
+    if k == 0 {
+        return vec![Vec::new()];
+    }
+    let mut out = Vec::new();
+    for (i, &a) in alphabet.iter().enumerate() {
+        for mut rest in multisets(&alphabet[i..], k - 1) {
+            rest.insert(0, a);
+            out.push(rest);
+        }
+    }
+    out
+}
+
+/// Every inventory of exactly `n` links (prisms L and cubes B, free flying, or a fixed
+/// base FB and n − 1 of them) with n − 1 joints from {R, P, H}: the fast path lists
+/// exactly the brute-force classes, without repeats, and the count agrees. Returns
+/// the number of inventories checked. Runs the inventories on every core.
+fn check_every_inventory(n: usize) -> usize {
+    assert!(n >= 2, "an inventory needs a joint");
     let c = Catalog::thesis();
-    let link_sets: &[&[&str]] = &[
-        &["L"],
-        &["B"],
-        &["L", "L"],
-        &["L", "B"],
-        &["B", "B"],
-        &["L", "L", "L"],
-        &["L", "L", "B"],
-        &["L", "B", "B"],
-        &["B", "B", "B"],
-    ];
-    let joint_sets: &[&[&str]] = &[
-        &["R"],
-        &["P"],
-        &["H"],
-        &["R", "R"],
-        &["R", "P"],
-        &["R", "H"],
-        &["P", "P"],
-        &["P", "H"],
-        &["H", "H"],
-    ];
-    let mut checked = 0;
-    for &links in link_sets {
-        for base in [None, Some("FB")] {
-            let n = links.len() + usize::from(base.is_some());
-            if n > 3 {
-                continue;
+    let mut cases = Vec::new();
+    for base in [None, Some("FB")] {
+        let free = n - usize::from(base.is_some());
+        if free == 0 {
+            continue;
+        }
+        for links in multisets(&["L", "B"], free) {
+            for joints in multisets(&["R", "P", "H"], n - 1) {
+                cases.push((links.clone(), joints, base));
             }
-            for &joints in joint_sets.iter().filter(|j| j.len() + 1 == n) {
-                let i = inv(links, joints, base);
+        }
+    }
+    let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some((links, joints, base)) = cases.get(k) else {
+                    break;
+                };
+                let i = inv(links, joints, *base);
                 let e = Enumeration::new(&c, &i, &Topology::All, &[], false).unwrap();
                 let fast: Vec<_> = e.aims().map(|a| a.canonical_form(&c).unwrap()).collect();
                 let set: HashSet<_> = fast.iter().cloned().collect();
@@ -207,9 +214,26 @@ fn every_inventory_of_up_to_three_links() {
                 );
                 assert_eq!(set, brute, "{links:?} {joints:?} {base:?}");
                 assert_eq!(e.count().distinct, BigUint::from(fast.len()));
-                checked += 1;
-            }
+            });
         }
-    }
-    assert_eq!(checked, 9 + 6 + 24 + 18);
+    });
+    cases.len()
+}
+
+/// Every inventory of two and three links (see [`check_every_inventory`]).
+#[test]
+fn every_inventory_of_up_to_three_links() {
+    let checked: usize = (2..=3).map(check_every_inventory).sum();
+    // free flying: 3·3 + 4·6; fixed base: 2·3 + 3·6
+    assert_eq!(checked, 9 + 24 + 6 + 18);
+}
+
+/// Every inventory of four links: 90 inventories, about 1.5 million brute-force
+/// configurations for the largest; minutes even in release, so not in CI. Run with
+/// `cargo test --release -p modrob-aim --test enumerate -- --ignored`.
+#[test]
+#[ignore = "minutes in release: cargo test --release -p modrob-aim --test enumerate -- --ignored"]
+fn every_inventory_of_four_links() {
+    // free flying: 5 link multisets × 10 joint multisets; fixed base: 4 × 10
+    assert_eq!(check_every_inventory(4), 90);
 }
