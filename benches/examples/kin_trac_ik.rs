@@ -11,8 +11,9 @@
 //! the wall time the thread was on a CPU (`cpu_fraction`; 1 on a quiet machine). Goal of
 //! issue 5: ≥ 99.5 % success, median ≤ 20 µs.
 //!
-//! Run: `cargo run --release -p modrob-benches --example kin_trac_ik [-- N [ITERATIONS [RESTARTS [STALL]]]]`
-//! (iteration cap per start, restarts, stall window; default [`IkOptions::default`]).
+//! Run: `cargo run --release -p modrob-benches --example kin_trac_ik [-- N [ITERATIONS [RESTARTS [STALL [MAX_STEP]]]]]`
+//! (iteration cap per start, restarts, stall window, longest joint step; default
+//! [`IkOptions::default`]).
 //! Prints one JSON object.
 
 use modrob_benches::kin::{arm_6r, samples, thread_cpu_ns};
@@ -47,6 +48,11 @@ fn run() -> Result<(), String> {
         base.stall_window = x
             .parse()
             .map_err(|_| format!("STALL must be a number, not {x:?}"))?;
+    }
+    if let Some(x) = std::env::args().nth(5) {
+        base.max_step = x
+            .parse()
+            .map_err(|_| format!("MAX_STEP must be a number, not {x:?}"))?;
     }
     let (_, model) = arm_6r()?;
     let end = 6;
