@@ -37,6 +37,32 @@ pub fn text_width(text: &str, size: f64) -> f64 {
     text.chars().count() as f64 * size * 0.875
 }
 
+/// Fills `path` with `fill`, then outlines it with `outline` when `width > 0`.
+fn fill_and_stroke(
+    pixmap: &mut Pixmap,
+    path: &tiny_skia::Path,
+    fill: Rgb,
+    outline: Rgb,
+    width: f64,
+) {
+    pixmap.fill_path(
+        path,
+        &paint(fill),
+        FillRule::Winding,
+        Transform::identity(),
+        None,
+    );
+    if width > 0.0 {
+        pixmap.stroke_path(
+            path,
+            &paint(outline),
+            &stroke(width),
+            Transform::identity(),
+            None,
+        );
+    }
+}
+
 fn draw(pixmap: &mut Pixmap, item: &Item) {
     match item {
         Item::Polygon {
@@ -55,22 +81,7 @@ fn draw(pixmap: &mut Pixmap, item: &Item) {
             }
             pb.close();
             if let Some(path) = pb.finish() {
-                pixmap.fill_path(
-                    &path,
-                    &paint(*fill),
-                    FillRule::Winding,
-                    Transform::identity(),
-                    None,
-                );
-                if *stroke_width > 0.0 {
-                    pixmap.stroke_path(
-                        &path,
-                        &paint(*s),
-                        &stroke(*stroke_width),
-                        Transform::identity(),
-                        None,
-                    );
-                }
+                fill_and_stroke(pixmap, &path, *fill, *s, *stroke_width);
             }
         }
         Item::Line {
@@ -102,22 +113,7 @@ fn draw(pixmap: &mut Pixmap, item: &Item) {
             if let Some(path) =
                 PathBuilder::from_circle(centre.0 as f32, centre.1 as f32, *radius as f32)
             {
-                pixmap.fill_path(
-                    &path,
-                    &paint(*fill),
-                    FillRule::Winding,
-                    Transform::identity(),
-                    None,
-                );
-                if *stroke_width > 0.0 {
-                    pixmap.stroke_path(
-                        &path,
-                        &paint(*s),
-                        &stroke(*stroke_width),
-                        Transform::identity(),
-                        None,
-                    );
-                }
+                fill_and_stroke(pixmap, &path, *fill, *s, *stroke_width);
             }
         }
         Item::Text {

@@ -453,15 +453,7 @@ pub fn kinematic_classes(
     }
     // Bucket key: motions and the rounded pre-test signature.
     let key = |c: &SerialChain| -> Vec<i64> {
-        let mut k: Vec<i64> = c
-            .motions
-            .iter()
-            .map(|m| match m {
-                Motion::Revolute => 0,
-                Motion::Prismatic => 1,
-                Motion::Helical(p) => 2 + (p * 1e6).round() as i64,
-            })
-            .collect();
+        let mut k: Vec<i64> = c.motions.iter().map(motion_code).collect();
         for s in pretest_signature(c) {
             match s {
                 None => k.push(i64::MIN),
@@ -851,6 +843,16 @@ pub fn check_tree_equivalence(
     Ok(worst)
 }
 
+/// A bucket code of a joint variable's motion for the class searches: revolute 0,
+/// prismatic 1, helical `2 + pitch` in millionths (equal pitches share a bucket).
+fn motion_code(m: &Motion) -> i64 {
+    match m {
+        Motion::Revolute => 0,
+        Motion::Prismatic => 1,
+        Motion::Helical(p) => 2 + (p * 1e6).round() as i64,
+    }
+}
+
 /// [`kinematic_classes`] for robots of which some branch: pairwise
 /// [`trees_equivalent`] within buckets of equal motions and number of end links.
 fn tree_classes(models: &[Model], catalog: &Catalog) -> Result<Vec<Vec<usize>>, KinematicsError> {
@@ -859,15 +861,7 @@ fn tree_classes(models: &[Model], catalog: &Catalog) -> Result<Vec<Vec<usize>>, 
         chains.push(tree_chain(m, catalog)?);
     }
     let key = |c: &TreeChain| -> Vec<i64> {
-        let mut k: Vec<i64> = c
-            .motions
-            .iter()
-            .map(|m| match m {
-                Motion::Revolute => 0,
-                Motion::Prismatic => 1,
-                Motion::Helical(p) => 2 + (p * 1e6).round() as i64,
-            })
-            .collect();
+        let mut k: Vec<i64> = c.motions.iter().map(motion_code).collect();
         k.sort_unstable();
         k.push(c.ends.iter().flatten().count() as i64);
         k

@@ -5,22 +5,14 @@
 //! 5.14, Figs. 5.12, 5.13). Every AIM comes from the code (the parser for the
 //! printed AIMs of Example 4.6, RobotEnumerate for the rest).
 
+use super::section4_3::{example_4_18, inventory};
 use super::Page;
-use modrob_aim::enumerate::{Enumeration, Inventory, Topology};
-use modrob_aim::rules::{builtin_rule, PatternRule};
+use modrob_aim::enumerate::{Enumeration, Topology};
 use modrob_aim::{Aim, Catalog};
 use modrob_draw::graph::{draw_graph, GraphOptions};
 use modrob_draw::picture::sheet;
 use modrob_draw::{draw_robot, DrawOptions, Picture};
 use std::fmt::Write as _;
-
-fn inventory(links: &[&str], joints: &[&str], base: Option<&str>) -> Inventory {
-    Inventory {
-        links: links.iter().map(|s| s.to_string()).collect(),
-        joints: joints.iter().map(|s| s.to_string()).collect(),
-        base: base.map(str::to_string),
-    }
-}
 
 /// A small drawing for a sheet of many robots: numbered, no legend.
 fn cell(aim: &Aim, c: &Catalog, caption: String) -> Result<Picture, String> {
@@ -167,17 +159,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
     let _ = writeln!(md, "\n</details>\n");
 
     // Example 4.18: Figs. 4.12–4.15.
-    let rules: Vec<Box<dyn PatternRule>> =
-        vec![builtin_rule("different-ends").ok_or("rule different-ends")?];
-    let e = Enumeration::new(
-        &c,
-        &inventory(&["L", "L", "L"], &["R", "R", "R"], Some("FB")),
-        &Topology::Serial,
-        &rules,
-        false,
-    )
-    .map_err(|e| e.to_string())?;
-    let aims: Vec<Aim> = e.aims().collect();
+    let aims = example_4_18(&c)?;
     let cells = aims
         .iter()
         .enumerate()

@@ -19,12 +19,29 @@ const A000081: [u64; 20] = [
     4688676, 12826228,
 ];
 
-fn inventory(links: &[&str], joints: &[&str], base: Option<&str>) -> Inventory {
+/// An inventory from type names.
+pub(super) fn inventory(links: &[&str], joints: &[&str], base: Option<&str>) -> Inventory {
     Inventory {
         links: links.iter().map(|s| s.to_string()).collect(),
         joints: joints.iter().map(|s| s.to_string()).collect(),
         base: base.map(str::to_string),
     }
+}
+
+/// Example 4.18's 98 distinct configurations, in RobotEnumerate's order: a fixed base
+/// and three prisms in series, three R joints, the rule `different-ends`.
+pub(super) fn example_4_18(c: &Catalog) -> Result<Vec<modrob_aim::Aim>, String> {
+    let rules: Vec<Box<dyn PatternRule>> =
+        vec![builtin_rule("different-ends").ok_or("rule different-ends")?];
+    let e = Enumeration::new(
+        c,
+        &inventory(&["L", "L", "L"], &["R", "R", "R"], Some("FB")),
+        &Topology::Serial,
+        &rules,
+        false,
+    )
+    .map_err(|e| e.to_string())?;
+    Ok(e.aims().collect())
 }
 
 /// The link types of a path in order along it, from its first end.
@@ -151,15 +168,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
         );
     }
     // Example 5.14: the kinematic equivalence classes of the 98 configurations.
-    let e = Enumeration::new(
-        &c,
-        &inventory(&["L", "L", "L"], &["R", "R", "R"], Some("FB")),
-        &Topology::Serial,
-        &rules,
-        false,
-    )
-    .map_err(|e| e.to_string())?;
-    let aims: Vec<_> = e.aims().collect();
+    let aims = example_4_18(&c)?;
     let classes = modrob_kinematics::equivalence::kinematic_classes(&aims, &c, 0)
         .map_err(|e| e.to_string())?;
     let multi: Vec<&Vec<usize>> = classes.iter().filter(|k| k.len() > 1).collect();
