@@ -89,10 +89,12 @@ fn end_link(model: &Model, end: Option<usize>) -> Result<usize, String> {
     }
 }
 
-fn rows(m: &[[f64; 4]; 4]) -> String {
+/// A matrix given by rows as right-aligned text, four decimals.
+fn rows<R: AsRef<[f64]>>(m: &[R]) -> String {
     m.iter()
         .map(|r| {
-            r.iter()
+            r.as_ref()
+                .iter()
                 .map(|x| format!("{x:>9.4}"))
                 .collect::<Vec<_>>()
                 .join(" ")
@@ -149,22 +151,11 @@ pub fn run_jacobian(args: &AnglesArgs) -> Result<(), String> {
     if args.robot.common.json {
         print_json(&serde_json::json!({"end_link": e, "spatial": s, "link": end + 1}))
     } else {
-        let fmt = |m: &Vec<Vec<f64>>| {
-            m.iter()
-                .map(|r| {
-                    r.iter()
-                        .map(|x| format!("{x:>9.4}"))
-                        .collect::<Vec<_>>()
-                        .join(" ")
-                })
-                .collect::<Vec<_>>()
-                .join("\n")
-        };
         emit(&format!(
             "spatial Jacobian (5.26) of link v{}:\n{}\nend-link Jacobian (5.71):\n{}",
             end + 1,
-            fmt(&s),
-            fmt(&e)
+            rows(&s),
+            rows(&e)
         ))
     }
 }
