@@ -31,22 +31,13 @@ fn printed(name: &str) -> ([[f64; 6]; 3], [[f64; 4]; 3]) {
         env!("CARGO_MANIFEST_DIR"),
         "/../../fixtures/thesis/example-5.14-printed.json"
     );
-    let text = std::fs::read_to_string(path).unwrap_or_default();
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
-    let num = |x: &serde_json::Value| x.as_f64().unwrap_or(f64::NAN);
-    let mut twists = [[f64::NAN; 6]; 3];
-    let mut pose = [[f64::NAN; 4]; 3];
-    for (i, row) in twists.iter_mut().enumerate() {
-        for (j, x) in row.iter_mut().enumerate() {
-            *x = num(&v[name]["twists"][i][j]);
-        }
-    }
-    for (i, row) in pose.iter_mut().enumerate() {
-        for (j, x) in row.iter_mut().enumerate() {
-            *x = num(&v[name]["pose"][i][j]);
-        }
-    }
-    (twists, pose)
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).expect(path)).expect(path);
+    let field = |k: &str| v[name][k].clone();
+    (
+        serde_json::from_value(field("twists")).expect("printed twists: 3 rows of 6"),
+        serde_json::from_value(field("pose")).expect("printed pose: 3 rows of 4"),
+    )
 }
 
 /// Example 5.14: in the frame of erratum 10c, the printed twists (5.45), (5.50) and

@@ -542,27 +542,18 @@ fn model(text: &str, c: &Catalog, base: usize) -> Result<(Aim, Model), String> {
 
 /// The printed twists (rows: joints) and end-link poses (top three rows) of Example
 /// 5.14, read from `fixtures/thesis/example-5.14-printed.json` (the one copy).
-fn printed_5_14(name: &str) -> ([[f64; 6]; 3], [[f64; 4]; 3]) {
+fn printed_5_14(name: &str) -> Result<([[f64; 6]; 3], [[f64; 4]; 3]), String> {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../fixtures/thesis/example-5.14-printed.json"
     );
-    let text = std::fs::read_to_string(path).unwrap_or_default();
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
-    let num = |x: &serde_json::Value| x.as_f64().unwrap_or(f64::NAN);
-    let mut twists = [[f64::NAN; 6]; 3];
-    let mut pose = [[f64::NAN; 4]; 3];
-    for (i, row) in twists.iter_mut().enumerate() {
-        for (j, x) in row.iter_mut().enumerate() {
-            *x = num(&v[name]["twists"][i][j]);
-        }
-    }
-    for (i, row) in pose.iter_mut().enumerate() {
-        for (j, x) in row.iter_mut().enumerate() {
-            *x = num(&v[name]["pose"][i][j]);
-        }
-    }
-    (twists, pose)
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{path}: {e}"))?;
+    let twists = serde_json::from_value(v[name]["twists"].clone())
+        .map_err(|e| format!("{path}: {name}.twists: {e}"))?;
+    let pose = serde_json::from_value(v[name]["pose"].clone())
+        .map_err(|e| format!("{path}: {name}.pose: {e}"))?;
+    Ok((twists, pose))
 }
 
 /// The Chapter 5 page.
@@ -687,7 +678,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
     for (name, text) in pairs {
         let (aim, m) = model(text, &c, 0)?;
         let mut dd = Data::new(&m);
-        let (ptw, pend) = printed_5_14(name);
+        let (ptw, pend) = printed_5_14(name)?;
         let mut found = Vec::new();
         for code in 0..8u32 {
             let q: Vec<f64> = (0..3)
