@@ -155,6 +155,28 @@ impl Aim {
         })
     }
 
+    /// An eAIM from parts already known to have the shape [`Aim::new`] checks
+    /// (printable names, one pair of ends per joint, the lower row first, on two
+    /// different links that exist): for builders that derive them from a valid AIM.
+    pub(crate) fn from_checked_parts(
+        links: Vec<String>,
+        joints: Vec<String>,
+        ends: Vec<[End; 2]>,
+    ) -> Aim {
+        debug_assert!(
+            !links.is_empty()
+                && ends.len() == joints.len()
+                && ends
+                    .iter()
+                    .all(|p| p[0].link < p[1].link && p[1].link < links.len())
+        );
+        Aim {
+            links,
+            joints,
+            ends,
+        }
+    }
+
     /// An eAIM from its matrix as the thesis prints it (Def. 4.5): `rows[i][j]` is the
     /// 1-based port of link `v_{i+1}` that joint `e_{j+1}` is attached to, or 0; with
     /// the link types (last column) and joint types (last row).
@@ -362,42 +384,75 @@ impl Aim {
     /// kinematic graph is connected and a tree. The first problem found is returned,
     /// naming its row and column.
     pub fn validate(&self, catalog: &Catalog) -> Result<(), AimError> {
+        self.validate_indexed(catalog).map(|_| ())
+    }
+
+    /// [`Aim::validate`], returning the catalog index of every link's and every
+    /// joint's type (for the canonical form, which needs them next).
+    pub(crate) fn validate_indexed(
+        &self,
+        catalog: &Catalog,
+    ) -> Result<(Vec<usize>, Vec<usize>), AimError> {
         let (m, n) = (self.links.len(), self.joints.len());
-        let mut link_types = Vec::with_capacity(m);
-        for (i, name) in self.links.iter().enumerate() {
-            let t = catalog.link(name).map_err(|_| AimError::UnknownLinkType {
+        // Neighbouring rows and columns mostly repeat a type: one remembered lookup.
+        fn lookup<T>(
+            names: &[String],
+            known: &[T],
+            name_of: impl Fn(&T) -> &str,
+            error: impl Fn(usize) -> AimError,
+        ) -> Result<Vec<usize>, AimError> {
+            let mut last: Option<(&str, usize)> = None;
+            names
+                .iter()
+                .enumerate()
+                .map(|(i, name)| match last {
+                    Some((l, t)) if l == name => Ok(t),
+                    _ => {
+                        let t = known
+                            .iter()
+                            .position(|k| name_of(k) == name)
+                            .ok_or_else(|| error(i))?;
+                        last = Some((name, t));
+                        Ok(t)
+                    }
+                })
+                .collect()
+        }
+        let link_index = lookup(
+            &self.links,
+            &catalog.links,
+            |l| &l.name,
+            |i| AimError::UnknownLinkType {
                 row: i + 1,
                 column: n + 1,
-                name: name.clone(),
+                name: self.links[i].clone(),
                 known: catalog.links.iter().map(|l| l.name.clone()).collect(),
-            })?;
-            link_types.push(t);
-        }
-        let mut joint_types = Vec::with_capacity(n);
-        for (j, name) in self.joints.iter().enumerate() {
-            let t = catalog
-                .joint(name)
-                .map_err(|_| AimError::UnknownJointType {
-                    row: m + 1,
-                    column: j + 1,
-                    name: name.clone(),
-                    known: catalog.joints.iter().map(|l| l.name.clone()).collect(),
-                })?;
-            joint_types.push(t);
-        }
+            },
+        )?;
+        let joint_index = lookup(
+            &self.joints,
+            &catalog.joints,
+            |j| &j.name,
+            |j| AimError::UnknownJointType {
+                row: m + 1,
+                column: j + 1,
+                name: self.joints[j].clone(),
+                known: catalog.joints.iter().map(|l| l.name.clone()).collect(),
+            },
+        )?;
         // Ports: exist, used once per link; orientations where allowed.
         // used[base[i] + p]: the joint on port p of link i, one flat table.
         let mut base = Vec::with_capacity(m + 1);
         base.push(0usize);
-        for t in &link_types {
-            base.push(base[base.len() - 1] + t.port_count());
+        for &t in &link_index {
+            base.push(base[base.len() - 1] + catalog.links[t].port_count());
         }
         const FREE: u32 = u32::MAX;
         let mut used: Vec<u32> = vec![FREE; base[m]];
         for (j, pair) in self.ends.iter().enumerate() {
             for e in pair {
                 let (row, column) = (e.link + 1, j + 1);
-                let lt = link_types[e.link];
+                let lt = &catalog.links[link_index[e.link]];
                 let p = e.entry.port;
                 if p >= lt.port_count() {
                     return Err(AimError::NoSuchPort {
@@ -418,7 +473,7 @@ impl Aim {
                     });
                 }
                 used[base[e.link] + p] = j as u32;
-                let jt = joint_types[j];
+                let jt = &catalog.joints[joint_index[j]];
                 let k = lt.orientations;
                 match e.entry.orientation {
                     Some(s) => {
@@ -463,7 +518,8 @@ impl Aim {
                 }
             }
         }
-        self.check_tree()
+        self.check_tree()?;
+        Ok((link_index, joint_index))
     }
 
     /// Checks that the kinematic graph is a tree (Section 4.3): the first joint that

@@ -56,7 +56,6 @@ struct Rotations {
     ports: Vec<Vec<u32>>,
     orientations: Vec<Vec<u32>>,
     k: usize,
-    port_count: usize,
     /// For every port `p`: the least port of its orbit.
     orbit_min: Vec<usize>,
     /// For every port `p`: the rotations taking `p` to `orbit_min[p]`.
@@ -116,7 +115,6 @@ impl<'c> Canonizer<'c> {
                         .map(|r| r.orientations.images().to_vec())
                         .collect(),
                     k: g.orientations_per_port(),
-                    port_count: n,
                     orbit_min,
                     to_min,
                 }
@@ -128,8 +126,8 @@ impl<'c> Canonizer<'c> {
     /// The canonical form of `aim` (module docs); validates it against the catalog
     /// first.
     pub fn canonical_form(&self, aim: &Aim) -> Result<Aim, AimError> {
-        aim.validate(self.catalog)?;
-        let work = Work::new(self, aim);
+        let (link_type, joint_type) = aim.validate_indexed(self.catalog)?;
+        let work = Work::new(self, aim, link_type, joint_type);
         let (roots, bicentral) = work.roots(self.catalog);
         if roots.is_empty() {
             return Err(AimError::Empty);
@@ -153,7 +151,7 @@ struct Work<'a> {
     aim: &'a Aim,
     tables: &'a [Rotations],
     link_type: Vec<usize>,
-    joint_type: Vec<u32>,
+    joint_type: Vec<usize>,
     /// Neighbours of link `v`: `adjacency[offset[v]..offset[v + 1]]`, each
     /// (joint, other link, entry on `v`).
     offset: Vec<usize>,
@@ -161,18 +159,14 @@ struct Work<'a> {
 }
 
 impl<'a> Work<'a> {
-    fn new(c: &'a Canonizer<'_>, aim: &'a Aim) -> Self {
-        let cat = c.catalog;
-        let link_type: Vec<usize> = aim
-            .link_types()
-            .iter()
-            .map(|t| cat.links.iter().position(|l| l.name == *t).unwrap_or(0))
-            .collect();
-        let joint_type: Vec<u32> = aim
-            .joint_types()
-            .iter()
-            .map(|t| cat.joints.iter().position(|j| j.name == *t).unwrap_or(0) as u32)
-            .collect();
+    /// `link_type` and `joint_type`: the catalog indices of the types, from
+    /// [`Aim::validate_indexed`].
+    fn new(
+        c: &'a Canonizer<'_>,
+        aim: &'a Aim,
+        link_type: Vec<usize>,
+        joint_type: Vec<usize>,
+    ) -> Self {
         let m = aim.link_count();
         let mut offset = vec![0usize; m + 1];
         for pair in aim.all_ends() {
@@ -239,7 +233,7 @@ impl<'a> Work<'a> {
             for &v in &layer {
                 gone[v] = true;
             }
-            let mut next = Vec::new();
+            let mut next = Vec::with_capacity(layer.len());
             for &v in &layer {
                 for &(_, w, _) in self.neighbours(v) {
                     if !gone[w] {
@@ -307,10 +301,13 @@ impl<'a> Work<'a> {
         // Every link's least list, stored flat: codes[code_at[v]..][..degree].
         let mut codes: Vec<Item> = Vec::with_capacity(self.adjacency.len());
         let mut code_at = vec![0usize; m];
-        let max_ports = self.tables.iter().map(|t| t.port_count).max().unwrap_or(0);
-        let mut slot = vec![usize::MAX; max_ports];
-        let mut current: Vec<Item> = Vec::new();
-        let mut candidates: Vec<usize> = Vec::new();
+        let max_degree = (0..m).map(|v| self.offset[v + 1] - self.offset[v]).max();
+        let max_degree = max_degree.unwrap_or(0);
+        let mut by_port: Vec<(u32, u32)> = Vec::with_capacity(max_degree);
+        let mut current: Vec<Item> = Vec::with_capacity(max_degree);
+        let most_rotations = self.tables.iter().map(|t| t.ports.len()).max();
+        let mut candidates: Vec<usize> =
+            Vec::with_capacity(max_degree * most_rotations.unwrap_or(1));
         let mut sorted: Vec<usize> = Vec::with_capacity(m);
         let mut next_rank = 0u32;
         for h in 0..=max_h {
@@ -325,9 +322,9 @@ impl<'a> Work<'a> {
                     let r = rot.apply(g, e);
                     let o = r.orientation.map_or(0, |s| s as u32 + 1);
                     if w == parent[v] && parent[v] != v {
-                        [r.port as u32, o, 0, self.joint_type[j], 0]
+                        [r.port as u32, o, 0, self.joint_type[j] as u32, 0]
                     } else {
-                        [r.port as u32, o, 1, self.joint_type[j], rank[w]]
+                        [r.port as u32, o, 1, self.joint_type[j] as u32, rank[w]]
                     }
                 };
                 // Only rotations that bring some joint to the least port any joint
@@ -348,9 +345,14 @@ impl<'a> Work<'a> {
                 }
                 let mut best_g = candidates[0];
                 for (ci, &g) in candidates.iter().enumerate() {
-                    for (i, &(_, _, e)) in nb.iter().enumerate() {
-                        slot[rot.ports[g][e.port] as usize] = i;
-                    }
+                    // The joints in the order of their ports after rotation g.
+                    by_port.clear();
+                    by_port.extend(
+                        nb.iter()
+                            .enumerate()
+                            .map(|(i, &(_, _, e))| (rot.ports[g][e.port], i as u32)),
+                    );
+                    by_port.sort_unstable();
                     current.clear();
                     // The first candidate is the best so far.
                     let mut state = if ci == 0 {
@@ -358,17 +360,13 @@ impl<'a> Work<'a> {
                     } else {
                         std::cmp::Ordering::Equal
                     };
-                    for s in slot.iter_mut().take(rot.port_count) {
-                        if *s == usize::MAX {
-                            continue;
-                        }
-                        let i = std::mem::replace(s, usize::MAX);
-                        if state == std::cmp::Ordering::Greater {
-                            continue;
-                        }
-                        let it = item(g, i);
+                    for &(_, i) in &by_port {
+                        let it = item(g, i as usize);
                         if state == std::cmp::Ordering::Equal {
                             state = it.cmp(&codes[start + current.len()]);
+                            if state == std::cmp::Ordering::Greater {
+                                break;
+                            }
                         }
                         current.push(it);
                     }
@@ -411,8 +409,9 @@ impl<'a> Work<'a> {
         let mut joints = Vec::with_capacity(n);
         let mut ends: Vec<[End; 2]> = Vec::with_capacity(n);
         // (link, joint to its parent, the parent's rotated end of that joint)
-        let mut stack: Vec<(usize, usize, End)> = vec![(root, usize::MAX, End::new(0, 0))];
-        let mut children: Vec<(Entry, usize, usize)> = Vec::new();
+        let mut stack: Vec<(usize, usize, End)> = Vec::with_capacity(m);
+        stack.push((root, usize::MAX, End::new(0, 0)));
+        let mut children: Vec<(Entry, usize, usize)> = Vec::with_capacity(m);
         while let Some((v, j_up, parent_end)) = stack.pop() {
             let id = links.len();
             links.push(self.aim.link_types()[v].clone());
@@ -432,7 +431,9 @@ impl<'a> Work<'a> {
                 stack.push((w, j, End { link: id, entry: r }));
             }
         }
-        Aim::new(links, joints, ends)
+        // Every joint's parent end is on a lower row (depth-first numbering), the
+        // names and the tree are the input's: the shape `Aim::new` checks holds.
+        Ok(Aim::from_checked_parts(links, joints, ends))
     }
 }
 
