@@ -3,10 +3,13 @@
 //! at every task point, the total performance μ (6.1), the structural preference Φ
 //! (6.3) and `Ψ = Φ·μ` (Def. 6.5).
 //!
-//! Before any NIK is run, the [`ReachBound`] of the chain rules out task points
-//! that it proves out of reach (no joint values come within the NIK's tolerance);
-//! it only ever rules out points the NIK could not reach either, so Ψ is the same
-//! with and without it ([`WorkspaceCheck::reach_bound`], off by default).
+//! The [`ReachBound`] of the chain rules out task points that it proves out of
+//! reach (no joint values come within the NIK's tolerance); it only ever rules out
+//! points the NIK could not reach either, so Ψ is the same with and without it.
+//! [`Acef::psi`] uses it by default ([`WorkspaceCheck::prune`]: cheap tests before
+//! the NIK, the branch and bound only where the NIK's first start fails);
+//! [`WorkspaceCheck::reach_bound`] (off by default) runs it with its full budget
+//! before the NIK in [`Acef::evaluate`] too.
 
 use crate::error::TaskError;
 use crate::preference::Preference;
@@ -42,6 +45,15 @@ pub struct WorkspaceCheck {
     /// the triangle-inequality reach of the chains, and proving them out of reach
     /// costs more than the NIK saved (docs/benchmarks.md, "Task optimiser").
     pub reach_bound: bool,
+    /// Let [`Acef::psi`] (what every search asks for) skip the NIK at a task point
+    /// the reach bound proves out of reach: first the cheap test at every point
+    /// (shells and the axis boxes of [`ReachBound`], a fixed small budget), then, at
+    /// a point where the NIK's first start (the zero posture) fails, the branch and
+    /// bound with a larger budget before the seeded restarts. The NIK's answer at a
+    /// point is never replaced, only skipped when the point is proved out of reach
+    /// (so the NIK could not converge there): Ψ is identical either way. `true` by
+    /// default; [`Acef::evaluate`] (the detailed evaluation) does not use it.
+    pub prune: bool,
 }
 
 impl Default for WorkspaceCheck {
@@ -53,6 +65,7 @@ impl Default for WorkspaceCheck {
             seed: 0,
             branches: 1,
             reach_bound: false,
+            prune: true,
         }
     }
 }
@@ -200,17 +213,7 @@ impl<'c> Acef<'c> {
             });
         }
         let model = Model::new(aim, self.catalog, 0)?;
-        let ends: Vec<usize> = model
-            .end_links()
-            .into_iter()
-            .filter(|&e| e != model.base())
-            .collect();
-        let [end] = ends[..] else {
-            return Err(TaskError::Structure(format!(
-                "the robot has {} end links; a serial chain from the base has one",
-                ends.len()
-            )));
-        };
+        let end = end_link(&model)?;
         // The first task point the reach bound proves out of reach (6.4).
         let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
         let cut = if self.check.reach_bound {
@@ -265,34 +268,7 @@ impl<'c> Acef<'c> {
                     psi: 0.0,
                 });
             }
-            let at = |data: &mut Data, q: &[f64]| -> Result<JacobianMeasures, TaskError> {
-                let j6 = end_link_jacobian_6(&model, data, q, end)?;
-                Ok(measures(&DMatrix::from_fn(p.rows(), j6.ncols(), |r, c| {
-                    j6[(r, c)]
-                })))
-            };
-            let mut best = (at(&mut data, &s.angles)?, s.angles);
-            if self.check.branches > 1 {
-                let ranges = model.variable_ranges();
-                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.check.seed);
-                let once = IkOptions {
-                    restarts: 0,
-                    ..options.clone()
-                };
-                for _ in 1..self.check.branches {
-                    let q0: Vec<f64> = ranges
-                        .iter()
-                        .map(|&(lo, hi)| rng.gen_range(lo..=hi))
-                        .collect();
-                    let t = solve_ik(&model, &mut data, end, &p.ik_target(), Some(&q0), &once)?;
-                    if t.converged {
-                        let m = at(&mut data, &t.angles)?;
-                        if self.criterion.of(&m) > self.criterion.of(&best.0) {
-                            best = (m, t.angles);
-                        }
-                    }
-                }
-            }
+            let best = self.point_tec(&model, &mut data, end, p, s.angles)?;
             let value = self.criterion.of(&best.0);
             values.push(value);
             points.push(PointEvaluation {
@@ -312,9 +288,147 @@ impl<'c> Acef<'c> {
         })
     }
 
+    /// The measures of 6.2.2 at task point `p` reached at joint values `angles` (the
+    /// NIK's first solution), and with [`WorkspaceCheck::branches`] `> 1` the branch
+    /// of largest TEC among those found from seeded random postures.
+    fn point_tec(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        end: usize,
+        p: &TaskPoint,
+        angles: Vec<f64>,
+    ) -> Result<(JacobianMeasures, Vec<f64>), TaskError> {
+        let at = |data: &mut Data, q: &[f64]| -> Result<JacobianMeasures, TaskError> {
+            let j6 = end_link_jacobian_6(model, data, q, end)?;
+            Ok(measures(&DMatrix::from_fn(p.rows(), j6.ncols(), |r, c| {
+                j6[(r, c)]
+            })))
+        };
+        let mut best = (at(data, &angles)?, angles);
+        if self.check.branches > 1 {
+            let ranges = model.variable_ranges();
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.check.seed);
+            let once = IkOptions {
+                restarts: 0,
+                ..self.check.options()
+            };
+            for _ in 1..self.check.branches {
+                let q0: Vec<f64> = ranges
+                    .iter()
+                    .map(|&(lo, hi)| rng.gen_range(lo..=hi))
+                    .collect();
+                let t = solve_ik(model, data, end, &p.ik_target(), Some(&q0), &once)?;
+                if t.converged {
+                    let m = at(data, &t.angles)?;
+                    if self.criterion.of(&m) > self.criterion.of(&best.0) {
+                        best = (m, t.angles);
+                    }
+                }
+            }
+        }
+        Ok(best)
+    }
+
     /// Ψ(A), eq. (6.5).
     pub fn psi(&self, aim: &Aim) -> Result<f64, TaskError> {
-        Ok(self.evaluate_with(aim, false)?.psi)
+        Ok(self.psi_traced(aim)?.0)
+    }
+
+    /// Ψ(A), eq. (6.5), and how it was decided. With [`WorkspaceCheck::prune`]
+    /// (the default) the reach bound skips the NIK at task points it proves out of
+    /// reach (6.4: one point out of reach makes Ψ = 0):
+    ///
+    /// 1. before any NIK, the bound with a small budget
+    ///    ([`tolerance::PRUNE_FIRST_BUDGET`]; [`crate::reach::REACH_BUDGET`] when
+    ///    [`WorkspaceCheck::reach_bound`] is set) at every task point;
+    /// 2. then, in task order, the NIK's first start alone (the zero posture, no
+    ///    restart); where it converges, that is the NIK's answer (the restarts only
+    ///    run after a failed start, 5.3), else the bound with the budget
+    ///    [`tolerance::PRUNE_BUDGET`], and only if that proves nothing the whole NIK
+    ///    with its restarts (the first start again, then the seeded restarts: the
+    ///    very call [`Acef::evaluate`] makes).
+    ///
+    /// Every TEC is computed from the same NIK answer as without pruning, and a point
+    /// is only skipped when no joint values come within the NIK's tolerance of it, so
+    /// Ψ is bit for bit the one without pruning. Without `prune` this is
+    /// [`Acef::evaluate`] stopped at the first point out of reach.
+    pub fn psi_traced(&self, aim: &Aim) -> Result<(f64, PsiTrace), TaskError> {
+        if !self.check.prune {
+            let e = self.evaluate_with(aim, false)?;
+            let trace = match e.points.last() {
+                _ if e.phi == 0 => PsiTrace::Unpreferred,
+                Some(p) if p.ruled_out => PsiTrace::Proved {
+                    after_first_start: false,
+                },
+                Some(p) if !p.reached => PsiTrace::Missed,
+                _ => PsiTrace::Reached,
+            };
+            return Ok((e.psi, trace));
+        }
+        let phi = self.preference.structural_preference(self.catalog, aim)?;
+        if phi == 0 {
+            return Ok((0.0, PsiTrace::Unpreferred));
+        }
+        let model = Model::new(aim, self.catalog, 0)?;
+        let end = end_link(&model)?;
+        let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
+        let bound = ReachBound::new(&model, end);
+        if let Some(b) = &bound {
+            let first = if self.check.reach_bound {
+                b.clone()
+            } else {
+                b.clone()
+                    .with_budget(tolerance::PRUNE_FIRST_BUDGET, crate::reach::GIVE_UP)
+            };
+            let points = self.task.points();
+            if points
+                .iter()
+                .any(|p| first.proves_unreachable(&p.position(), threshold))
+            {
+                return Ok((
+                    0.0,
+                    PsiTrace::Proved {
+                        after_first_start: false,
+                    },
+                ));
+            }
+        }
+        let after = bound.map(|b| b.with_budget(tolerance::PRUNE_BUDGET, crate::reach::GIVE_UP));
+        let mut data = Data::new(&model);
+        let options = self.check.options();
+        // Without a bound (a joint that translates) there is nothing to try between
+        // the first start and the restarts.
+        let first_start = IkOptions {
+            restarts: if after.is_some() { 0 } else { options.restarts },
+            ..options.clone()
+        };
+        let mut values = Vec::with_capacity(self.task.points().len());
+        for p in self.task.points() {
+            let target = p.ik_target();
+            let mut s = solve_ik(&model, &mut data, end, &target, None, &first_start)?;
+            if !s.converged && first_start.restarts < options.restarts {
+                if after
+                    .as_ref()
+                    .is_some_and(|b| b.proves_unreachable(&p.position(), threshold))
+                {
+                    return Ok((
+                        0.0,
+                        PsiTrace::Proved {
+                            after_first_start: true,
+                        },
+                    ));
+                }
+                s = solve_ik(&model, &mut data, end, &target, None, &options)?;
+            }
+            if !s.converged {
+                return Ok((0.0, PsiTrace::Missed));
+            }
+            let best = self.point_tec(&model, &mut data, end, p, s.angles)?;
+            values.push(self.criterion.of(&best.0));
+        }
+        let mu = total_performance(&values);
+        Ok((f64::from(phi) * mu, PsiTrace::Reached))
     }
 
     /// The TEC of every reachable point (for multi-objective searches): `None` when
@@ -334,6 +448,39 @@ impl<'c> Acef<'c> {
                 .map(|p| p.measures.map_or(0.0, |m| criterion.of(&m)))
                 .collect(),
         ))
+    }
+}
+
+/// How [`Acef::psi_traced`] decided Ψ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PsiTrace {
+    /// Φ = 0 (6.3): no NIK was run.
+    Unpreferred,
+    /// The NIK reached every task point: Ψ = Φ·μ.
+    Reached,
+    /// The reach bound proved a task point out of reach: Ψ = 0.
+    Proved {
+        /// Whether the NIK's first start had failed there (else the point was
+        /// ruled out before any NIK).
+        after_first_start: bool,
+    },
+    /// The NIK missed a task point from every start: Ψ = 0.
+    Missed,
+}
+
+/// The one end link of a serial chain from the base.
+fn end_link(model: &Model) -> Result<usize, TaskError> {
+    let ends: Vec<usize> = model
+        .end_links()
+        .into_iter()
+        .filter(|&e| e != model.base())
+        .collect();
+    match ends[..] {
+        [end] => Ok(end),
+        _ => Err(TaskError::Structure(format!(
+            "the robot has {} end links; a serial chain from the base has one",
+            ends.len()
+        ))),
     }
 }
 

@@ -22,6 +22,14 @@
 //!   about joint `i`'s axis, whose farthest and nearest points from the origin are
 //!   exact).
 //!
+//! - axis boxes: the set reachable when joints `i, …, n` move is symmetric about
+//!   joint `i`'s axis, so `L_i(y)` is at least the distance, in the half-plane of
+//!   axial and radial coordinates about that axis, from `y` to a box bounding the
+//!   set there; the boxes are computed once from the end link back (exact along
+//!   parallel axes: a chain of parallel axes keeps the end link's origin in a plane
+//!   normal to them), and tested at every node of the search;
+//! - consecutive coaxial joints are merged into one (they turn the chain alike).
+//!
 //! [`ReachBound::proves_unreachable`] decides `L_0(p) > t` by branch and bound over
 //! the arcs, depth first, with a fixed budget of arc evaluations; it answers `true`
 //! only when the inequality is proved, so every point it rules out is one the NIK
@@ -29,6 +37,7 @@
 //! and cylindrical joints move the chain without bound, so chains with one have no
 //! reach bound ([`ReachBound::new`] returns `None`).
 
+use crate::tolerance;
 use modrob_kinematics::ports::Motion;
 use modrob_kinematics::Model;
 use nalgebra::{Matrix3, Vector3};
@@ -44,6 +53,19 @@ struct Joint {
     r0t: Matrix3<f64>,
     /// `T(0)`'s translation (predecessor frame).
     t0: Vector3<f64>,
+    /// Bounds on the end link's origin over all values of this joint and those
+    /// after it, in cylindrical coordinates about this joint's axis.
+    cyl: AxisBox,
+}
+
+/// Bounds on a set of points symmetric about an axis (the positions the end link's
+/// origin can take when a joint and those after it move): every point `x` of the
+/// set has axial coordinate `(x − q0)·w ∈ [a.0, a.1]` and distance from the axis
+/// in `[r.0, r.1]`.
+#[derive(Clone, Copy, Debug)]
+struct AxisBox {
+    a: (f64, f64),
+    r: (f64, f64),
 }
 
 /// The reach bound of a serial revolute chain from the base to one end link.
@@ -72,6 +94,71 @@ const MIN_HALF_WIDTH: f64 = std::f64::consts::PI / 4096.0;
 /// Arcs the circle of a joint is first cut into.
 const FIRST_ARCS: usize = 4;
 
+/// The distance from `x` to the interval `[lo, hi]` (0 inside).
+fn outside(x: f64, (lo, hi): (f64, f64)) -> f64 {
+    (lo - x).max(x - hi).max(0.0)
+}
+
+/// The [`AxisBox`] of joint `j` (its axis in the predecessor frame), from that of
+/// the next joint of the chain (`None`: `j` is the last, and the set before `j`
+/// moves is the end link's origin alone).
+///
+/// The set `W_j` is `{e^{ξ̂θ}T(0)x : x ∈ W_{j+1}, θ}` (5.12), and rotating about
+/// the axis changes neither coordinate, so both ranges are those of `T(0)x` over
+/// `W_{j+1}`: the axial one is that of the linear form `x·u` (`u = R0ᵀw`, the axis
+/// in the successor frame) and the radial one that of the distance from `x` to the
+/// axis seen in the successor frame, `L' = {c + s u}`. Writing `x = q1 + α w1 + ρ e`
+/// about the next axis (`α`, `ρ` in its box, `e ⊥ w1` a unit vector),
+///
+/// - `x·u ∈ q1·u + α (w1·u) ± ρ |u_⊥|` with `u_⊥` the part of `u` normal to `w1`;
+/// - with `P` the projection normal to `u`, the distance is `|g(α) + ρ P e|`, where
+///   `g(α) = P(q1 − c) + α P w1` runs over a segment and `|w1·u| ≤ |P e| ≤ 1`; it lies
+///   between the gap separating the ranges of `|g|` and `ρ|P e|` and the sum of
+///   their maxima.
+///
+/// When the axes are parallel (`P w1 = 0`, `u_⊥ = 0`) both ranges are exact for the
+/// box of the next joint; a chain whose axes are all parallel keeps the end link's
+/// origin in a plane normal to them, and the axial range is that plane.
+fn axis_box(j: &Joint, next: Option<&Joint>) -> AxisBox {
+    let u = j.r0t * j.w;
+    let k = (j.t0 - j.q0).dot(&j.w);
+    let c = j.r0t * (j.q0 - j.t0);
+    let perp = |z: Vector3<f64>| z - u * z.dot(&u);
+    let Some(nx) = next else {
+        let d = perp(-c).norm();
+        return AxisBox {
+            a: (k, k),
+            r: (d, d),
+        };
+    };
+    let (a1, r1) = (nx.cyl.a, nx.cyl.r);
+    let cw = nx.w.dot(&u);
+    let u_perp = (u - nx.w * cw).norm();
+    let base = nx.q0.dot(&u) + k;
+    let (lo, hi) = {
+        let (x, y) = (a1.0 * cw, a1.1 * cw);
+        (x.min(y), x.max(y))
+    };
+    let a = (base + lo - r1.1 * u_perp, base + hi + r1.1 * u_perp);
+    // |g(α)| over α ∈ a1: the segment g0 + α g1.
+    let (g0, g1) = (perp(nx.q0 - c), perp(nx.w));
+    let (e0, e1) = (g0 + g1 * a1.0, g0 + g1 * a1.1);
+    let g_max = e0.norm().max(e1.norm());
+    let g_min = {
+        let d = e1 - e0;
+        let dd = d.norm_squared();
+        let s = if dd > 0.0 {
+            (-e0.dot(&d) / dd).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (e0 + d * s).norm()
+    };
+    let (p_min, p_max) = (r1.0 * cw.abs().min(1.0), r1.1);
+    let r = ((g_min - p_max).max(p_min - g_max).max(0.0), g_max + p_max);
+    AxisBox { a, r }
+}
+
 impl ReachBound {
     /// The bound of the chain from `model`'s base to link `end` (0-based); `None` when
     /// a joint on the way is not purely revolute (its translation is unbounded) or
@@ -88,16 +175,44 @@ impl ReachBound {
             at = d.predecessor;
         }
         path.reverse();
-        let joints: Vec<Joint> = path
+        let mut joints: Vec<Joint> = path
             .iter()
             .map(|d| Joint {
                 q0: d.line.nearest_point(),
                 w: d.line.direction,
                 r0t: d.initial.rotation.matrix().transpose(),
                 t0: d.initial.translation.vector,
+                cyl: AxisBox {
+                    a: (0.0, 0.0),
+                    r: (0.0, 0.0),
+                },
             })
             .collect();
+        // Consecutive coaxial joints turn the chain as one joint does:
+        // `e^{ξ̂θ}T(0)e^{ξ̂'φ} = e^{ξ̂(θ ± φ)}T(0)` when `T(0)` maps the second axis onto
+        // the first, so the pair is one joint with `T(0)T'(0)`.
+        let mut k = 0;
+        while k + 1 < joints.len() {
+            let (a, b) = (&joints[k], &joints[k + 1]);
+            let r0 = a.r0t.transpose();
+            let (w, q) = (r0 * b.w, r0 * b.q0 + a.t0);
+            let off = q - a.q0;
+            let coaxial = w.cross(&a.w).norm() < tolerance::REACH_COAXIAL
+                && (off - a.w * off.dot(&a.w)).norm() < tolerance::REACH_COAXIAL;
+            if coaxial {
+                let (t0, r0t) = (r0 * b.t0 + a.t0, b.r0t * a.r0t);
+                joints[k].t0 = t0;
+                joints[k].r0t = r0t;
+                joints.remove(k + 1);
+            } else {
+                k += 1;
+            }
+        }
         let n = joints.len();
+        for i in (0..n).rev() {
+            let cyl = axis_box(&joints[i], joints.get(i + 1));
+            joints[i].cyl = cyl;
+        }
         let (mut outer, mut inner) = (vec![0.0; n + 1], vec![0.0; n + 1]);
         for i in (0..n).rev() {
             // The successor's origin seen from the predecessor runs over a circle
@@ -148,6 +263,17 @@ impl ReachBound {
         self.prove(0, p, tolerance, &mut budget)
     }
 
+    /// A lower bound on `L_i(y)` from joint `i`'s [`AxisBox`]: the distance, in the
+    /// half-plane of axial and radial coordinates about joint `i`'s axis, from `y` to
+    /// the box.
+    fn box_distance(&self, i: usize, y: &Vector3<f64>) -> f64 {
+        let j = &self.joints[i];
+        let d = y - j.q0;
+        let a = d.dot(&j.w);
+        let rho = (d - j.w * a).norm();
+        outside(a, j.cyl.a).hypot(outside(rho, j.cyl.r))
+    }
+
     /// `L_i(y) > t`, proved within `budget` arc evaluations.
     fn prove(&self, i: usize, y: &Vector3<f64>, t: f64, budget: &mut usize) -> bool {
         let r = y.norm();
@@ -158,6 +284,9 @@ impl ReachBound {
             // Frame n (a chain with no joint): r is the distance itself.
             return r > t;
         };
+        if self.box_distance(i, y) > t {
+            return true;
+        }
         if i + 1 == self.joints.len() {
             // The last joint: the end link's origin runs over a circle about its
             // axis, and the distance from y to a circle is exact. y is the target
@@ -252,6 +381,44 @@ mod tests {
             let far = Vector3::new(b.max_reach() + 0.1, 0.0, 0.0);
             assert!(b.proves_unreachable(&far, 1e-6));
         }
+    }
+
+    /// The axis boxes alone (budget 0) and the branch and bound never rule out a
+    /// point some joint values reach, on 5-DOF chains of Table 4.3 with parallel and
+    /// coaxial axes (the boxes are exact along parallel axes; coaxial joints merge).
+    #[test]
+    fn axis_boxes_and_merged_joints_are_sound() {
+        const PLANAR: &str = "1 0 0 0 0 FB\n1 2 0 0 0 L\n0 1 2 0 0 L\n0 0 1 2 0 L\n0 0 0 1 2 L\n0 0 0 0 1 L\nR R R R R 0";
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for text in [
+            // All axes parallel: a planar chain.
+            PLANAR,
+            // Three parallel axes, then two coaxial ones.
+            "1 0 0 0  0 FB\n1 2 0 0  0 L\n0 1 2 0  0 L\n0 0 1 4  0 L\n0 0 0 9 10 L\n0 0 0 0  1 L\nR R R R  R 0",
+            "1 0 0 0 0 FB\n1 2 0 0 0 L\n0 1 10 0 0 L\n0 0 1 10 0 L\n0 0 0 1 6 L\n0 0 0 0 9 L\nR R R R R 0",
+        ] {
+            let (m, end) = model(text);
+            let b = ReachBound::new(&m, end).unwrap();
+            let mut data = Data::new(&m);
+            for _ in 0..300 {
+                let q: Vec<f64> = (0..m.dof()).map(|_| rng.gen_range(-3.2..3.2)).collect();
+                forward_kinematics(&m, &mut data, &q).unwrap();
+                let p = data.origin(end).unwrap();
+                for budget in [0, 64] {
+                    let b = b.clone().with_budget(budget, GIVE_UP);
+                    assert!(!b.proves_unreachable(&p, 1e-6), "{text}: {q:?} reaches {p}");
+                }
+            }
+        }
+        // The planar chain keeps the end link's origin in one plane normal to the
+        // axes: the boxes alone rule out a point just off it.
+        let (m, end) = model(PLANAR);
+        let mut data = Data::new(&m);
+        forward_kinematics(&m, &mut data, &[0.0; 5]).unwrap();
+        let w = m.dyads()[0].line.direction;
+        let p = data.origin(end).unwrap() + w * 0.01;
+        let b = ReachBound::new(&m, end).unwrap().with_budget(0, GIVE_UP);
+        assert!(b.proves_unreachable(&p, 1e-6));
     }
 
     #[test]

@@ -24,6 +24,7 @@
 //! seed = 0
 //! branches = 1                     # IK branches compared per point (1 = the NIK's first solution)
 //! reach_bound = false              # rule out points proved out of reach before the NIK (same Ψ)
+//! prune = true                     # Ψ alone: skip the NIK where the reach bound proves a miss (same Ψ)
 //!
 //! [search]
 //! method = "exhaustive"            # exhaustive | ga | sa | nsga2
@@ -91,6 +92,7 @@ struct RawCheck {
     seed: Option<u64>,
     branches: Option<usize>,
     reach_bound: Option<bool>,
+    prune: Option<bool>,
 }
 
 /// The `[search]` table as written; kept in [`TaskFile`] so that `--search` can
@@ -225,6 +227,7 @@ impl TaskFile {
             seed: ck.seed.unwrap_or(d.seed),
             branches: ck.branches.unwrap_or(d.branches),
             reach_bound: ck.reach_bound.unwrap_or(d.reach_bound),
+            prune: ck.prune.unwrap_or(d.prune),
         };
         check.validate()?;
         let rs = raw.search.unwrap_or_default();

@@ -22,6 +22,23 @@ pub const IK_RESTARTS: usize = 8;
 /// forward kinematics.
 pub const REACH_MARGIN: f64 = 1e-9;
 
+/// The reach bound takes two consecutive revolute axes as one (coaxial: they turn
+/// the chain as one joint) when the sine of their angle and their distance are both
+/// below this (catalog length units; far below [`REACH_MARGIN`] over the reach of the
+/// thesis' chains).
+pub const REACH_COAXIAL: f64 = 1e-12;
+
+/// Pruning of Ψ (`WorkspaceCheck::prune`): the budget of arc evaluations of the
+/// reach bound (`crate::reach`) at every task point before any NIK runs. The cheap
+/// tests (shells, axis boxes) cost nothing of it; a point the NIK reaches costs the
+/// whole budget, so it is kept small.
+pub const PRUNE_FIRST_BUDGET: usize = 0;
+
+/// Pruning of Ψ: the budget of the reach bound at a task point where the NIK's first
+/// start has failed (most such points are out of reach, and the NIK's restarts there
+/// cost `IK_RESTARTS × IK_MAX_ITERATIONS` iterations).
+pub const PRUNE_BUDGET: usize = 64;
+
 /// Singular values at or below this (relative to the largest) make a Jacobian
 /// singular: the condition number is then infinite and the conditioning index 0.
 pub const SINGULAR: f64 = 1e-12;

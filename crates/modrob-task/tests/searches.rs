@@ -387,6 +387,7 @@ fn the_reach_bound_changes_no_psi_and_rules_points_out() {
         let values = |reach_bound: bool| {
             let check = WorkspaceCheck {
                 reach_bound,
+                prune: false,
                 ..WorkspaceCheck::default()
             };
             let a = Acef::new(&c, task.clone(), Criterion::Manipulability, map(), check).unwrap();
@@ -430,6 +431,89 @@ fn the_reach_bound_changes_no_psi_and_rules_points_out() {
                 .unwrap();
             assert_eq!(e.points.len(), 1, "no NIK after a point ruled out");
             assert!(e.points[0].ruled_out && e.points[0].angles.is_empty());
+        }
+    }
+}
+
+/// The pruning of Ψ (`WorkspaceCheck::prune`, on by default) against the NIK alone:
+/// every configuration's Ψ bit for bit, at 3 DOF on Table 6.2, Table 6.3 and Table
+/// 6.2 behind a point out of every chain's reach, and at 4 DOF on Table 6.2 (686
+/// configurations); the pruning must also prove some misses, before the NIK and
+/// after its first start.
+#[test]
+fn pruning_changes_no_psi() {
+    use modrob_task::acef::PsiTrace;
+    let c = Catalog::thesis();
+    let map = || Preference::builtin(&["different-ends"]).unwrap();
+    let mut far: Vec<TaskPoint> = TaskSpec::table_6_2().points().to_vec();
+    far.push(TaskPoint::from_coordinates(6, &[0.0, 0.0, 30.0]).unwrap());
+    let cases = [
+        (3, TaskSpec::table_6_2()),
+        (3, TaskSpec::table_6_3()),
+        (3, TaskSpec::new(far).unwrap()),
+        (4, TaskSpec::table_6_2()),
+    ];
+    for (dof, task) in cases {
+        let problem = |prune: bool, branches: usize| {
+            let check = WorkspaceCheck {
+                prune,
+                branches,
+                ..WorkspaceCheck::default()
+            };
+            let a = Acef::new(&c, task.clone(), Criterion::Manipulability, map(), check).unwrap();
+            Problem::new(a, &Structure::serial_r(dof)).unwrap()
+        };
+        let bits = |p: &Problem| -> Vec<(Configuration, u64)> {
+            exhaustive_all(p)
+                .unwrap()
+                .into_iter()
+                .map(|(c, v)| (c, v.to_bits()))
+                .collect()
+        };
+        let (pruned, plain) = (problem(true, 1), problem(false, 1));
+        assert!(WorkspaceCheck::default().prune);
+        assert_eq!(
+            bits(&pruned),
+            bits(&plain),
+            "{dof}-DOF: Ψ with and without pruning"
+        );
+        let mut before = 0;
+        let mut after = 0;
+        for cfg in pruned.configurations() {
+            let aim = pruned.aim(&cfg).unwrap();
+            let (psi, trace) = pruned.acef().psi_traced(&aim).unwrap();
+            let e = plain.acef().evaluate(&aim).unwrap();
+            assert_eq!(psi.to_bits(), e.psi.to_bits());
+            match trace {
+                PsiTrace::Proved { after_first_start } => {
+                    assert!(
+                        e.points.iter().any(|p| !p.reached),
+                        "{cfg:?} proved, NIK reached"
+                    );
+                    if after_first_start {
+                        after += 1;
+                    } else {
+                        before += 1;
+                    }
+                }
+                PsiTrace::Reached => assert!(e.points.iter().all(|p| p.reached)),
+                PsiTrace::Missed => assert!(e.points.iter().any(|p| !p.reached)),
+                PsiTrace::Unpreferred => assert_eq!(e.phi, 0),
+            }
+        }
+        assert!(
+            before > 0,
+            "{dof}-DOF: some configuration ruled out before the NIK"
+        );
+        if dof == 4 {
+            assert!(
+                after > 0,
+                "some configuration ruled out after a failed first start"
+            );
+        }
+        if dof == 3 && task == TaskSpec::table_6_2() {
+            // Several IK branches (6.4.1) take the TEC from the same NIK answers.
+            assert_eq!(bits(&problem(true, 3)), bits(&problem(false, 3)));
         }
     }
 }
