@@ -220,7 +220,7 @@ fn side_by_side(path: &str) {
         "modrob: 1000 grasps (4 contacts, m = 100, unit wrenches), {fc} force closure\n\
          modrob dense simplex, whole test (21 calls per grasp): median over grasps of the \
          per-grasp median {:.2} us, of the per-grasp minimum {:.2} us\n\
-         modrob exact cones, clarabel SOCP (5 calls per grasp): median over grasps of the \
+         modrob exact cones, dedicated SOCP interior point (5 calls per grasp): median over grasps of the \
          per-grasp median {:.1} us, of the per-grasp minimum {:.1} us",
         median(&mut dense_times) * 1e6,
         median(&mut dense_fastest) * 1e6,

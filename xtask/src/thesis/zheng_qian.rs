@@ -125,7 +125,8 @@ pub fn pages() -> Result<Vec<Page>, String> {
          The paper scales every primitive wrench to unit length before taking P (erratum 13), \
          so the \"unit\" column is the one to compare; \"raw\" uses w_ij = [s_ij; r_i × s_ij] \
          of (8) as they stand, and \"exact\" replaces the pyramids by the true Coulomb cones \
-         (clarabel, second-order cones; raw wrenches, the same P as raw).",
+         (second-order cones, modrob's primal–dual interior-point method with clarabel as \
+         its fallback; raw wrenches, the same P as raw).",
     );
     w(&mut s, "");
     w(

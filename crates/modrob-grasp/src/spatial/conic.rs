@@ -121,6 +121,8 @@ pub struct ExactConeSolver {
     values: Vec<f64>,
     /// Constraint rows, three per cone: [head; μ g_2; μ g_3] as in the module docs.
     rows: Vec<[f64; 6]>,
+    /// The same rows grouped by cone ([`exact_cone_rows`]).
+    cone_rows: Vec<[Vector6<f64>; 3]>,
 }
 
 impl std::fmt::Debug for ExactConeSolver {
@@ -157,6 +159,34 @@ pub fn exact_cone_settings() -> Result<DefaultSettings<f64>, SpatialError> {
         .map_err(|e| SpatialError::Solver(format!("clarabel settings: {e}")))
 }
 
+/// The rows of G_i of the exact-cone problem, three per second-order cone, written
+/// into `out` (cleared first): for every contact i (and sign ± of the torsion for soft
+/// fingers), s_i = e − G_i x ∈ SOC(3) with G_i = [g_i1 − p ± γ [0; n_i]; −μ g_i2;
+/// −μ g_i3] and g_ik = [R_i e_k; r_i × R_i e_k] (eq. (8) with the cone's generators),
+/// i.e. μ‖(g_i2ᵀx, g_i3ᵀx)‖ ≤ 1 − (g_i1 − p ± γ [0; n_i])ᵀx.
+pub fn exact_cone_rows(grasp: &Grasp, p: &Vector6<f64>, out: &mut Vec<[Vector6<f64>; 3]>) {
+    let mu = grasp.mu();
+    let (torsions, gamma): (&[f64], f64) = match grasp.model() {
+        ContactModel::PointWithFriction => (&[0.0], 0.0),
+        ContactModel::SoftFinger { gamma } => (&[1.0, -1.0], gamma),
+    };
+    out.clear();
+    for c in grasp.contacts() {
+        let g = |k: usize| -> Vector6<f64> {
+            let s: Vector3<f64> = c.frame.column(k).into_owned();
+            let m = c.position.cross(&s);
+            Vector6::new(s.x, s.y, s.z, m.x, m.y, m.z)
+        };
+        let n = c.normal();
+        let torsion = Vector6::new(0.0, 0.0, 0.0, n.x, n.y, n.z);
+        let (g1, g2, g3) = (g(0), g(1), g(2));
+        for &sign in torsions {
+            // s = b − A x ∈ SOC(3): s_0 = 1 − (g1 − p + sign γ τ)ᵀx, s_1 = μ g2ᵀx, s_2 = μ g3ᵀx.
+            out.push([g1 - p + torsion * (sign * gamma), -mu * g2, -mu * g3]);
+        }
+    }
+}
+
 impl ExactConeSolver {
     /// See [`solve_exact_cone_clarabel`].
     pub fn solve(
@@ -165,28 +195,10 @@ impl ExactConeSolver {
         p: &Vector6<f64>,
         t: &Vector6<f64>,
     ) -> Result<ConicOutcome, SpatialError> {
-        let mu = grasp.mu();
-        let (torsions, gamma): (&[f64], f64) = match grasp.model() {
-            ContactModel::PointWithFriction => (&[0.0], 0.0),
-            ContactModel::SoftFinger { gamma } => (&[1.0, -1.0], gamma),
-        };
+        exact_cone_rows(grasp, p, &mut self.cone_rows);
         self.rows.clear();
-        for c in grasp.contacts() {
-            let g = |k: usize| -> Vector6<f64> {
-                let s: Vector3<f64> = c.frame.column(k).into_owned();
-                let m = c.position.cross(&s);
-                Vector6::new(s.x, s.y, s.z, m.x, m.y, m.z)
-            };
-            let n = c.normal();
-            let torsion = Vector6::new(0.0, 0.0, 0.0, n.x, n.y, n.z);
-            let (g1, g2, g3) = (g(0), g(1), g(2));
-            for &sign in torsions {
-                // s = b − A x ∈ SOC(3): s_0 = 1 − (g1 − p + sign γ τ)ᵀx, s_1 = μ g2ᵀx, s_2 = μ g3ᵀx.
-                let head = g1 - p + torsion * (sign * gamma);
-                self.rows.push(arr(&head));
-                self.rows.push(arr(&(-mu * g2)));
-                self.rows.push(arr(&(-mu * g3)));
-            }
+        for rows in &self.cone_rows {
+            self.rows.extend(rows.iter().map(arr));
         }
         let m = self.rows.len();
         let cones = m / 3;

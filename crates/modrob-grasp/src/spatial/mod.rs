@@ -32,9 +32,12 @@
 //! # Solvers
 //!
 //! [`simplex`] is a dense two-phase simplex on the 6-row dual of (2) with fixed-size
-//! nalgebra matrices; [`conic`] solves the same LP with clarabel, the crate's general
-//! solver, and the exact-cone variant with second-order cones
-//! ([`ForceClosureTest::test_exact`]).
+//! nalgebra matrices, pricing the wrenches stored coordinate by coordinate
+//! ([`Columns`]); [`conic`] solves the same LP with clarabel, the crate's general
+//! solver, and the exact-cone variant with second-order cones; [`socp`] is a small
+//! primal–dual interior-point method for that exact-cone SOCP (6 variables, a
+//! handful of 3-D cones), which [`ForceClosureTest::test_exact`] uses, with clarabel
+//! as its cross-check and fallback.
 //!
 //! # z_max as an index
 //!
@@ -51,6 +54,7 @@ pub mod error;
 pub mod input;
 pub mod ray_shooting;
 pub mod simplex;
+pub mod socp;
 pub mod surface;
 pub mod tolerance;
 pub mod wrench;
@@ -68,7 +72,7 @@ pub use ray_shooting::{
     Reason, Report,
 };
 pub use surface::{Curve, SphericalProduct, SurfaceInput, SurfacePoint};
-pub use wrench::{centroid, edge_vector, primitive_wrenches, raw_centroid, WrenchScaling};
+pub use wrench::{centroid, edge_vector, primitive_wrenches, raw_centroid, Columns, WrenchScaling};
 
 #[cfg(test)]
 mod proptests;

@@ -207,4 +207,39 @@ proptest! {
             }
         }
     }
+
+    #[test]
+    fn cone_ipm_agrees_with_clarabel(g in grasp(3..=5, 3..=3), soft in prop::option::of(0.0f64..0.3)) {
+        // The dedicated interior-point method of the exact-cone test against clarabel
+        // on the same SOCP, point contacts and soft fingers.
+        let g = match soft {
+            Some(gamma) => Grasp::new(g.mu(), 3, ContactModel::SoftFinger { gamma }, g.contacts().to_vec()).unwrap(),
+            None => g,
+        };
+        let p = raw_centroid(&g);
+        let mut w = Vec::new();
+        primitive_wrenches(&g, WrenchScaling::Raw, &mut w);
+        prop_assume!(affine_rank(&w, &p) == 6 && p.norm() > 1e-6);
+        let t = -p / p.norm();
+        let mut rows = Vec::new();
+        conic::exact_cone_rows(&g, &p, &mut rows);
+        let mut ipm = socp::ExactConeIpm::new();
+        for r in &rows {
+            ipm.push_cone(*r);
+        }
+        let ours = ipm.solve(&t);
+        let theirs = conic::solve_exact_cone_clarabel(&g, &p, &t);
+        match (ours, theirs) {
+            (socp::SocpOutcome::Optimal { z, x, .. }, Ok(conic::ConicOutcome::Optimal { z: zc, .. })) => {
+                prop_assert!((z - zc).abs() <= tolerance::SOCP_CLARABEL_AGREEMENT * zc.abs().max(1.0), "ipm {z} clarabel {zc}");
+                // x is feasible: every cone constraint holds up to the solver tolerance.
+                for r in &rows {
+                    let s0 = 1.0 - r[0].dot(&x);
+                    let rim = r[1].dot(&x).hypot(r[2].dot(&x));
+                    prop_assert!(rim <= s0 + 1e-7 * x.norm().max(1.0), "{rim} > {s0}");
+                }
+            }
+            (ours, theirs) => prop_assert!(false, "ipm {ours:?} vs clarabel {theirs:?}"),
+        }
+    }
 }

@@ -1,12 +1,13 @@
 //! The ray-shooting force-closure test (Liu 1999) with Zheng & Qian's shortcut:
 //! the grasp is force closure iff z_max(−P) < 1 (Thm. 2).
 
-use super::conic::{solve_ray_lp_clarabel, ConicOutcome, ExactConeSolver};
+use super::conic::{exact_cone_rows, solve_ray_lp_clarabel, ConicOutcome, ExactConeSolver};
 use super::contact::Grasp;
 use super::error::SpatialError;
 use super::simplex::{solve_ray_lp_shifted, DenseOutcome};
+use super::socp::{ExactConeIpm, SocpOutcome};
 use super::tolerance;
-use super::wrench::{edge_table, primitive_wrenches_with_table, raw_centroid, WrenchScaling};
+use super::wrench::{edge_table, primitive_wrench_columns, raw_centroid, Columns, WrenchScaling};
 use nalgebra::{Matrix6, SymmetricEigen, Vector6};
 use serde::Serialize;
 
@@ -19,6 +20,11 @@ pub enum LpSolver {
     Dense,
     /// Clarabel's interior-point method ([`super::conic`]).
     Clarabel,
+    /// The dedicated interior-point method of the exact-cone test ([`super::socp`]),
+    /// which falls back to clarabel if it fails (the report then names clarabel).
+    /// Only [`ForceClosureTest::test_exact`] reports it; as the [`Options`] choice
+    /// for LP (2) it means [`LpSolver::Clarabel`].
+    ConeIpm,
 }
 
 /// Options of [`ForceClosureTest::test`].
@@ -115,11 +121,23 @@ pub struct Report {
 /// a given size it does not allocate (Pinocchio's model/data separation).
 #[derive(Debug, Clone, Default)]
 pub struct ForceClosureTest {
-    wrenches: Vec<Vector6<f64>>,
+    /// The primitive wrenches, coordinate by coordinate (what the dense simplex prices).
+    wrenches: Columns,
+    /// The same wrenches as 6-vectors, filled only when the rank is needed.
+    points: Vec<Vector6<f64>>,
+    /// The columns w_j − P for clarabel.
     cols: Vec<Vector6<f64>>,
+    /// The edge table of eq. (7), and its cosines and sines as separate arrays.
     table: Vec<(f64, f64)>,
-    /// The clarabel SOCP of [`Self::test_exact`], built once per number of cones.
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+    /// The clarabel SOCP of [`Self::test_exact`] (the fallback of `ipm`), built once
+    /// per number of cones.
     exact: ExactConeSolver,
+    /// The dedicated interior-point method of [`Self::test_exact`].
+    ipm: ExactConeIpm,
+    /// Rows of the exact-cone problem, three per cone.
+    cone_rows: Vec<[Vector6<f64>; 3]>,
 }
 
 /// Affine rank of a point set about `p`: eigenvalues of Σ (w − p)(w − p)ᵀ above
@@ -149,16 +167,27 @@ impl ForceClosureTest {
 
     /// Eq. (8) through the cached edge table of eq. (7).
     fn build_wrenches(&mut self, grasp: &Grasp, scaling: WrenchScaling, sides: usize) {
-        if self.table.len() != sides {
+        if self.cos.len() != sides {
             edge_table(sides, &mut self.table);
+            self.cos.clear();
+            self.sin.clear();
+            self.cos.extend(self.table.iter().map(|e| e.0));
+            self.sin.extend(self.table.iter().map(|e| e.1));
         }
-        primitive_wrenches_with_table(grasp, scaling, &self.table, &mut self.wrenches);
+        primitive_wrench_columns(grasp, scaling, &self.cos, &self.sin, &mut self.wrenches);
     }
 
     /// The primitive wrenches of the last test (eq. (8), scaled as asked; after
     /// [`Self::test_exact`], those of 3-sided pyramids, used for the rank).
-    pub fn wrenches(&self) -> &[Vector6<f64>] {
+    pub fn wrenches(&self) -> &Columns {
         &self.wrenches
+    }
+
+    /// [`affine_rank`] of the current wrenches about `p`.
+    fn rank(&mut self, p: &Vector6<f64>) -> usize {
+        self.points.clear();
+        self.points.extend(self.wrenches.iter());
+        affine_rank(&self.points, p)
     }
 
     /// Thm. 2 with m-sided friction pyramids: builds W (eqs. (7), (8)), P = centroid,
@@ -166,12 +195,8 @@ impl ForceClosureTest {
     /// handling the degenerate cases explicitly (see [`Reason`]).
     pub fn test(&mut self, grasp: &Grasp, options: Options) -> Result<Report, SpatialError> {
         self.build_wrenches(grasp, options.scaling, grasp.sides());
-        // P and max_j ‖w_j‖_∞ in one pass.
-        let (mut sum, mut big) = (Vector6::zeros(), 0.0f64);
-        for w in &self.wrenches {
-            sum += w;
-            big = big.max(w.amax());
-        }
+        // P and max_j ‖w_j‖_∞, coordinate by coordinate.
+        let (sum, big) = sum_and_amax(&self.wrenches);
         let n = self.wrenches.len();
         let p = if n == 0 { sum } else { sum / n as f64 };
         let mut report = Report {
@@ -206,7 +231,7 @@ impl ForceClosureTest {
                 DenseOutcome::Unbounded { .. } => {
                     // Usually the wrenches miss the origin; a flat wrench set is the
                     // other cause, and its verdict should say so.
-                    let rank = affine_rank(&self.wrenches, &p);
+                    let rank = self.rank(&p);
                     if rank < 6 {
                         report.reason = Reason::RankDeficient { rank };
                         return Ok(report);
@@ -215,16 +240,16 @@ impl ForceClosureTest {
                 }
                 DenseOutcome::RankDeficient => {
                     report.reason = Reason::RankDeficient {
-                        rank: affine_rank(&self.wrenches, &p),
+                        rank: self.rank(&p),
                     };
                     return Ok(report);
                 }
                 DenseOutcome::Failed => (self.clarabel_lp(&p, &t)?, LpSolver::Clarabel),
             },
-            LpSolver::Clarabel => {
+            LpSolver::Clarabel | LpSolver::ConeIpm => {
                 // Clarabel does not see the rank of the columns: a rank-deficient set
                 // can give a bounded LP (2) and a meaningless z_max, so check first.
-                let rank = affine_rank(&self.wrenches, &p);
+                let rank = self.rank(&p);
                 if rank < 6 {
                     report.reason = Reason::RankDeficient { rank };
                     return Ok(report);
@@ -247,8 +272,10 @@ impl ForceClosureTest {
         solve_ray_lp_clarabel(&self.cols, t)
     }
 
-    /// The same test with exact Coulomb cones (no linearisation), solved by clarabel's
-    /// second-order cones. Only raw wrenches are defined; P is the raw centroid
+    /// The same test with exact Coulomb cones (no linearisation): one second-order
+    /// cone per contact (two per soft finger), solved by the dedicated interior-point
+    /// method [`super::socp`], with clarabel ([`super::conic`]) as the fallback if it
+    /// fails (the report names the solver). Only raw wrenches are defined; P is the raw centroid
     /// [`raw_centroid`], identical to the pyramid's, so z_max(exact) ≤ z_max(pyramid)
     /// (the pyramid is inscribed) and the pyramid verdict "force closure" implies the
     /// exact one. The degenerate cases are decided on the pyramid wrenches, whose
@@ -270,13 +297,13 @@ impl ForceClosureTest {
             wrenches: WrenchScaling::Raw,
             exact: true,
             primitive_wrenches: 0,
-            solver: Some(LpSolver::Clarabel),
+            solver: Some(LpSolver::ConeIpm),
             liu: None,
         };
         // Three points of each circle have the circle's affine hull, so the rank of
         // the cone sections is that of the 3-sided pyramids' wrenches.
         self.build_wrenches(grasp, WrenchScaling::Raw, 3);
-        let rank = affine_rank(&self.wrenches, &p);
+        let rank = self.rank(&p);
         if rank < 6 {
             report.reason = Reason::RankDeficient { rank };
             report.solver = None;
@@ -288,12 +315,25 @@ impl ForceClosureTest {
             return Ok(self.at_origin(report, &p));
         }
         let t = -p / pn;
-        let solved = self.exact.solve(grasp, &p, &t)?;
+        exact_cone_rows(grasp, &p, &mut self.cone_rows);
+        self.ipm.clear();
+        for rows in &self.cone_rows {
+            self.ipm.push_cone(*rows);
+        }
+        let out = self.ipm.solve(&t);
+        let solved = match out {
+            SocpOutcome::Optimal { z, x, .. } => ConicOutcome::Optimal { z, x },
+            SocpOutcome::Unbounded { .. } => ConicOutcome::Unbounded,
+            SocpOutcome::Failed => {
+                report.solver = Some(LpSolver::Clarabel);
+                self.exact.solve(grasp, &p, &t)?
+            }
+        };
         self.finish(report, solved, &p, None)
     }
 
-    fn at_origin(&self, mut report: Report, p: &Vector6<f64>) -> Report {
-        let rank = affine_rank(&self.wrenches, p);
+    fn at_origin(&mut self, mut report: Report, p: &Vector6<f64>) -> Report {
+        let rank = self.rank(p);
         if rank < 6 {
             report.reason = Reason::RankDeficient { rank };
         } else {
@@ -355,7 +395,7 @@ impl ForceClosureTest {
         } else {
             self.wrenches
                 .iter()
-                .filter(|w| ((*w - p).dot(e) - 1.0).abs() < tolerance::FACET)
+                .filter(|w| ((w - p).dot(e) - 1.0).abs() < tolerance::FACET)
                 .count()
         };
         LiuSteps {
@@ -377,6 +417,39 @@ pub fn force_closure(grasp: &Grasp, options: Options) -> Result<Report, SpatialE
 /// One-shot convenience: [`ForceClosureTest::test_exact`] with a fresh workspace.
 pub fn force_closure_exact(grasp: &Grasp) -> Result<Report, SpatialError> {
     ForceClosureTest::new().test_exact(grasp, WrenchScaling::Raw)
+}
+
+/// Σ_j w_j and max_j ‖w_j‖_∞ over the columns, each coordinate in two interleaved
+/// partial sums and maxima (even and odd j) so that the loops vectorise.
+fn sum_and_amax(w: &Columns) -> (Vector6<f64>, f64) {
+    #[inline(always)]
+    fn max(a: f64, b: f64) -> f64 {
+        // The wrenches are finite: no NaN handling needed (one `maxpd`).
+        if a > b {
+            a
+        } else {
+            b
+        }
+    }
+    let mut sum = Vector6::zeros();
+    let mut big = [0.0f64; 2];
+    for (k, c) in w.coords().iter().enumerate() {
+        let mut acc = [0.0f64; 2];
+        let pairs = c.chunks_exact(2);
+        let rest = pairs.remainder();
+        for pair in pairs {
+            acc[0] += pair[0];
+            acc[1] += pair[1];
+            big[0] = max(big[0], pair[0].abs());
+            big[1] = max(big[1], pair[1].abs());
+        }
+        for &x in rest {
+            acc[0] += x;
+            big[0] = max(big[0], x.abs());
+        }
+        sum[k] = acc[0] + acc[1];
+    }
+    (sum, max(big[0], big[1]))
 }
 
 fn arr(v: &Vector6<f64>) -> [f64; 6] {

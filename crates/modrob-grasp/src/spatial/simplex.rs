@@ -19,6 +19,7 @@
 //! periodically and before the optimum is accepted.
 
 use super::tolerance;
+use super::wrench::Columns;
 use nalgebra::{Matrix6, Vector6};
 
 /// How the dense simplex ended.
@@ -56,8 +57,8 @@ pub const PRICING_BLOCK: usize = 48;
 const DEGENERATE_RUN_FOR_BLAND: usize = 30;
 
 struct State<'a> {
-    /// The points w_j; the LP's columns are a_j = w_j − shift.
-    cols: &'a [Vector6<f64>],
+    /// The points w_j, coordinate by coordinate; the LP's columns are a_j = w_j − shift.
+    cols: &'a Columns,
     shift: Vector6<f64>,
     /// Where the next partial-pricing scan starts.
     cursor: usize,
@@ -73,7 +74,7 @@ impl State<'_> {
     fn column(&self, j: usize) -> Vector6<f64> {
         let n = self.cols.len();
         if j < n {
-            self.cols[j] - self.shift
+            self.cols.get(j) - self.shift
         } else {
             let mut e = Vector6::zeros();
             e[j - n] = self.sign[j - n];
@@ -133,7 +134,7 @@ impl State<'_> {
         if bland {
             // Bland's rule: the lowest-index improving column.
             return (0..n).find(|&j| {
-                c - y.dot(&self.cols[j]) < -tolerance::SIMPLEX_OPTIMALITY
+                c - y.dot(&self.cols.get(j)) < -tolerance::SIMPLEX_OPTIMALITY
                     && !self.basis.contains(&j)
             });
         }
@@ -162,8 +163,11 @@ impl State<'_> {
         None
     }
 
-    /// Prices the contiguous run `range` of real columns: the reduced cost
-    /// c − yᵀw_j of each, keeping the most negative one below `best` that is not basic.
+    /// Prices the contiguous run `range` (at most [`PRICING_BLOCK`] long) of real
+    /// columns: the reduced cost c − yᵀw_j of each, keeping the most negative one below
+    /// `best` that is not basic. Two passes: the reduced costs of the whole run into
+    /// a stack buffer (straight-line lane-wise arithmetic over the six coordinate
+    /// arrays, which vectorises), then a scalar scan of the buffer for the minimum.
     #[inline(always)]
     fn scan(
         &self,
@@ -175,13 +179,57 @@ impl State<'_> {
     ) {
         let (y0, y1, y2, y3, y4, y5) = (y[0], y[1], y[2], y[3], y[4], y[5]);
         let first = range.start;
-        let cols = self.cols;
-        let Some(run) = cols.get(range) else {
+        let len = range.len().min(PRICING_BLOCK);
+        let range = first..first + len;
+        let [w0, w1, w2, w3, w4, w5] = self.cols.coords();
+        let (Some(w0), Some(w1), Some(w2)) = (
+            w0.get(range.clone()),
+            w1.get(range.clone()),
+            w2.get(range.clone()),
+        ) else {
             return;
         };
-        for (k, w) in run.iter().enumerate() {
-            let r =
-                c - ((y0 * w[0] + y1 * w[1]) + (y2 * w[2] + y3 * w[3]) + (y4 * w[4] + y5 * w[5]));
+        let (Some(w3), Some(w4), Some(w5)) =
+            (w3.get(range.clone()), w4.get(range.clone()), w5.get(range))
+        else {
+            return;
+        };
+        let mut reduced = [0.0f64; PRICING_BLOCK];
+        let reduced = &mut reduced[..len];
+        let cost = |j: usize| {
+            c - ((y0 * w0[j] + y1 * w1[j]) + (y2 * w2[j] + y3 * w3[j]) + (y4 * w4[j] + y5 * w5[j]))
+        };
+        // Two columns per step with a running minimum in each lane (`r < m ? r : m`
+        // is one `minpd`), so the block's minimum comes with no second pass.
+        let mut m = [f64::INFINITY; 2];
+        for q in 0..len / 2 {
+            let j = 2 * q;
+            let (r0, r1) = (cost(j), cost(j + 1));
+            reduced[j] = r0;
+            reduced[j + 1] = r1;
+            m[0] = if r0 < m[0] { r0 } else { m[0] };
+            m[1] = if r1 < m[1] { r1 } else { m[1] };
+        }
+        if len % 2 == 1 {
+            let r = cost(len - 1);
+            reduced[len - 1] = r;
+            m[0] = if r < m[0] { r } else { m[0] };
+        }
+        let min = if m[1] < m[0] { m[1] } else { m[0] };
+        // (A NaN reduced cost never enters.)
+        if min.is_nan() || min >= *best {
+            return;
+        }
+        // The first column attaining the minimum; if it is basic (a basic column's
+        // reduced cost is zero up to rounding), the full scan that skips basic columns.
+        if let Some(k) = reduced.iter().position(|&r| r == min) {
+            if !self.basis.contains(&(first + k)) {
+                *best = min;
+                *entering = Some(first + k);
+                return;
+            }
+        }
+        for (k, &r) in reduced.iter().enumerate() {
             if r < *best {
                 let j = first + k;
                 if !self.basis.contains(&j) {
@@ -196,10 +244,19 @@ impl State<'_> {
     /// Liu's facet hyperplane at the optimum.
     fn count_on_facet(&self, y: &Vector6<f64>) -> usize {
         let c = 1.0 + y.dot(&self.shift);
-        self.cols
-            .iter()
-            .filter(|w| (c - y.dot(w)).abs() < tolerance::FACET)
-            .count()
+        let (y0, y1, y2, y3, y4, y5) = (y[0], y[1], y[2], y[3], y[4], y[5]);
+        let [w0, w1, w2, w3, w4, w5] = self.cols.coords();
+        let n = self.cols.len();
+        let (w0, w1, w2, w3, w4, w5) = (&w0[..n], &w1[..n], &w2[..n], &w3[..n], &w4[..n], &w5[..n]);
+        let mut count = 0usize;
+        for j in 0..n {
+            let r = c
+                - ((y0 * w0[j] + y1 * w1[j])
+                    + (y2 * w2[j] + y3 * w3[j])
+                    + (y4 * w4[j] + y5 * w5[j]));
+            count += usize::from(r.abs() < tolerance::FACET);
+        }
+        count
     }
 
     /// Ratio test: the leaving basis row for direction d, or `None` if unbounded.
@@ -350,7 +407,7 @@ impl State<'_> {
             let offset = row.dot(&self.shift);
             let mut best = (tolerance::SIMPLEX_PIVOT, None);
             for (j, w) in self.cols.iter().enumerate() {
-                let v = (row.dot(w) - offset).abs();
+                let v = (row.dot(&w) - offset).abs();
                 if v > best.0 && !self.basis.contains(&j) {
                     best = (v, Some(j));
                 }
@@ -373,10 +430,11 @@ impl State<'_> {
 /// Solves LP (2), maximise tᵀx subject to a_jᵀx ≤ 1 for every column a_j, through
 /// its dual by the dense two-phase simplex described in the module docs.
 ///
-/// No allocation: the working set is a 6 × 6 basis inverse and three 6-vectors.
+/// One-shot: copies the columns into a [`Columns`] first (the only allocation; the
+/// solver itself works on a 6 × 6 basis inverse and three 6-vectors).
 pub fn solve_ray_lp(cols: &[Vector6<f64>], t: &Vector6<f64>) -> DenseOutcome {
     let scale = cols.iter().map(|a| a.amax()).fold(0.0, f64::max);
-    solve_ray_lp_shifted(cols, &Vector6::zeros(), t, scale)
+    solve_ray_lp_shifted(&Columns::from_vectors(cols), &Vector6::zeros(), t, scale)
 }
 
 /// [`solve_ray_lp`] for the columns a_j = w_j − shift, without forming them (the
@@ -384,7 +442,7 @@ pub fn solve_ray_lp(cols: &[Vector6<f64>], t: &Vector6<f64>) -> DenseOutcome {
 /// above (it sets the feasibility tolerance); the outcome's `on_facet` counts the
 /// a_j with a_jᵀx = 1 (within [`tolerance::FACET`]), the vertices of Liu's facet.
 pub fn solve_ray_lp_shifted(
-    points: &[Vector6<f64>],
+    points: &Columns,
     shift: &Vector6<f64>,
     t: &Vector6<f64>,
     scale: f64,

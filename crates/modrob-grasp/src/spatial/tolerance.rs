@@ -45,6 +45,35 @@ pub const CLARABEL_EPS: f64 = 1e-10;
 /// that any solver tolerance leaves undecided.
 pub const CLARABEL_EXACT_EPS: f64 = 1e-10;
 
+/// The exact-cone interior-point method ([`super::socp`]) stops when the primal and
+/// dual residuals of the self-dual embedding, relative to ‖h‖ = √K and ‖t‖ = 1 and
+/// divided by τ, are below this (and the gap is below [`SOCP_GAP`]).
+pub const SOCP_FEASIBILITY: f64 = 1e-10;
+
+/// Absolute or relative duality gap sᵀz/τ² at which [`super::socp`] stops: z_max to
+/// about this accuracy, like [`CLARABEL_EXACT_EPS`].
+pub const SOCP_GAP: f64 = 1e-10;
+
+/// [`super::socp`] certifies unboundedness (z_max = +∞) when a direction x with
+/// tᵀx > 0 has ‖Gx + s‖ / (√K tᵀx) below this: −Gx lies in the cones up to that
+/// relative residual.
+pub const SOCP_INFEASIBILITY: f64 = 1e-9;
+
+/// Fraction of the step to the boundary of the cones that [`super::socp`] takes.
+pub const SOCP_STEP_FRACTION: f64 = 0.99;
+
+/// A step length below this means [`super::socp`] has stalled (it then reports
+/// failure and the test falls back to clarabel).
+pub const SOCP_MIN_STEP: f64 = 1e-10;
+
+/// Iteration limit of [`super::socp`] (a handful of cones converges in 10–20).
+pub const SOCP_MAX_ITERATIONS: usize = 100;
+
+/// Largest relative difference |z_ipm − z_clarabel| / max(1, z) between the dedicated
+/// interior-point method and clarabel on the same exact-cone problem, checked in the
+/// tests (both solve to about 1e-10).
+pub const SOCP_CLARABEL_AGREEMENT: f64 = 1e-7;
+
 /// Simplex steps θ at most this count as degenerate (also the tie width of the
 /// ratio test).
 pub const SIMPLEX_DEGENERATE_STEP: f64 = 1e-14;
