@@ -7,7 +7,8 @@
 //! independently: FK of the answer must match the target pose to the tolerance.
 //!
 //! Reports the success rate and the wall time per solve (median, mean, 90th and 99th
-//! percentiles, worst), failures included, iterations and starts, and the share of
+//! percentiles, worst), failures included, iterations (mean, and median and 90th
+//! percentile per pose) and starts, and the share of
 //! the wall time the thread was on a CPU (`cpu_fraction`; 1 on a quiet machine). Goal of
 //! issue 5: ≥ 99.5 % success, median ≤ 20 µs.
 //!
@@ -66,6 +67,7 @@ fn run() -> Result<(), String> {
         .collect::<Result<_, _>>()
         .map_err(|e| e.to_string())?;
     let mut times = Vec::with_capacity(n);
+    let mut pose_iterations = Vec::with_capacity(n);
     let (wall0, cpu0) = (Instant::now(), thread_cpu_ns());
     let (mut ok, mut iterations, mut starts, mut disagree) = (0usize, 0usize, 0usize, 0usize);
     let mut first = 0usize;
@@ -87,6 +89,7 @@ fn run() -> Result<(), String> {
         .map_err(|e| e.to_string())?;
         times.push(t.elapsed().as_secs_f64() * 1e6);
         iterations += s.iterations;
+        pose_iterations.push(s.iterations);
         starts += s.starts;
         if s.converged && s.starts == 1 {
             first += 1;
@@ -115,12 +118,13 @@ fn run() -> Result<(), String> {
     let mut sorted = times.clone();
     sorted.sort_by(f64::total_cmp);
     let mean = times.iter().sum::<f64>() / n as f64;
+    pose_iterations.sort_unstable();
     println!(
         "{{\"arm\": \"fixtures/aims/arm-6r.aim\", \"poses\": {n}, \"tolerance\": {tolerance:e}, \
          \"seed_posture\": \"mid-range\", \"max_iterations\": {}, \"restarts\": {}, \"stall_window\": {}, \"success\": {ok}, \"success_rate\": {:.4}, \
          \"converged_but_wrong\": {disagree}, \"solved_from_the_seed\": {first}, \
          \"time_us\": {{\"median\": {:.2}, \"mean\": {mean:.2}, \"p90\": {:.2}, \"p99\": {:.2}, \"max\": {:.1}}}, \
-         \"mean_iterations\": {:.2}, \"mean_starts\": {:.3}, \"cpu_fraction\": {cpu_fraction:.3}}}",
+         \"mean_iterations\": {:.2}, \"median_iterations\": {}, \"p90_iterations\": {}, \"mean_starts\": {:.3}, \"cpu_fraction\": {cpu_fraction:.3}}}",
         base.max_iterations,
         base.restarts,
         base.stall_window,
@@ -130,6 +134,8 @@ fn run() -> Result<(), String> {
         percentile(&sorted, 0.99),
         sorted[n - 1],
         iterations as f64 / n as f64,
+        pose_iterations[n / 2],
+        pose_iterations[n * 9 / 10],
         starts as f64 / n as f64,
     );
     Ok(())

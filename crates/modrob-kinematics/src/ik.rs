@@ -18,14 +18,29 @@
 //! `w₀`, else 0; `μ` starts at 1 and is divided by 10 after every step that helps
 //! (so that a singular solution is still reached quadratically), reset after one
 //! that does not. A Levenberg–Marquardt safeguard keeps the iteration robust far from
-//! the target: a step that does not lower the residual is refused and a damping
-//! term, relative to the scale of `J Jᵀ`, is added to λ (raised ×8 per refusal,
-//! lowered ×4 per accepted step, so that it fades and the last iterations are
-//! undamped Newton steps with quadratic convergence); refusals reuse `J`, so each
-//! iteration costs one forward kinematics. Starts: the given posture, then seeded
-//! random postures (ChaCha8, reproducible). Rotation angles of the answer are
-//! wrapped into (−π, π]. The answer reports convergence and the best residual
-//! found; it never panics.
+//! the target: a damping term, relative to the scale of `J Jᵀ`, is added to λ and
+//! follows the gain ratio of each step (actual over predicted decrease of the
+//! squared residual, Nielsen's rule): a step that does not lower the residual below
+//! the largest of the last few accepted ones (a non-monotone test, which lets the
+//! iteration cross the curved valleys of the residual) is refused and the damping
+//! raised, a good step lowers it (at most ×3 per step, so
+//! that the last iterations are nearly undamped Newton steps with quadratic
+//! convergence); refusals reuse `J`, so each iteration costs one forward kinematics.
+//! For a full-pose target the orientation rows are weighted against the position
+//! rows (rad against length units, [`tolerance::IK_ORIENTATION_WEIGHT`]) in the step
+//! and in that test; the stopping test (5.3) is on the unweighted residual. A start
+//! is given up for the next one when its linear model predicts almost no decrease
+//! (a local minimum of the residual). Starts: the given posture, then seeded
+//! random postures uniform in the joint ranges (ChaCha8, reproducible; TRAC-IK's
+//! restarts). Rotation angles of the answer are wrapped into (−π, π]. The answer
+//! reports convergence and the best residual found; it never panics.
+//!
+//! **On the orientation error.** The Newton model uses the angular rows `ω` of `J^E`
+//! for the change of the rotation-vector error `φ = log(R_d R_kᵀ)`, whose exact
+//! derivative is `−J_r(φ)⁻¹ ω` (the right Jacobian of SO(3)). The undamped step is
+//! the same either way: `J_r(φ)⁻¹ J_ω dq = φ` iff `J_ω dq = J_r(φ) φ = φ`, since
+//! `J_r(φ)` fixes `φ`, so both linear models have the same solutions (and the same
+//! minimum-norm one); the correction is not applied.
 //!
 //! Robots with several end links (a multifinger hand, 5.3) are solved with
 //! [`solve_ik_many`]: the targets' Jacobians stacked, block-diagonal when the fingers
@@ -34,9 +49,9 @@
 use crate::error::KinematicsError;
 use crate::jacobian::fill_end_link_jacobian;
 use crate::model::{forward_kinematics, Data, Model};
-use crate::se3::{rotation_log, Pose};
+use crate::se3::{rotation_log, twist, Pose};
 use crate::tolerance;
-use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
+use nalgebra::{Cholesky, DMatrix, DVector, Matrix6, Vector3, Vector6, U6};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -149,41 +164,123 @@ pub struct IkSolution {
     pub starts: usize,
 }
 
-/// Eq. (5.60) with λ from the manipulability: solves `(A + λI) y = e` for the
-/// `m × m` block `A = J Jᵀ` (or `JᵀJ`; upper-left `m × m` of a 6 × 6 buffer, `J` of
-/// full rank `m` away from singularities) and returns `y`. The manipulability
-/// `w = sqrt(det A)` (the product of the `m` singular values of `J`) comes from the
-/// Cholesky factor of `A` itself, `det A = Π L_ii²`, so the undamped case costs one
-/// factorisation.
+/// The normal matrix of one Jacobian for (5.60) and what is read off it once per
+/// Jacobian: `A = J_W J_Wᵀ` (`k = m` rows of the weighted Jacobian `J_W = W J`) when
+/// the support has at least `m` joints, else `A = J_Wᵀ J_W` (`k = n`); the upper-left
+/// `k × k` block of a 6 × 6 matrix padded with the identity, its mean diagonal, the
+/// manipulability `w = sqrt(det A)` (the product of the `k` singular values of
+/// `J_W`, `det A = Π L_ii²` from the Cholesky factor) and that factor (`None` at a
+/// singularity, where the Cholesky factorisation fails).
+struct Normal {
+    a: Matrix6<f64>,
+    k: usize,
+    scale: f64,
+    w: f64,
+    plain: Option<Cholesky<f64, U6>>,
+}
+
+impl Normal {
+    /// Writes the end-link Jacobian `J^E` (5.69) of `end` into the support columns of
+    /// `data.jacobian` (from the twists of the last forward kinematics; the other
+    /// columns are left as they are, zero) and forms the normal matrix of `W J^E`.
+    fn new(data: &mut Data, end: usize, sup: &[usize], m: usize, weights: &Vector6<f64>) -> Self {
+        let mut normal = Normal {
+            a: Matrix6::zeros(),
+            k: 0,
+            scale: 1.0,
+            w: 0.0,
+            plain: None,
+        };
+        normal.refresh(data, end, sup, m, weights);
+        normal
+    }
+
+    /// [`Normal::new`] in place, for the Jacobian at a new iterate.
+    fn refresh(
+        &mut self,
+        data: &mut Data,
+        end: usize,
+        sup: &[usize],
+        m: usize,
+        weights: &Vector6<f64>,
+    ) {
+        let p = data.poses[end].translation.vector;
+        let a = &mut self.a;
+        a.fill(0.0);
+        let k = if sup.len() >= m {
+            for &c in sup {
+                let xi = data.twists.fixed_view::<6, 1>(0, c);
+                let (v, w) = (
+                    Vector3::new(xi[0], xi[1], xi[2]),
+                    Vector3::new(xi[3], xi[4], xi[5]),
+                );
+                let col = twist(v - p.cross(&w), w);
+                data.jacobian.fixed_view_mut::<6, 1>(0, c).copy_from(&col);
+                let cw = col.component_mul(weights);
+                *a += cw * cw.transpose();
+            }
+            m
+        } else {
+            let n = sup.len();
+            let mut cols = [Vector6::<f64>::zeros(); 6];
+            for (x, &c) in sup.iter().enumerate() {
+                let xi = data.twists.fixed_view::<6, 1>(0, c);
+                let (v, w) = (
+                    Vector3::new(xi[0], xi[1], xi[2]),
+                    Vector3::new(xi[3], xi[4], xi[5]),
+                );
+                let col = twist(v - p.cross(&w), w);
+                data.jacobian.fixed_view_mut::<6, 1>(0, c).copy_from(&col);
+                cols[x] = col.component_mul(weights);
+            }
+            for x in 0..n {
+                for y in 0..=x {
+                    let s = cols[x].dot(&cols[y]);
+                    a[(x, y)] = s;
+                    a[(y, x)] = s;
+                }
+            }
+            n
+        };
+        for i in k..6 {
+            for j in 0..6 {
+                a[(i, j)] = 0.0;
+                a[(j, i)] = 0.0;
+            }
+            a[(i, i)] = 1.0;
+        }
+        self.k = k;
+        self.scale = ((0..k).map(|i| a[(i, i)]).sum::<f64>() / k.max(1) as f64).max(1e-12);
+        self.plain = a.cholesky();
+        self.w = self
+            .plain
+            .as_ref()
+            .map_or(0.0, |ch| ch.l_dirty().diagonal().iter().product::<f64>());
+    }
+}
+
+/// Eq. (5.60) with λ from the manipulability: solves `(A + λI) y = b` for the
+/// normal matrix `A` (`J_W J_Wᵀ` or `J_WᵀJ_W`, see [`Normal`]) and returns `y`, with
+/// `λ = μ λ_max (1 − w/w₀)²` below the threshold `w₀` (else 0), plus the
+/// Levenberg–Marquardt damping `extra`. The undamped case reuses the Cholesky factor
+/// the manipulability was read from; a failed factorisation raises λ ×10 (at most
+/// four times).
 fn damped_solve(
-    a: &Matrix6<f64>,
-    e: &Vector6<f64>,
-    m: usize,
-    (scale, extra): (f64, f64),
+    normal: &Normal,
+    b: &Vector6<f64>,
+    (mu, extra): (f64, f64),
     options: &IkOptions,
 ) -> Option<Vector6<f64>> {
-    let mut a = *a;
-    for i in m..6 {
-        for j in 0..6 {
-            a[(i, j)] = 0.0;
-            a[(j, i)] = 0.0;
-        }
-        a[(i, i)] = 1.0;
-    }
-    let plain = a.cholesky();
-    let w = plain
-        .as_ref()
-        .map_or(0.0, |ch| ch.l_dirty().diagonal().iter().product::<f64>());
     let w0 = options.manipulability_threshold;
     let mut lambda = extra
-        + if w < w0 {
-            options.lambda_max * (1.0 - w / w0).powi(2) * scale
+        + if normal.w < w0 {
+            options.lambda_max * (1.0 - normal.w / w0).powi(2) * mu
         } else {
             0.0
         };
     if lambda == 0.0 {
-        if let Some(ch) = plain {
-            let y = ch.solve(e);
+        if let Some(ch) = &normal.plain {
+            let y = ch.solve(b);
             if y.iter().all(|x| x.is_finite()) {
                 return Some(y);
             }
@@ -191,12 +288,12 @@ fn damped_solve(
         lambda = options.lambda_max;
     }
     for _ in 0..4 {
-        let mut b = a;
-        for i in 0..m {
-            b[(i, i)] += lambda;
+        let mut a = normal.a;
+        for i in 0..normal.k {
+            a[(i, i)] += lambda;
         }
-        if let Some(ch) = b.cholesky() {
-            let y = ch.solve(e);
+        if let Some(ch) = a.cholesky() {
+            let y = ch.solve(b);
             if y.iter().all(|x| x.is_finite()) {
                 return Some(y);
             }
@@ -206,43 +303,62 @@ fn damped_solve(
     None
 }
 
-/// The residual norm of `target` for `end` at `q` (runs forward kinematics).
-fn residual_at(
+/// The error `x_d − x_k` (5.58) of `target` for `end` at `data.q` (or at
+/// `data.q_trial`), after forward kinematics there; `None` when forward kinematics
+/// fails.
+fn error_at(
     model: &Model,
     data: &mut Data,
     q_from_trial: bool,
     end: usize,
     target: &IkTarget,
-) -> f64 {
+) -> Option<Vector6<f64>> {
     let q = if q_from_trial {
         std::mem::take(&mut data.q_trial)
     } else {
         std::mem::take(&mut data.q)
     };
-    let r = match forward_kinematics(model, data, &q) {
-        Ok(()) => target.error(&data.poses[end]).norm(),
-        Err(_) => f64::INFINITY,
+    let e = match forward_kinematics(model, data, &q) {
+        Ok(()) => Some(target.error(&data.poses[end])),
+        Err(_) => None,
     };
     if q_from_trial {
         data.q_trial = q;
     } else {
         data.q = q;
     }
-    r
+    e
 }
 
 /// Newton–Raphson from `data.q` (5.58), (5.59) with the singularity-robust inverse
-/// (5.60) and a Levenberg–Marquardt safeguard; leaves the best iterate in `data.q`
-/// (and forward kinematics there in `data`) and returns (residual, iterations).
+/// (5.60) and a Levenberg–Marquardt safeguard; leaves the last accepted iterate in
+/// `data.q` (and forward kinematics there in `data`) and returns (its residual,
+/// iterations).
 ///
-/// Each iteration costs one forward kinematics: a trial step that lowers the
-/// residual is taken and the damping added to (5.60)'s λ is divided by
-/// [`tolerance::IK_DAMPING_DECREASE`]; one that does not is refused, the damping
-/// multiplied by [`tolerance::IK_DAMPING_INCREASE`] and the step solved again from
-/// the same `J` and error (which forward kinematics at the trial does not touch).
-/// The start is given up when the damping exceeds `10⁶` times the scale of `J Jᵀ`
-/// (a local minimum of the residual) or when the residual has not halved over
-/// `options.stall_window` iterations.
+/// The step is (5.60) on the weighted system `W J dq = W (x_d − x_k)`, `W` weighting
+/// the orientation rows of a full-pose target by
+/// [`tolerance::IK_ORIENTATION_WEIGHT`] (radians against lengths; a position target
+/// has no orientation rows); the residual the caller tests against the tolerance
+/// stays the unweighted `|x_d − x_k|`.
+///
+/// Each iteration costs one forward kinematics. A trial step whose weighted
+/// residual `F = |W(x_d − x_k)|²` is below the largest `F` of the last
+/// [`tolerance::IK_NONMONOTONE_MEMORY`] accepted iterates (the non-monotone test of
+/// Grippo, Lampariello and Lucidi; the current iterate among them), or that meets the
+/// tolerance, is taken; one that is not is refused and solved again, with more
+/// damping, from the same `J` and error (which forward kinematics at the trial does
+/// not touch). The Levenberg–Marquardt damping added to (5.60)'s λ starts at
+/// [`tolerance::IK_DAMPING_START`] times the mean diagonal of the normal matrix and
+/// follows Nielsen's rule on the gain ratio `ρ` = actual / predicted decrease of `F`
+/// (predicted by the linear model `|W(x_d − x_k) − W J dq|²`): after a taken step it
+/// is multiplied by `max(1/`[`tolerance::IK_DAMPING_DECREASE`]`, 1 − (2ρ − 1)³)`
+/// (`ρ` taken as 0 for a step that went uphill),
+/// after a refused one by `ν` (starting at [`tolerance::IK_DAMPING_INCREASE`],
+/// doubled per consecutive refusal). The start is given up when the damping exceeds
+/// `10⁶` times the scale of the normal matrix, when the predicted decrease falls
+/// below [`tolerance::IK_MIN_PREDICTED_DECREASE`] times `F` (a local minimum of the
+/// residual or a singular valley the linear model sees no way out of), or when the
+/// residual has not halved over `options.stall_window` iterations.
 fn newton(
     model: &Model,
     data: &mut Data,
@@ -251,21 +367,38 @@ fn newton(
     options: &IkOptions,
 ) -> (f64, usize) {
     let m = target.rows();
-    let mut r = residual_at(model, data, false, end, target);
-    if !r.is_finite() {
-        return (r, 0);
-    }
-    let mut e = target.error(&data.poses[end]);
-    fill_end_link_jacobian(model, data, end);
+    // W: the rows of the target (the orientation rows of a position target are not
+    // part of its Jacobian, (5.71)).
+    let wr = match target {
+        IkTarget::Position(_) => 0.0,
+        IkTarget::Pose(_) => tolerance::IK_ORIENTATION_WEIGHT,
+    };
+    let weights = Vector6::new(1.0, 1.0, 1.0, wr, wr, wr);
+    let sup = model.support(end);
+    let Some(e) = error_at(model, data, false, end, target) else {
+        return (f64::INFINITY, 0);
+    };
+    let mut r = e.norm();
+    let mut ew = e.component_mul(&weights);
+    let mut f = ew.norm_squared();
+    data.jacobian.fill(0.0);
+    let mut normal = Normal::new(data, end, sup, m, &weights);
     let mut it = 0;
-    // Levenberg–Marquardt damping added to (5.60)'s λ, relative to the scale of
-    // the normal matrix; 0 until a step fails.
-    let mut extra: f64 = 0.0;
+    // Levenberg–Marquardt damping added to (5.60)'s λ (absolute) and its growth
+    // factor after a refusal.
+    let mut extra = tolerance::IK_DAMPING_START * normal.scale;
+    let mut nu = tolerance::IK_DAMPING_INCREASE;
     // Scale of (5.60)'s λ: lowered ×10 after every step that helps, so that damping
     // near a singular or rank-deficient solution does not slow the final
     // convergence; restored to 1 after one that does not.
     let mut mu: f64 = 1.0;
     let mut r_mark = r;
+    // F of the last accepted iterates (the current one included), for the
+    // non-monotone acceptance test.
+    let mut recent = [f; tolerance::IK_NONMONOTONE_MEMORY];
+    let mut slot = 0;
+    // Whether the forward kinematics in `data` is that of `data.q`.
+    let mut consistent = true;
     while it < options.max_iterations && r >= options.tolerance {
         if options.stall_window > 0 && it > 0 && it % options.stall_window == 0 {
             if r > 0.5 * r_mark {
@@ -275,43 +408,37 @@ fn newton(
         }
         it += 1;
         let j = &data.jacobian;
-        let sup = model.support(end);
+        let damping = (
+            mu,
+            if extra < 1e-12 * normal.scale {
+                0.0
+            } else {
+                extra
+            },
+        );
         let mut norm2 = 0.0;
-        let diag_scale: f64;
         data.step.fill(0.0);
-        if sup.len() >= m {
-            // (5.60) with the m × m matrix: dq = Jᵀ (J Jᵀ + λI)⁻¹ e.
-            let mut a = Matrix6::<f64>::zeros();
-            for &c in sup {
-                let col = j.fixed_view::<6, 1>(0, c);
-                a += col * col.transpose();
-            }
-            diag_scale = (a.trace() / m as f64).max(1e-12);
-            let Some(y) = damped_solve(&a, &e, m, (mu, extra * diag_scale), options) else {
+        if normal.k == m {
+            // (5.60) with the m × m matrix: dq = J_Wᵀ (J_W J_Wᵀ + λI)⁻¹ W e.
+            let Some(y) = damped_solve(&normal, &ew, damping, options) else {
                 break;
             };
+            // Rows m.. of y are 0 (zero error rows of a position target).
+            let wy = y.component_mul(&weights);
             for &c in sup {
-                let col = j.fixed_view::<6, 1>(0, c);
-                let s: f64 = (0..m).map(|i| col[i] * y[i]).sum();
+                let s = j.fixed_view::<6, 1>(0, c).dot(&wy);
                 data.step[c] = s;
                 norm2 += s * s;
             }
         } else {
             // Fewer joints than task rows: the same operator in joint space,
-            // dq = (JᵀJ + λI)⁻¹ Jᵀ e, with the n × n matrix (n < m ≤ 6).
-            let n = sup.len();
-            let mut b = Matrix6::<f64>::zeros();
+            // dq = (J_WᵀJ_W + λI)⁻¹ J_Wᵀ W e, with the n × n matrix (n < m ≤ 6).
             let mut g = Vector6::zeros();
-            for (x, &cx) in sup.iter().enumerate() {
-                let colx = j.fixed_view::<6, 1>(0, cx);
-                g[x] = (0..m).map(|i| colx[i] * e[i]).sum();
-                for (y, &cy) in sup.iter().enumerate() {
-                    let coly = j.fixed_view::<6, 1>(0, cy);
-                    b[(x, y)] = (0..m).map(|i| colx[i] * coly[i]).sum();
-                }
+            let wew = ew.component_mul(&weights);
+            for (x, &c) in sup.iter().enumerate() {
+                g[x] = j.fixed_view::<6, 1>(0, c).dot(&wew);
             }
-            diag_scale = (b.trace() / n.max(1) as f64).max(1e-12);
-            let Some(dq) = damped_solve(&b, &g, n, (mu, extra * diag_scale), options) else {
+            let Some(dq) = damped_solve(&normal, &g, damping, options) else {
                 break;
             };
             for (x, &c) in sup.iter().enumerate() {
@@ -325,30 +452,55 @@ fn newton(
         } else {
             1.0
         };
+        // Predicted decrease of F: F − |W e − W J dq|².
+        let mut jdq = Vector6::zeros();
+        for &c in sup {
+            jdq += j.fixed_view::<6, 1>(0, c) * (scale * data.step[c]);
+        }
+        let mut rest = ew - jdq.component_mul(&weights);
+        for x in rest.iter_mut().skip(m) {
+            *x = 0.0;
+        }
+        let predicted = f - rest.norm_squared();
+        if predicted.is_nan() || predicted <= tolerance::IK_MIN_PREDICTED_DECREASE * f {
+            break;
+        }
         for c in 0..data.q.len() {
             data.q_trial[c] = data.q[c] + scale * data.step[c];
         }
-        let rt = residual_at(model, data, true, end, target);
-        if rt < r {
+        let Some(et) = error_at(model, data, true, end, target) else {
+            consistent = false;
+            break;
+        };
+        let rt = et.norm();
+        let etw = et.component_mul(&weights);
+        let ft = etw.norm_squared();
+        let reference = recent.iter().fold(f, |a, &b| a.max(b));
+        if ft < reference || rt < options.tolerance {
             std::mem::swap(&mut data.q, &mut data.q_trial);
-            r = rt;
-            e = target.error(&data.poses[end]);
-            fill_end_link_jacobian(model, data, end);
-            extra /= tolerance::IK_DAMPING_DECREASE;
+            let rho = ((f - ft) / predicted).max(0.0);
+            (ew, r, f) = (etw, rt, ft);
+            slot = (slot + 1) % recent.len();
+            recent[slot] = f;
+            normal.refresh(data, end, sup, m, &weights);
+            consistent = true;
+            extra *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / tolerance::IK_DAMPING_DECREASE);
+            nu = tolerance::IK_DAMPING_INCREASE;
             mu = (mu * 0.1).max(1e-8);
-            if extra < 1e-9 {
-                extra = 0.0;
-            }
         } else {
-            extra = (extra * tolerance::IK_DAMPING_INCREASE).max(tolerance::IK_DAMPING_START);
+            consistent = false;
+            extra = (extra * nu).max(tolerance::IK_DAMPING_START * normal.scale);
+            nu *= 2.0;
             mu = 1.0;
-            if extra > 1e6 {
+            if extra > 1e6 * normal.scale {
                 break;
             }
         }
     }
-    // Leave data consistent with data.q.
-    let r = residual_at(model, data, false, end, target);
+    if !consistent {
+        // Leave data consistent with data.q.
+        r = error_at(model, data, false, end, target).map_or(f64::INFINITY, |e| e.norm());
+    }
     (r, it)
 }
 
@@ -374,8 +526,10 @@ fn wrap_rotations(model: &Model, q: &mut [f64]) {
 /// Errors only on bad input (an unknown link, the base, a wrong-length or non-finite
 /// initial posture, a non-finite target); an unreachable target or a singular
 /// posture gives `converged: false` with the best residual found. The iteration
-/// works in `data`'s buffers; only the answer's angle vector and the sampling ranges
-/// of the restarts are allocated, once per call.
+/// works in `data`'s buffers; only the answer's angle vector and (at the first
+/// restart) the sampling ranges of the restarts are allocated, once per call. Each
+/// start is Newton–Raphson (5.58), (5.59) with the singularity-robust inverse (5.60)
+/// and a Levenberg–Marquardt safeguard (see the module documentation).
 ///
 /// ```
 /// use modrob_aim::{Aim, Catalog};
@@ -411,13 +565,21 @@ pub fn solve_ik(
         Some(q0) => data.q.copy_from_slice(q0),
         None => data.q.fill(0.0),
     }
-    let ranges = model.variable_ranges();
-    let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
+    // The sampling ranges and generator of the restarts, made at the first restart.
+    let mut restart: Option<(Vec<(f64, f64)>, ChaCha8Rng)> = None;
     let mut best = f64::INFINITY;
     let mut iterations = 0;
     let mut starts = 0;
+    // Whether the forward kinematics in `data` is that of `data.q_best`.
+    let mut at_best = false;
     for start in 0..=options.restarts {
         if start > 0 {
+            let (ranges, rng) = restart.get_or_insert_with(|| {
+                (
+                    model.variable_ranges(),
+                    ChaCha8Rng::seed_from_u64(options.seed),
+                )
+            });
             for (c, &(lo, hi)) in ranges.iter().enumerate() {
                 data.q[c] = rng.gen_range(lo..=hi);
             }
@@ -428,6 +590,9 @@ pub fn solve_ik(
         if r < best {
             best = r;
             data.q_best.copy_from_slice(&data.q);
+            at_best = true;
+        } else {
+            at_best = false;
         }
         if best < options.tolerance {
             break;
@@ -435,7 +600,9 @@ pub fn solve_ik(
     }
     let mut angles = data.q_best.clone();
     wrap_rotations(model, &mut angles);
-    let _ = forward_kinematics(model, data, &angles);
+    if !at_best || angles != data.q_best {
+        let _ = forward_kinematics(model, data, &angles);
+    }
     Ok(IkSolution {
         converged: best < options.tolerance,
         residual: best,

@@ -31,17 +31,38 @@ pub const IK_MANIPULABILITY_THRESHOLD: f64 = 1e-2;
 
 /// Largest joint step (Euclidean norm, rad or length units) of one Newton–Raphson
 /// iteration; longer steps are shortened to it.
-pub const IK_MAX_STEP: f64 = 1.0;
+pub const IK_MAX_STEP: f64 = 2.0;
+
+/// Weight of the orientation rows (rad) against the position rows (length units) of
+/// a full-pose IK target in the Newton–Raphson step and in the test of whether a
+/// step helps: a length of the order of one module (the thesis' modules are of size
+/// 1–10), so that a radian of orientation error counts as much as the displacement
+/// it causes at that distance. The convergence test is on the unweighted residual.
+pub const IK_ORIENTATION_WEIGHT: f64 = 5.0;
 
 /// Levenberg–Marquardt safeguard of the NIK (5.3): the damping added to (5.60)'s λ
-/// after the first refused step, relative to the mean diagonal of `J Jᵀ`.
-pub const IK_DAMPING_START: f64 = 1e-3;
+/// at the start and after the first refused step, relative to the mean diagonal of
+/// the normal matrix `J Jᵀ`.
+pub const IK_DAMPING_START: f64 = 3e-2;
 
-/// Factor by which that damping grows after each refused step.
-pub const IK_DAMPING_INCREASE: f64 = 8.0;
+/// Factor `ν` by which that damping grows after a refused step (Nielsen's rule; `ν`
+/// doubles with every further refusal in a row).
+pub const IK_DAMPING_INCREASE: f64 = 2.0;
 
-/// Factor by which that damping shrinks after each accepted step.
-pub const IK_DAMPING_DECREASE: f64 = 4.0;
+/// Largest factor by which that damping shrinks after an accepted step (Nielsen's
+/// rule `max(1/3, 1 − (2ρ − 1)³)` on the gain ratio `ρ`).
+pub const IK_DAMPING_DECREASE: f64 = 3.0;
+
+/// Memory of the non-monotone acceptance test of the NIK (Grippo, Lampariello and
+/// Lucidi): a trial step is taken when its weighted squared residual is below the
+/// largest of the last this many accepted iterates' (1: a plain decrease test).
+pub const IK_NONMONOTONE_MEMORY: usize = 4;
+
+/// An IK start is given up when the decrease of the squared residual predicted for
+/// the next step by its linear model falls below this fraction of the squared
+/// residual (a local minimum, or a singular valley with no way out at this damping):
+/// the next seeded restart is cheaper than the crawl.
+pub const IK_MIN_PREDICTED_DECREASE: f64 = 1e-3;
 
 /// Iterations over which an IK start must halve its residual or be given up for
 /// the next restart (`IkOptions::stall_window`; 0 turns the test off).
