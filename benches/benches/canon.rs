@@ -57,7 +57,7 @@ fn chain(m: usize) -> Aim {
     let ends = (1..m)
         .map(|i| [End::new(i - 1, 8), End::new(i, 9)])
         .collect();
-    Aim::new(vec!["L".into(); m], vec!["R".into(); m - 1], ends).expect("well formed")
+    Aim::new(vec!["L"; m], vec!["R"; m - 1], ends).expect("well formed")
 }
 
 fn canon(c: &mut Criterion) {

@@ -28,6 +28,7 @@
 
 use crate::catalog::{Catalog, JointKind};
 use crate::error::AimError;
+use crate::name::TypeName;
 use crate::symmetry::SymmetricRotation;
 use modrob_groups::Perm;
 
@@ -84,8 +85,8 @@ impl End {
 /// check this shape; [`Aim::validate`] checks it against a catalog.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Aim {
-    links: Vec<String>,
-    joints: Vec<String>,
+    links: Vec<TypeName>,
+    joints: Vec<TypeName>,
     ends: Vec<[End; 2]>,
 }
 
@@ -102,11 +103,13 @@ impl Aim {
     /// every joint (Def. 4.5). Checks the shape only: names printable, one pair of
     /// ends per joint on two different links that exist. Ports are checked by
     /// [`Aim::validate`].
-    pub fn new(
-        links: Vec<String>,
-        joints: Vec<String>,
+    pub fn new<L: Into<TypeName>, J: Into<TypeName>>(
+        links: Vec<L>,
+        joints: Vec<J>,
         ends: Vec<[End; 2]>,
     ) -> Result<Self, AimError> {
+        let links: Vec<TypeName> = links.into_iter().map(Into::into).collect();
+        let joints: Vec<TypeName> = joints.into_iter().map(Into::into).collect();
         if links.is_empty() {
             return Err(AimError::Empty);
         }
@@ -115,7 +118,7 @@ impl Aim {
                 return Err(AimError::BadName {
                     what,
                     index: i + 1,
-                    name: name.clone(),
+                    name: name.to_string(),
                 });
             }
         }
@@ -159,8 +162,8 @@ impl Aim {
     /// (printable names, one pair of ends per joint, the lower row first, on two
     /// different links that exist): for builders that derive them from a valid AIM.
     pub(crate) fn from_checked_parts(
-        links: Vec<String>,
-        joints: Vec<String>,
+        links: Vec<TypeName>,
+        joints: Vec<TypeName>,
         ends: Vec<[End; 2]>,
     ) -> Aim {
         debug_assert!(
@@ -180,10 +183,10 @@ impl Aim {
     /// An eAIM from its matrix as the thesis prints it (Def. 4.5): `rows[i][j]` is the
     /// 1-based port of link `v_{i+1}` that joint `e_{j+1}` is attached to, or 0; with
     /// the link types (last column) and joint types (last row).
-    pub fn from_matrix(
+    pub fn from_matrix<L: Into<TypeName>, J: Into<TypeName>>(
         rows: &[Vec<usize>],
-        links: Vec<String>,
-        joints: Vec<String>,
+        links: Vec<L>,
+        joints: Vec<J>,
     ) -> Result<Self, AimError> {
         if rows.len() != links.len() {
             return Err(AimError::Argument(format!(
@@ -228,8 +231,8 @@ impl Aim {
         let n = rows.first().map_or(0, Vec::len);
         Aim::from_matrix(
             rows,
-            vec![link.to_string(); rows.len()],
-            vec![joint.to_string(); n],
+            vec![TypeName::from(link); rows.len()],
+            vec![TypeName::from(joint); n],
         )
     }
 
@@ -244,12 +247,12 @@ impl Aim {
     }
 
     /// The link types, row by row (the last column of the eAIM).
-    pub fn link_types(&self) -> &[String] {
+    pub fn link_types(&self) -> &[TypeName] {
         &self.links
     }
 
     /// The joint types, column by column (the last row of the eAIM).
-    pub fn joint_types(&self) -> &[String] {
+    pub fn joint_types(&self) -> &[TypeName] {
         &self.joints
     }
 
@@ -319,11 +322,11 @@ impl Aim {
                 self.joints.len()
             )));
         }
-        let mut new_links = vec![String::new(); self.links.len()];
+        let mut new_links = self.links.clone();
         for (i, t) in self.links.iter().enumerate() {
             new_links[links.image(i)] = t.clone();
         }
-        let mut new_joints = vec![String::new(); self.joints.len()];
+        let mut new_joints = self.joints.clone();
         let mut new_ends = vec![[End::new(0, 0); 2]; self.joints.len()];
         for (j, pair) in self.ends.iter().enumerate() {
             let k = joints.image(j);
@@ -356,7 +359,7 @@ impl Aim {
                         row: i + 1,
                         column: j + 1,
                         port: e.entry.port + 1,
-                        link: self.links[i].clone(),
+                        link: self.links[i].to_string(),
                         ports: n,
                     });
                 }
@@ -396,7 +399,7 @@ impl Aim {
         let (m, n) = (self.links.len(), self.joints.len());
         // Neighbouring rows and columns mostly repeat a type: one remembered lookup.
         fn lookup<T>(
-            names: &[String],
+            names: &[TypeName],
             known: &[T],
             name_of: impl Fn(&T) -> &str,
             error: impl Fn(usize) -> AimError,
@@ -406,7 +409,7 @@ impl Aim {
                 .iter()
                 .enumerate()
                 .map(|(i, name)| match last {
-                    Some((l, t)) if l == name => Ok(t),
+                    Some((l, t)) if l == &**name => Ok(t),
                     _ => {
                         let t = known
                             .iter()
@@ -425,7 +428,7 @@ impl Aim {
             |i| AimError::UnknownLinkType {
                 row: i + 1,
                 column: n + 1,
-                name: self.links[i].clone(),
+                name: self.links[i].to_string(),
                 known: catalog.links.iter().map(|l| l.name.clone()).collect(),
             },
         )?;
@@ -436,7 +439,7 @@ impl Aim {
             |j| AimError::UnknownJointType {
                 row: m + 1,
                 column: j + 1,
-                name: self.joints[j].clone(),
+                name: self.joints[j].to_string(),
                 known: catalog.joints.iter().map(|l| l.name.clone()).collect(),
             },
         )?;

@@ -24,6 +24,7 @@
 use crate::aim::{Aim, End, Entry};
 use crate::canon::Canonizer;
 use crate::catalog::{Catalog, JointType, LinkType, SymmetrySource};
+use crate::name::TypeName;
 use crate::patterns::{JointPattern, Labelling, PatternRequest};
 use crate::rules::PatternRule;
 use crate::trees::{FreeTrees, RootedTrees, Tree};
@@ -126,8 +127,8 @@ struct LinkPatterns<'c> {
 /// One specialised tree with its per-link patterns and `H(G̃)` acting on tuples.
 struct Specialised<'c> {
     tree: Tree,
-    link_types: Vec<String>,
-    joint_types: Vec<String>,
+    link_types: Vec<TypeName>,
+    joint_types: Vec<TypeName>,
     /// Incident edges of each vertex, sorted.
     incident: Vec<Vec<usize>>,
     per_link: Vec<Arc<LinkPatterns<'c>>>,
@@ -271,19 +272,19 @@ impl<'c> Enumeration<'c> {
             }
         }
         // colours: distinct link types (base first if any), then distinct joint types
-        let mut link_names: Vec<String> = Vec::new();
+        let mut link_names: Vec<TypeName> = Vec::new();
         if let Some(b) = &inventory.base {
-            link_names.push(b.clone());
+            link_names.push(b.into());
         }
         for l in &inventory.links {
-            if !link_names.contains(l) {
-                link_names.push(l.clone());
+            if !link_names.iter().any(|x| x == l) {
+                link_names.push(l.into());
             }
         }
-        let mut joint_names: Vec<String> = Vec::new();
+        let mut joint_names: Vec<TypeName> = Vec::new();
         for j in &inventory.joints {
-            if !joint_names.contains(j) {
-                joint_names.push(j.clone());
+            if !joint_names.iter().any(|x| x == j) {
+                joint_names.push(j.into());
             }
         }
         let (a, b) = (link_names.len(), joint_names.len());
@@ -325,7 +326,7 @@ impl<'c> Enumeration<'c> {
                 .map(|t| (t, fixed))
                 .collect()
         };
-        let mut table: HashMap<(String, Vec<String>), Arc<LinkPatterns<'c>>> = HashMap::new();
+        let mut table: HashMap<(TypeName, Vec<TypeName>), Arc<LinkPatterns<'c>>> = HashMap::new();
         let mut specialised = Vec::new();
         for (tree, fixed) in trees {
             let aut = if fixed {
@@ -355,11 +356,11 @@ impl<'c> Enumeration<'c> {
                 .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
             for colouring in reps {
                 let stabiliser = group.colouring_stabiliser(&colouring);
-                let link_types: Vec<String> = colouring[..n]
+                let link_types: Vec<TypeName> = colouring[..n]
                     .iter()
                     .map(|&c| link_names[c as usize].clone())
                     .collect();
-                let edge_types: Vec<String> = colouring[n..]
+                let edge_types: Vec<TypeName> = colouring[n..]
                     .iter()
                     .map(|&c| joint_names[c as usize - a].clone())
                     .collect();
@@ -441,8 +442,8 @@ impl<'c> Enumeration<'c> {
     pub fn specialised_tree(&self, k: usize) -> Option<SpecialisedTree> {
         let s = self.specialised.get(k)?;
         Some(SpecialisedTree {
-            links: s.link_types.clone(),
-            joints: s.joint_types.clone(),
+            links: names(&s.link_types),
+            joints: names(&s.joint_types),
             edges: s.tree.edges().to_vec(),
             pattern_counts: s.per_link.iter().map(|p| p.patterns.len()).collect(),
         })
@@ -471,8 +472,8 @@ impl<'c> Enumeration<'c> {
                 .fold(BigUint::one(), |acc, p| acc * BigUint::from(p.allowed));
             brute_force += &brute;
             by_specialised.push(SpecialisedCount {
-                links: s.link_types.clone(),
-                joints: s.joint_types.clone(),
+                links: names(&s.link_types),
+                joints: names(&s.joint_types),
                 edges: s.tree.edges().to_vec(),
                 distinct: c.clone(),
                 upper_bound: sizes
@@ -883,4 +884,9 @@ pub fn brute_force(
         }
     }
     Ok((seen, generated))
+}
+
+/// The names as owned strings (for the reports of this module).
+fn names(types: &[TypeName]) -> Vec<String> {
+    types.iter().map(|t| t.to_string()).collect()
 }

@@ -50,7 +50,7 @@ impl Aim {
         let mut g = KinematicGraph::with_capacity(self.link_count(), self.joint_count());
         for t in self.link_types() {
             g.add_node(LinkVertex {
-                link_type: t.clone(),
+                link_type: t.to_string(),
             });
         }
         for (j, pair) in self.all_ends().iter().enumerate() {
@@ -58,7 +58,7 @@ impl Aim {
                 NodeIndex::new(pair[0].link),
                 NodeIndex::new(pair[1].link),
                 JointEdge {
-                    joint_type: self.joint_types()[j].clone(),
+                    joint_type: self.joint_types()[j].to_string(),
                     source: pair[0].entry,
                     target: pair[1].entry,
                 },

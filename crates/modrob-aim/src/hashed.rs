@@ -455,9 +455,9 @@ impl Aim {
             joint,
             predecessor: p,
             successor: s,
-            predecessor_type: self.link_types()[p.link].clone(),
-            successor_type: self.link_types()[s.link].clone(),
-            joint_type: self.joint_types()[joint].clone(),
+            predecessor_type: self.link_types()[p.link].to_string(),
+            successor_type: self.link_types()[s.link].to_string(),
+            joint_type: self.joint_types()[joint].to_string(),
         })
     }
 

@@ -18,6 +18,7 @@
 //! - [`hashed`]: the hashed AIM (Def. 4.15, eq. 4.9), the EV-list (Def. 5.7) and
 //!   dyad vectors (5.14).
 //! - [`graph`]: the kinematic graph (3.5) as a petgraph graph.
+//! - [`name`]: [`TypeName`], the shared name of a link or joint type in an AIM.
 //! - [`canon`]: canonical forms and equivalence of tree-structured AIMs
 //!   (Defs. 4.10, 4.12).
 //!
@@ -40,6 +41,7 @@ pub mod enumerate;
 pub mod error;
 pub mod graph;
 pub mod hashed;
+pub mod name;
 pub mod patterns;
 pub mod rules;
 pub mod symmetry;
@@ -48,6 +50,7 @@ pub mod tolerance;
 pub mod trees;
 
 pub use aim::{Aim, End, Entry};
+pub use name::TypeName;
 
 pub use catalog::{Catalog, Dimensions, JointKind, JointType, LinkType, Port, SymmetrySource};
 pub use error::{AimError, CatalogError, Location, PatternError};

@@ -172,10 +172,10 @@ impl Aim {
             }
         }
         for (i, t) in self.link_types().iter().enumerate() {
-            cells[i][n] = t.clone();
+            cells[i][n] = t.to_string();
         }
         for (j, t) in self.joint_types().iter().enumerate() {
-            cells[m][j] = t.clone();
+            cells[m][j] = t.to_string();
         }
         let widths: Vec<usize> = (0..=n)
             .map(|j| {

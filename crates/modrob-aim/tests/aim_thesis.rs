@@ -149,8 +149,8 @@ fn keyed_orientations_are_respected() {
     let c = Catalog::thesis();
     let two = |s: usize| {
         Aim::new(
-            vec!["L".into(), "L".into()],
-            vec!["Rl".into()],
+            vec!["L", "L"],
+            vec!["Rl"],
             vec![[End::keyed(0, 8, 0), End::keyed(1, 8, s)]],
         )
         .unwrap()
@@ -160,8 +160,8 @@ fn keyed_orientations_are_respected() {
     assert!(two(0).is_equivalent(&two(2), &c).unwrap());
     let three = |s: usize| {
         Aim::new(
-            vec!["L".into(), "L".into(), "L".into()],
-            vec!["Rl".into(), "R".into()],
+            vec!["L", "L", "L"],
+            vec!["Rl", "R"],
             vec![
                 [End::keyed(0, 8, 0), End::keyed(1, 8, s)],
                 [End::new(1, 0), End::new(2, 8)],

@@ -208,7 +208,7 @@ pub fn draw_graph(aim: &Aim, root: usize, options: &GraphOptions) -> Result<Pict
                 },
                 Item::Text {
                     at: (p.0, p.1 + 7.0),
-                    text: name.clone(),
+                    text: name.to_string(),
                     size: 10.0,
                     fill: ink,
                     anchor: Anchor::Middle,

@@ -137,7 +137,7 @@ fn dyad_frames(twists: &[Twist], initial: &Pose) -> DyadFrames {
 #[derive(Clone, Debug)]
 pub struct Model {
     base: usize,
-    link_types: Vec<String>,
+    link_types: Vec<modrob_aim::TypeName>,
     dyads: Vec<Dyad>,
     /// For every dyad, its screw frames (the fast form of (5.12)).
     frames: Vec<DyadFrames>,
@@ -271,7 +271,7 @@ impl Model {
     }
 
     /// The link types, by 0-based link.
-    pub fn link_types(&self) -> &[String] {
+    pub fn link_types(&self) -> &[modrob_aim::TypeName] {
         &self.link_types
     }
 

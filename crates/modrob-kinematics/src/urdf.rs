@@ -86,7 +86,7 @@ pub fn urdf_robot(model: &Model, catalog: &Catalog, name: &str) -> urdf_rs::Robo
             name: format!("v{}", i + 1),
             inertial: urdf_rs::Inertial::default(),
             visual: vec![urdf_rs::Visual {
-                name: Some(t.clone()),
+                name: Some(t.to_string()),
                 origin: urdf_rs::Pose::default(),
                 geometry: urdf_rs::Geometry::Box { size: vec3(&size) },
                 material: None,

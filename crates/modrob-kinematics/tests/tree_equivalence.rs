@@ -41,7 +41,7 @@ fn turned_and_renumbered_trees_are_equivalent() {
         }
         // Reverse the joint columns.
         let nj = turned.joint_count();
-        let joints: Vec<String> = (0..nj)
+        let joints: Vec<_> = (0..nj)
             .rev()
             .map(|j| turned.joint_types()[j].clone())
             .collect();
