@@ -131,6 +131,11 @@ pub struct IkOptions {
     /// Give a start up when its residual has not halved over this many iterations
     /// (a local minimum or a crawl; the next seeded restart is cheaper). 0: never.
     pub stall_window: usize,
+    /// Skip the first this many starts (their random postures are still drawn), for
+    /// a caller that has already run them with `restarts: 0`-style options and seen
+    /// them fail: the answer is then that of the whole call whenever it converges
+    /// (the residual and angles of a miss are the best of the starts run). 0: none.
+    pub skip_starts: usize,
 }
 
 impl Default for IkOptions {
@@ -144,6 +149,7 @@ impl Default for IkOptions {
             manipulability_threshold: tolerance::IK_MANIPULABILITY_THRESHOLD,
             max_step: tolerance::IK_MAX_STEP,
             stall_window: tolerance::IK_STALL_WINDOW,
+            skip_starts: 0,
         }
     }
 }
@@ -583,6 +589,9 @@ pub fn solve_ik(
             for (c, &(lo, hi)) in ranges.iter().enumerate() {
                 data.q[c] = rng.gen_range(lo..=hi);
             }
+        }
+        if start < options.skip_starts {
+            continue;
         }
         starts += 1;
         let (r, it) = newton(model, data, end, target, options);

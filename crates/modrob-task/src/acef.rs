@@ -345,9 +345,10 @@ impl<'c> Acef<'c> {
     /// 2. then, in task order, the NIK's first start alone (the zero posture, no
     ///    restart); where it converges, that is the NIK's answer (the restarts only
     ///    run after a failed start, 5.3), else the bound with the budget
-    ///    [`tolerance::PRUNE_BUDGET`], and only if that proves nothing the whole NIK
-    ///    with its restarts (the first start again, then the seeded restarts: the
-    ///    very call [`Acef::evaluate`] makes).
+    ///    [`tolerance::PRUNE_BUDGET`], and only if that proves nothing the NIK's
+    ///    seeded restarts (the call [`Acef::evaluate`] makes with its failed first
+    ///    start skipped, [`IkOptions::skip_starts`]: the same answer whenever one
+    ///    converges).
     ///
     /// Every TEC is computed from the same NIK answer as without pruning, and a point
     /// is only skipped when no joint values come within the NIK's tolerance of it, so
@@ -403,6 +404,10 @@ impl<'c> Acef<'c> {
             restarts: if after.is_some() { 0 } else { options.restarts },
             ..options.clone()
         };
+        let restarts_only = IkOptions {
+            skip_starts: 1,
+            ..options.clone()
+        };
         let mut values = Vec::with_capacity(self.task.points().len());
         for p in self.task.points() {
             let target = p.ik_target();
@@ -419,7 +424,9 @@ impl<'c> Acef<'c> {
                         },
                     ));
                 }
-                s = solve_ik(&model, &mut data, end, &target, None, &options)?;
+                // The seeded restarts of the same call (the first start has just
+                // failed): converged answers are those of the whole call.
+                s = solve_ik(&model, &mut data, end, &target, None, &restarts_only)?;
             }
             if !s.converged {
                 return Ok((0.0, PsiTrace::Missed));
