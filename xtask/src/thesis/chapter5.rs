@@ -540,9 +540,13 @@ fn model(text: &str, c: &Catalog, base: usize) -> Result<(Aim, Model), String> {
     Ok((aim, m))
 }
 
+/// Example 5.14 as printed: three joint twists (rows) and the top three rows of the
+/// end-link pose.
+type Printed5_14 = ([[f64; 6]; 3], [[f64; 4]; 3]);
+
 /// The printed twists (rows: joints) and end-link poses (top three rows) of Example
 /// 5.14, read from `fixtures/thesis/example-5.14-printed.json` (the one copy).
-fn printed_5_14(name: &str) -> Result<([[f64; 6]; 3], [[f64; 4]; 3]), String> {
+fn printed_5_14(name: &str) -> Result<Printed5_14, String> {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../fixtures/thesis/example-5.14-printed.json"
