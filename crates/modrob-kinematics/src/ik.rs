@@ -47,9 +47,9 @@
 //! share no joint.
 
 use crate::error::KinematicsError;
-use crate::jacobian::fill_end_link_jacobian;
+use crate::jacobian::{end_link_column, fill_end_link_jacobian};
 use crate::model::{forward_kinematics, Data, Model};
-use crate::se3::{rotation_log, twist, Pose};
+use crate::se3::{rotation_log, Pose};
 use crate::tolerance;
 use nalgebra::{Cholesky, DMatrix, DVector, Matrix6, Vector3, Vector6, U6};
 use rand::{Rng, SeedableRng};
@@ -215,14 +215,7 @@ impl Normal {
         a.fill(0.0);
         let k = if sup.len() >= m {
             for &c in sup {
-                let xi = data.twists.fixed_view::<6, 1>(0, c);
-                let (v, w) = (
-                    Vector3::new(xi[0], xi[1], xi[2]),
-                    Vector3::new(xi[3], xi[4], xi[5]),
-                );
-                let col = twist(v - p.cross(&w), w);
-                data.jacobian.fixed_view_mut::<6, 1>(0, c).copy_from(&col);
-                let cw = col.component_mul(weights);
+                let cw = end_link_column(data, c, &p).component_mul(weights);
                 *a += cw * cw.transpose();
             }
             m
@@ -230,14 +223,7 @@ impl Normal {
             let n = sup.len();
             let mut cols = [Vector6::<f64>::zeros(); 6];
             for (x, &c) in sup.iter().enumerate() {
-                let xi = data.twists.fixed_view::<6, 1>(0, c);
-                let (v, w) = (
-                    Vector3::new(xi[0], xi[1], xi[2]),
-                    Vector3::new(xi[3], xi[4], xi[5]),
-                );
-                let col = twist(v - p.cross(&w), w);
-                data.jacobian.fixed_view_mut::<6, 1>(0, c).copy_from(&col);
-                cols[x] = col.component_mul(weights);
+                cols[x] = end_link_column(data, c, &p).component_mul(weights);
             }
             for x in 0..n {
                 for y in 0..=x {

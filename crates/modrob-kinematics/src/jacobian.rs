@@ -86,9 +86,21 @@ pub(crate) fn fill_end_link_jacobian(model: &Model, data: &mut Data, end: usize)
     let p = data.poses[end].translation.vector;
     data.jacobian.fill(0.0);
     for &c in model.support(end) {
-        let xi = data.twists.fixed_view::<6, 1>(0, c).into_owned();
-        let (v, w) = (linear(&xi), angular(&xi));
-        let col = twist(v - p.cross(&w), w);
-        data.jacobian.fixed_view_mut::<6, 1>(0, c).copy_from(&col);
+        end_link_column(data, c, &p);
     }
+}
+
+/// Column `c` of (5.69) for an end link at `p`, from the twist in `data`: the
+/// velocity of the point `p` and the angular velocity, `(v − p × w, w)`; written into
+/// `data.jacobian` and returned.
+pub(crate) fn end_link_column(
+    data: &mut Data,
+    c: usize,
+    p: &nalgebra::Vector3<f64>,
+) -> nalgebra::Vector6<f64> {
+    let xi = data.twists.fixed_view::<6, 1>(0, c).into_owned();
+    let (v, w) = (linear(&xi), angular(&xi));
+    let col = twist(v - p.cross(&w), w);
+    data.jacobian.fixed_view_mut::<6, 1>(0, c).copy_from(&col);
+    col
 }
