@@ -112,6 +112,24 @@ pub struct Inventory {
     pub base: Option<String>,
 }
 
+impl Inventory {
+    /// The inventory of the named link types (base excluded), joint types and
+    /// fixed base.
+    ///
+    /// ```
+    /// // Example 4.18: a fixed base, three prisms, three R joints.
+    /// let inv = modrob_aim::enumerate::Inventory::new(&["L"; 3], &["R"; 3], Some("FB"));
+    /// assert_eq!((inv.links.len(), inv.base.as_deref()), (3, Some("FB")));
+    /// ```
+    pub fn new(links: &[&str], joints: &[&str], base: Option<&str>) -> Self {
+        Inventory {
+            links: links.iter().map(|s| s.to_string()).collect(),
+            joints: joints.iter().map(|s| s.to_string()).collect(),
+            base: base.map(str::to_string),
+        }
+    }
+}
+
 /// The distinct patterns of one link with its incident joints, and how to find the
 /// class of any pattern (the look-up table of Step 5a).
 struct LinkPatterns<'c> {

@@ -6,14 +6,6 @@ use modrob_aim::Catalog;
 use num_bigint::BigUint;
 use std::collections::HashSet;
 
-fn inv(links: &[&str], joints: &[&str], base: Option<&str>) -> Inventory {
-    Inventory {
-        links: links.iter().map(|s| s.to_string()).collect(),
-        joints: joints.iter().map(|s| s.to_string()).collect(),
-        base: base.map(str::to_string),
-    }
-}
-
 fn rules(names: &[&str]) -> Vec<Box<dyn PatternRule>> {
     names.iter().map(|n| builtin_rule(n).unwrap()).collect()
 }
@@ -23,7 +15,7 @@ fn example_4_17() {
     let c = Catalog::thesis();
     let e = Enumeration::new(
         &c,
-        &inv(&["B", "L", "L"], &["R", "R"], None),
+        &Inventory::new(&["B", "L", "L"], &["R", "R"], None),
         &Topology::All,
         &[],
         false,
@@ -42,7 +34,7 @@ fn example_4_17() {
     assert_eq!(canon.len(), 30, "pairwise inequivalent");
     let (brute, generated) = brute_force(
         &c,
-        &inv(&["B", "L", "L"], &["R", "R"], None),
+        &Inventory::new(&["B", "L", "L"], &["R", "R"], None),
         &Topology::All,
         &[],
     )
@@ -61,7 +53,7 @@ fn table_4_3() {
         let joints = vec!["R"; dof];
         let e = Enumeration::new(
             &c,
-            &inv(&links, &joints, Some("FB")),
+            &Inventory::new(&links, &joints, Some("FB")),
             &Topology::Serial,
             &rules(&["different-ends"]),
             false,
@@ -74,7 +66,7 @@ fn table_4_3() {
         if dof <= 3 {
             let (brute, _) = brute_force(
                 &c,
-                &inv(&links, &joints, Some("FB")),
+                &Inventory::new(&links, &joints, Some("FB")),
                 &Topology::Serial,
                 &rules(&["different-ends"]),
             )
@@ -99,7 +91,7 @@ fn fast_path_equals_brute_force_on_small_inventories() {
     ];
     for &(links, joints, base) in cases {
         for rule_set in [&[][..], &["no-collinear"][..]] {
-            let i = inv(links, joints, base);
+            let i = Inventory::new(links, joints, base);
             let e = Enumeration::new(&c, &i, &Topology::All, &rules(rule_set), false).unwrap();
             let fast: HashSet<_> = e.aims().map(|a| a.canonical_form(&c).unwrap()).collect();
             let listed = e.aims().count();
@@ -124,14 +116,14 @@ fn bad_inventories() {
             .map(|e| e.to_string())
             .unwrap_or_default()
     };
-    assert!(err(inv(&["L", "L"], &["R", "R"], None)).contains("need 1 joints"));
-    assert!(err(inv(&["L", "Q"], &["R"], None)).contains("unknown link type `Q`"));
-    assert!(err(inv(&["L", "L"], &["Z"], None)).contains("unknown joint type `Z`"));
-    assert!(err(inv(&["FB", "FB", "L"], &["R", "R"], Some("FB"))).contains("one base"));
+    assert!(err(Inventory::new(&["L", "L"], &["R", "R"], None)).contains("need 1 joints"));
+    assert!(err(Inventory::new(&["L", "Q"], &["R"], None)).contains("unknown link type `Q`"));
+    assert!(err(Inventory::new(&["L", "L"], &["Z"], None)).contains("unknown joint type `Z`"));
+    assert!(err(Inventory::new(&["FB", "FB", "L"], &["R", "R"], Some("FB"))).contains("one base"));
     // LINK may contain the base once: the same inventory as giving it apart
     let a = Enumeration::new(
         &c,
-        &inv(&["FB", "L", "L"], &["R", "R"], Some("FB")),
+        &Inventory::new(&["FB", "L", "L"], &["R", "R"], Some("FB")),
         &Topology::All,
         &[],
         false,
@@ -139,18 +131,18 @@ fn bad_inventories() {
     .unwrap();
     let b = Enumeration::new(
         &c,
-        &inv(&["L", "L"], &["R", "R"], Some("FB")),
+        &Inventory::new(&["L", "L"], &["R", "R"], Some("FB")),
         &Topology::All,
         &[],
         false,
     )
     .unwrap();
     assert_eq!(a.count(), b.count());
-    assert!(err(inv(&["L"], &["R"], Some("B"))).contains("not a fixed link"));
+    assert!(err(Inventory::new(&["L"], &["R"], Some("B"))).contains("not a fixed link"));
     // a rule that empties the space gives zero, not an error
     let e = Enumeration::new(
         &c,
-        &inv(&["B", "B"], &["R"], None),
+        &Inventory::new(&["B", "B"], &["R"], None),
         &Topology::All,
         &rules(&["no-collinear"]),
         false,
@@ -202,7 +194,7 @@ fn check_every_inventory(n: usize) -> usize {
                 let Some((links, joints, base)) = cases.get(k) else {
                     break;
                 };
-                let i = inv(links, joints, *base);
+                let i = Inventory::new(links, joints, *base);
                 let e = Enumeration::new(&c, &i, &Topology::All, &[], false).unwrap();
                 let fast: Vec<_> = e.aims().map(|a| a.canonical_form(&c).unwrap()).collect();
                 let set: HashSet<_> = fast.iter().cloned().collect();

@@ -20,9 +20,9 @@
 //! 3. for each solution and each of the 2³ sign vectors, `f_A(θ) = f_B(sθ + φ) G` is
 //!    checked at 12 seeded random postures (to 1e-4: see the note at the check).
 
-use modrob_aim::enumerate::{Enumeration, Inventory, Topology};
-use modrob_aim::rules::{builtin_rule, PatternRule};
-use modrob_aim::{Aim, Catalog};
+mod common;
+use common::example_4_18;
+use modrob_aim::Catalog;
 use modrob_kinematics::se3::{rotation_log, Pose};
 use modrob_kinematics::*;
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector3, Vector6};
@@ -183,14 +183,7 @@ fn brute_force_equivalent(a: &Robot, b: &Robot, postures: &[Vec<f64>]) -> bool {
 #[test]
 fn example_4_18_has_exactly_two_equivalent_pairs_by_brute_force() {
     let c = Catalog::thesis();
-    let rules: Vec<Box<dyn PatternRule>> = vec![builtin_rule("different-ends").unwrap()];
-    let inv = Inventory {
-        links: vec!["L".into(), "L".into(), "L".into()],
-        joints: vec!["R".into(), "R".into(), "R".into()],
-        base: Some("FB".into()),
-    };
-    let e = Enumeration::new(&c, &inv, &Topology::Serial, &rules, false).unwrap();
-    let aims: Vec<Aim> = e.aims().collect();
+    let aims = example_4_18(&c);
     assert_eq!(aims.len(), 98, "Example 4.18");
     let robots: Vec<Robot> = aims
         .iter()

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{random_angles, random_tree};
+use common::{random_angles, random_tree, turn_links};
 use modrob_aim::Catalog;
 use modrob_kinematics::equivalence::check_equivalence;
 use modrob_kinematics::se3::{Pose, Twist};
@@ -12,7 +12,7 @@ use modrob_kinematics::tolerance::FINITE_DIFFERENCE_STEP;
 use modrob_kinematics::*;
 use nalgebra::{Matrix4, Vector6};
 use proptest::prelude::*;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 
 const ALL: &[&str] = &["R", "P", "H", "C", "Rl"];
 
@@ -129,12 +129,7 @@ proptest! {
         let aim = random_tree(seed, 5, &["R"], true);
         let c = Catalog::thesis();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let mut turned = aim.clone();
-        for link in 1..aim.link_count() {
-            let g = c.link(&aim.link_types()[link]).unwrap().rotation_group();
-            let r = &g.rotations()[rng.gen_range(0..g.order())];
-            turned.rotate_link(link, r).unwrap();
-        }
+        let turned = turn_links(&aim, &c, &mut rng);
         let (a, b) = (Model::new(&aim, &c, 0).unwrap(), Model::new(&turned, &c, 0).unwrap());
         let eq = kinematically_equivalent(&a, &b, &c).unwrap();
         prop_assert!(eq.is_some(), "{aim}\n{turned}");

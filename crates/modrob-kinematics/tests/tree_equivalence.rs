@@ -5,13 +5,11 @@
 
 mod common;
 
-use common::random_tree;
-use modrob_aim::enumerate::{Enumeration, Inventory, Topology};
-use modrob_aim::rules::{builtin_rule, PatternRule};
+use common::{example_4_18, random_tree, turn_links};
 use modrob_aim::{Aim, Catalog};
 use modrob_kinematics::equivalence::{check_tree_equivalence, tree_chain, trees_equivalent};
 use modrob_kinematics::*;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 
 fn branches(m: &Model) -> bool {
     (0..m.link_count()).any(|l| m.children(l).len() > 1)
@@ -33,12 +31,7 @@ fn turned_and_renumbered_trees_are_equivalent() {
         }
         tested += 1;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let mut turned = aim.clone();
-        for link in 1..aim.link_count() {
-            let g = c.link(&aim.link_types()[link]).unwrap().rotation_group();
-            let r = &g.rotations()[rng.gen_range(0..g.order())];
-            turned.rotate_link(link, r).unwrap();
-        }
+        let turned = turn_links(&aim, &c, &mut rng);
         // Reverse the joint columns.
         let nj = turned.joint_count();
         let joints: Vec<_> = (0..nj)
@@ -99,14 +92,7 @@ fn different_trees_are_not_equivalent() {
 #[test]
 fn tree_search_agrees_with_serial_search_on_example_4_18() {
     let c = Catalog::thesis();
-    let rules: Vec<Box<dyn PatternRule>> = vec![builtin_rule("different-ends").unwrap()];
-    let inv = Inventory {
-        links: vec!["L".into(), "L".into(), "L".into()],
-        joints: vec!["R".into(), "R".into(), "R".into()],
-        base: Some("FB".into()),
-    };
-    let e = Enumeration::new(&c, &inv, &Topology::Serial, &rules, false).unwrap();
-    let aims: Vec<Aim> = e.aims().collect();
+    let aims = example_4_18(&c);
     let chains: Vec<_> = aims
         .iter()
         .map(|a| tree_chain(&Model::new(a, &c, 0).unwrap(), &c).unwrap())
@@ -137,12 +123,7 @@ fn kinematic_classes_of_trees() {
         if !branches(&Model::new(&aim, &c, 0).unwrap()) {
             continue;
         }
-        let mut turned = aim.clone();
-        for link in 1..aim.link_count() {
-            let g = c.link(&aim.link_types()[link]).unwrap().rotation_group();
-            let r = &g.rotations()[rng.gen_range(0..g.order())];
-            turned.rotate_link(link, r).unwrap();
-        }
+        let turned = turn_links(&aim, &c, &mut rng);
         aims.push(aim);
         aims.push(turned);
         if aims.len() >= 20 {

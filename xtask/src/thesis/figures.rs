@@ -5,9 +5,9 @@
 //! 5.14, Figs. 5.12, 5.13). Every AIM comes from the code (the parser for the
 //! printed AIMs of Example 4.6, RobotEnumerate for the rest).
 
-use super::section4_3::{example_4_18, inventory};
+use super::section4_3::example_4_18;
 use super::Page;
-use modrob_aim::enumerate::{Enumeration, Topology};
+use modrob_aim::enumerate::{Enumeration, Inventory, Topology};
 use modrob_aim::{Aim, Catalog};
 use modrob_draw::graph::{draw_graph, GraphOptions};
 use modrob_draw::picture::sheet;
@@ -100,7 +100,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
     // Example 4.17: Fig. 4.9's specialised graphs and Fig. 4.10's 30 configurations.
     let e = Enumeration::new(
         &c,
-        &inventory(&["B", "L", "L"], &["R", "R"], None),
+        &Inventory::new(&["B", "L", "L"], &["R", "R"], None),
         &Topology::All,
         &[],
         false,

@@ -19,15 +19,6 @@ const A000081: [u64; 20] = [
     4688676, 12826228,
 ];
 
-/// An inventory from type names.
-pub(super) fn inventory(links: &[&str], joints: &[&str], base: Option<&str>) -> Inventory {
-    Inventory {
-        links: links.iter().map(|s| s.to_string()).collect(),
-        joints: joints.iter().map(|s| s.to_string()).collect(),
-        base: base.map(str::to_string),
-    }
-}
-
 /// Example 4.18's 98 distinct configurations, in RobotEnumerate's order: a fixed base
 /// and three prisms in series, three R joints, the rule `different-ends`.
 pub(super) fn example_4_18(c: &Catalog) -> Result<Vec<modrob_aim::Aim>, String> {
@@ -35,7 +26,7 @@ pub(super) fn example_4_18(c: &Catalog) -> Result<Vec<modrob_aim::Aim>, String> 
         vec![builtin_rule("different-ends").ok_or("rule different-ends")?];
     let e = Enumeration::new(
         c,
-        &inventory(&["L", "L", "L"], &["R", "R", "R"], Some("FB")),
+        &Inventory::new(&["L", "L", "L"], &["R", "R", "R"], Some("FB")),
         &Topology::Serial,
         &rules,
         false,
@@ -80,7 +71,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
     // Example 4.17
     let e = Enumeration::new(
         &c,
-        &inventory(&["B", "L", "L"], &["R", "R"], None),
+        &Inventory::new(&["B", "L", "L"], &["R", "R"], None),
         &Topology::All,
         &[],
         false,
@@ -146,7 +137,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
         let joints = vec!["R"; dof];
         let e = Enumeration::new(
             &c,
-            &inventory(&links, &joints, Some("FB")),
+            &Inventory::new(&links, &joints, Some("FB")),
             &Topology::Serial,
             &rules,
             false,

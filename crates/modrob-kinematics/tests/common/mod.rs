@@ -52,3 +52,31 @@ pub fn random_angles(seed: u64, n: usize) -> Vec<f64> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9);
     (0..n).map(|_| rng.gen_range(-3.0..3.0)).collect()
 }
+
+/// Example 4.18's 98 distinct configurations, in RobotEnumerate's order: a fixed base
+/// and three prisms in series, three R joints, the rule `different-ends`.
+pub fn example_4_18(c: &Catalog) -> Vec<Aim> {
+    let rules = vec![modrob_aim::rules::builtin_rule("different-ends").unwrap()];
+    let inv = modrob_aim::enumerate::Inventory::new(&["L"; 3], &["R"; 3], Some("FB"));
+    let e = modrob_aim::enumerate::Enumeration::new(
+        c,
+        &inv,
+        &modrob_aim::enumerate::Topology::Serial,
+        &rules,
+        false,
+    )
+    .unwrap();
+    e.aims().collect()
+}
+
+/// `aim` with every link but the first turned by a random symmetric rotation of its
+/// type (Def. 4.9): an equivalent assembly.
+pub fn turn_links(aim: &Aim, c: &Catalog, rng: &mut impl Rng) -> Aim {
+    let mut turned = aim.clone();
+    for link in 1..aim.link_count() {
+        let g = c.link(&aim.link_types()[link]).unwrap().rotation_group();
+        let r = &g.rotations()[rng.gen_range(0..g.order())];
+        turned.rotate_link(link, r).unwrap();
+    }
+    turned
+}
