@@ -14,7 +14,7 @@
 //!
 //! λ follows the distance from singularity: `λ = μ λ_max (1 − w/w₀)²` when the
 //! manipulability `w = sqrt(det(J Jᵀ))` (for `n ≥ m`; `sqrt(det(JᵀJ))` otherwise:
-//! the product of the singular values of `J`, read off the Cholesky factor) is below
+//! the product of the singular values of `J`, read off the `L D Lᵀ` factor) is below
 //! `w₀`, else 0; `μ` starts at 1 and is divided by 10 after every step that helps
 //! (so that a singular solution is still reached quadratically), reset after one
 //! that does not. A Levenberg–Marquardt safeguard keeps the iteration robust far from
@@ -48,10 +48,10 @@
 
 use crate::error::KinematicsError;
 use crate::jacobian::{end_link_column, fill_end_link_jacobian};
-use crate::model::{forward_kinematics, Data, Model};
+use crate::model::{end_link_kinematics_unchecked, forward_kinematics, Data, Model};
 use crate::se3::{rotation_log, Pose};
 use crate::tolerance;
-use nalgebra::{Cholesky, DMatrix, DVector, Matrix6, Vector3, Vector6, U6};
+use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -170,19 +170,159 @@ pub struct IkSolution {
     pub starts: usize,
 }
 
+/// The factorisation `A + σI = L D Lᵀ` (`L` unit lower triangular, `D` diagonal;
+/// the square-root-free Cholesky factorisation) of the upper-left `k × k` block of a
+/// symmetric 6 × 6 matrix, in fixed arrays: the normal matrices of (5.60) are at most
+/// 6 × 6, and a factorisation and two triangular solves this size, unrolled for each
+/// `k`, with one division per pivot and no square root, cost far less than a general
+/// one. Only `l[i][j]`, `j < i < k`, and `d[..k]` are meaningful.
+#[derive(Clone, Copy, Debug)]
+struct Ldl6 {
+    l: [[f64; 6]; 6],
+    /// The pivots `D_jj`.
+    d: [f64; 6],
+    /// Their reciprocals.
+    inv: [f64; 6],
+    k: usize,
+}
+
+impl Ldl6 {
+    const EMPTY: Ldl6 = Ldl6 {
+        l: [[0.0; 6]; 6],
+        d: [0.0; 6],
+        inv: [0.0; 6],
+        k: 0,
+    };
+
+    /// Factors `A + σI` from the lower triangle of `a` (`a[i][j]`, `j ≤ i < k`) in
+    /// place; false (and `self` unusable) when a pivot is not positive (`A + σI` not
+    /// positive definite, to rounding) or not finite, or `k > 6`.
+    fn factor(&mut self, a: &[[f64; 6]; 6], k: usize, sigma: f64) -> bool {
+        self.k = k;
+        match k {
+            0 => true,
+            1 => self.factor_k::<1>(a, sigma),
+            2 => self.factor_k::<2>(a, sigma),
+            3 => self.factor_k::<3>(a, sigma),
+            4 => self.factor_k::<4>(a, sigma),
+            5 => self.factor_k::<5>(a, sigma),
+            6 => self.factor_k::<6>(a, sigma),
+            _ => false,
+        }
+    }
+
+    // The loops below run to `K` with a test in the body rather than to the outer
+    // index, so that every loop has a constant trip count and unrolls completely.
+    #[inline(always)]
+    fn factor_k<const K: usize>(&mut self, a: &[[f64; 6]; 6], sigma: f64) -> bool {
+        let (l, d, inv) = (&mut self.l, &mut self.d, &mut self.inv);
+        for j in 0..K {
+            // Row j of L times D.
+            let mut v = [0.0; K];
+            let mut p = a[j][j] + sigma;
+            for c in 0..K {
+                if c < j {
+                    v[c] = l[j][c] * d[c];
+                    p -= l[j][c] * v[c];
+                }
+            }
+            if !(p > 0.0 && p < f64::INFINITY) {
+                return false;
+            }
+            d[j] = p;
+            inv[j] = 1.0 / p;
+            for i in 0..K {
+                if i > j {
+                    let mut s = a[i][j];
+                    for c in 0..K {
+                        if c < j {
+                            s -= l[i][c] * v[c];
+                        }
+                    }
+                    l[i][j] = s * inv[j];
+                }
+            }
+        }
+        true
+    }
+
+    /// `sqrt(det(A + σI)) = sqrt(Π D_jj)`.
+    fn sqrt_det(&self) -> f64 {
+        self.d[..self.k.min(6)].iter().product::<f64>().sqrt()
+    }
+
+    /// `y` with `(A + σI) y = b` in its first `k` rows (rows `k..` are `b`'s: the
+    /// block is the identity padded to 6 × 6).
+    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
+        match self.k {
+            1 => self.solve_k::<1>(b),
+            2 => self.solve_k::<2>(b),
+            3 => self.solve_k::<3>(b),
+            4 => self.solve_k::<4>(b),
+            5 => self.solve_k::<5>(b),
+            6 => self.solve_k::<6>(b),
+            _ => *b,
+        }
+    }
+
+    #[inline(always)]
+    fn solve_k<const K: usize>(&self, b: &Vector6<f64>) -> Vector6<f64> {
+        let l = &self.l;
+        let mut y = *b;
+        for i in 0..K {
+            let mut s = y[i];
+            for c in 0..K {
+                if c < i {
+                    s -= l[i][c] * y[c];
+                }
+            }
+            y[i] = s;
+        }
+        for i in 0..K {
+            y[i] *= self.inv[i];
+        }
+        for i in (0..K).rev() {
+            let mut s = y[i];
+            for r in 0..K {
+                if r > i {
+                    s -= l[r][i] * y[r];
+                }
+            }
+            y[i] = s;
+        }
+        y
+    }
+}
+
+/// `a += x xᵀ` on the lower triangle of the upper-left `M × M` block.
+#[inline(always)]
+fn add_outer<const M: usize>(a: &mut [[f64; 6]; 6], x: &Vector6<f64>) {
+    for i in 0..M {
+        for j in 0..M {
+            if j <= i {
+                a[i][j] += x[i] * x[j];
+            }
+        }
+    }
+}
+
 /// The normal matrix of one Jacobian for (5.60) and what is read off it once per
 /// Jacobian: `A = J_W J_Wᵀ` (`k = m` rows of the weighted Jacobian `J_W = W J`) when
-/// the support has at least `m` joints, else `A = J_Wᵀ J_W` (`k = n`); the upper-left
-/// `k × k` block of a 6 × 6 matrix padded with the identity, its mean diagonal, the
-/// manipulability `w = sqrt(det A)` (the product of the `k` singular values of
-/// `J_W`, `det A = Π L_ii²` from the Cholesky factor) and that factor (`None` at a
-/// singularity, where the Cholesky factorisation fails).
+/// the support has at least `m` joints, else `A = J_Wᵀ J_W` (`k = n`); its lower
+/// triangle (`a[i][j]`, `j ≤ i < k`), its mean diagonal, the manipulability
+/// `w = sqrt(det A)` (the product of the `k` singular values of `J_W`,
+/// `det A = Π D_jj` from its `L D Lᵀ` factor) and that factor (unusable at a
+/// singularity, where the factorisation fails).
 struct Normal {
-    a: Matrix6<f64>,
+    a: [[f64; 6]; 6],
     k: usize,
     scale: f64,
     w: f64,
-    plain: Option<Cholesky<f64, U6>>,
+    plain: Ldl6,
+    /// Whether `plain` holds the factor of `A` (false at a singularity).
+    plain_ok: bool,
+    /// The factor of `A + λI` of the last damped solve.
+    damped: Ldl6,
 }
 
 impl Normal {
@@ -191,11 +331,13 @@ impl Normal {
     /// columns are left as they are, zero) and forms the normal matrix of `W J^E`.
     fn new(data: &mut Data, end: usize, sup: &[usize], m: usize, weights: &Vector6<f64>) -> Self {
         let mut normal = Normal {
-            a: Matrix6::zeros(),
+            a: [[0.0; 6]; 6],
             k: 0,
             scale: 1.0,
             w: 0.0,
-            plain: None,
+            plain: Ldl6::EMPTY,
+            plain_ok: false,
+            damped: Ldl6::EMPTY,
         };
         normal.refresh(data, end, sup, m, weights);
         normal
@@ -212,11 +354,15 @@ impl Normal {
     ) {
         let p = data.poses[end].translation.vector;
         let a = &mut self.a;
-        a.fill(0.0);
+        *a = [[0.0; 6]; 6];
         let k = if sup.len() >= m {
             for &c in sup {
                 let cw = end_link_column(data, c, &p).component_mul(weights);
-                *a += cw * cw.transpose();
+                if m == 3 {
+                    add_outer::<3>(a, &cw);
+                } else {
+                    add_outer::<6>(a, &cw);
+                }
             }
             m
         } else {
@@ -227,38 +373,30 @@ impl Normal {
             }
             for x in 0..n {
                 for y in 0..=x {
-                    let s = cols[x].dot(&cols[y]);
-                    a[(x, y)] = s;
-                    a[(y, x)] = s;
+                    a[x][y] = cols[x].dot(&cols[y]);
                 }
             }
             n
         };
-        for i in k..6 {
-            for j in 0..6 {
-                a[(i, j)] = 0.0;
-                a[(j, i)] = 0.0;
-            }
-            a[(i, i)] = 1.0;
-        }
         self.k = k;
-        self.scale = ((0..k).map(|i| a[(i, i)]).sum::<f64>() / k.max(1) as f64).max(1e-12);
-        self.plain = a.cholesky();
-        self.w = self
-            .plain
-            .as_ref()
-            .map_or(0.0, |ch| ch.l_dirty().diagonal().iter().product::<f64>());
+        self.scale = ((0..k).map(|i| a[i][i]).sum::<f64>() / k.max(1) as f64).max(1e-12);
+        self.plain_ok = self.plain.factor(a, k, 0.0);
+        self.w = if self.plain_ok {
+            self.plain.sqrt_det()
+        } else {
+            0.0
+        };
     }
 }
 
 /// Eq. (5.60) with λ from the manipulability: solves `(A + λI) y = b` for the
 /// normal matrix `A` (`J_W J_Wᵀ` or `J_WᵀJ_W`, see [`Normal`]) and returns `y`, with
 /// `λ = μ λ_max (1 − w/w₀)²` below the threshold `w₀` (else 0), plus the
-/// Levenberg–Marquardt damping `extra`. The undamped case reuses the Cholesky factor
+/// Levenberg–Marquardt damping `extra`. The undamped case reuses the factor of `A`
 /// the manipulability was read from; a failed factorisation raises λ ×10 (at most
 /// four times).
 fn damped_solve(
-    normal: &Normal,
+    normal: &mut Normal,
     b: &Vector6<f64>,
     (mu, extra): (f64, f64),
     options: &IkOptions,
@@ -271,8 +409,8 @@ fn damped_solve(
             0.0
         };
     if lambda == 0.0 {
-        if let Some(ch) = &normal.plain {
-            let y = ch.solve(b);
+        if normal.plain_ok {
+            let y = normal.plain.solve(b);
             if y.iter().all(|x| x.is_finite()) {
                 return Some(y);
             }
@@ -280,12 +418,8 @@ fn damped_solve(
         lambda = options.lambda_max;
     }
     for _ in 0..4 {
-        let mut a = normal.a;
-        for i in 0..normal.k {
-            a[(i, i)] += lambda;
-        }
-        if let Some(ch) = a.cholesky() {
-            let y = ch.solve(b);
+        if normal.damped.factor(&normal.a, normal.k, lambda) {
+            let y = normal.damped.solve(b);
             if y.iter().all(|x| x.is_finite()) {
                 return Some(y);
             }
@@ -296,8 +430,9 @@ fn damped_solve(
 }
 
 /// The error `x_d − x_k` (5.58) of `target` for `end` at `data.q` (or at
-/// `data.q_trial`), after forward kinematics there; `None` when forward kinematics
-/// fails.
+/// `data.q_trial`), after the forward kinematics of `end` there
+/// ([`crate::end_link_kinematics`]: its pose and the twists of its path); `None` when the
+/// joint values are not finite.
 fn error_at(
     model: &Model,
     data: &mut Data,
@@ -310,8 +445,11 @@ fn error_at(
     } else {
         std::mem::take(&mut data.q)
     };
-    let e = match forward_kinematics(model, data, &q) {
-        Ok(()) => Some(target.error(&data.poses[end])),
+    let e = match model.check_variables(&q) {
+        Ok(()) => {
+            end_link_kinematics_unchecked(model, data, &q, end);
+            Some(target.error(&data.poses[end]))
+        }
         Err(_) => None,
     };
     if q_from_trial {
@@ -324,8 +462,8 @@ fn error_at(
 
 /// Newton–Raphson from `data.q` (5.58), (5.59) with the singularity-robust inverse
 /// (5.60) and a Levenberg–Marquardt safeguard; leaves the last accepted iterate in
-/// `data.q` (and forward kinematics there in `data`) and returns (its residual,
-/// iterations).
+/// `data.q` (and the end link's kinematics there in `data`) and returns (its
+/// residual, iterations).
 ///
 /// The step is (5.60) on the weighted system `W J dq = W (x_d − x_k)`, `W` weighting
 /// the orientation rows of a full-pose target by
@@ -412,7 +550,7 @@ fn newton(
         data.step.fill(0.0);
         if normal.k == m {
             // (5.60) with the m × m matrix: dq = J_Wᵀ (J_W J_Wᵀ + λI)⁻¹ W e.
-            let Some(y) = damped_solve(&normal, &ew, damping, options) else {
+            let Some(y) = damped_solve(&mut normal, &ew, damping, options) else {
                 break;
             };
             // Rows m.. of y are 0 (zero error rows of a position target).
@@ -430,7 +568,7 @@ fn newton(
             for (x, &c) in sup.iter().enumerate() {
                 g[x] = j.fixed_view::<6, 1>(0, c).dot(&wew);
             }
-            let Some(dq) = damped_solve(&normal, &g, damping, options) else {
+            let Some(dq) = damped_solve(&mut normal, &g, damping, options) else {
                 break;
             };
             for (x, &c) in sup.iter().enumerate() {
@@ -518,8 +656,10 @@ fn wrap_rotations(model: &Model, q: &mut [f64]) {
 /// Errors only on bad input (an unknown link, the base, a wrong-length or non-finite
 /// initial posture, a non-finite target); an unreachable target or a singular
 /// posture gives `converged: false` with the best residual found. The iteration
-/// works in `data`'s buffers; only the answer's angle vector and (at the first
-/// restart) the sampling ranges of the restarts are allocated, once per call. Each
+/// works in `data`'s buffers (evaluating the end link's path only); on return `data`
+/// holds the forward kinematics of the whole tree at the answer. Only the answer's
+/// angle vector and (at the first restart) the sampling ranges of the restarts are
+/// allocated, once per call. Each
 /// start is Newton–Raphson (5.58), (5.59) with the singularity-robust inverse (5.60)
 /// and a Levenberg–Marquardt safeguard (see the module documentation).
 ///
@@ -562,8 +702,6 @@ pub fn solve_ik(
     let mut best = f64::INFINITY;
     let mut iterations = 0;
     let mut starts = 0;
-    // Whether the forward kinematics in `data` is that of `data.q_best`.
-    let mut at_best = false;
     for start in 0..=options.restarts {
         if start > 0 {
             let (ranges, rng) = restart.get_or_insert_with(|| {
@@ -585,9 +723,6 @@ pub fn solve_ik(
         if r < best {
             best = r;
             data.q_best.copy_from_slice(&data.q);
-            at_best = true;
-        } else {
-            at_best = false;
         }
         if best < options.tolerance {
             break;
@@ -595,9 +730,9 @@ pub fn solve_ik(
     }
     let mut angles = data.q_best.clone();
     wrap_rotations(model, &mut angles);
-    if !at_best || angles != data.q_best {
-        let _ = forward_kinematics(model, data, &angles);
-    }
+    // The iteration evaluated the end link only; leave the whole tree's forward
+    // kinematics at the answer in `data`.
+    let _ = forward_kinematics(model, data, &angles);
     Ok(IkSolution {
         converged: best < options.tolerance,
         residual: best,
@@ -737,4 +872,68 @@ pub fn solve_ik_many(
         iterations,
         starts,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix6;
+
+    /// The `L D Lᵀ` factor solves and gives the determinant as nalgebra's Cholesky
+    /// factor does, for every block size, with and without a shift, and refuses a
+    /// singular or indefinite block.
+    #[test]
+    fn ldl_agrees_with_cholesky() {
+        let mut state = 7u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for k in 1..=6 {
+            for sigma in [0.0, 0.3] {
+                let j = nalgebra::DMatrix::from_fn(k, k + 2, |_, _| next());
+                let a = &j * j.transpose();
+                let mut rows = [[0.0; 6]; 6];
+                for r in 0..k {
+                    for c in 0..k {
+                        rows[r][c] = a[(r, c)];
+                    }
+                }
+                let mut f = Ldl6::EMPTY;
+                assert!(f.factor(&rows, k, sigma));
+                let shifted = &a + nalgebra::DMatrix::identity(k, k) * sigma;
+                let ch = shifted.clone().cholesky().unwrap();
+                let b = Vector6::from_fn(|_, _| next());
+                let y = f.solve(&b);
+                let y0 = ch.solve(&nalgebra::DVector::from_fn(k, |r, _| b[r]));
+                for r in 0..k {
+                    assert!((y[r] - y0[r]).abs() < 1e-9 * (1.0 + y0[r].abs()), "k = {k}");
+                }
+                for r in k..6 {
+                    assert_eq!(y[r], b[r]);
+                }
+                let det = shifted.determinant().sqrt();
+                assert!((f.sqrt_det() - det).abs() < 1e-12 * (1.0 + det), "k = {k}");
+            }
+        }
+        let mut singular = [[0.0; 6]; 6];
+        singular[0][0] = 1.0;
+        singular[1][0] = 1.0;
+        singular[1][1] = 1.0;
+        let mut f = Ldl6::EMPTY;
+        assert!(!f.factor(&singular, 2, 0.0));
+        assert!(f.factor(&singular, 2, 1e-3));
+        let mut nan = Matrix6::<f64>::identity();
+        nan[(2, 2)] = f64::NAN;
+        let mut rows = [[0.0; 6]; 6];
+        for r in 0..6 {
+            for c in 0..6 {
+                rows[r][c] = nan[(r, c)];
+            }
+        }
+        assert!(!f.factor(&rows, 6, 0.0));
+        assert!(!f.factor(&rows, 7, 0.0));
+    }
 }

@@ -10,7 +10,8 @@
 //! - [`model`]: [`Model`] (built once: twists in the predecessor frame, `T_ij(0)`,
 //!   breadth-first order from the base) and [`Data`] (every link's pose, every joint's
 //!   base-frame twist, Jacobians, scratch), as Pinocchio separates them;
-//!   [`forward_kinematics`] is `TreeRobotKinematics` (5.1.3) and allocates nothing.
+//!   [`forward_kinematics`] is `TreeRobotKinematics` (5.1.3) and allocates nothing;
+//!   [`end_link_kinematics`] evaluates one link's path only (the IK's inner loop).
 //! - [`jacobian`]: spatial (5.25)–(5.27), body (5.62) and end-link (5.69)–(5.71)
 //!   Jacobians of any link of a tree.
 //! - [`ik`]: Newton–Raphson IK with the singularity-robust inverse (5.60), position or
@@ -57,6 +58,6 @@ pub use equivalence::{
 pub use error::KinematicsError;
 pub use ik::{solve_ik, solve_ik_many, IkOptions, IkSolution, IkTarget};
 pub use jacobian::{body_jacobian, end_link_jacobian, end_link_jacobian_6, spatial_jacobian};
-pub use model::{dyad_transform, forward_kinematics, Data, Dyad, Model};
+pub use model::{dyad_transform, end_link_kinematics, forward_kinematics, Data, Dyad, Model};
 pub use se3::{Pose, Twist};
 pub use urdf::{to_urdf, urdf_joint_name, urdf_robot};

@@ -59,15 +59,86 @@ struct ScrewFrame {
     /// What follows this motion: `A_k⁻¹ A_{k+1}` before the next motion of the same
     /// dyad (`None` when the frames coincide, as for the two motions of a C joint), or
     /// `A_k⁻¹ T_ij(0)` after the last.
-    next: Option<Pose>,
+    next: Option<Fixed>,
+}
+
+/// A constant pose of the model (an axis frame, a port's `T_ij(0)`, their
+/// products), kept also as a signed permutation of the axes when its rotation is one
+/// (every port of the thesis' cubic modules): right-multiplying a pose by it then
+/// moves and negates columns instead of forming a 3 × 3 product. The result is the
+/// same to the bit as the full product (the products by 0 and ±1 it skips are exact),
+/// signs of zero apart.
+#[derive(Clone, Copy, Debug)]
+struct Fixed {
+    pose: Pose,
+    /// For every column `k` of the rotation, the column of the left factor it takes
+    /// and its sign, when every entry of the rotation is exactly 0 or ±1.
+    permutation: Option<[(usize, f64); 3]>,
+}
+
+impl Fixed {
+    fn new(pose: Pose) -> Self {
+        let r = pose.rotation.matrix();
+        let mut permutation = Some([(0, 1.0); 3]);
+        for k in 0..3 {
+            let col = r.column(k);
+            let mut nonzero = (0..3).filter(|&i| col[i] != 0.0);
+            match (nonzero.next(), nonzero.next(), &mut permutation) {
+                (Some(i), None, Some(p)) if col[i].abs() == 1.0 => p[k] = (i, col[i]),
+                _ => permutation = None,
+            }
+        }
+        Fixed { pose, permutation }
+    }
+
+    /// `g ← g · self`.
+    #[inline(always)]
+    fn apply(&self, g: &mut Pose) {
+        match &self.permutation {
+            Some(p) => {
+                let shift = g.rotation.matrix() * self.pose.translation.vector;
+                let r = g.rotation.matrix();
+                let cols = [
+                    r.column(0).into_owned(),
+                    r.column(1).into_owned(),
+                    r.column(2).into_owned(),
+                ];
+                // Selected by match, not by index, so that the columns stay in
+                // registers.
+                let pick = |(from, sign): (usize, f64)| {
+                    let c = match from {
+                        0 => cols[0],
+                        1 => cols[1],
+                        _ => cols[2],
+                    };
+                    c * sign
+                };
+                let m = nalgebra::Matrix3::from_columns(&[pick(p[0]), pick(p[1]), pick(p[2])]);
+                *g.rotation.matrix_mut_unchecked() = m;
+                g.translation.vector += shift;
+            }
+            None => *g *= self.pose,
+        }
+    }
 }
 
 /// The precomputed frames of one dyad: `A_1` (the first motion's axis frame in the
 /// predecessor's frame) and its motions.
 #[derive(Clone, Debug)]
 struct DyadFrames {
-    pre: Pose,
+    pre: Fixed,
     motions: Vec<ScrewFrame>,
+}
+
+impl DyadFrames {
+    /// `A_K⁻¹ T_ij(0)`: from the last motion's axis frame to the successor's frame.
+    fn last_next(&self) -> Pose {
+        self.motions
+            .last()
+            .and_then(|m| m.next)
+            // Every joint kind has a motion (`ports::motions`), whose last `next` is set.
+            .map_or_else(Pose::identity, |n| n.pose)
+    }
 }
 
 /// A frame whose z axis is the unit vector `z`, at `origin`.
@@ -106,7 +177,7 @@ fn screw_of(xi: &Twist) -> (Pose, f64, f64, bool) {
 
 fn dyad_frames(twists: &[Twist], initial: &Pose) -> DyadFrames {
     let screws: Vec<_> = twists.iter().map(screw_of).collect();
-    let pre = screws.first().map_or(Pose::identity(), |s| s.0);
+    let pre = Fixed::new(screws.first().map_or(Pose::identity(), |s| s.0));
     let motions = screws
         .iter()
         .enumerate()
@@ -116,9 +187,9 @@ fn dyad_frames(twists: &[Twist], initial: &Pose) -> DyadFrames {
                     let x = a.inverse() * b.0;
                     let same = (x.to_homogeneous() - nalgebra::Matrix4::identity()).norm()
                         < crate::tolerance::GEOMETRY;
-                    (!same).then_some(x)
+                    (!same).then_some(Fixed::new(x))
                 }
-                None => Some(a.inverse() * initial),
+                None => Some(Fixed::new(a.inverse() * initial)),
             };
             ScrewFrame {
                 scale,
@@ -141,6 +212,13 @@ pub struct Model {
     dyads: Vec<Dyad>,
     /// For every dyad, its screw frames (the fast form of (5.12)).
     frames: Vec<DyadFrames>,
+    /// For every dyad, the pose of its first axis frame `A_1` in the frame of the
+    /// parent dyad's last axis frame (that dyad's last `next` times this dyad's
+    /// `pre`), or in the base frame for a dyad at the base: the one product per joint
+    /// of [`end_link_kinematics`].
+    bridge: Vec<Fixed>,
+    /// For every link, the dyads on its path from the base, base first.
+    path: Vec<Vec<usize>>,
     /// For every 0-based joint (column), its position in `dyads`.
     dyad_of_joint: Vec<usize>,
     /// For every link, the dyad that reaches it (`None` for the base).
@@ -224,6 +302,7 @@ impl Model {
         let mut parent = vec![None; m];
         let mut children = vec![Vec::new(); m];
         let mut support: Vec<Vec<usize>> = vec![Vec::new(); m];
+        let mut path: Vec<Vec<usize>> = vec![Vec::new(); m];
         for (k, d) in dyads.iter().enumerate() {
             dyad_of_joint[d.joint] = k;
             parent[d.successor] = Some(k);
@@ -232,16 +311,29 @@ impl Model {
             s.extend(d.first_variable..d.first_variable + d.motions.len());
             s.sort_unstable();
             support[d.successor] = s;
+            let mut p = path[d.predecessor].clone();
+            p.push(k);
+            path[d.successor] = p;
         }
-        let frames = dyads
+        let frames: Vec<DyadFrames> = dyads
             .iter()
             .map(|d| dyad_frames(&d.twists, &d.initial))
+            .collect();
+        let bridge = dyads
+            .iter()
+            .zip(&frames)
+            .map(|(d, f)| match parent[d.predecessor] {
+                Some(up) => Fixed::new(frames[up].last_next() * f.pre.pose),
+                None => f.pre,
+            })
             .collect();
         Ok(Model {
             base,
             link_types: aim.link_types().to_vec(),
             dyads,
             frames,
+            bridge,
+            path,
             dyad_of_joint,
             parent,
             support,
@@ -446,39 +538,150 @@ pub fn forward_kinematics(
     }
     data.poses[model.base] = Pose::identity();
     for (d, f) in model.dyads.iter().zip(&model.frames) {
-        // g = T_bi A_1; then per motion: the base-frame twist Ad_g (h s e_z, s e_z)
-        // (5.25), the screw Rz(sθ) Tz(hsθ) (or Tz(sθ)), and the next frame.
-        let mut g = data.poses[d.predecessor] * f.pre;
+        // g = T_bi A_1; then per motion: the base-frame twist, the screw and the next
+        // frame.
+        let mut g = data.poses[d.predecessor];
+        f.pre.apply(&mut g);
         for (k, m) in f.motions.iter().enumerate() {
             let col = d.first_variable + k;
-            let z = g.rotation.matrix().column(2).into_owned();
-            let xb = if m.prismatic {
-                twist(z * m.scale, Vector3::zeros())
-            } else {
-                let p = g.translation.vector;
-                twist((p.cross(&z) + z * m.pitch) * m.scale, z * m.scale)
-            };
-            data.twists.fixed_view_mut::<6, 1>(0, col).copy_from(&xb);
-            let t = q[col] * m.scale;
-            if m.prismatic {
-                g.translation.vector += z * t;
-            } else {
-                let (s, c) = t.sin_cos();
-                let r = g.rotation.matrix_mut_unchecked();
-                for row in 0..3 {
-                    let (x, y) = (r[(row, 0)], r[(row, 1)]);
-                    r[(row, 0)] = c * x + s * y;
-                    r[(row, 1)] = c * y - s * x;
-                }
-                if m.pitch != 0.0 {
-                    g.translation.vector += z * (m.pitch * t);
-                }
-            }
+            screw_motion(&mut g, m, q[col], &mut data.twists, col);
             if let Some(n) = &m.next {
-                g *= n;
+                n.apply(&mut g);
             }
         }
         data.poses[d.successor] = g;
     }
     Ok(())
+}
+
+/// One motion of (5.12) in its axis frame `g` (base-frame pose of the motion's axis
+/// frame): writes the base-frame twist `Ad_g (h s e_z, s e_z)` (or `(s e_z, 0)`) of
+/// (5.25) into column `col` of `twists`, then applies the screw `Rz(sθ) Tz(hsθ)` (or
+/// `Tz(sθ)`) to `g`: one sine and cosine.
+#[inline(always)]
+fn screw_motion(g: &mut Pose, m: &ScrewFrame, value: f64, twists: &mut Matrix6xX<f64>, col: usize) {
+    let z = g.rotation.matrix().column(2).into_owned();
+    let xb = if m.prismatic {
+        twist(z * m.scale, Vector3::zeros())
+    } else {
+        let p = g.translation.vector;
+        twist((p.cross(&z) + z * m.pitch) * m.scale, z * m.scale)
+    };
+    twists.fixed_view_mut::<6, 1>(0, col).copy_from(&xb);
+    let t = value * m.scale;
+    if m.prismatic {
+        g.translation.vector += z * t;
+    } else {
+        let (s, c) = crate::se3::sin_cos(t);
+        let r = g.rotation.matrix_mut_unchecked();
+        for row in 0..3 {
+            let (x, y) = (r[(row, 0)], r[(row, 1)]);
+            r[(row, 0)] = c * x + s * y;
+            r[(row, 1)] = c * y - s * x;
+        }
+        if m.pitch != 0.0 {
+            g.translation.vector += z * (m.pitch * t);
+        }
+    }
+}
+
+/// [`forward_kinematics`] of one link only (what the inverse kinematics evaluates):
+/// the pose `T_b,end` of 0-based link `end` (into `data.poses[end]`) and the
+/// base-frame twists (5.25) of the joints on its path from the base (into their
+/// columns of `data.twists`), with one pose product per joint instead of two — the
+/// link frames between are skipped (each dyad's last `next` is folded into its
+/// child's first axis frame, [`Model::new`]). The other poses and twists in `data`
+/// are left as they were. Agrees with [`forward_kinematics`] to rounding. Does not
+/// allocate (unless `data` is not sized for `model`).
+///
+/// ```
+/// use modrob_aim::{Aim, Catalog};
+/// use modrob_kinematics::{end_link_kinematics, forward_kinematics, Data, Model};
+/// let aim = Aim::parse("1 0 0 FB\n1 6 0 L\n0 1 8 L\n0 0 4 L\nR R R 0").unwrap();
+/// let model = Model::new(&aim, &Catalog::thesis(), 0).unwrap();
+/// let (mut a, mut b) = (Data::new(&model), Data::new(&model));
+/// let q = [0.3, -0.5, 0.8];
+/// end_link_kinematics(&model, &mut a, &q, 3).unwrap();
+/// forward_kinematics(&model, &mut b, &q).unwrap();
+/// let d = a.poses[3].to_homogeneous() - b.poses[3].to_homogeneous();
+/// assert!(d.norm() < 1e-12);
+/// assert!(end_link_kinematics(&model, &mut a, &q, 4).is_err());
+/// ```
+pub fn end_link_kinematics(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    end: usize,
+) -> Result<(), KinematicsError> {
+    model.check_link(end)?;
+    model.check_variables(q)?;
+    if data.poses.len() != model.link_count() || data.twists.ncols() != model.dof() {
+        *data = Data::new(model);
+    }
+    end_link_kinematics_unchecked(model, data, q, end);
+    Ok(())
+}
+
+/// [`end_link_kinematics`] without its checks: `end` must be a link, `q` must pass
+/// [`Model::check_variables`] and `data` must be sized for `model`.
+pub(crate) fn end_link_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64], end: usize) {
+    let path = &model.path[end];
+    let mut g = Pose::identity();
+    for &k in path {
+        let (d, f) = (&model.dyads[k], &model.frames[k]);
+        model.bridge[k].apply(&mut g);
+        let last = f.motions.len().saturating_sub(1);
+        for (i, m) in f.motions.iter().enumerate() {
+            let col = d.first_variable + i;
+            screw_motion(&mut g, m, q[col], &mut data.twists, col);
+            if i < last {
+                if let Some(n) = &m.next {
+                    n.apply(&mut g);
+                }
+            }
+        }
+    }
+    if let Some(&k) = path.last() {
+        g *= model.frames[k].last_next();
+    }
+    data.poses[end] = g;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix3, UnitQuaternion};
+
+    fn pose(r: Matrix3<f64>, t: [f64; 3]) -> Pose {
+        Pose::from_parts(
+            Translation3::new(t[0], t[1], t[2]),
+            Rotation3::from_matrix_unchecked(r),
+        )
+    }
+
+    /// A signed permutation is applied by moving columns, to the bit what the full
+    /// product gives; any other rotation takes the full product.
+    #[test]
+    fn fixed_poses_multiply_as_poses() {
+        let g = Pose::from_parts(
+            Translation3::new(0.3, -1.7, 2.2),
+            UnitQuaternion::from_euler_angles(0.4, -1.1, 2.9).to_rotation_matrix(),
+        );
+        let signed = Matrix3::new(0.0, 0.0, -1.0, 1.0, 0.0, 0.0, 0.0, -1.0, 0.0);
+        let f = Fixed::new(pose(signed, [1.5, -2.0, 0.25]));
+        assert_eq!(f.permutation, Some([(1, 1.0), (2, -1.0), (0, -1.0)]));
+        let mut a = g;
+        f.apply(&mut a);
+        assert_eq!(a.to_homogeneous(), (g * f.pose).to_homogeneous());
+        let oblique = Rotation3::from_euler_angles(0.2, 0.0, 0.0).into_inner();
+        let f = Fixed::new(pose(oblique, [1.0, 0.0, 0.0]));
+        assert!(f.permutation.is_none());
+        let mut b = g;
+        f.apply(&mut b);
+        assert_eq!(b.to_homogeneous(), (g * f.pose).to_homogeneous());
+        // Nearly a permutation is not one.
+        let mut near = signed;
+        near[(1, 0)] = 1.0 - f64::EPSILON;
+        assert!(Fixed::new(pose(near, [0.0; 3])).permutation.is_none());
+    }
 }

@@ -65,6 +65,32 @@ proptest! {
         }
     }
 
+    /// The IK's one-link forward kinematics (one product per joint) agrees with the
+    /// whole tree's: the end link's pose and the base-frame twists of its path, for
+    /// every link of random trees of every joint kind and base.
+    #[test]
+    fn end_link_kinematics_is_forward_kinematics(seed in any::<u64>()) {
+        let aim = random_tree(seed, 7, ALL, false);
+        let c = Catalog::thesis();
+        let base = (seed % aim.link_count() as u64) as usize;
+        let m = Model::new(&aim, &c, base).unwrap();
+        let q = random_angles(seed ^ 0x5eed, m.dof());
+        let mut full = Data::new(&m);
+        forward_kinematics(&m, &mut full, &q).unwrap();
+        for link in 0..m.link_count() {
+            let mut one = Data::new(&m);
+            end_link_kinematics(&m, &mut one, &q, link).unwrap();
+            let d = one.poses[link].to_homogeneous() - full.poses[link].to_homogeneous();
+            prop_assert!(d.norm() < 1e-12, "link {}: {:e}", link + 1, d.norm());
+            for &v in m.support(link) {
+                let e = one.twists.column(v) - full.twists.column(v);
+                prop_assert!(e.norm() < 1e-12, "link {}, variable {}: {:e}", link + 1, v + 1, e.norm());
+            }
+        }
+        prop_assert!(end_link_kinematics(&m, &mut full, &q, m.link_count()).is_err());
+        prop_assert!(end_link_kinematics(&m, &mut full, &q[1..], 0).is_err());
+    }
+
     /// (5.25)–(5.27), (5.62), (5.69)–(5.71): the spatial, body and end-link Jacobians
     /// of every link equal central finite differences of forward kinematics.
     #[test]
