@@ -196,82 +196,137 @@ impl<'c> Acef<'c> {
     /// Errors when the AIM is not a serial chain from the base or does not fit the
     /// catalog.
     pub fn evaluate(&self, aim: &Aim) -> Result<Evaluation, TaskError> {
-        self.evaluate_with(aim, true)
+        Ok(self.walk(aim, true)?.0)
     }
 
-    /// [`Acef::evaluate`]; with `detail` false, a configuration the reach bound rules
-    /// out at some point returns at once with no points (Ψ = 0 is all a search needs),
-    /// else the NIK runs in task order up to the first point out of reach.
-    fn evaluate_with(&self, aim: &Aim, detail: bool) -> Result<Evaluation, TaskError> {
+    /// The one walk over the task points behind [`Acef::evaluate`] (`detail`) and
+    /// [`Acef::psi_traced`] (not `detail`): Φ (6.3); if Φ = 1, the reach bound
+    /// before any NIK where it is asked for; then, in task order, the NIK and the
+    /// TEC (6.4.1) up to the first point out of reach (6.4: "there is no need to
+    /// proceed"); μ (6.1) and Ψ = Φ·μ.
+    ///
+    /// The reach bound ([`ReachBound`]) runs before any NIK at every point when
+    /// [`WorkspaceCheck::reach_bound`] is set (full budget), or for a Ψ with
+    /// [`WorkspaceCheck::prune`] (budget [`tolerance::PRUNE_FIRST_BUDGET`]); the
+    /// detailed evaluation runs the NIK up to the first point it rules out and
+    /// records that point as ruled out, a Ψ returns at once. With `prune` (Ψ only)
+    /// each point's NIK is staged: its first start alone (the zero posture, no
+    /// restart); where it converges, that is the NIK's answer (the restarts only run
+    /// after a failed start, 5.3), else the bound with the budget
+    /// [`tolerance::PRUNE_BUDGET`], and only if that proves nothing the seeded
+    /// restarts (the same call with its failed first start skipped,
+    /// [`IkOptions::skip_starts`]: the same answer whenever one converges). Every TEC
+    /// comes from the same NIK answer either way, and a point is only skipped when no
+    /// joint values come within the NIK's tolerance of it, so Ψ is bit for bit the
+    /// same with and without the bound.
+    fn walk(&self, aim: &Aim, detail: bool) -> Result<(Evaluation, PsiTrace), TaskError> {
         let phi = self.preference.structural_preference(self.catalog, aim)?;
+        let stop = |points: Vec<PointEvaluation>, trace: PsiTrace| {
+            (
+                Evaluation {
+                    phi,
+                    points,
+                    mu: 0.0,
+                    psi: 0.0,
+                },
+                trace,
+            )
+        };
         if phi == 0 {
-            return Ok(Evaluation {
-                phi,
-                points: Vec::new(),
-                mu: 0.0,
-                psi: 0.0,
-            });
+            return Ok(stop(Vec::new(), PsiTrace::Unpreferred));
         }
         let model = Model::new(aim, self.catalog, 0)?;
         let end = end_link(&model)?;
-        // The first task point the reach bound proves out of reach (6.4).
         let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
-        let cut = if self.check.reach_bound {
-            ReachBound::new(&model, end).and_then(|b| {
-                self.task
-                    .points()
-                    .iter()
-                    .position(|p| b.proves_unreachable(&p.position(), threshold))
-            })
+        let prune = self.check.prune && !detail;
+        let bound = if prune || self.check.reach_bound {
+            ReachBound::new(&model, end)
         } else {
             None
         };
-        let ruled_out = |mut points: Vec<PointEvaluation>| {
-            points.push(PointEvaluation {
-                reached: false,
-                angles: Vec::new(),
-                measures: None,
-                value: 0.0,
-                ruled_out: true,
-            });
-            Evaluation {
-                phi,
-                points,
-                mu: 0.0,
-                psi: 0.0,
-            }
+        let ruled_out = PointEvaluation {
+            reached: false,
+            angles: Vec::new(),
+            measures: None,
+            value: 0.0,
+            ruled_out: true,
+        };
+        let points = self.task.points();
+        // The first task point the bound proves out of reach before any NIK.
+        let cut = bound.as_ref().and_then(|b| {
+            let first = if self.check.reach_bound {
+                b.clone()
+            } else {
+                b.clone()
+                    .with_budget(tolerance::PRUNE_FIRST_BUDGET, crate::reach::GIVE_UP)
+            };
+            points
+                .iter()
+                .position(|p| first.proves_unreachable(&p.position(), threshold))
+        });
+        let before_nik = PsiTrace::Proved {
+            after_first_start: false,
         };
         if cut.is_some() && !detail {
-            return Ok(ruled_out(Vec::new()));
+            return Ok(stop(vec![ruled_out], before_nik));
         }
+        // With pruning, the bound between a failed first start and the restarts.
+        let after = bound
+            .filter(|_| prune)
+            .map(|b| b.with_budget(tolerance::PRUNE_BUDGET, crate::reach::GIVE_UP));
         let mut data = Data::new(&model);
         let options = self.check.options();
-        let mut points = Vec::with_capacity(self.task.points().len());
-        let mut values = Vec::with_capacity(self.task.points().len());
-        for (i, p) in self.task.points().iter().enumerate() {
+        let first_start = IkOptions {
+            restarts: 0,
+            ..options.clone()
+        };
+        let restarts_only = IkOptions {
+            skip_starts: 1,
+            ..options.clone()
+        };
+        let mut evaluated = Vec::with_capacity(points.len());
+        let mut values = Vec::with_capacity(points.len());
+        for (i, p) in points.iter().enumerate() {
             if cut == Some(i) {
-                return Ok(ruled_out(points));
+                evaluated.push(ruled_out);
+                return Ok(stop(evaluated, before_nik));
             }
-            let s = solve_ik(&model, &mut data, end, &p.ik_target(), None, &options)?;
+            let target = p.ik_target();
+            let s = match &after {
+                // Without a bound (a joint that translates) there is nothing to try
+                // between the first start and the restarts: one call.
+                None => solve_ik(&model, &mut data, end, &target, None, &options)?,
+                Some(b) => {
+                    let s = solve_ik(&model, &mut data, end, &target, None, &first_start)?;
+                    if s.converged || options.restarts == 0 {
+                        s
+                    } else if b.proves_unreachable(&p.position(), threshold) {
+                        evaluated.push(ruled_out);
+                        let trace = PsiTrace::Proved {
+                            after_first_start: true,
+                        };
+                        return Ok(stop(evaluated, trace));
+                    } else {
+                        // The seeded restarts of the same call (the first start has
+                        // just failed): converged answers are those of the whole call.
+                        solve_ik(&model, &mut data, end, &target, None, &restarts_only)?
+                    }
+                }
+            };
             if !s.converged {
-                points.push(PointEvaluation {
+                evaluated.push(PointEvaluation {
                     reached: false,
                     angles: s.angles,
                     measures: None,
                     value: 0.0,
                     ruled_out: false,
                 });
-                return Ok(Evaluation {
-                    phi,
-                    points,
-                    mu: 0.0,
-                    psi: 0.0,
-                });
+                return Ok(stop(evaluated, PsiTrace::Missed));
             }
             let best = self.point_tec(&model, &mut data, end, p, s.angles)?;
             let value = self.criterion.of(&best.0);
             values.push(value);
-            points.push(PointEvaluation {
+            evaluated.push(PointEvaluation {
                 reached: true,
                 angles: best.1,
                 measures: Some(best.0),
@@ -280,12 +335,13 @@ impl<'c> Acef<'c> {
             });
         }
         let mu = total_performance(&values);
-        Ok(Evaluation {
+        let e = Evaluation {
             phi,
-            points,
+            points: evaluated,
             mu,
             psi: f64::from(phi) * mu,
-        })
+        };
+        Ok((e, PsiTrace::Reached))
     }
 
     /// The measures of 6.2.2 at task point `p` reached at joint values `angles` (the
@@ -355,87 +411,8 @@ impl<'c> Acef<'c> {
     /// Ψ is bit for bit the one without pruning. Without `prune` this is
     /// [`Acef::evaluate`] stopped at the first point out of reach.
     pub fn psi_traced(&self, aim: &Aim) -> Result<(f64, PsiTrace), TaskError> {
-        if !self.check.prune {
-            let e = self.evaluate_with(aim, false)?;
-            let trace = match e.points.last() {
-                _ if e.phi == 0 => PsiTrace::Unpreferred,
-                Some(p) if p.ruled_out => PsiTrace::Proved {
-                    after_first_start: false,
-                },
-                Some(p) if !p.reached => PsiTrace::Missed,
-                _ => PsiTrace::Reached,
-            };
-            return Ok((e.psi, trace));
-        }
-        let phi = self.preference.structural_preference(self.catalog, aim)?;
-        if phi == 0 {
-            return Ok((0.0, PsiTrace::Unpreferred));
-        }
-        let model = Model::new(aim, self.catalog, 0)?;
-        let end = end_link(&model)?;
-        let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
-        let bound = ReachBound::new(&model, end);
-        if let Some(b) = &bound {
-            let first = if self.check.reach_bound {
-                b.clone()
-            } else {
-                b.clone()
-                    .with_budget(tolerance::PRUNE_FIRST_BUDGET, crate::reach::GIVE_UP)
-            };
-            let points = self.task.points();
-            if points
-                .iter()
-                .any(|p| first.proves_unreachable(&p.position(), threshold))
-            {
-                return Ok((
-                    0.0,
-                    PsiTrace::Proved {
-                        after_first_start: false,
-                    },
-                ));
-            }
-        }
-        let after = bound.map(|b| b.with_budget(tolerance::PRUNE_BUDGET, crate::reach::GIVE_UP));
-        let mut data = Data::new(&model);
-        let options = self.check.options();
-        // Without a bound (a joint that translates) there is nothing to try between
-        // the first start and the restarts.
-        let first_start = IkOptions {
-            restarts: if after.is_some() { 0 } else { options.restarts },
-            ..options.clone()
-        };
-        let restarts_only = IkOptions {
-            skip_starts: 1,
-            ..options.clone()
-        };
-        let mut values = Vec::with_capacity(self.task.points().len());
-        for p in self.task.points() {
-            let target = p.ik_target();
-            let mut s = solve_ik(&model, &mut data, end, &target, None, &first_start)?;
-            if !s.converged && first_start.restarts < options.restarts {
-                if after
-                    .as_ref()
-                    .is_some_and(|b| b.proves_unreachable(&p.position(), threshold))
-                {
-                    return Ok((
-                        0.0,
-                        PsiTrace::Proved {
-                            after_first_start: true,
-                        },
-                    ));
-                }
-                // The seeded restarts of the same call (the first start has just
-                // failed): converged answers are those of the whole call.
-                s = solve_ik(&model, &mut data, end, &target, None, &restarts_only)?;
-            }
-            if !s.converged {
-                return Ok((0.0, PsiTrace::Missed));
-            }
-            let best = self.point_tec(&model, &mut data, end, p, s.angles)?;
-            values.push(self.criterion.of(&best.0));
-        }
-        let mu = total_performance(&values);
-        Ok((f64::from(phi) * mu, PsiTrace::Reached))
+        let (e, trace) = self.walk(aim, false)?;
+        Ok((e.psi, trace))
     }
 
     /// The TEC of every reachable point (for multi-objective searches): `None` when
