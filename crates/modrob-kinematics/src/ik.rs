@@ -745,8 +745,12 @@ pub fn solve_ik(
 /// The NIK of a robot with several end links at once (a multifinger hand, 5.3):
 /// the error vectors of all targets stacked, and their Jacobians stacked — block
 /// diagonal when the fingers share no joint, as the thesis forms the hand Jacobian.
-/// Newton–Raphson with the singularity-robust inverse as [`solve_ik`], from
-/// `initial` and seeded restarts. Allocates its stacked matrices once per call.
+/// Newton–Raphson with the singularity-robust inverse (5.60) on the stacked system
+/// (λ from the manipulability of the stacked Jacobian), each step halved up to
+/// eight times until the residual falls — a plainer safeguard than the
+/// Levenberg–Marquardt one of [`solve_ik`] —, from `initial` and seeded restarts.
+/// Allocates the stacked Jacobian and error once per call, and the stacked normal
+/// matrix and the step at every iteration.
 pub fn solve_ik_many(
     model: &Model,
     data: &mut Data,
