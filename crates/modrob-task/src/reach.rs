@@ -358,6 +358,20 @@ mod tests {
         (m, end)
     }
 
+    /// The end link's origin at 300 random joint vectors in [-3.2, 3.2)ᵈᵒᶠ, with
+    /// the vectors: points the chain reaches, which no bound may rule out.
+    fn reached_points(m: &Model, end: usize, rng: &mut impl Rng) -> Vec<(Vec<f64>, Vector3<f64>)> {
+        let mut data = Data::new(m);
+        (0..300)
+            .map(|_| {
+                let q: Vec<f64> = (0..m.dof()).map(|_| rng.gen_range(-3.2..3.2)).collect();
+                forward_kinematics(m, &mut data, &q).unwrap();
+                let p = data.origin(end).unwrap();
+                (q, p)
+            })
+            .collect()
+    }
+
     /// The bound never rules out a point some joint values reach (soundness), and
     /// does rule out points far outside and deep inside the workspace.
     #[test]
@@ -370,11 +384,7 @@ mod tests {
         ] {
             let (m, end) = model(text);
             let b = ReachBound::new(&m, end).unwrap();
-            let mut data = Data::new(&m);
-            for _ in 0..300 {
-                let q: Vec<f64> = (0..m.dof()).map(|_| rng.gen_range(-3.2..3.2)).collect();
-                forward_kinematics(&m, &mut data, &q).unwrap();
-                let p = data.origin(end).unwrap();
+            for (q, p) in reached_points(&m, end, &mut rng) {
                 assert!(!b.proves_unreachable(&p, 1e-6), "{text}: {q:?} reaches {p}");
                 assert!(p.norm() <= b.max_reach() + 1e-9 && p.norm() >= b.min_reach() - 1e-9);
             }
@@ -399,11 +409,7 @@ mod tests {
         ] {
             let (m, end) = model(text);
             let b = ReachBound::new(&m, end).unwrap();
-            let mut data = Data::new(&m);
-            for _ in 0..300 {
-                let q: Vec<f64> = (0..m.dof()).map(|_| rng.gen_range(-3.2..3.2)).collect();
-                forward_kinematics(&m, &mut data, &q).unwrap();
-                let p = data.origin(end).unwrap();
+            for (q, p) in reached_points(&m, end, &mut rng) {
                 for budget in [0, 64] {
                     let b = b.clone().with_budget(budget, GIVE_UP);
                     assert!(!b.proves_unreachable(&p, 1e-6), "{text}: {q:?} reaches {p}");

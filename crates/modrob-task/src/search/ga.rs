@@ -10,7 +10,7 @@ use super::{
     Search, SearchOutcome,
 };
 use crate::error::TaskError;
-use crate::space::{Configuration, Problem};
+use crate::space::Problem;
 use crate::tolerance;
 use rand::Rng;
 
@@ -124,14 +124,14 @@ impl Search for Ga {
         let p = &self.0;
         p.validate()?;
         let len = problem.string_length();
-        let mut eval = Evaluator::new(problem);
-        let report = |done: usize, eval: &Evaluator| {
+        let mut eval = Evaluator::psi(problem);
+        let report = |done: usize, eval: &Evaluator<f64>| {
             observer.progress(Progress {
                 done: done as u64,
                 total: p.generations as u64 + 1,
                 unit: "generations",
                 best: eval.best().map_or(0.0, |b| b.1),
-                evaluations: eval.evaluations,
+                evaluations: eval.evaluations(),
             })
         };
         // Initial population PopInitial: one stream per redraw; redrawn while all
@@ -143,9 +143,7 @@ impl Search for Ga {
             pop = (0..p.population)
                 .map(|_| random_string(&mut rng, len))
                 .collect();
-            let configs: Vec<Option<Configuration>> =
-                pop.iter().map(|s| problem.decode(s)).collect();
-            fit = eval.batch(&configs)?;
+            fit = eval.batch(&pop)?;
             if fit.iter().any(|&f| f > 0.0) {
                 break;
             }
@@ -174,9 +172,7 @@ impl Search for Ga {
                 }
             }
             pop = next;
-            let configs: Vec<Option<Configuration>> =
-                pop.iter().map(|s| problem.decode(s)).collect();
-            fit = eval.batch(&configs)?;
+            fit = eval.batch(&pop)?;
             history.push(stats(g, &fit));
             report(g + 1, &eval);
         }
@@ -186,7 +182,7 @@ impl Search for Ga {
             search: "ga",
             best,
             final_best,
-            evaluations: eval.evaluations,
+            evaluations: eval.evaluations(),
             history,
             population,
             front: Vec::new(),

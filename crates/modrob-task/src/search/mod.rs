@@ -138,28 +138,53 @@ pub fn same_fitness(a: f64, b: f64) -> bool {
     (a - b).abs() <= tolerance::FITNESS_EQUAL * a.abs().max(b.abs()).max(1.0)
 }
 
-/// A memo of Ψ: each configuration is evaluated once; batches are evaluated in
-/// parallel and put back in order, so counts and results do not depend on threads.
-pub(crate) struct Evaluator<'a, 'c> {
+/// How an [`Evaluator`] values one configuration.
+type Evaluate<'a, V> = dyn Fn(&Configuration) -> Result<V, TaskError> + Sync + 'a;
+
+/// A memo of one value per configuration of the strings a search evaluates (Ψ for
+/// the GA, Ψ and the objective vector for NSGA-II): each configuration is evaluated
+/// once; batches are evaluated in parallel and put back in order, so counts and
+/// results do not depend on threads.
+pub(crate) struct Evaluator<'a, 'c, V> {
     problem: &'a Problem<'c>,
-    cache: HashMap<Configuration, f64>,
-    pub(crate) evaluations: u64,
+    evaluate: Box<Evaluate<'a, V>>,
+    /// The value of a string that maps to no AIM.
+    none: V,
+    cache: HashMap<Configuration, V>,
 }
 
-impl<'a, 'c> Evaluator<'a, 'c> {
-    pub(crate) fn new(problem: &'a Problem<'c>) -> Self {
+impl<'a, 'c> Evaluator<'a, 'c, f64> {
+    /// The memo of Ψ (0 for a string that maps to no AIM).
+    pub(crate) fn psi(problem: &'a Problem<'c>) -> Self {
+        Evaluator::new(problem, 0.0, move |c| problem.fitness(c))
+    }
+
+    /// The best configuration evaluated so far (largest Ψ, least configuration on ties).
+    pub(crate) fn best(&self) -> Option<(Configuration, f64)> {
+        pick_best(self.cache.iter().map(|(c, &v)| (c, v)))
+    }
+}
+
+impl<'a, 'c, V: Clone + Send> Evaluator<'a, 'c, V> {
+    /// The memo of `evaluate`, with `none` for strings that map to no AIM.
+    pub(crate) fn new(
+        problem: &'a Problem<'c>,
+        none: V,
+        evaluate: impl Fn(&Configuration) -> Result<V, TaskError> + Sync + 'a,
+    ) -> Self {
         Evaluator {
             problem,
+            evaluate: Box::new(evaluate),
+            none,
             cache: HashMap::new(),
-            evaluations: 0,
         }
     }
 
-    /// Ψ of every configuration (`None` → 0), evaluating the new ones in parallel.
-    pub(crate) fn batch(
-        &mut self,
-        configs: &[Option<Configuration>],
-    ) -> Result<Vec<f64>, TaskError> {
+    /// The value of every assembly string, in order, evaluating the configurations
+    /// not seen before in parallel (in their own order, each once).
+    pub(crate) fn batch(&mut self, strings: &[Vec<bool>]) -> Result<Vec<V>, TaskError> {
+        let configs: Vec<Option<Configuration>> =
+            strings.iter().map(|s| self.problem.decode(s)).collect();
         let mut new: Vec<Configuration> = configs
             .iter()
             .flatten()
@@ -168,25 +193,28 @@ impl<'a, 'c> Evaluator<'a, 'c> {
             .collect();
         new.sort();
         new.dedup();
-        let values: Vec<Result<f64, TaskError>> =
-            new.par_iter().map(|c| self.problem.fitness(c)).collect();
+        let values: Vec<Result<V, TaskError>> = new.par_iter().map(&*self.evaluate).collect();
         for (c, v) in new.into_iter().zip(values) {
             self.cache.insert(c, v?);
-            self.evaluations += 1;
         }
         Ok(configs
             .iter()
             .map(|c| {
                 c.as_ref()
-                    .and_then(|c| self.cache.get(c).copied())
-                    .unwrap_or(0.0)
+                    .and_then(|c| self.cache.get(c).cloned())
+                    .unwrap_or_else(|| self.none.clone())
             })
             .collect())
     }
 
-    /// The best configuration evaluated so far (largest Ψ, least configuration on ties).
-    pub(crate) fn best(&self) -> Option<(Configuration, f64)> {
-        pick_best(self.cache.iter().map(|(c, &v)| (c, v)))
+    /// Distinct configurations evaluated so far.
+    pub(crate) fn evaluations(&self) -> u64 {
+        self.cache.len() as u64
+    }
+
+    /// Every configuration evaluated so far with its value, in no particular order.
+    pub(crate) fn values(&self) -> impl Iterator<Item = (&Configuration, &V)> {
+        self.cache.iter()
     }
 }
 

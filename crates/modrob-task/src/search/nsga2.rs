@@ -13,15 +13,13 @@
 
 use super::ga::{mate, random_string};
 use super::{
-    check_operators, final_population, pick_best, scored_best, stats, stream, GenerationStats,
-    Observer, Progress, Search, SearchOutcome,
+    check_operators, final_population, pick_best, scored_best, stats, stream, Evaluator,
+    GenerationStats, Observer, Progress, Search, SearchOutcome,
 };
 use crate::error::TaskError;
 use crate::space::{Configuration, Problem};
 use crate::task::Criterion;
 use rand::Rng;
-use rayon::prelude::*;
-use std::collections::HashMap;
 
 /// One objective of NSGA-II (maximised).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -187,44 +185,6 @@ fn crowding(v: &[Vec<f64>], front: &[usize]) -> Vec<f64> {
     d
 }
 
-struct Memo<'a, 'c> {
-    problem: &'a Problem<'c>,
-    objs: &'a [Objective],
-    cache: HashMap<Configuration, (f64, Vec<f64>)>,
-}
-
-impl Memo<'_, '_> {
-    fn batch(&mut self, strings: &[Vec<bool>]) -> Result<Vec<(f64, Vec<f64>)>, TaskError> {
-        let configs: Vec<Option<Configuration>> =
-            strings.iter().map(|s| self.problem.decode(s)).collect();
-        let mut new: Vec<Configuration> = configs
-            .iter()
-            .flatten()
-            .filter(|c| !self.cache.contains_key(*c))
-            .cloned()
-            .collect();
-        new.sort();
-        new.dedup();
-        let (problem, objs) = (self.problem, self.objs);
-        let values: Vec<Result<(f64, Vec<f64>), TaskError>> = new
-            .par_iter()
-            .map(|c| objectives(problem, c, objs))
-            .collect();
-        for (c, v) in new.into_iter().zip(values) {
-            self.cache.insert(c, v?);
-        }
-        let zero = (0.0, vec![0.0; self.objs.len()]);
-        Ok(configs
-            .iter()
-            .map(|c| {
-                c.as_ref()
-                    .and_then(|c| self.cache.get(c).cloned())
-                    .unwrap_or_else(|| zero.clone())
-            })
-            .collect())
-    }
-}
-
 /// Ranks and crowding of a population, for tournaments and truncation.
 fn rank_and_crowding(v: &[Vec<f64>]) -> (Vec<usize>, Vec<f64>, Vec<Vec<usize>>) {
     let fr = fronts(v);
@@ -252,21 +212,20 @@ impl Search for Nsga2 {
     ) -> Result<SearchOutcome, TaskError> {
         let p = &self.0;
         p.validate()?;
-        let report = |done: usize, memo: &Memo| {
+        let report = |done: usize, memo: &Evaluator<(f64, Vec<f64>)>| {
             observer.progress(Progress {
                 done: done as u64,
                 total: p.generations as u64 + 1,
                 unit: "generations",
-                best: memo.cache.values().map(|v| v.0).fold(0.0, f64::max),
-                evaluations: memo.cache.len() as u64,
+                best: memo.values().map(|(_, v)| v.0).fold(0.0, f64::max),
+                evaluations: memo.evaluations(),
             })
         };
         let len = problem.string_length();
-        let mut memo = Memo {
-            problem,
-            objs: &p.objectives,
-            cache: HashMap::new(),
-        };
+        let zero = (0.0, vec![0.0; p.objectives.len()]);
+        let mut memo = Evaluator::new(problem, zero, move |c| {
+            objectives(problem, c, &p.objectives)
+        });
         let mut rng0 = stream(p.seed, 1u64 << 32);
         let mut pop: Vec<Vec<bool>> = (0..p.population)
             .map(|_| random_string(&mut rng0, len))
@@ -334,11 +293,8 @@ impl Search for Nsga2 {
             report(g + 1, &memo);
         }
         // The non-dominated set of everything evaluated (distinct configurations).
-        let mut seen: Vec<(Configuration, (f64, Vec<f64>))> = memo
-            .cache
-            .iter()
-            .map(|(c, v)| (c.clone(), v.clone()))
-            .collect();
+        let mut seen: Vec<(Configuration, (f64, Vec<f64>))> =
+            memo.values().map(|(c, v)| (c.clone(), v.clone())).collect();
         seen.sort_by(|a, b| a.0.cmp(&b.0));
         let objs: Vec<Vec<f64>> = seen.iter().map(|x| x.1 .1.clone()).collect();
         let front: Vec<(Configuration, Vec<f64>)> = fronts(&objs)
@@ -358,7 +314,7 @@ impl Search for Nsga2 {
             search: "nsga2",
             best,
             final_best,
-            evaluations: memo.cache.len() as u64,
+            evaluations: memo.evaluations(),
             history,
             population,
             front,
