@@ -14,7 +14,7 @@ use criterion::{black_box, Criterion};
 use modrob_grasp::spatial::{
     Contact, ContactModel, ForceClosureTest, Grasp, LpSolver, Options, WrenchScaling,
 };
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::Vector3;
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -51,22 +51,8 @@ fn random_contact(rng: &mut Rng) -> Contact {
         if n.norm() < 1e-3 {
             continue;
         }
-        let n = n.normalize();
-        let helper = if n.x.abs() < 0.9 {
-            Vector3::x()
-        } else {
-            Vector3::y()
-        };
-        let t1 = n.cross(&helper).normalize();
-        let t2 = n.cross(&t1);
-        let spin = Rotation3::from_axis_angle(
-            &Unit::new_normalize(n),
-            rng.uniform(0.0, std::f64::consts::TAU),
-        );
-        return Contact {
-            position: p,
-            frame: Matrix3::from_columns(&[n, spin * t1, spin * t2]),
-        };
+        return Contact::from_normal(p, n.normalize())
+            .spun(rng.uniform(0.0, std::f64::consts::TAU));
     }
 }
 

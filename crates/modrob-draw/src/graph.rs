@@ -15,7 +15,7 @@
 
 use crate::colour::{self, Rgb, INK, PAPER};
 use crate::error::DrawError;
-use crate::picture::{Anchor, Item, Picture};
+use crate::picture::{Anchor, Item, Picture, Text};
 use modrob_aim::{Aim, AimError, Catalog};
 
 /// How a kinematic graph is drawn.
@@ -135,13 +135,13 @@ pub fn draw_graph(aim: &Aim, root: usize, options: &GraphOptions) -> Result<Pict
             stroke: c,
             stroke_width: 1.0,
         });
-        g.push(Item::Text {
+        g.push(Item::Text(Text {
             at: mid,
             text: label,
             size: 11.0,
             fill: INK,
             anchor: Anchor::Middle,
-        });
+        }));
         if !options.hide_ports {
             for (end, (p, q)) in pair.iter().zip([(a, b), (b, a)]) {
                 let len = ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt().max(1.0);
@@ -153,13 +153,13 @@ pub fn draw_graph(aim: &Aim, root: usize, options: &GraphOptions) -> Result<Pict
                     Some(o) => format!("{}/{}", end.entry.port + 1, o + 1),
                     None => format!("{}", end.entry.port + 1),
                 };
-                g.push(Item::Text {
+                g.push(Item::Text(Text {
                     at,
                     text,
                     size: 9.0,
                     fill: INK,
                     anchor: Anchor::Middle,
-                });
+                }));
             }
         }
         items.push(Item::Group {
@@ -199,20 +199,20 @@ pub fn draw_graph(aim: &Aim, root: usize, options: &GraphOptions) -> Result<Pict
                     stroke: INK,
                     stroke_width: 1.2,
                 },
-                Item::Text {
+                Item::Text(Text {
                     at: (p.0, p.1 - 4.0),
                     text: format!("v{}", v + 1),
                     size: 10.0,
                     fill: ink,
                     anchor: Anchor::Middle,
-                },
-                Item::Text {
+                }),
+                Item::Text(Text {
                     at: (p.0, p.1 + 7.0),
                     text: name.to_string(),
                     size: 10.0,
                     fill: ink,
                     anchor: Anchor::Middle,
-                },
+                }),
             ],
         });
     }

@@ -15,6 +15,21 @@ pub enum Anchor {
     Middle,
 }
 
+/// A line of text; its anchor is on the baseline's vertical middle of the glyphs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Text {
+    /// Anchor point.
+    pub at: (f64, f64),
+    /// The text.
+    pub text: String,
+    /// Glyph height in pixels.
+    pub size: f64,
+    /// Colour.
+    pub fill: Rgb,
+    /// Where the anchor is.
+    pub anchor: Anchor,
+}
+
 /// One thing drawn.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
@@ -53,19 +68,8 @@ pub enum Item {
         /// Outline width in pixels.
         stroke_width: f64,
     },
-    /// A line of text; its anchor is on the baseline's vertical middle of the glyphs.
-    Text {
-        /// Anchor point.
-        at: (f64, f64),
-        /// The text.
-        text: String,
-        /// Glyph height in pixels.
-        size: f64,
-        /// Colour.
-        fill: Rgb,
-        /// Where the anchor is.
-        anchor: Anchor,
-    },
+    /// A line of text.
+    Text(Text),
     /// Items that draw one part (a link, a joint, an edge of a graph).
     Group {
         /// The SVG class, e.g. `link`, `joint revolute`, `base`.
@@ -164,14 +168,8 @@ fn svg_item(out: &mut String, item: &Item, depth: usize) {
                 num(*stroke_width)
             );
         }
-        Item::Text {
-            at,
-            text,
-            size,
-            fill,
-            anchor,
-        } => {
-            let a = match anchor {
+        Item::Text(t) => {
+            let a = match t.anchor {
                 Anchor::Start => "",
                 Anchor::Middle => " text-anchor=\"middle\"",
             };
@@ -179,11 +177,11 @@ fn svg_item(out: &mut String, item: &Item, depth: usize) {
             let _ = writeln!(
                 out,
                 "{pad}<text x=\"{}\" y=\"{}\" font-size=\"{}\" fill=\"{}\"{a}>{}</text>",
-                num(at.0),
-                num(at.1 + size * 0.35),
-                num(*size),
-                fill.hex(),
-                escape(text)
+                num(t.at.0),
+                num(t.at.1 + t.size * 0.35),
+                num(t.size),
+                t.fill.hex(),
+                escape(&t.text)
             );
         }
         Item::Group {
@@ -252,78 +250,40 @@ impl Picture {
     /// Draws `text` of height `size` with `INK` at `at`, centred: a helper for
     /// captions.
     pub fn caption(at: (f64, f64), text: &str, size: f64) -> Item {
-        Item::Text {
+        Item::Text(Text {
             at,
             text: text.to_string(),
             size,
             fill: INK,
             anchor: Anchor::Middle,
-        }
+        })
     }
 }
 
 impl Item {
     /// The item moved by `(dx, dy)` pixels.
     pub fn translated(&self, dx: f64, dy: f64) -> Item {
-        let m = |p: &(f64, f64)| (p.0 + dx, p.1 + dy);
+        let mut moved = self.clone();
+        moved.translate(dx, dy);
+        moved
+    }
+
+    /// Moves every point of the item by `(dx, dy)` pixels; sizes stay.
+    fn translate(&mut self, dx: f64, dy: f64) {
+        let m = |p: &mut (f64, f64)| *p = (p.0 + dx, p.1 + dy);
         match self {
-            Item::Polygon {
-                points,
-                fill,
-                stroke,
-                stroke_width,
-            } => Item::Polygon {
-                points: points.iter().map(m).collect(),
-                fill: *fill,
-                stroke: *stroke,
-                stroke_width: *stroke_width,
-            },
-            Item::Line {
-                from,
-                to,
-                stroke,
-                width,
-            } => Item::Line {
-                from: m(from),
-                to: m(to),
-                stroke: *stroke,
-                width: *width,
-            },
-            Item::Circle {
-                centre,
-                radius,
-                fill,
-                stroke,
-                stroke_width,
-            } => Item::Circle {
-                centre: m(centre),
-                radius: *radius,
-                fill: *fill,
-                stroke: *stroke,
-                stroke_width: *stroke_width,
-            },
-            Item::Text {
-                at,
-                text,
-                size,
-                fill,
-                anchor,
-            } => Item::Text {
-                at: m(at),
-                text: text.clone(),
-                size: *size,
-                fill: *fill,
-                anchor: *anchor,
-            },
-            Item::Group {
-                class,
-                title,
-                items,
-            } => Item::Group {
-                class: class.clone(),
-                title: title.clone(),
-                items: items.iter().map(|i| i.translated(dx, dy)).collect(),
-            },
+            Item::Polygon { points, .. } => points.iter_mut().for_each(m),
+            Item::Line { from, to, .. } => {
+                m(from);
+                m(to);
+            }
+            Item::Circle { centre, .. } => m(centre),
+            Item::Text(t) => m(&mut t.at),
+            Item::Group { items, .. } => {
+                for i in items {
+                    i.translate(dx, dy);
+                }
+            }
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use crate::colour::{Rgb, PAPER};
 use crate::error::DrawError;
-use crate::picture::{Anchor, Item, Picture};
+use crate::picture::{Anchor, Item, Picture, Text};
 use font8x8::UnicodeFonts;
 use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
@@ -116,13 +116,13 @@ fn draw(pixmap: &mut Pixmap, item: &Item) {
                 fill_and_stroke(pixmap, &path, *fill, *s, *stroke_width);
             }
         }
-        Item::Text {
+        Item::Text(Text {
             at,
             text,
             size,
             fill,
             anchor,
-        } => {
+        }) => {
             // Whole pixels per font pixel keep the bitmap glyphs crisp.
             let cell = (size / 8.0).round().max(1.0);
             let w = text_width(text, cell * 8.0);

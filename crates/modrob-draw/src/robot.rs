@@ -29,7 +29,7 @@
 
 use crate::colour::{self, Rgb, INK};
 use crate::error::DrawError;
-use crate::picture::{Anchor, Item, Picture};
+use crate::picture::{Anchor, Item, Picture, Text};
 use crate::solid::{cylinder, link_solid, Solid};
 use crate::tolerance;
 use crate::view::View;
@@ -356,12 +356,14 @@ fn paint(parts: &[Part], o: &DrawOptions) -> Picture {
         let c = cam * v;
         (px + (c.x - cx) * s, py - (c.y - cy) * s)
     };
-    let text = |at: (f64, f64), t: &str, size: f64, fill: Rgb| Item::Text {
-        at,
-        text: t.to_string(),
-        size,
-        fill,
-        anchor: Anchor::Middle,
+    let text = |at: (f64, f64), t: &str, size: f64, fill: Rgb| {
+        Item::Text(Text {
+            at,
+            text: t.to_string(),
+            size,
+            fill,
+            anchor: Anchor::Middle,
+        })
     };
     let mut items = Vec::new();
     let mut labels = Vec::new();
@@ -447,13 +449,13 @@ fn paint(parts: &[Part], o: &DrawOptions) -> Picture {
                 stroke_width: 0.5,
             });
             let name = kind.as_str();
-            legend.push(Item::Text {
+            legend.push(Item::Text(Text {
                 at: (lx + 14.0, y - 6.0),
                 text: name.to_string(),
                 size: 10.0,
                 fill: INK,
                 anchor: Anchor::Start,
-            });
+            }));
             lx += 22.0 + crate::raster::text_width(name, 10.0);
         }
         items.push(Item::Group {

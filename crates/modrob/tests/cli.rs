@@ -1,13 +1,7 @@
 //! The command line end to end: the examples and bad input.
 
 mod common;
-use common::modrob;
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let (ok, out, err) = modrob(args);
-    assert!(ok, "{args:?} failed: {err}");
-    serde_json::from_str(&out).expect("valid JSON")
-}
+use common::{enumerate_serial_fb, json, modrob};
 
 #[test]
 fn patterns_examples() {
@@ -89,39 +83,15 @@ fn bad_input_fails_cleanly() {
 fn enumerate_examples() {
     let v = json(&["enumerate", "--links", "B,L,L", "--joints", "R,R", "--json"]);
     assert_eq!(v["distinct"], 30);
-    let v = json(&[
-        "enumerate",
-        "--links",
+    let v = json(&enumerate_serial_fb(
         "L,L,L",
-        "--joints",
         "R,R,R",
-        "--base",
-        "FB",
-        "--topology",
-        "serial",
-        "--rule",
-        "different-ends",
-        "--count",
-        "--kinematic-classes",
-        "--json",
-    ]);
+        &["--count", "--kinematic-classes", "--json"],
+    ));
     assert_eq!(v["distinct"], 98);
     // Example 5.14: exactly two kinematically equivalent pairs among the 98
     assert_eq!(v["kinematic_classes"], 96);
-    let (ok, out, _) = modrob(&[
-        "enumerate",
-        "--links",
-        "L,L",
-        "--joints",
-        "R,R",
-        "--base",
-        "FB",
-        "--topology",
-        "serial",
-        "--rule",
-        "different-ends",
-        "--list",
-    ]);
+    let (ok, out, _) = modrob(&enumerate_serial_fb("L,L", "R,R", &["--list"]));
     assert!(ok);
     assert_eq!(out.split("\n\n").count(), 14);
     let (ok, _, err) = modrob(&[

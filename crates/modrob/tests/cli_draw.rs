@@ -1,7 +1,7 @@
 //! `modrob draw` and `--gallery` end to end: files written, their structure, and bad input.
 
 mod common;
-use common::modrob;
+use common::{enumerate_serial_fb, modrob};
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("modrob-draw-{name}-{}", std::process::id()));
@@ -89,21 +89,11 @@ fn draw_refuses_bad_input_clearly() {
 fn enumerate_gallery_has_a_card_per_configuration() {
     let dir = tmp("gallery");
     let g = dir.join("g");
-    let (ok, out, err) = modrob(&[
-        "enumerate",
-        "--links",
+    let (ok, out, err) = modrob(&enumerate_serial_fb(
         "L,L",
-        "--joints",
         "R,R",
-        "--base",
-        "FB",
-        "--topology",
-        "serial",
-        "--rule",
-        "different-ends",
-        "--gallery",
-        g.to_str().unwrap(),
-    ]);
+        &["--gallery", g.to_str().unwrap()],
+    ));
     assert!(ok, "{err}");
     assert!(out.contains("14 distinct"), "{out}");
     let html = std::fs::read_to_string(g.join("index.html")).unwrap();

@@ -107,7 +107,7 @@ fn code3(p12: bool, p13: bool, p23: bool, ws: [&EdgeWrenches; 3]) -> u8 {
 }
 
 /// Grid parameters `u_i = lo + (i + ½)(hi − lo)/n` (cell centres).
-pub(crate) fn grid_params<C: PlanarCurve + ?Sized>(curve: &C, n: usize) -> Vec<f64> {
+fn grid_params<C: PlanarCurve + ?Sized>(curve: &C, n: usize) -> Vec<f64> {
     let (lo, hi) = curve.domain();
     let h = (hi - lo) / n as f64;
     (0..n).map(|i| lo + (i as f64 + 0.5) * h).collect()
@@ -131,6 +131,19 @@ fn check_grid_max(n: usize, max: usize) -> Result<(), PlanarError> {
 
 pub(crate) fn check_grid(n: usize) -> Result<(), PlanarError> {
     check_grid_max(n, MAX_GRID_2)
+}
+
+/// The checked friction coefficient and the cell centres ([`grid_params`]) of a
+/// grid of `n` cells per axis, at most `max`: the inputs of every grid of cells.
+pub(crate) fn checked_grid<C: PlanarCurve + ?Sized>(
+    curve: &C,
+    mu: f64,
+    n: usize,
+    max: usize,
+) -> Result<(f64, Vec<f64>), PlanarError> {
+    let mu = check_friction(mu)?;
+    check_grid_max(n, max)?;
+    Ok((mu, grid_params(curve, n)))
 }
 
 /// FC-2 verdicts of all pairs of grid parameters (row-major n × n, false on the diagonal).
@@ -178,9 +191,7 @@ impl ModeGrid3 {
         mu: f64,
         n: usize,
     ) -> Result<Self, PlanarError> {
-        let mu = check_friction(mu)?;
-        check_grid_max(n, MAX_GRID_3)?;
-        let params = grid_params(curve, n);
+        let (mu, params) = checked_grid(curve, mu, n, MAX_GRID_3)?;
         let ws: Vec<EdgeWrenches> = params
             .iter()
             .map(|&u| unit_edge_wrenches(curve, u, mu))
@@ -280,10 +291,8 @@ impl ModeSlice {
         u3: f64,
         n: usize,
     ) -> Result<Self, PlanarError> {
-        let mu = check_friction(mu)?;
-        check_grid(n)?;
+        let (mu, params) = checked_grid(curve, mu, n, MAX_GRID_2)?;
         let u3 = curve.check_contact(3, u3)?;
-        let params = grid_params(curve, n);
         let ws: Vec<EdgeWrenches> = params
             .iter()
             .map(|&u| unit_edge_wrenches(curve, u, mu))

@@ -3,7 +3,7 @@
 
 use super::curve::{check_friction, PlanarCurve};
 use super::grasp_map::edge_wrenches;
-use super::modes::{check_grid, grid_params};
+use super::modes::{check_grid, checked_grid, MAX_GRID_2};
 use super::two_finger::{classify, fc_functions, friction_cosine, TwoFingerGrasp};
 use super::PlanarError;
 use rayon::prelude::*;
@@ -24,9 +24,7 @@ impl RegionGrid2 {
         mu: f64,
         n: usize,
     ) -> Result<Self, PlanarError> {
-        let mu = check_friction(mu)?;
-        check_grid(n)?;
-        let params = grid_params(curve, n);
+        let (mu, params) = checked_grid(curve, mu, n, MAX_GRID_2)?;
         let pn: Vec<_> = params
             .iter()
             .map(|&u| (curve.point(u), curve.outward_normal(u)))

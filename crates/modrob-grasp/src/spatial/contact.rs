@@ -3,7 +3,7 @@
 
 use super::error::SpatialError;
 use super::tolerance;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// The largest number of pyramid sides accepted (a guard against absurd inputs).
@@ -20,6 +20,35 @@ pub struct Contact {
 }
 
 impl Contact {
+    /// The contact at `position` with the inward unit normal `normal`; its tangents
+    /// are `normal × x` (or `normal × y` when the normal is near x) and the normal
+    /// crossed with that.
+    pub fn from_normal(position: Vector3<f64>, normal: Vector3<f64>) -> Contact {
+        let helper = if normal.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let t1 = normal.cross(&helper).normalize();
+        let t2 = normal.cross(&t1);
+        Contact {
+            position,
+            frame: Matrix3::from_columns(&[normal, t1, t2]),
+        }
+    }
+
+    /// The contact with its tangents turned by `angle` radians about its normal.
+    pub fn spun(&self, angle: f64) -> Contact {
+        let n = self.normal();
+        let t1 = self.frame.column(1).into_owned();
+        let t2 = self.frame.column(2).into_owned();
+        let spin = Rotation3::from_axis_angle(&Unit::new_normalize(n), angle);
+        Contact {
+            position: self.position,
+            frame: Matrix3::from_columns(&[n, spin * t1, spin * t2]),
+        }
+    }
+
     /// The inward contact normal (first column of R_i).
     pub fn normal(&self) -> Vector3<f64> {
         self.frame.column(0).into_owned()

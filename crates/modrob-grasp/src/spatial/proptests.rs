@@ -25,19 +25,7 @@ fn contact() -> impl Strategy<Value = Contact> {
             if n.norm() < 1e-3 || p.norm() < 1e-3 {
                 return None;
             }
-            let n = n.normalize();
-            let helper = if n.x.abs() < 0.9 {
-                Vector3::x()
-            } else {
-                Vector3::y()
-            };
-            let t1 = n.cross(&helper).normalize();
-            let t2 = n.cross(&t1);
-            let spin = Rotation3::from_axis_angle(&Unit::new_normalize(n), phi);
-            Some(Contact {
-                position: p,
-                frame: Matrix3::from_columns(&[n, spin * t1, spin * t2]),
-            })
+            Some(Contact::from_normal(p, n.normalize()).spun(phi))
         })
 }
 

@@ -145,6 +145,14 @@ impl Curve {
 }
 
 impl Evaluator {
+    /// The largest coordinate magnitude at the `n + 1` parameters `max · i / n`: the
+    /// length scale of the regularity checks.
+    fn scale(&self, role: Role, max: f64, n: usize) -> f64 {
+        (0..=n)
+            .map(|i| self.eval(role, max * i as f64 / n as f64).0.amax())
+            .fold(0.0, f64::max)
+    }
+
     /// Point and derivative at parameter `x` (clamped to the profile domain, wrapped
     /// for sections).
     fn eval(&self, role: Role, x: f64) -> (Vector2<f64>, Vector2<f64>) {
@@ -286,22 +294,8 @@ impl SphericalProduct {
         let (um, vm) = (self.u_max(), self.v_max());
         let nu = (CHECK_SAMPLES as f64 * um.max(1.0)) as usize;
         let nv = (CHECK_SAMPLES as f64 * vm.max(1.0)) as usize;
-        let scale_f = (0..=nu)
-            .map(|i| {
-                self.f
-                    .eval(Role::Profile, um * i as f64 / nu as f64)
-                    .0
-                    .amax()
-            })
-            .fold(0.0, f64::max);
-        let scale_g = (0..=nv)
-            .map(|i| {
-                self.g
-                    .eval(Role::Section, vm * i as f64 / nv as f64)
-                    .0
-                    .amax()
-            })
-            .fold(0.0, f64::max);
+        let scale_f = self.f.scale(Role::Profile, um, nu);
+        let scale_g = self.g.scale(Role::Section, vm, nv);
         if !(scale_f > 0.0 && scale_g > 0.0) {
             return Err("the curves are degenerate (a single point)".into());
         }

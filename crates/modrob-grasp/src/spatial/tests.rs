@@ -2,7 +2,7 @@
 //! verdicts and bad input.
 
 use super::*;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 fn fixture_text(name: &str) -> String {
     let path = format!(
@@ -183,18 +183,7 @@ fn liu_steps_agree_with_the_shortcut() {
 use nalgebra::Vector6;
 
 fn contact(position: [f64; 3], normal: [f64; 3]) -> Contact {
-    let n = Vector3::from(normal).normalize();
-    let helper = if n.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let t1 = n.cross(&helper).normalize();
-    let t2 = n.cross(&t1);
-    Contact {
-        position: Vector3::from(position),
-        frame: Matrix3::from_columns(&[n, t1, t2]),
-    }
+    Contact::from_normal(Vector3::from(position), Vector3::from(normal).normalize())
 }
 
 #[test]
@@ -386,11 +375,21 @@ fn bad(json: &str) -> SpatialError {
 const GOOD_CONTACT: &str =
     r#"{"position": [2, 0, 0], "frame": [[-1, 0, 0], [0, 0, 1], [0, 1, 0]]}"#;
 
+/// The error for a grasp of [`GOOD_CONTACT`] and `second` (a contact's JSON),
+/// asserted to match `pattern`.
+macro_rules! bad_second {
+    ($second:expr, $pattern:pat) => {{
+        let e = bad(&format!(
+            r#"{{"mu": 0.3, "sides": 10, "contacts": [{GOOD_CONTACT}, {}]}}"#,
+            $second
+        ));
+        assert!(matches!(e, $pattern), "{e}");
+        e
+    }};
+}
+
 #[test]
 fn bad_input_is_an_error_naming_the_contact() {
-    let two = |second: &str| {
-        format!(r#"{{"mu": 0.3, "sides": 10, "contacts": [{GOOD_CONTACT}, {second}]}}"#)
-    };
     assert_eq!(
         bad(&format!(
             r#"{{"mu": -0.1, "sides": 10, "contacts": [{GOOD_CONTACT}]}}"#
@@ -407,12 +406,9 @@ fn bad_input_is_an_error_naming_the_contact() {
         bad(r#"{"mu": 0.1, "sides": 5, "contacts": []}"#),
         SpatialError::NoContacts
     );
-    let e = bad(&two(
+    let e = bad_second!(
         r#"{"position": [0, 0, 0], "frame": [[1, 0, 0], [0, 2, 0], [0, 0, 1]]}"#,
-    ));
-    assert!(
-        matches!(e, SpatialError::NotRotation { contact: 2, .. }),
-        "{e}"
+        SpatialError::NotRotation { contact: 2, .. }
     );
     assert!(
         e.to_string()
@@ -420,52 +416,31 @@ fn bad_input_is_an_error_naming_the_contact() {
         "{e}"
     );
     // A reflection is orthogonal but not a rotation.
-    let e = bad(&two(
+    bad_second!(
         r#"{"position": [0, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}"#,
-    ));
-    assert!(
-        matches!(e, SpatialError::NotRotation { contact: 2, .. }),
-        "{e}"
+        SpatialError::NotRotation { contact: 2, .. }
     );
-    let e = bad(&two(
+    bad_second!(
         r#"{"position": [0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#,
-    ));
-    assert!(
-        matches!(
-            e,
-            SpatialError::Shape {
-                contact: 2,
-                field: "position",
-                ..
-            }
-        ),
-        "{e}"
+        SpatialError::Shape {
+            contact: 2,
+            field: "position",
+            ..
+        }
     );
-    let e = bad(&two(
+    bad_second!(
         r#"{"position": [0, 0, 0], "frame": [[1, 0, 0], [0, 1, 0]]}"#,
-    ));
-    assert!(
-        matches!(
-            e,
-            SpatialError::Shape {
-                contact: 2,
-                field: "frame",
-                ..
-            }
-        ),
-        "{e}"
+        SpatialError::Shape {
+            contact: 2,
+            field: "frame",
+            ..
+        }
     );
     // JSON has no NaN literal; a huge exponent parses to infinity in serde_json or
     // fails: either way an error, not a panic.
-    let e = bad(&two(
+    bad_second!(
         r#"{"position": [1e999, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#,
-    ));
-    assert!(
-        matches!(
-            e,
-            SpatialError::Parse(_) | SpatialError::NotFinite { contact: 2, .. }
-        ),
-        "{e}"
+        SpatialError::Parse(_) | SpatialError::NotFinite { contact: 2, .. }
     );
     assert!(matches!(bad("{\"mu\": 0.3,"), SpatialError::Parse(_)));
     // A malformed contact is named.
@@ -475,8 +450,7 @@ fn bad_input_is_an_error_naming_the_contact() {
         r#"{"position": [0, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "normal": 1}"#,
         r#"{"position": [0, null, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#,
     ] {
-        let e = bad(&two(second));
-        assert!(matches!(e, SpatialError::Parse(_)), "{e}");
+        let e = bad_second!(second, SpatialError::Parse(_));
         assert!(
             e.to_string()
                 .starts_with("malformed grasp input: contact 2: "),
@@ -484,12 +458,10 @@ fn bad_input_is_an_error_naming_the_contact() {
         );
     }
     // NaN is not JSON: a parse error, never a panic.
-    assert!(matches!(
-        bad(&two(
-            r#"{"position": [NaN, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#
-        )),
+    bad_second!(
+        r#"{"position": [NaN, 0, 0], "frame": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}"#,
         SpatialError::Parse(_)
-    ));
+    );
     assert!(matches!(
         bad(r#"{"mu": 0.3, "sides": 10, "contacts": [], "extra": 1}"#),
         SpatialError::Parse(_)
