@@ -128,6 +128,20 @@ impl Inventory {
             base: base.map(str::to_string),
         }
     }
+
+    /// Example 4.17's inventory: LINK = {B, L, L}, JOINT = {R, R} and no base (a
+    /// free-flying robot). Over every tree shape with no rules it has the 30 distinct
+    /// configurations of Fig. 4.10.
+    ///
+    /// ```
+    /// use modrob_aim::enumerate::{Enumeration, Inventory, Topology};
+    /// let c = modrob_aim::Catalog::thesis();
+    /// let e = Enumeration::new(&c, &Inventory::example_4_17(), &Topology::All, &[], false).unwrap();
+    /// assert_eq!(e.count().distinct, 30u32.into());
+    /// ```
+    pub fn example_4_17() -> Self {
+        Inventory::new(&["B", "L", "L"], &["R", "R"], None)
+    }
 }
 
 /// The distinct patterns of one link with its incident joints, and how to find the
@@ -166,9 +180,9 @@ pub struct Enumeration<'c> {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SpecialisedCount {
     /// Link type of each vertex.
-    pub links: Vec<String>,
+    pub links: Vec<TypeName>,
     /// Joint type of each edge.
-    pub joints: Vec<String>,
+    pub joints: Vec<TypeName>,
     /// Edges of the tree (vertex pairs).
     pub edges: Vec<(usize, usize)>,
     /// Distinct configurations on it.
@@ -183,9 +197,9 @@ pub struct SpecialisedCount {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SpecialisedTree {
     /// Link type of each vertex.
-    pub links: Vec<String>,
+    pub links: Vec<TypeName>,
     /// Joint type of each edge.
-    pub joints: Vec<String>,
+    pub joints: Vec<TypeName>,
     /// Edges of the tree (vertex pairs).
     pub edges: Vec<(usize, usize)>,
     /// Distinct patterns of each vertex (rules applied): tuple entry `v` ranges over
@@ -460,10 +474,10 @@ impl<'c> Enumeration<'c> {
     pub fn specialised_tree(&self, k: usize) -> Option<SpecialisedTree> {
         let s = self.specialised.get(k)?;
         Some(SpecialisedTree {
-            links: names(&s.link_types),
-            joints: names(&s.joint_types),
+            links: s.link_types.clone(),
+            joints: s.joint_types.clone(),
             edges: s.tree.edges().to_vec(),
-            pattern_counts: s.per_link.iter().map(|p| p.patterns.len()).collect(),
+            pattern_counts: s.sizes(),
         })
     }
 
@@ -476,7 +490,7 @@ impl<'c> Enumeration<'c> {
         let mut by_tree: Vec<(Vec<usize>, BigUint)> = Vec::new();
         let mut by_specialised = Vec::new();
         for s in &self.specialised {
-            let sizes: Vec<usize> = s.per_link.iter().map(|p| p.patterns.len()).collect();
+            let sizes = s.sizes();
             let mut total: BigUint = sizes
                 .iter()
                 .fold(BigUint::one(), |acc, &x| acc * BigUint::from(x));
@@ -490,8 +504,8 @@ impl<'c> Enumeration<'c> {
                 .fold(BigUint::one(), |acc, p| acc * BigUint::from(p.allowed));
             brute_force += &brute;
             by_specialised.push(SpecialisedCount {
-                links: names(&s.link_types),
-                joints: names(&s.joint_types),
+                links: s.link_types.clone(),
+                joints: s.joint_types.clone(),
                 edges: s.tree.edges().to_vec(),
                 distinct: c.clone(),
                 upper_bound: sizes
@@ -520,24 +534,12 @@ impl<'c> Enumeration<'c> {
     pub fn for_each_tuple(&self, mut visit: impl FnMut(usize, &[usize])) -> u64 {
         let mut count = 0;
         for (k, s) in self.specialised.iter().enumerate() {
-            let sizes: Vec<usize> = s.per_link.iter().map(|p| p.patterns.len()).collect();
+            let sizes = s.sizes();
             if sizes.contains(&0) {
                 continue;
             }
-            let n = sizes.len();
-            let mut t = vec![0usize; n];
-            'tuples: loop {
-                if s.actions
-                    .iter()
-                    .all(|(src, sigma)| least_against(&t, src, sigma))
-                {
-                    visit(k, &t);
-                    count += 1;
-                }
-                if !advance(&mut t, &sizes, 0) {
-                    break 'tuples;
-                }
-            }
+            let mut t = vec![0usize; sizes.len()];
+            count += s.visit_least(&mut t, &sizes, 0, &mut |t| visit(k, t));
         }
         count
     }
@@ -551,41 +553,21 @@ impl<'c> Enumeration<'c> {
             .iter()
             .enumerate()
             .map(|(k, s)| {
-                let sizes: Vec<usize> = s.per_link.iter().map(|p| p.patterns.len()).collect();
+                let sizes = s.sizes();
                 if sizes.contains(&0) {
                     return 0;
                 }
                 let n = sizes.len();
                 let Some(d) = (0..n).find(|&i| sizes[i] > 1) else {
-                    let t = vec![0; n];
-                    let keep = s
-                        .actions
-                        .iter()
-                        .all(|(src, sigma)| least_against(&t, src, sigma));
-                    if keep {
-                        visit(k, &t);
-                    }
-                    return u64::from(keep);
+                    // one tuple, all zeros
+                    return s.visit_least(&mut vec![0; n], &sizes, n, &mut |t| visit(k, t));
                 };
                 (0..sizes[d])
                     .into_par_iter()
                     .map(|first| {
                         let mut t = vec![0usize; n];
                         t[d] = first;
-                        let mut count = 0u64;
-                        'tuples: loop {
-                            if s.actions
-                                .iter()
-                                .all(|(src, sigma)| least_against(&t, src, sigma))
-                            {
-                                visit(k, &t);
-                                count += 1;
-                            }
-                            if !advance(&mut t, &sizes, d + 1) {
-                                break 'tuples;
-                            }
-                        }
-                        count
+                        s.visit_least(&mut t, &sizes, d + 1, &mut |t| visit(k, t))
                     })
                     .sum::<u64>()
             })
@@ -610,13 +592,8 @@ impl<'c> Enumeration<'c> {
     /// Every distinct configuration as an AIM, lazily (see [`Enumeration::for_each_tuple`]).
     pub fn aims(&self) -> impl Iterator<Item = Aim> + '_ {
         self.specialised.iter().enumerate().flat_map(move |(k, s)| {
-            let sizes: Vec<usize> = s.per_link.iter().map(|p| p.patterns.len()).collect();
-            TupleIter::new(sizes)
-                .filter(move |t| {
-                    s.actions
-                        .iter()
-                        .all(|(src, sigma)| least_against(t, src, sigma))
-                })
+            TupleIter::new(s.sizes())
+                .filter(move |t| s.is_least(t))
                 .filter_map(move |t| self.aim(k, &t).ok())
         })
     }
@@ -789,6 +766,41 @@ fn link_patterns<'c>(
 }
 
 impl Specialised<'_> {
+    /// The number of distinct patterns of every vertex: tuple entry `v` ranges over
+    /// `0..sizes[v]`.
+    fn sizes(&self) -> Vec<usize> {
+        self.per_link.iter().map(|p| p.patterns.len()).collect()
+    }
+
+    /// Whether tuple `t` is the least in its `H(G̃)`-orbit (Step 5c): the one kept.
+    fn is_least(&self, t: &[usize]) -> bool {
+        self.actions
+            .iter()
+            .all(|(src, sigma)| least_against(t, src, sigma))
+    }
+
+    /// Visits every tuple from `t` on that is least in its orbit, running positions
+    /// `from..` through all their values (see [`advance`]) and holding the others;
+    /// returns how many it visited.
+    fn visit_least(
+        &self,
+        t: &mut [usize],
+        sizes: &[usize],
+        from: usize,
+        visit: &mut impl FnMut(&[usize]),
+    ) -> u64 {
+        let mut count = 0;
+        loop {
+            if self.is_least(t) {
+                visit(t);
+                count += 1;
+            }
+            if !advance(t, sizes, from) {
+                return count;
+            }
+        }
+    }
+
     fn end(&self, v: usize, e: usize, pattern: usize) -> End {
         let pos = self.incident[v].iter().position(|&x| x == e).unwrap_or(0);
         let p = &self.per_link[v].patterns[pattern];
@@ -902,9 +914,4 @@ pub fn brute_force(
         }
     }
     Ok((seen, generated))
-}
-
-/// The names as owned strings (for the reports of this module).
-fn names(types: &[TypeName]) -> Vec<String> {
-    types.iter().map(|t| t.to_string()).collect()
 }

@@ -17,6 +17,7 @@
 
 use crate::aim::{Aim, End, Entry};
 use crate::error::AimError;
+use crate::name::TypeName;
 use petgraph::graph::{NodeIndex, UnGraph};
 use petgraph::visit::EdgeRef;
 
@@ -24,7 +25,7 @@ use petgraph::visit::EdgeRef;
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct LinkVertex {
     /// The link type's name.
-    pub link_type: String,
+    pub link_type: TypeName,
 }
 
 /// An edge of the kinematic graph: a joint, its type (`f_e`, Def. 3.14) and the
@@ -32,7 +33,7 @@ pub struct LinkVertex {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct JointEdge {
     /// The joint type's name.
-    pub joint_type: String,
+    pub joint_type: TypeName,
     /// The entry on the edge's source link.
     pub source: Entry,
     /// The entry on the edge's target link.
@@ -50,7 +51,7 @@ impl Aim {
         let mut g = KinematicGraph::with_capacity(self.link_count(), self.joint_count());
         for t in self.link_types() {
             g.add_node(LinkVertex {
-                link_type: t.to_string(),
+                link_type: t.clone(),
             });
         }
         for (j, pair) in self.all_ends().iter().enumerate() {
@@ -58,7 +59,7 @@ impl Aim {
                 NodeIndex::new(pair[0].link),
                 NodeIndex::new(pair[1].link),
                 JointEdge {
-                    joint_type: self.joint_types()[j].to_string(),
+                    joint_type: self.joint_types()[j].clone(),
                     source: pair[0].entry,
                     target: pair[1].entry,
                 },

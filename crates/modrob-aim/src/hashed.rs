@@ -22,21 +22,26 @@
 use crate::aim::{Aim, End, Entry};
 use crate::catalog::Catalog;
 use crate::error::AimError;
+use crate::name::TypeName;
 use std::fmt;
 
 /// The numbering of link and joint types from 0, as in (4.13): link type `links[l]`
 /// is Type-`l`, joint type `joints[j]` is Type-`j`.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct TypeNumbering {
-    links: Vec<String>,
-    joints: Vec<String>,
+    links: Vec<TypeName>,
+    joints: Vec<TypeName>,
 }
 
 impl TypeNumbering {
     /// A numbering in the order given; the names must be distinct and each list
     /// non-empty.
     pub fn new<S: AsRef<str>>(links: &[S], joints: &[S]) -> Result<Self, AimError> {
-        let own = |v: &[S]| v.iter().map(|s| s.as_ref().to_string()).collect::<Vec<_>>();
+        let own = |v: &[S]| {
+            v.iter()
+                .map(|s| TypeName::from(s.as_ref()))
+                .collect::<Vec<_>>()
+        };
         let (links, joints) = (own(links), own(joints));
         for (what, v) in [("link", &links), ("joint", &joints)] {
             if v.is_empty() {
@@ -57,8 +62,8 @@ impl TypeNumbering {
     /// H, C, Rl).
     pub fn from_catalog(catalog: &Catalog) -> Self {
         TypeNumbering {
-            links: catalog.links.iter().map(|l| l.name.clone()).collect(),
-            joints: catalog.joints.iter().map(|j| j.name.clone()).collect(),
+            links: catalog.links.iter().map(|l| (&l.name).into()).collect(),
+            joints: catalog.joints.iter().map(|j| (&j.name).into()).collect(),
         }
     }
 
@@ -73,12 +78,12 @@ impl TypeNumbering {
     }
 
     /// The link type names, Type-0 first.
-    pub fn link_types(&self) -> &[String] {
+    pub fn link_types(&self) -> &[TypeName] {
         &self.links
     }
 
     /// The joint type names, Type-0 first.
-    pub fn joint_types(&self) -> &[String] {
+    pub fn joint_types(&self) -> &[TypeName] {
         &self.joints
     }
 
@@ -391,11 +396,11 @@ pub struct DyadVector {
     /// The successor's end: link `j` and `a_jk`.
     pub successor: End,
     /// `a_i,n+1`.
-    pub predecessor_type: String,
+    pub predecessor_type: TypeName,
     /// `a_j,n+1`.
-    pub successor_type: String,
+    pub successor_type: TypeName,
     /// `a_m+1,k`.
-    pub joint_type: String,
+    pub joint_type: TypeName,
 }
 
 impl fmt::Display for DyadVector {
@@ -455,9 +460,9 @@ impl Aim {
             joint,
             predecessor: p,
             successor: s,
-            predecessor_type: self.link_types()[p.link].to_string(),
-            successor_type: self.link_types()[s.link].to_string(),
-            joint_type: self.joint_types()[joint].to_string(),
+            predecessor_type: self.link_types()[p.link].clone(),
+            successor_type: self.link_types()[s.link].clone(),
+            joint_type: self.joint_types()[joint].clone(),
         })
     }
 
@@ -504,21 +509,22 @@ mod tests {
         TypeNumbering::new(&["L", "B"], &["R", "C", "P", "H"]).unwrap()
     }
 
+    /// (4.14) as Def. 4.15 defines it, the hashed AIM of (4.6) under (4.13), with
+    /// entry (`row`, `column`) (1-based) set to `value`.
+    fn hashed_4_14_with(row: usize, column: usize, value: u64) -> Vec<Vec<u64>> {
+        let mut m = HashedAim::from_aim(&eaim_4_6(), &numbering_4_13())
+            .unwrap()
+            .matrix()
+            .to_vec();
+        m[row - 1][column - 1] = value;
+        m
+    }
+
+    /// Example 4.16 itself is tested in `tests/aim_thesis.rs`.
     #[test]
-    fn example_4_16() {
-        let h = HashedAim::from_aim(&eaim_4_6(), &numbering_4_13()).unwrap();
-        assert_eq!(
-            h.matrix(),
-            &[
-                vec![82, 42, 8],
-                vec![0, 11, 0],
-                vec![74, 0, 0],
-                vec![0, 0, 17]
-            ]
-        );
-        assert_eq!(h.to_aim().unwrap(), eaim_4_6());
+    fn printed_4_14_is_not_the_hashed_4_6() {
         // The printed (4.14) is p·N_e + j·N_v + l (erratum 2) and does not decode as
-        // the same eAIM.
+        // the eAIM (4.6).
         let printed = vec![
             vec![42, 22, 4],
             vec![0, 7, 0],
@@ -548,17 +554,8 @@ mod tests {
     #[test]
     fn bad_hashed_matrices() {
         let nb = numbering_4_13();
-        // 83 = (10·4 + 1)·2 + 1: link type B in row 1, but column 2 says L.
-        let e = HashedAim::from_matrix(
-            vec![
-                vec![82, 42, 9],
-                vec![0, 11, 0],
-                vec![74, 0, 0],
-                vec![0, 0, 17],
-            ],
-            &nb,
-        )
-        .unwrap_err();
+        // 9 = (1·4 + 0)·2 + 1: link type B in row 1, but column 1 says L.
+        let e = HashedAim::from_matrix(hashed_4_14_with(1, 3, 9), &nb).unwrap_err();
         assert!(matches!(
             e,
             AimError::Hashed {
@@ -568,16 +565,8 @@ mod tests {
                 ..
             }
         ));
-        let e = HashedAim::from_matrix(
-            vec![
-                vec![82, 42, 8],
-                vec![0, 11, 0],
-                vec![0, 0, 0],
-                vec![0, 0, 17],
-            ],
-            &nb,
-        )
-        .unwrap_err();
+        // Joint e1 keeps one end.
+        let e = HashedAim::from_matrix(hashed_4_14_with(3, 1, 0), &nb).unwrap_err();
         assert_eq!(
             e,
             AimError::JointEnds {
@@ -585,16 +574,8 @@ mod tests {
                 rows: vec![1]
             }
         );
-        let e = HashedAim::from_matrix(
-            vec![
-                vec![82, 40, 8],
-                vec![0, 11, 0],
-                vec![74, 0, 0],
-                vec![0, 0, 17],
-            ],
-            &nb,
-        )
-        .unwrap_err();
+        // 40 = (5·4 + 0)·2 + 0: joint type R in row 1, but row 2 says C.
+        let e = HashedAim::from_matrix(hashed_4_14_with(1, 2, 40), &nb).unwrap_err();
         assert!(matches!(
             e,
             AimError::Hashed {

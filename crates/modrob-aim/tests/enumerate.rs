@@ -13,14 +13,7 @@ fn rules(names: &[&str]) -> Vec<Box<dyn PatternRule>> {
 #[test]
 fn example_4_17() {
     let c = Catalog::thesis();
-    let e = Enumeration::new(
-        &c,
-        &Inventory::new(&["B", "L", "L"], &["R", "R"], None),
-        &Topology::All,
-        &[],
-        false,
-    )
-    .unwrap();
+    let e = Enumeration::new(&c, &Inventory::example_4_17(), &Topology::All, &[], false).unwrap();
     assert_eq!(e.specialised_tree_count(), 2);
     let count = e.count();
     assert_eq!(count.distinct, BigUint::from(30u32));
@@ -32,13 +25,8 @@ fn example_4_17() {
         .map(|a| a.canonical_form(&c).unwrap())
         .collect();
     assert_eq!(canon.len(), 30, "pairwise inequivalent");
-    let (brute, generated) = brute_force(
-        &c,
-        &Inventory::new(&["B", "L", "L"], &["R", "R"], None),
-        &Topology::All,
-        &[],
-    )
-    .unwrap();
+    let (brute, generated) =
+        brute_force(&c, &Inventory::example_4_17(), &Topology::All, &[]).unwrap();
     assert_eq!(brute, canon);
     // symmetry ignored: 6·90·10 + 10·30·10 ordered placements
     assert_eq!(generated, 6 * 90 * 10 + 10 * 30 * 10);

@@ -178,10 +178,10 @@ impl<'c> Problem<'c> {
         }
         let mut by_types = HashMap::new();
         for (k, t) in trees.iter().enumerate() {
-            let links: Vec<String> = chains[k].iter().map(|&v| t.links[v].clone()).collect();
+            let links: Vec<String> = chains[k].iter().map(|&v| t.links[v].to_string()).collect();
             let joints: Vec<String> = chain_edges[k][1..]
                 .iter()
-                .map(|&e| t.joints[e].clone())
+                .map(|&e| t.joints[e].to_string())
                 .collect();
             by_types.entry((links, joints)).or_insert(k);
         }
@@ -326,7 +326,7 @@ impl<'c> Problem<'c> {
             return None;
         }
         let n = self.trees[0].links.len();
-        let base = self.trees[0].links[0].clone();
+        let base = self.trees[0].links[0].to_string();
         let mut links = vec![base];
         links.resize(n, self.link_names.first().cloned().unwrap_or_default());
         let mut joints = vec![self.joint_names.first().cloned().unwrap_or_default(); n - 1];

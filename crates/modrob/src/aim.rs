@@ -10,7 +10,7 @@
 
 use crate::common::{print_json, CommonArgs};
 use modrob_aim::hashed::{HashedAim, TypeNumbering};
-use modrob_aim::{Aim, Catalog};
+use modrob_aim::{Aim, Catalog, TypeName};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -33,10 +33,10 @@ pub enum AimCommand {
         hashed: bool,
         /// Link types in hash order, Type-0 first (eq. 4.13); default: catalog order.
         #[arg(long, value_delimiter = ',')]
-        link_types: Option<Vec<String>>,
+        link_types: Option<Vec<TypeName>>,
         /// Joint types in hash order, Type-0 first (eq. 4.13); default: catalog order.
         #[arg(long, value_delimiter = ',')]
-        joint_types: Option<Vec<String>>,
+        joint_types: Option<Vec<TypeName>>,
         #[command(flatten)]
         common: CommonArgs,
     },
@@ -166,7 +166,7 @@ fn show(aim: &Aim, hashed: bool, numbering: &TypeNumbering, as_json: bool) -> Re
     crate::out!("{}", aim.to_text().trim_end())?;
     if hashed {
         let h = h.map_err(|e| e.to_string())?;
-        let names = |v: &[String]| {
+        let names = |v: &[TypeName]| {
             v.iter()
                 .enumerate()
                 .map(|(i, n)| format!("{n}={i}"))

@@ -5,9 +5,8 @@
 //! 5.14, Figs. 5.12, 5.13). Every AIM comes from the code (the parser for the
 //! printed AIMs of Example 4.6, RobotEnumerate for the rest).
 
-use super::section4_3::example_4_18;
+use super::section4_3::{example_4_17, example_4_18};
 use super::Page;
-use modrob_aim::enumerate::{Enumeration, Inventory, Topology};
 use modrob_aim::{Aim, Catalog};
 use modrob_draw::graph::{draw_graph, GraphOptions};
 use modrob_draw::picture::sheet;
@@ -98,14 +97,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
     }
 
     // Example 4.17: Fig. 4.9's specialised graphs and Fig. 4.10's 30 configurations.
-    let e = Enumeration::new(
-        &c,
-        &Inventory::new(&["B", "L", "L"], &["R", "R"], None),
-        &Topology::All,
-        &[],
-        false,
-    )
-    .map_err(|e| e.to_string())?;
+    let e = example_4_17(&c)?;
     let aims: Vec<Aim> = e.aims().collect();
     let mut graphs = Vec::new();
     for k in 0..e.specialised_tree_count() {
