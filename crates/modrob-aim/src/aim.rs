@@ -405,21 +405,22 @@ impl Aim {
             error: impl Fn(usize) -> AimError,
         ) -> Result<Vec<usize>, AimError> {
             let mut last: Option<(&str, usize)> = None;
-            names
-                .iter()
-                .enumerate()
-                .map(|(i, name)| match last {
-                    Some((l, t)) if l == &**name => Ok(t),
+            let mut index = Vec::with_capacity(names.len());
+            for (i, name) in names.iter().enumerate() {
+                let t = match last {
+                    Some((l, t)) if l == &**name => t,
                     _ => {
                         let t = known
                             .iter()
                             .position(|k| name_of(k) == name)
                             .ok_or_else(|| error(i))?;
                         last = Some((name, t));
-                        Ok(t)
+                        t
                     }
-                })
-                .collect()
+                };
+                index.push(t);
+            }
+            Ok(index)
         }
         let link_index = lookup(
             &self.links,

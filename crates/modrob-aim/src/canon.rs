@@ -27,9 +27,10 @@
 //!
 //! The result is equivalent to the input (it was obtained by relabelling and
 //! rotations) and depends only on the equivalence class, since every choice above
-//! is made by a comparison of invariants. Each link costs `|R| · |PORT|` steps (its
-//! joints are bucketed by rotated port, and a rotation is abandoned as soon as it
-//! falls behind the best), plus the sorting of each height's codes: linear in the
+//! is made by a comparison of invariants. Each link costs at most `|R| · |PORT|`
+//! steps (only rotations bringing a joint to the least port any joint can reach are
+//! tried, each abandoned at once when that joint's item is behind the best; items
+//! are packed integers), plus the sorting of each height's codes: linear in the
 //! number of links for bounded degree, up to that sort. For many AIMs over one
 //! catalog, build a [`Canonizer`] once.
 //!
@@ -47,38 +48,131 @@
 //! ```
 
 use crate::aim::{Aim, End, Entry};
-use crate::catalog::{Catalog, SymmetrySource};
+use crate::catalog::{Catalog, LinkType, SymmetrySource};
 use crate::error::AimError;
 
-/// The symmetric rotations of one link type as flat tables: port images and
-/// orientation images (point `p·k + s`).
+/// The symmetric rotations of one link type as flat tables, row `g` for rotation
+/// `g` of the group's list.
 struct Rotations {
-    ports: Vec<Vec<u32>>,
-    orientations: Vec<Vec<u32>>,
+    /// `|PORT|`.
+    n: usize,
+    /// Keyed orientations per port.
     k: usize,
+    /// `port_image[g·n + p]`: the port rotation `g` takes port `p` to.
+    port_image: Vec<u32>,
+    /// `orientation_image[(g·n + p)·k + s]`: the orientation, on port
+    /// `port_image[g·n + p]`, that rotation `g` takes orientation `s` of port `p` to.
+    orientation_image: Vec<u32>,
     /// For every port `p`: the least port of its orbit.
-    orbit_min: Vec<usize>,
-    /// For every port `p`: the rotations taking `p` to `orbit_min[p]`.
-    to_min: Vec<Vec<usize>>,
+    orbit_min: Vec<u32>,
+    /// The rotations taking port `p` to `orbit_min[p]`, in list order:
+    /// `to_min[to_min_start[p]..to_min_start[p + 1]]`.
+    to_min_start: Vec<u32>,
+    to_min: Vec<u32>,
+    /// Whether the link type is a fixed base (root choice of step 1).
+    fixed: bool,
 }
 
 impl Rotations {
-    /// The image of `entry` under rotation `g`.
-    #[inline]
-    fn apply(&self, g: usize, e: Entry) -> Entry {
-        let q = self.ports[g][e.port] as usize;
-        Entry {
-            port: q,
-            orientation: e
-                .orientation
-                .map(|s| self.orientations[g][e.port * self.k + s] as usize - q * self.k),
+    fn new(l: &LinkType) -> Self {
+        let g = l.rotation_group();
+        let rs = g.rotations();
+        let (n, k) = (l.port_count(), g.orientations_per_port());
+        let mut port_image = Vec::with_capacity(rs.len() * n);
+        let mut orientation_image = Vec::with_capacity(rs.len() * n * k);
+        for r in rs {
+            let ports = r.ports.images();
+            let orientations = r.orientations.images();
+            port_image.extend_from_slice(&ports[..n]);
+            for (p, &q) in ports[..n].iter().enumerate() {
+                for s in 0..k {
+                    orientation_image.push(orientations[p * k + s] - q * k as u32);
+                }
+            }
         }
+        let image = |g: usize, p: usize| port_image[g * n + p];
+        let orbit_min: Vec<u32> = (0..n)
+            .map(|p| (0..rs.len()).map(|g| image(g, p)).min().unwrap_or(p as u32))
+            .collect();
+        let mut to_min_start = vec![0u32];
+        let mut to_min = Vec::new();
+        for (p, &least) in orbit_min.iter().enumerate() {
+            to_min.extend((0..rs.len() as u32).filter(|&g| image(g as usize, p) == least));
+            to_min_start.push(to_min.len() as u32);
+        }
+        Rotations {
+            n,
+            k,
+            port_image,
+            orientation_image,
+            orbit_min,
+            to_min_start,
+            to_min,
+            fixed: l.symmetry == SymmetrySource::Fixed,
+        }
+    }
+
+    /// The rotated port and rotated orientation (0 for none, else `s + 1`) of
+    /// `(port, orientation)` under rotation `g`; `orientation` is [`NONE`] or `s`.
+    #[inline]
+    fn image(&self, g: usize, port: u32, orientation: u32) -> (u32, u32) {
+        let at = g * self.n + port as usize;
+        let o = if orientation == NONE {
+            0
+        } else {
+            self.orientation_image[at * self.k + orientation as usize] + 1
+        };
+        (self.port_image[at], o)
+    }
+
+    /// The rotations taking port `p` to the least port of its orbit.
+    #[inline]
+    fn to_min(&self, p: u32) -> &[u32] {
+        let p = p as usize;
+        &self.to_min[self.to_min_start[p] as usize..self.to_min_start[p + 1] as usize]
     }
 }
 
-/// One item of a link's code: rotated port, rotated orientation (0 = none, else
-/// `s + 1`), 0 for the parent or 1 for a child, joint type, child rank.
-type Item = [u32; 5];
+/// "No keyed orientation" in [`Arm::orientation`].
+const NONE: u32 = u32::MAX;
+
+/// One item of a link's code, `(rotated port, rotated orientation (0 = none, else
+/// s + 1), 0 for the parent or 1 for a child, joint type, child rank)` packed into
+/// one integer whose order is the lexicographic order of that tuple: 32 bits each
+/// for the port, the orientation and the rank, and 32 bits shared by the kind (top
+/// bit) and the joint type (below 2³¹, checked by [`Canonizer::new`]). A link's
+/// code is its type index followed by its items in port order, so comparing codes
+/// as slices compares `(type, least list)`.
+type Item = u128;
+
+/// The item of a joint on rotated port `port` with rotated orientation `o`, whose
+/// other end is described by `attached` (from [`attached`]).
+#[inline]
+fn item(port: u32, o: u32, attached: u64) -> Item {
+    ((port as u128) << 96) | ((o as u128) << 64) | attached as u128
+}
+
+/// The low half of an item: the parent (`rank` unused, 0) or a child of rank
+/// `rank`, by a joint of type `joint_type`.
+#[inline]
+fn attached(child: bool, joint_type: u32, rank: u32) -> u64 {
+    ((child as u64) << 63) | ((joint_type as u64) << 32) | rank as u64
+}
+
+/// Sorts the few joints of one link by `key` (cheaper than the general sort at
+/// this size).
+#[inline]
+fn insertion_sort<T: Copy, K: Ord>(items: &mut [T], key: impl Fn(&T) -> K) {
+    for i in 1..items.len() {
+        let x = items[i];
+        let mut j = i;
+        while j > 0 && key(&items[j - 1]) > key(&x) {
+            items[j] = items[j - 1];
+            j -= 1;
+        }
+        items[j] = x;
+    }
+}
 
 /// Canonical forms (Defs. 4.10, 4.12) of AIMs over one catalog: the rotation tables
 /// of every link type, built once.
@@ -89,37 +183,14 @@ pub struct Canonizer<'c> {
 
 impl<'c> Canonizer<'c> {
     /// Prepares the rotation tables of every link type of `catalog`.
+    ///
+    /// # Panics
+    ///
+    /// If the catalog has 2³¹ joint types or more (the code items have room for
+    /// fewer).
     pub fn new(catalog: &'c Catalog) -> Self {
-        let tables = catalog
-            .links
-            .iter()
-            .map(|l| {
-                let g = l.rotation_group();
-                let rs = g.rotations();
-                let ports: Vec<Vec<u32>> = rs.iter().map(|r| r.ports.images().to_vec()).collect();
-                let n = l.port_count();
-                let orbit_min: Vec<usize> = (0..n)
-                    .map(|p| ports.iter().map(|g| g[p] as usize).min().unwrap_or(p))
-                    .collect();
-                let to_min = (0..n)
-                    .map(|p| {
-                        (0..ports.len())
-                            .filter(|&g| ports[g][p] as usize == orbit_min[p])
-                            .collect()
-                    })
-                    .collect();
-                Rotations {
-                    ports,
-                    orientations: rs
-                        .iter()
-                        .map(|r| r.orientations.images().to_vec())
-                        .collect(),
-                    k: g.orientations_per_port(),
-                    orbit_min,
-                    to_min,
-                }
-            })
-            .collect();
+        assert!(catalog.joints.len() <= 1 << 31, "too many joint types");
+        let tables = catalog.links.iter().map(Rotations::new).collect();
         Canonizer { catalog, tables }
     }
 
@@ -128,7 +199,7 @@ impl<'c> Canonizer<'c> {
     pub fn canonical_form(&self, aim: &Aim) -> Result<Aim, AimError> {
         let (link_type, joint_type) = aim.validate_indexed(self.catalog)?;
         let work = Work::new(self, aim, link_type, joint_type);
-        let (roots, bicentral) = work.roots(self.catalog);
+        let (roots, bicentral) = work.roots();
         if roots.is_empty() {
             return Err(AimError::Empty);
         }
@@ -146,16 +217,44 @@ impl<'c> Canonizer<'c> {
     }
 }
 
+/// One joint seen from one of its links.
+#[derive(Clone, Copy)]
+struct Arm {
+    /// The joint.
+    joint: u32,
+    /// The link at its other end.
+    other: u32,
+    /// The port on this link.
+    port: u32,
+    /// The keyed orientation on that port, or [`NONE`].
+    orientation: u32,
+}
+
+/// What the code search records about one link.
+#[derive(Clone, Copy)]
+struct Node {
+    /// The parent (itself for the root; the other centre for a bicentral centre).
+    parent: u32,
+    /// Height above the leaves of the rooted tree.
+    height: u32,
+    /// Rank of the code among all codes (step 2).
+    rank: u32,
+    /// A rotation attaining the least list.
+    rotation: u32,
+    /// Where the code starts in the flat code list.
+    code: u32,
+}
+
 /// The data of one AIM while its canonical form is computed.
 struct Work<'a> {
     aim: &'a Aim,
     tables: &'a [Rotations],
     link_type: Vec<usize>,
     joint_type: Vec<usize>,
-    /// Neighbours of link `v`: `adjacency[offset[v]..offset[v + 1]]`, each
-    /// (joint, other link, entry on `v`).
-    offset: Vec<usize>,
-    adjacency: Vec<(usize, usize, Entry)>,
+    /// The joints of link `v`: `adjacency[offset[v]..offset[v + 1]]`, in column
+    /// order.
+    offset: Vec<u32>,
+    adjacency: Vec<Arm>,
 }
 
 impl<'a> Work<'a> {
@@ -168,7 +267,7 @@ impl<'a> Work<'a> {
         joint_type: Vec<usize>,
     ) -> Self {
         let m = aim.link_count();
-        let mut offset = vec![0usize; m + 1];
+        let mut offset = vec![0u32; m + 1];
         for pair in aim.all_ends() {
             offset[pair[0].link + 1] += 1;
             offset[pair[1].link + 1] += 1;
@@ -177,20 +276,21 @@ impl<'a> Work<'a> {
             offset[v + 1] += offset[v];
         }
         let mut fill = offset.clone();
-        let mut adjacency = vec![
-            (
-                0,
-                0,
-                Entry {
-                    port: 0,
-                    orientation: None
-                }
-            );
-            offset[m]
-        ];
+        let empty = Arm {
+            joint: 0,
+            other: 0,
+            port: 0,
+            orientation: NONE,
+        };
+        let mut adjacency = vec![empty; offset[m] as usize];
         for (j, pair) in aim.all_ends().iter().enumerate() {
             for (a, b) in [(pair[0], pair[1]), (pair[1], pair[0])] {
-                adjacency[fill[a.link]] = (j, b.link, a.entry);
+                adjacency[fill[a.link] as usize] = Arm {
+                    joint: j as u32,
+                    other: b.link as u32,
+                    port: a.entry.port as u32,
+                    orientation: a.entry.orientation.map_or(NONE, |s| s as u32),
+                };
                 fill[a.link] += 1;
             }
         }
@@ -204,87 +304,105 @@ impl<'a> Work<'a> {
         }
     }
 
-    fn neighbours(&self, v: usize) -> &[(usize, usize, Entry)] {
-        &self.adjacency[self.offset[v]..self.offset[v + 1]]
+    #[inline]
+    fn neighbours(&self, v: usize) -> &[Arm] {
+        &self.adjacency[self.offset[v] as usize..self.offset[v + 1] as usize]
     }
 
-    fn table(&self, v: usize) -> &Rotations {
+    #[inline]
+    fn table(&self, v: usize) -> &'a Rotations {
         &self.tables[self.link_type[v]]
     }
 
     /// The roots: the fixed base if there is exactly one, else the centre, or the
     /// two centres of a bicentral tree (then `true`).
-    fn roots(&self, catalog: &Catalog) -> (Vec<usize>, bool) {
+    fn roots(&self) -> (Vec<usize>, bool) {
         let m = self.link_type.len();
-        let mut fixed =
-            (0..m).filter(|&v| catalog.links[self.link_type[v]].symmetry == SymmetrySource::Fixed);
+        let mut fixed = (0..m).filter(|&v| self.table(v).fixed);
         if let (Some(f), None) = (fixed.next(), fixed.next()) {
             return (vec![f], false);
         }
         if m <= 2 {
             return ((0..m).collect(), m == 2);
         }
-        let mut degree: Vec<usize> = (0..m).map(|v| self.neighbours(v).len()).collect();
-        let mut layer: Vec<usize> = (0..m).filter(|&v| degree[v] <= 1).collect();
-        let mut gone = vec![false; m];
+        // Peel the leaves layer by layer: `queue[layer..]` is the current layer.
+        let mut degree: Vec<u32> = (0..m)
+            .map(|v| self.offset[v + 1] - self.offset[v])
+            .collect();
+        let mut queue: Vec<usize> = Vec::with_capacity(m);
+        queue.extend((0..m).filter(|&v| degree[v] <= 1));
+        let mut layer = 0;
         let mut remaining = m;
-        while remaining > 2 && !layer.is_empty() {
-            remaining -= layer.len();
-            for &v in &layer {
-                gone[v] = true;
+        while remaining > 2 && layer < queue.len() {
+            let end = queue.len();
+            remaining -= end - layer;
+            for &v in &queue[layer..end] {
+                degree[v] = 0;
             }
-            let mut next = Vec::with_capacity(layer.len());
-            for &v in &layer {
-                for &(_, w, _) in self.neighbours(v) {
-                    if !gone[w] {
+            for i in layer..end {
+                for a in self.neighbours(queue[i]) {
+                    let w = a.other as usize;
+                    // Peeled links have degree 0; a link still in the tree keeps
+                    // at least one joint until it is peeled.
+                    if degree[w] > 0 {
                         degree[w] -= 1;
                         if degree[w] == 1 {
-                            next.push(w);
+                            queue.push(w);
                         }
                     }
                 }
             }
-            layer = next;
+            layer = end;
         }
-        let two = layer.len() == 2;
-        (layer, two)
+        let last = queue.split_off(layer);
+        let two = last.len() == 2;
+        (last, two)
     }
 
     /// Steps 2 and 3 from `roots` (one root, or the two centres of a bicentral tree,
     /// each the other's parent).
     fn canonical(&self, roots: &[usize], bicentral: bool) -> Result<Aim, AimError> {
         let m = self.link_type.len();
-        let mut parent = vec![usize::MAX; m];
-        let mut order: Vec<usize> = Vec::with_capacity(m);
+        let unset = Node {
+            parent: u32::MAX,
+            height: 0,
+            rank: 0,
+            rotation: 0,
+            code: 0,
+        };
+        let mut node = vec![unset; m];
         if bicentral {
-            parent[roots[0]] = roots[1];
-            parent[roots[1]] = roots[0];
+            node[roots[0]].parent = roots[1] as u32;
+            node[roots[1]].parent = roots[0] as u32;
         } else {
-            parent[roots[0]] = roots[0];
+            node[roots[0]].parent = roots[0] as u32;
         }
+        // Breadth first from the roots.
+        let mut order: Vec<usize> = Vec::with_capacity(m);
         order.extend_from_slice(roots);
         let mut head = 0;
         while head < order.len() {
             let v = order[head];
             head += 1;
-            for &(_, w, _) in self.neighbours(v) {
-                if parent[w] == usize::MAX {
-                    parent[w] = v;
+            for a in self.neighbours(v) {
+                let w = a.other as usize;
+                if node[w].parent == u32::MAX {
+                    node[w].parent = v as u32;
                     order.push(w);
                 }
             }
         }
-        let mut height = vec![0usize; m];
         for &v in order.iter().rev() {
-            let p = parent[v];
+            let p = node[v].parent as usize;
             if p != v && !(bicentral && roots.contains(&v)) {
-                height[p] = height[p].max(height[v] + 1);
+                node[p].height = node[p].height.max(node[v].height + 1);
             }
         }
-        let max_h = roots.iter().map(|&r| height[r]).max().unwrap_or(0);
+        let max_h = roots.iter().map(|&r| node[r].height).max().unwrap_or(0) as usize;
+        // The links by height (counting sort, breadth-first order within a height).
         let mut level_start = vec![0usize; max_h + 2];
         for &v in &order {
-            level_start[height[v] + 1] += 1;
+            level_start[node[v].height as usize + 1] += 1;
         }
         for h in 0..=max_h {
             level_start[h + 1] += level_start[h];
@@ -292,118 +410,102 @@ impl<'a> Work<'a> {
         let mut by_height = vec![0usize; m];
         let mut fill = level_start.clone();
         for &v in &order {
-            by_height[fill[height[v]]] = v;
-            fill[height[v]] += 1;
+            let h = node[v].height as usize;
+            by_height[fill[h]] = v;
+            fill[h] += 1;
         }
 
-        let mut rank = vec![0u32; m];
-        let mut best_rotation = vec![0usize; m];
-        // Every link's least list, stored flat: codes[code_at[v]..][..degree].
-        let mut codes: Vec<Item> = Vec::with_capacity(self.adjacency.len());
-        let mut code_at = vec![0usize; m];
+        // Every link's code, stored flat: its type, then its least list.
+        let mut codes: Vec<Item> = Vec::with_capacity(m + self.adjacency.len());
         let max_degree = (0..m).map(|v| self.offset[v + 1] - self.offset[v]).max();
-        let max_degree = max_degree.unwrap_or(0);
-        let mut by_port: Vec<(u32, u32)> = Vec::with_capacity(max_degree);
+        let max_degree = max_degree.unwrap_or(0) as usize;
+        // Per joint of the current link: (port, orientation, what is attached).
+        let mut arms: Vec<(u32, u32, u64)> = Vec::with_capacity(max_degree);
         let mut current: Vec<Item> = Vec::with_capacity(max_degree);
-        let most_rotations = self.tables.iter().map(|t| t.ports.len()).max();
-        let mut candidates: Vec<usize> =
-            Vec::with_capacity(max_degree * most_rotations.unwrap_or(1));
-        let mut sorted: Vec<usize> = Vec::with_capacity(m);
+        // A height's links as (code start, code end, link).
+        let mut sorted: Vec<(usize, usize, usize)> = Vec::with_capacity(m);
         let mut next_rank = 0u32;
         for h in 0..=max_h {
             let level = &by_height[level_start[h]..level_start[h + 1]];
             for &v in level {
                 let rot = self.table(v);
-                let nb = self.neighbours(v);
-                let start = codes.len();
-                code_at[v] = start;
-                let item = |g: usize, i: usize| -> Item {
-                    let (j, w, e) = nb[i];
-                    let r = rot.apply(g, e);
-                    let o = r.orientation.map_or(0, |s| s as u32 + 1);
-                    if w == parent[v] && parent[v] != v {
-                        [r.port as u32, o, 0, self.joint_type[j] as u32, 0]
-                    } else {
-                        [r.port as u32, o, 1, self.joint_type[j] as u32, rank[w]]
-                    }
-                };
+                let parent = node[v].parent as usize;
+                arms.clear();
+                arms.extend(self.neighbours(v).iter().map(|a| {
+                    let w = a.other as usize;
+                    let jt = self.joint_type[a.joint as usize] as u32;
+                    let up = w == parent && parent != v;
+                    let rank = if up { 0 } else { node[w].rank };
+                    (a.port, a.orientation, attached(!up, jt, rank))
+                }));
+                let d = arms.len();
+                node[v].code = codes.len() as u32;
+                codes.push(self.link_type[v] as Item);
+                let best = codes.len();
+                // Above every real item, so the first candidate is the best so far.
+                codes.resize(best + d, Item::MAX);
+                let mut best_g = 0;
                 // Only rotations that bring some joint to the least port any joint
-                // can reach can attain the least list: its first item is there.
-                let reach = nb
-                    .iter()
-                    .map(|&(_, _, e)| rot.orbit_min[e.port])
-                    .min()
-                    .unwrap_or(0);
-                candidates.clear();
-                for &(_, _, e) in nb {
-                    if rot.orbit_min[e.port] == reach {
-                        candidates.extend_from_slice(&rot.to_min[e.port]);
+                // can reach can attain the least list, and then that joint's item
+                // comes first.
+                let reach = arms.iter().map(|a| rot.orbit_min[a.0 as usize]).min();
+                let reach = reach.unwrap_or(0);
+                for (i, &(p, s, up)) in arms.iter().enumerate() {
+                    if rot.orbit_min[p as usize] != reach {
+                        continue;
                     }
-                }
-                if candidates.is_empty() {
-                    candidates.push(0);
-                }
-                let mut best_g = candidates[0];
-                for (ci, &g) in candidates.iter().enumerate() {
-                    // The joints in the order of their ports after rotation g.
-                    by_port.clear();
-                    by_port.extend(
-                        nb.iter()
-                            .enumerate()
-                            .map(|(i, &(_, _, e))| (rot.ports[g][e.port], i as u32)),
-                    );
-                    by_port.sort_unstable();
-                    current.clear();
-                    // The first candidate is the best so far.
-                    let mut state = if ci == 0 {
-                        std::cmp::Ordering::Less
-                    } else {
-                        std::cmp::Ordering::Equal
-                    };
-                    for &(_, i) in &by_port {
-                        let it = item(g, i as usize);
-                        if state == std::cmp::Ordering::Equal {
-                            state = it.cmp(&codes[start + current.len()]);
-                            if state == std::cmp::Ordering::Greater {
-                                break;
-                            }
+                    for &g in rot.to_min(p) {
+                        let g = g as usize;
+                        let (q, o) = rot.image(g, p, s);
+                        if item(q, o, up) > codes[best] {
+                            continue;
                         }
-                        current.push(it);
-                    }
-                    if state == std::cmp::Ordering::Less {
-                        codes.truncate(start);
-                        codes.extend_from_slice(&current);
-                        best_g = g;
+                        current.clear();
+                        current.extend(arms.iter().enumerate().map(|(i2, &(p, s, up))| {
+                            if i2 == i {
+                                item(q, o, up)
+                            } else {
+                                let (q, o) = rot.image(g, p, s);
+                                item(q, o, up)
+                            }
+                        }));
+                        // Rotated ports are distinct: ordering items orders ports.
+                        insertion_sort(&mut current, |&x| x);
+                        if current[..] < codes[best..] {
+                            codes[best..].copy_from_slice(&current);
+                            best_g = g;
+                        }
                     }
                 }
-                best_rotation[v] = best_g;
+                node[v].rotation = best_g as u32;
             }
             // Rank this height's codes: by type, then least list.
             sorted.clear();
-            sorted.extend_from_slice(level);
-            let key = |v: usize| {
-                let d = self.offset[v + 1] - self.offset[v];
-                (self.link_type[v], &codes[code_at[v]..code_at[v] + d])
-            };
-            sorted.sort_unstable_by(|&a, &b| key(a).cmp(&key(b)));
-            for (i, &v) in sorted.iter().enumerate() {
-                if i > 0 && key(sorted[i - 1]) != key(v) {
+            sorted.extend(level.iter().map(|&v| {
+                let at = node[v].code as usize;
+                let d = (self.offset[v + 1] - self.offset[v]) as usize;
+                (at, at + 1 + d, v)
+            }));
+            let code = |&(at, end, _): &(usize, usize, usize)| &codes[at..end];
+            sorted.sort_unstable_by(|a, b| code(a).cmp(code(b)));
+            for (i, s) in sorted.iter().enumerate() {
+                if i > 0 && code(&sorted[i - 1]) != code(s) {
                     next_rank += 1;
                 }
-                rank[v] = next_rank;
+                node[s.2].rank = next_rank;
             }
             next_rank += 1;
         }
-        let root = if bicentral && rank[roots[1]] < rank[roots[0]] {
+        let root = if bicentral && node[roots[1]].rank < node[roots[0]].rank {
             roots[1]
         } else {
             roots[0]
         };
-        self.relabel(root, &best_rotation)
+        self.relabel(root, &node)
     }
 
     /// Step 3: depth-first relabelling with the chosen rotations.
-    fn relabel(&self, root: usize, rotation: &[usize]) -> Result<Aim, AimError> {
+    fn relabel(&self, root: usize, node: &[Node]) -> Result<Aim, AimError> {
         let (m, n) = (self.link_type.len(), self.joint_type.len());
         let mut links = Vec::with_capacity(m);
         let mut joints = Vec::with_capacity(n);
@@ -416,9 +518,15 @@ impl<'a> Work<'a> {
             let id = links.len();
             links.push(self.aim.link_types()[v].clone());
             let rot = self.table(v);
+            let g = node[v].rotation as usize;
             children.clear();
-            for &(j, w, e) in self.neighbours(v) {
-                let r = rot.apply(rotation[v], e);
+            for a in self.neighbours(v) {
+                let (j, w) = (a.joint as usize, a.other as usize);
+                let (q, o) = rot.image(g, a.port, a.orientation);
+                let r = Entry {
+                    port: q as usize,
+                    orientation: o.checked_sub(1).map(|s| s as usize),
+                };
                 if j == j_up {
                     joints.push(self.aim.joint_types()[j].clone());
                     ends.push([parent_end, End { link: id, entry: r }]);
@@ -426,7 +534,7 @@ impl<'a> Work<'a> {
                     children.push((r, j, w));
                 }
             }
-            children.sort_unstable_by_key(|c| c.0);
+            insertion_sort(&mut children, |c| c.0);
             for &(r, j, w) in children.iter().rev() {
                 stack.push((w, j, End { link: id, entry: r }));
             }
