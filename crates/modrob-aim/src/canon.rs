@@ -186,8 +186,8 @@ impl<'c> Canonizer<'c> {
     ///
     /// # Panics
     ///
-    /// If the catalog has 2³¹ joint types or more (the code items have room for
-    /// fewer).
+    /// If the catalog has more than 2³¹ joint types (the code items have room for
+    /// indices below 2³¹).
     pub fn new(catalog: &'c Catalog) -> Self {
         assert!(catalog.joints.len() <= 1 << 31, "too many joint types");
         let tables = catalog.links.iter().map(Rotations::new).collect();

@@ -13,12 +13,13 @@
 //! (m × m) and `JᵀJ` (n × n) is smaller.
 //!
 //! λ follows the distance from singularity: `λ = μ λ_max (1 − w/w₀)²` when the
-//! manipulability `w = sqrt(det(J Jᵀ))` (for `n ≥ m`; `sqrt(det(JᵀJ))` otherwise:
-//! the product of the singular values of `J`, read off the `L D Lᵀ` factor) is below
+//! manipulability `w = sqrt(det(J_W J_Wᵀ))` (for `n ≥ m`; `sqrt(det(J_WᵀJ_W))`
+//! otherwise: the product of the singular values of the weighted Jacobian
+//! `J_W = W J`, see below, read off the `L D Lᵀ` factor) is below
 //! `w₀`, else 0; `μ` starts at 1 and is divided by 10 after every step that helps
 //! (so that a singular solution is still reached quadratically), reset after one
 //! that does not. A Levenberg–Marquardt safeguard keeps the iteration robust far from
-//! the target: a damping term, relative to the scale of `J Jᵀ`, is added to λ and
+//! the target: a damping term, relative to the scale of `J_W J_Wᵀ`, is added to λ and
 //! follows the gain ratio of each step (actual over predicted decrease of the
 //! squared residual, Nielsen's rule): a step that does not lower the residual below
 //! the largest of the last few accepted ones (a non-monotone test, which lets the
@@ -321,8 +322,6 @@ struct Normal {
     plain: Ldl6,
     /// Whether `plain` holds the factor of `A` (false at a singularity).
     plain_ok: bool,
-    /// The factor of `A + λI` of the last damped solve.
-    damped: Ldl6,
 }
 
 impl Normal {
@@ -337,7 +336,6 @@ impl Normal {
             w: 0.0,
             plain: Ldl6::EMPTY,
             plain_ok: false,
-            damped: Ldl6::EMPTY,
         };
         normal.refresh(data, end, sup, m, weights);
         normal
@@ -396,7 +394,7 @@ impl Normal {
 /// the manipulability was read from; a failed factorisation raises λ ×10 (at most
 /// four times).
 fn damped_solve(
-    normal: &mut Normal,
+    normal: &Normal,
     b: &Vector6<f64>,
     (mu, extra): (f64, f64),
     options: &IkOptions,
@@ -418,8 +416,9 @@ fn damped_solve(
         lambda = options.lambda_max;
     }
     for _ in 0..4 {
-        if normal.damped.factor(&normal.a, normal.k, lambda) {
-            let y = normal.damped.solve(b);
+        let mut damped = Ldl6::EMPTY;
+        if damped.factor(&normal.a, normal.k, lambda) {
+            let y = damped.solve(b);
             if y.iter().all(|x| x.is_finite()) {
                 return Some(y);
             }
@@ -550,7 +549,7 @@ fn newton(
         data.step.fill(0.0);
         if normal.k == m {
             // (5.60) with the m × m matrix: dq = J_Wᵀ (J_W J_Wᵀ + λI)⁻¹ W e.
-            let Some(y) = damped_solve(&mut normal, &ew, damping, options) else {
+            let Some(y) = damped_solve(&normal, &ew, damping, options) else {
                 break;
             };
             // Rows m.. of y are 0 (zero error rows of a position target).
@@ -568,7 +567,7 @@ fn newton(
             for (x, &c) in sup.iter().enumerate() {
                 g[x] = j.fixed_view::<6, 1>(0, c).dot(&wew);
             }
-            let Some(dq) = damped_solve(&mut normal, &g, damping, options) else {
+            let Some(dq) = damped_solve(&normal, &g, damping, options) else {
                 break;
             };
             for (x, &c) in sup.iter().enumerate() {
@@ -587,10 +586,8 @@ fn newton(
         for &c in sup {
             jdq += j.fixed_view::<6, 1>(0, c) * (scale * data.step[c]);
         }
-        let mut rest = ew - jdq.component_mul(&weights);
-        for x in rest.iter_mut().skip(m) {
-            *x = 0.0;
-        }
+        // Rows the target does not have are 0 in both (their weights are 0).
+        let rest = ew - jdq.component_mul(&weights);
         let predicted = f - rest.norm_squared();
         if predicted.is_nan() || predicted <= tolerance::IK_MIN_PREDICTED_DECREASE * f {
             break;
@@ -690,9 +687,7 @@ pub fn solve_ik(
     if let Some(q0) = initial {
         model.check_variables(q0)?;
     }
-    if data.q.len() != model.dof() || data.poses.len() != model.link_count() {
-        *data = Data::new(model);
-    }
+    data.fit(model);
     match initial {
         Some(q0) => data.q.copy_from_slice(q0),
         None => data.q.fill(0.0),

@@ -132,12 +132,10 @@ struct DyadFrames {
 
 impl DyadFrames {
     /// `A_K⁻¹ T_ij(0)`: from the last motion's axis frame to the successor's frame.
-    fn last_next(&self) -> Pose {
-        self.motions
-            .last()
-            .and_then(|m| m.next)
-            // Every joint kind has a motion (`ports::motions`), whose last `next` is set.
-            .map_or_else(Pose::identity, |n| n.pose)
+    /// `None` only for a dyad without motions, which no joint kind has
+    /// (`ports::motions`).
+    fn last_next(&self) -> Option<&Fixed> {
+        self.motions.last().and_then(|m| m.next.as_ref())
     }
 }
 
@@ -323,7 +321,12 @@ impl Model {
             .iter()
             .zip(&frames)
             .map(|(d, f)| match parent[d.predecessor] {
-                Some(up) => Fixed::new(frames[up].last_next() * f.pre.pose),
+                Some(up) => Fixed::new(
+                    frames[up]
+                        .last_next()
+                        .map_or_else(Pose::identity, |n| n.pose)
+                        * f.pre.pose,
+                ),
                 None => f.pre,
             })
             .collect();
@@ -485,6 +488,15 @@ impl Data {
         }
     }
 
+    /// Makes this a workspace of `model` ([`Data::new`]) unless it is one already
+    /// (its buffers of the sizes `model` needs).
+    pub(crate) fn fit(&mut self, model: &Model) {
+        let n = model.dof();
+        if self.poses.len() != model.link_count() || self.twists.ncols() != n || self.q.len() != n {
+            *self = Data::new(model);
+        }
+    }
+
     /// The pose of 0-based link `i` after the last [`forward_kinematics`].
     pub fn pose(&self, i: usize) -> Option<&Pose> {
         self.poses.get(i)
@@ -533,9 +545,7 @@ pub fn forward_kinematics(
     q: &[f64],
 ) -> Result<(), KinematicsError> {
     model.check_variables(q)?;
-    if data.poses.len() != model.link_count() || data.twists.ncols() != model.dof() {
-        *data = Data::new(model);
-    }
+    data.fit(model);
     data.poses[model.base] = Pose::identity();
     for (d, f) in model.dyads.iter().zip(&model.frames) {
         // g = T_bi A_1; then per motion: the base-frame twist, the screw and the next
@@ -615,9 +625,7 @@ pub fn end_link_kinematics(
 ) -> Result<(), KinematicsError> {
     model.check_link(end)?;
     model.check_variables(q)?;
-    if data.poses.len() != model.link_count() || data.twists.ncols() != model.dof() {
-        *data = Data::new(model);
-    }
+    data.fit(model);
     end_link_kinematics_unchecked(model, data, q, end);
     Ok(())
 }
@@ -641,8 +649,8 @@ pub(crate) fn end_link_kinematics_unchecked(model: &Model, data: &mut Data, q: &
             }
         }
     }
-    if let Some(&k) = path.last() {
-        g *= model.frames[k].last_next();
+    if let Some(n) = path.last().and_then(|&k| model.frames[k].last_next()) {
+        n.apply(&mut g);
     }
     data.poses[end] = g;
 }

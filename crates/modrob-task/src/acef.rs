@@ -40,14 +40,18 @@ pub struct WorkspaceCheck {
     pub branches: usize,
     /// Rule out task points the reach bound ([`ReachBound`]) proves out of reach
     /// before running the NIK there (6.4: a point out of reach makes Ψ = 0). Ψ is the
-    /// same either way; `false` (the default) runs the NIK at every point, as the
-    /// thesis does. Off by default: on Table 6.2 the points the NIK misses lie inside
-    /// the triangle-inequality reach of the chains, and proving them out of reach
-    /// costs more than the NIK saved (docs/benchmarks.md, "Task optimiser").
+    /// same either way. `false` (the default) runs no full-budget bound, in
+    /// [`Acef::evaluate`] the NIK at every point, as the thesis does ([`Acef::psi`]
+    /// still prunes with [`WorkspaceCheck::prune`]). Off by default: on Table 6.2 the
+    /// points the NIK misses lie inside the triangle-inequality reach of the chains,
+    /// and proving them out of reach with the full budget costs more than the NIK
+    /// saved (docs/benchmarks.md, "Task optimiser").
     pub reach_bound: bool,
-    /// Let [`Acef::psi`] (what every search asks for) skip the NIK at a task point
-    /// the reach bound proves out of reach: first the cheap test at every point
-    /// (shells and the axis boxes of [`ReachBound`], a fixed small budget), then, at
+    /// Let [`Acef::psi`] (what the exhaustive search, the GA and SA ask for; NSGA-II's
+    /// objectives come from [`Acef::evaluate`]) skip the NIK at a task point the
+    /// reach bound proves out of reach: first the cheap tests at every point (shells
+    /// and the axis boxes of [`ReachBound`], budget
+    /// [`tolerance::PRUNE_FIRST_BUDGET`]), then, at
     /// a point where the NIK's first start (the zero posture) fails, the branch and
     /// bound with a larger budget before the seeded restarts. The NIK's answer at a
     /// point is never replaced, only skipped when the point is proved out of reach

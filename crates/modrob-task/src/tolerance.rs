@@ -31,7 +31,7 @@ pub const REACH_COAXIAL: f64 = 1e-12;
 /// Pruning of Ψ (`WorkspaceCheck::prune`): the budget of arc evaluations of the
 /// reach bound (`crate::reach`) at every task point before any NIK runs. The cheap
 /// tests (shells, axis boxes) cost nothing of it; a point the NIK reaches costs the
-/// whole budget, so it is kept small.
+/// whole budget, so it is 0: only the cheap tests run before the NIK.
 pub const PRUNE_FIRST_BUDGET: usize = 0;
 
 /// Pruning of Ψ: the budget of the reach bound at a task point where the NIK's first

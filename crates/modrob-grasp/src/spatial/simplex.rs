@@ -110,7 +110,8 @@ impl State<'_> {
     /// Recomputes B⁻¹ and x_B from the basis columns; `false` if B is singular or
     /// too badly conditioned.
     fn refactor(&mut self) -> bool {
-        let b = Matrix6::from_fn(|i, k| self.column(self.basis[k])[i]);
+        let cols: [Vector6<f64>; 6] = std::array::from_fn(|k| self.column(self.basis[k]));
+        let b = Matrix6::from_columns(&cols);
         match b.try_inverse() {
             Some(inv) => {
                 let cond = one_norm(&b) * one_norm(&inv);
@@ -165,9 +166,10 @@ impl State<'_> {
 
     /// Prices the contiguous run `range` (at most [`PRICING_BLOCK`] long) of real
     /// columns: the reduced cost c − yᵀw_j of each, keeping the most negative one below
-    /// `best` that is not basic. Two passes: the reduced costs of the whole run into
-    /// a stack buffer (straight-line lane-wise arithmetic over the six coordinate
-    /// arrays, which vectorises), then a scalar scan of the buffer for the minimum.
+    /// `best` that is not basic. The reduced costs of the run (at most
+    /// `PRICING_BLOCK` columns) go into a stack buffer, with a running minimum in two
+    /// lanes (straight-line arithmetic over the six coordinate arrays, which
+    /// vectorises); a second look at the buffer only finds the minimum's position.
     #[inline(always)]
     fn scan(
         &self,

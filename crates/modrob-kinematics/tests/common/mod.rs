@@ -1,4 +1,5 @@
-//! Shared test helpers: random tree AIMs from a seed.
+//! Shared test helpers: random tree AIMs and joint values from a seed, Example 4.18's
+//! configurations, and random link turns (Def. 4.9).
 #![allow(dead_code)]
 
 use modrob_aim::{Aim, Catalog, End};
