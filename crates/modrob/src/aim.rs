@@ -60,11 +60,7 @@ pub enum AimCommand {
 
 /// Reads and validates an AIM file; errors name the file, the row and the column.
 fn load(path: &Path, catalog: &Catalog) -> Result<Aim, String> {
-    let text = if path == Path::new("-") {
-        std::io::read_to_string(std::io::stdin()).map_err(|e| format!("cannot read stdin: {e}"))?
-    } else {
-        std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?
-    };
+    let text = crate::common::read_input(path)?;
     let aim = Aim::parse(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     aim.validate(catalog)
         .map_err(|e| format!("{}: {e}", path.display()))?;

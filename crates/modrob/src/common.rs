@@ -2,7 +2,7 @@
 
 use modrob_aim::Catalog;
 use num_bigint::BigUint;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// `--catalog FILE` and `--json`.
 #[derive(clap::Args, Debug, Clone)]
@@ -20,9 +20,50 @@ impl CommonArgs {
     pub fn load_catalog(&self) -> Result<Catalog, String> {
         match &self.catalog {
             None => Ok(Catalog::thesis()),
-            Some(p) => Catalog::from_file(p).map_err(|e| e.to_string()),
+            Some(p) => {
+                let src = read_input(p)?;
+                Catalog::from_toml_str(&src, &p.display().to_string()).map_err(|e| e.to_string())
+            }
         }
     }
+}
+
+/// The most bytes any input file may have: 64 MiB. Every file the CLI reads (catalogs,
+/// AIMs, task files, grasps, objects) is far smaller; the cap keeps `/dev/zero` or a
+/// mistyped path to a disk image from eating the machine's memory.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// Reads a text input: the file at `path`, or standard input when `path` is `-`.
+/// Refuses files over [`MAX_INPUT_BYTES`] and text that is not UTF-8, naming the file.
+pub fn read_input(path: &Path) -> Result<String, String> {
+    use std::io::Read;
+    let name = if path == Path::new("-") {
+        "standard input".to_string()
+    } else {
+        path.display().to_string()
+    };
+    let mut bytes = Vec::new();
+    let read = if path == Path::new("-") {
+        std::io::stdin()
+            .lock()
+            .take(MAX_INPUT_BYTES + 1)
+            .read_to_end(&mut bytes)
+    } else {
+        std::fs::File::open(path).and_then(|f| f.take(MAX_INPUT_BYTES + 1).read_to_end(&mut bytes))
+    };
+    read.map_err(|e| format!("cannot read {name}: {e}"))?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(format!(
+            "{name}: larger than the input limit of {} MiB",
+            MAX_INPUT_BYTES >> 20
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "{name}: not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        )
+    })
 }
 
 /// A big integer as a JSON number when it fits in a `u64`, else as a decimal string.

@@ -29,8 +29,7 @@ pub struct Fc3dArgs {
 
 /// Runs the test on the file and prints the report.
 pub fn run_fc3d(args: &Fc3dArgs) -> Result<(), String> {
-    let text = std::fs::read_to_string(&args.input)
-        .map_err(|e| format!("cannot read {}: {e}", args.input.display()))?;
+    let text = crate::common::read_input(&args.input)?;
     let grasp = GraspInput::from_json(&text)
         .and_then(|i| i.to_grasp())
         .map_err(|e| format!("{}: {e}", args.input.display()))?;
@@ -138,8 +137,7 @@ pub fn run_antipodal3d(args: &Antipodal3dArgs) -> Result<(), String> {
             "--starts-u and --starts-v must be positive with a product of at most 400".into(),
         );
     }
-    let text = std::fs::read_to_string(&args.surface)
-        .map_err(|e| format!("cannot read {}: {e}", args.surface.display()))?;
+    let text = crate::common::read_input(&args.surface)?;
     let surface = SphericalProduct::from_json(&text)
         .map_err(|e| format!("{}: {e}", args.surface.display()))?;
     let options = AntipodalOptions {

@@ -65,7 +65,7 @@ pub struct UrdfArgs {
 /// The catalog, the AIM read from `--aim` and the 0-based base link.
 pub(crate) fn read_aim(r: &RobotArgs) -> Result<(Catalog, Aim, usize), String> {
     let catalog = r.common.load_catalog()?;
-    let text = std::fs::read_to_string(&r.aim).map_err(|e| format!("{}: {e}", r.aim.display()))?;
+    let text = crate::common::read_input(&r.aim)?;
     let aim = Aim::parse(&text).map_err(|e| format!("{}: {e}", r.aim.display()))?;
     let base = r.base.checked_sub(1).ok_or("--base counts links from 1")?;
     Ok((catalog, aim, base))

@@ -50,7 +50,8 @@ pub fn run(args: &Args) -> Result<(), String> {
             "Example 6.6 (Table 6.2)".to_string(),
         ),
         Some(p) => (
-            TaskFile::from_file(p).map_err(|e| e.to_string())?,
+            TaskFile::parse(&crate::common::read_input(p)?, &p.display().to_string())
+                .map_err(|e| e.to_string())?,
             p.display().to_string(),
         ),
     };
