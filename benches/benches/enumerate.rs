@@ -17,6 +17,7 @@ fn inventory(links: usize, joints: usize, base: Option<&str>) -> Inventory {
         links: vec!["L".to_string(); links],
         joints: vec!["R".to_string(); joints],
         base: base.map(str::to_string),
+        base_port: None,
     }
 }
 

@@ -24,6 +24,7 @@
 //! # orientations = 4       # keyed orientations per port (ORIENT, 4.1.3); default 1
 //! # fixed = true           # a base that cannot rotate: trivial rotation group
 //! # generators = [[2, 1]]  # declare the group (1-based images) instead of deriving it
+//! # base_port = 5          # a fixed base: the port robots stand on by default
 //! ports = [                # port 1, 2, ... in this order
 //!   { position = [1.0, 0.0, 1.5], normal = [1.0, 0.0, 0.0] },
 //!   { position = [1.0, 0.0, -1.5], normal = [1.0, 0.0, 0.0], key = [0.0, 0.0, 1.0] },
@@ -172,6 +173,11 @@ pub struct LinkType {
     pub orientations: usize,
     /// Where the rotation group comes from.
     pub symmetry: SymmetrySource,
+    /// For a fixed base: the port (0-based) a robot's first joint is mounted on
+    /// unless the inventory says otherwise (`base_port` in the catalog, 1-based).
+    /// The built-in `FB` stands robots on its top face, port 5, as Chapter 6's
+    /// robots do (the hashed AIM (5.29) of Example 5.10).
+    pub base_port: Option<usize>,
     group: RotationGroup,
 }
 
@@ -220,8 +226,26 @@ impl LinkType {
             ports,
             orientations,
             symmetry,
+            base_port: None,
             group,
         })
+    }
+
+    /// The link with robots mounted on its port `port` (0-based) by default; see
+    /// [`LinkType::base_port`]. Errors when the link is not fixed or has no such port.
+    pub fn with_base_port(mut self, port: usize) -> Result<Self, String> {
+        if self.symmetry != SymmetrySource::Fixed {
+            return Err("`base_port` is for a fixed base; declare the link `fixed = true`".into());
+        }
+        if port >= self.ports.len() {
+            return Err(format!(
+                "`base_port = {}`: the link has ports 1 to {}",
+                port + 1,
+                self.ports.len()
+            ));
+        }
+        self.base_port = Some(port);
+        Ok(self)
     }
 
     /// The link's symmetric rotation group `R` and its permutation group `S` on ports
@@ -374,6 +398,8 @@ struct RawLink {
     fixed: bool,
     #[serde(default)]
     generators: Option<Vec<Vec<usize>>>,
+    #[serde(default)]
+    base_port: Option<usize>,
 }
 
 #[derive(Deserialize)]
@@ -498,14 +524,25 @@ impl Catalog {
                         .collect::<Result<_, _>>()?,
                 ),
             };
-            links.push(LinkType::new(
+            let link = LinkType::new(
                 &l.name,
                 ports,
                 l.orientations.unwrap_or(1),
                 symmetry,
                 &location,
                 &port_locations,
-            )?);
+            )?;
+            let link = match l.base_port {
+                None => Ok(link),
+                Some(0) => Err("`base_port = 0`: ports are numbered from 1".to_string()),
+                Some(p) => link.with_base_port(p - 1),
+            }
+            .map_err(|problem| CatalogError::Link {
+                location: location.clone(),
+                link: l.name.clone(),
+                problem,
+            })?;
+            links.push(link);
         }
         Ok(Catalog {
             dimensions: raw.dimensions,
@@ -592,7 +629,9 @@ impl Catalog {
             links: vec![
                 link("L", prism, SymmetrySource::Derived),
                 link("B", cube.clone(), SymmetrySource::Derived),
-                link("FB", cube, SymmetrySource::Fixed),
+                link("FB", cube, SymmetrySource::Fixed)
+                    .with_base_port(4)
+                    .expect("the built-in base has a port 5"),
             ],
         }
     }
@@ -647,6 +686,9 @@ impl Catalog {
             let _ = writeln!(s, "\n[[link]]\nname = \"{}\"", l.name);
             if l.orientations != 1 {
                 let _ = writeln!(s, "orientations = {}", l.orientations);
+            }
+            if let Some(p) = l.base_port {
+                let _ = writeln!(s, "base_port = {}", p + 1);
             }
             match &l.symmetry {
                 SymmetrySource::Derived => {}

@@ -110,6 +110,12 @@ pub struct Inventory {
     pub joints: Vec<String>,
     /// The fixed base's type, for a fixed-base robot.
     pub base: Option<String>,
+    /// The base's port (0-based) that the first joint is mounted on, for a base with
+    /// one joint; `None` takes the base type's own mounting port
+    /// ([`LinkType::base_port`], the built-in `FB`'s top face, port 5), or port 1 when
+    /// the catalog declares none. "There is only one way to attach a revolute joint
+    /// to the base" (Example 4.18): this is that way.
+    pub base_port: Option<usize>,
 }
 
 impl Inventory {
@@ -126,7 +132,15 @@ impl Inventory {
             links: links.iter().map(|s| s.to_string()).collect(),
             joints: joints.iter().map(|s| s.to_string()).collect(),
             base: base.map(str::to_string),
+            base_port: None,
         }
+    }
+
+    /// The same inventory with the first joint mounted on the base's port `port`
+    /// (0-based); see [`Inventory::base_port`].
+    pub fn on_base_port(mut self, port: usize) -> Self {
+        self.base_port = Some(port);
+        self
     }
 
     /// Example 4.17's inventory: LINK = {B, L, L}, JOINT = {R, R} and no base (a
@@ -148,8 +162,8 @@ impl Inventory {
 /// class of any pattern (the look-up table of Step 5a).
 struct LinkPatterns<'c> {
     request: PatternRequest<'c>,
-    /// A base with one joint: one attachment only (Example 4.18).
-    single_attachment: bool,
+    /// A base with one joint: its one attachment, on this port (Example 4.18).
+    single_attachment: Option<usize>,
     /// How many placements the rules allow, symmetry ignored (Remark 3).
     allowed: usize,
     patterns: Vec<JointPattern>,
@@ -265,6 +279,7 @@ impl<'c> Enumeration<'c> {
                     links,
                     joints: inventory.joints.clone(),
                     base: Some(b.clone()),
+                    base_port: inventory.base_port,
                 };
                 &normalised
             }
@@ -288,6 +303,7 @@ impl<'c> Enumeration<'c> {
             .iter()
             .map(|j| catalog.joint(j))
             .collect::<Result<_, _>>()?;
+        let mut mount = 0;
         if let Some(b) = &inventory.base {
             let link = catalog.link(b)?;
             if inventory.links.iter().any(|l| l == b) {
@@ -300,6 +316,17 @@ impl<'c> Enumeration<'c> {
                 return Err(EnumerateError::Base(
                     b.clone(),
                     "is not a fixed link type (declare it `fixed = true` in the catalog)".into(),
+                ));
+            }
+            mount = inventory.base_port.or(link.base_port).unwrap_or(0);
+            if mount >= link.port_count() {
+                return Err(EnumerateError::Base(
+                    b.clone(),
+                    format!(
+                        "has ports 1 to {}; there is no port {} to mount the first joint on",
+                        link.port_count(),
+                        mount + 1
+                    ),
                 ));
             }
         }
@@ -426,7 +453,7 @@ impl<'c> Enumeration<'c> {
                                 link,
                                 js,
                                 rules,
-                                fixed && v == 0,
+                                (fixed && v == 0).then_some(mount),
                                 keyed_prismatic,
                             )?);
                             table.insert(key, lp.clone());
@@ -697,7 +724,7 @@ impl Iterator for TupleIter {
 
 impl LinkPatterns<'_> {
     /// Every placement allowed by the rules, symmetry ignored (Remark 3); a base with
-    /// one joint offers its one attachment.
+    /// one joint offers its one attachment, the least on its mounting port.
     fn allowed_placements(&self, rules: &[Box<dyn PatternRule>]) -> Vec<JointPattern> {
         let js = self.request.joints().to_vec();
         if js.is_empty() {
@@ -712,7 +739,8 @@ impl LinkPatterns<'_> {
             .into_iter()
             .filter(|p| rules.iter().all(|r| r.allows(self.request.link(), &js, p)))
             .collect();
-        if self.single_attachment {
+        if let Some(port) = self.single_attachment {
+            all.retain(|p| p.ports[0] == port);
             all.truncate(1);
         }
         all
@@ -723,7 +751,7 @@ fn link_patterns<'c>(
     link: &'c LinkType,
     joints: Vec<&'c JointType>,
     rules: &[Box<dyn PatternRule>],
-    is_base: bool,
+    base_port: Option<usize>,
     keyed_prismatic: bool,
 ) -> Result<LinkPatterns<'c>, EnumerateError> {
     let request =
@@ -744,9 +772,10 @@ fn link_patterns<'c>(
             .collect()
     };
     // "only one way to attach a revolute joint to the base" (Example 4.18): a base
-    // with one joint offers one attachment, its least pattern.
-    let single_attachment = is_base && request.joints().len() == 1;
-    if single_attachment {
+    // with one joint offers one attachment, the least pattern on its mounting port.
+    let single_attachment = base_port.filter(|_| request.joints().len() == 1);
+    if let Some(port) = single_attachment {
+        patterns.retain(|p| p.ports[0] == port);
         patterns.truncate(1);
     }
     let index = patterns

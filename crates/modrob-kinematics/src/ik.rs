@@ -132,11 +132,6 @@ pub struct IkOptions {
     /// Give a start up when its residual has not halved over this many iterations
     /// (a local minimum or a crawl; the next seeded restart is cheaper). 0: never.
     pub stall_window: usize,
-    /// Skip the first this many starts (their random postures are still drawn), for
-    /// a caller that has already run them with `restarts: 0`-style options and seen
-    /// them fail: the answer is then that of the whole call whenever it converges
-    /// (the residual and angles of a miss are the best of the starts run). 0: none.
-    pub skip_starts: usize,
 }
 
 impl Default for IkOptions {
@@ -150,8 +145,64 @@ impl Default for IkOptions {
             manipulability_threshold: tolerance::IK_MANIPULABILITY_THRESHOLD,
             max_step: tolerance::IK_MAX_STEP,
             stall_window: tolerance::IK_STALL_WINDOW,
-            skip_starts: 0,
         }
+    }
+}
+
+/// The NIK's starting postures (5.3): the given one (or the zero posture), then
+/// seeded random postures drawn uniformly from [`Model::variable_ranges`], each
+/// coordinate in turn from one ChaCha8 stream seeded with `seed`. [`solve_ik`] and
+/// [`solve_ik_many`] run through these; a caller that solves from each start on its
+/// own (`restarts: 0` with the start as `initial`) sees the same postures.
+///
+/// The sampling ranges and the generator are made at the first random start, so a
+/// single start costs nothing.
+#[derive(Clone, Debug)]
+pub struct Starts<'m, 'q> {
+    model: &'m Model,
+    seed: u64,
+    first: Option<Option<&'q [f64]>>,
+    random: Option<(Vec<(f64, f64)>, ChaCha8Rng)>,
+}
+
+impl<'m, 'q> Starts<'m, 'q> {
+    /// The starts of `model`: `first` (the zero posture when `None`), then random
+    /// postures from the stream seeded with `seed`.
+    pub fn new(model: &'m Model, first: Option<&'q [f64]>, seed: u64) -> Self {
+        Starts {
+            model,
+            seed,
+            first: Some(first),
+            random: None,
+        }
+    }
+
+    /// Writes the next start into `q` (of length `model.dof()`).
+    pub fn next_into(&mut self, q: &mut [f64]) {
+        match self.first.take() {
+            Some(Some(f)) => q.copy_from_slice(f),
+            Some(None) => q.fill(0.0),
+            None => {
+                let (ranges, rng) = self.random.get_or_insert_with(|| {
+                    (
+                        self.model.variable_ranges(),
+                        ChaCha8Rng::seed_from_u64(self.seed),
+                    )
+                });
+                for (c, &(lo, hi)) in ranges.iter().enumerate() {
+                    q[c] = rng.gen_range(lo..=hi);
+                }
+            }
+        }
+    }
+}
+
+impl Iterator for Starts<'_, '_> {
+    type Item = Vec<f64>;
+    fn next(&mut self) -> Option<Vec<f64>> {
+        let mut q = vec![0.0; self.model.dof()];
+        self.next_into(&mut q);
+        Some(q)
     }
 }
 
@@ -688,30 +739,12 @@ pub fn solve_ik(
         model.check_variables(q0)?;
     }
     data.fit(model);
-    match initial {
-        Some(q0) => data.q.copy_from_slice(q0),
-        None => data.q.fill(0.0),
-    }
-    // The sampling ranges and generator of the restarts, made at the first restart.
-    let mut restart: Option<(Vec<(f64, f64)>, ChaCha8Rng)> = None;
+    let mut from = Starts::new(model, initial, options.seed);
     let mut best = f64::INFINITY;
     let mut iterations = 0;
     let mut starts = 0;
-    for start in 0..=options.restarts {
-        if start > 0 {
-            let (ranges, rng) = restart.get_or_insert_with(|| {
-                (
-                    model.variable_ranges(),
-                    ChaCha8Rng::seed_from_u64(options.seed),
-                )
-            });
-            for (c, &(lo, hi)) in ranges.iter().enumerate() {
-                data.q[c] = rng.gen_range(lo..=hi);
-            }
-        }
-        if start < options.skip_starts {
-            continue;
-        }
+    for _ in 0..=options.restarts {
+        from.next_into(&mut data.q);
         starts += 1;
         let (r, it) = newton(model, data, end, target, options);
         iterations += it;
@@ -795,17 +828,12 @@ pub fn solve_ik_many(
         }
         err.norm()
     };
-    let ranges = model.variable_ranges();
-    let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
-    let mut q = initial.map_or_else(|| vec![0.0; n], <[f64]>::to_vec);
+    let mut from = Starts::new(model, initial, options.seed);
+    let mut q = vec![0.0; n];
     let mut best = (f64::INFINITY, q.clone());
     let (mut iterations, mut starts) = (0, 0);
-    for start in 0..=options.restarts {
-        if start > 0 {
-            for (c, &(lo, hi)) in ranges.iter().enumerate() {
-                q[c] = rng.gen_range(lo..=hi);
-            }
-        }
+    for _ in 0..=options.restarts {
+        from.next_into(&mut q);
         starts += 1;
         let mut r = eval(data, &q, Some(&mut jac), &mut err);
         for _ in 0..options.max_iterations {

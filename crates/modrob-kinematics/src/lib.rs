@@ -56,7 +56,7 @@ pub use equivalence::{
     kinematic_classes, kinematically_equivalent, tree_equivalent, Equivalence, TreeEquivalence,
 };
 pub use error::KinematicsError;
-pub use ik::{solve_ik, solve_ik_many, IkOptions, IkSolution, IkTarget};
+pub use ik::{solve_ik, solve_ik_many, IkOptions, IkSolution, IkTarget, Starts};
 pub use jacobian::{body_jacobian, end_link_jacobian, end_link_jacobian_6, spatial_jacobian};
 pub use model::{dyad_transform, end_link_kinematics, forward_kinematics, Data, Dyad, Model};
 pub use se3::{Pose, Twist};

@@ -3,13 +3,13 @@
 //! at every task point, the total performance μ (6.1), the structural preference Φ
 //! (6.3) and `Ψ = Φ·μ` (Def. 6.5).
 //!
-//! The [`ReachBound`] of the chain rules out task points that it proves out of
-//! reach (no joint values come within the NIK's tolerance); it only ever rules out
-//! points the NIK could not reach either, so Ψ is the same with and without it.
-//! [`Acef::psi`] uses it by default ([`WorkspaceCheck::prune`]: cheap tests before
-//! the NIK, the branch and bound only where the NIK's first start fails);
-//! [`WorkspaceCheck::reach_bound`] (off by default) runs it with its full budget
-//! before the NIK in [`Acef::evaluate`] too.
+//! A task point is *reached*, *unreachable* (proved by the [`ReachBound`]) or
+//! *undecided* ([`PointStatus`]); the default [`CheckMode::Decided`] escalates the
+//! NIK's starts and iterations and the bound's budget until each point is decided
+//! or a generous budget is spent, and [`CheckMode::ThesisCap`] is the thesis' capped
+//! NIK. μ_i is the TEC of the best, worst or first IK branch ([`Branch`]; best by
+//! default, so Ψ is the robot's and not the NIK's path's). The bound only ever
+//! rules out points no joint values reach, so Ψ is the same with and without it.
 
 use crate::error::TaskError;
 use crate::preference::Preference;
@@ -17,46 +17,125 @@ use crate::reach::ReachBound;
 use crate::task::{measures, total_performance, Criterion, JacobianMeasures, TaskPoint, TaskSpec};
 use crate::tolerance;
 use modrob_aim::{Aim, Catalog};
-use modrob_kinematics::{end_link_jacobian_6, solve_ik, Data, IkOptions, Model};
-use nalgebra::DMatrix;
-use rand::{Rng, SeedableRng};
+use modrob_kinematics::{
+    end_link_jacobian_6, solve_ik, Data, IkOptions, IkTarget, Model, Pose, Starts,
+};
+use nalgebra::{DMatrix, Point3, Vector3};
+use std::sync::atomic::{AtomicU64, Ordering};
 
-/// The workspace check's NIK settings (6.4.1).
+/// How the workspace check decides whether a task point is reached (6.4.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CheckMode {
+    /// Decide every point: the NIK from the seeded starts; where none converges the
+    /// reach bound ([`ReachBound`]) with its full budget; then rounds with four times
+    /// the iterations, four times the starts (a new seeded stream) and a bound with
+    /// four times the budget and a tenth of the give-up distance, up to
+    /// [`tolerance::DECIDE_ROUNDS`] rounds. A point is then *reached*, *unreachable*
+    /// (proved) or, when the budget is spent, *undecided* — reported, never counted
+    /// as reached or as out of reach.
+    Decided,
+    /// The thesis' check: the NIK with its iteration cap and restarts, and a point it
+    /// misses is taken as out of reach (6.4.1: "this task point is considered out of
+    /// reach"). The reach bound still proves points out of reach where it can;
+    /// others the NIK misses are reported undecided, and Ψ = 0 there as in the thesis.
+    ThesisCap,
+}
+
+impl CheckMode {
+    /// Reads `decided` or `thesis-cap`.
+    pub fn parse(name: &str) -> Result<Self, TaskError> {
+        match name {
+            "decided" => Ok(CheckMode::Decided),
+            "thesis-cap" => Ok(CheckMode::ThesisCap),
+            _ => Err(TaskError::Parameter {
+                name: "mode",
+                value: format!("`{name}`"),
+                expected: "\"decided\" or \"thesis-cap\"",
+            }),
+        }
+    }
+
+    /// The name the task file uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            CheckMode::Decided => "decided",
+            CheckMode::ThesisCap => "thesis-cap",
+        }
+    }
+}
+
+/// Which IK solution's TEC is μ_i (6.2.2: "μ_i is obtained by substituting the
+/// solution of the inverse kinematics for task point i to the TEC").
+///
+/// A robot reaches a point in several postures. For a non-redundant robot (as many
+/// joint variables as task coordinates) they are isolated: the *branches* of its
+/// inverse kinematics, each found from some of the seeded starts. For a redundant
+/// robot (more joint variables than task coordinates) the postures form a
+/// continuum, the self-motion manifold; there each converged solution is moved
+/// along the manifold (projected gradient of the TEC in the Jacobian's null space,
+/// every step pulled back onto the manifold by the NIK) to a local maximum of the
+/// TEC for `Best` or a local minimum for `Worst`, so a branch is a local extremum
+/// of the TEC on the self-motion manifold, reached from the seeded starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Branch {
+    /// The largest TEC over the distinct solutions found from every seeded start: a
+    /// property of the robot, not of the NIK's path (the default).
+    Best,
+    /// The smallest TEC over them.
+    Worst,
+    /// The NIK's first solution (zero posture, then the seeded restarts in turn), as
+    /// the thesis takes it: depends on the NIK's path.
+    First,
+}
+
+impl Branch {
+    /// Reads `best`, `worst` or `first`.
+    pub fn parse(name: &str) -> Result<Self, TaskError> {
+        match name {
+            "best" => Ok(Branch::Best),
+            "worst" => Ok(Branch::Worst),
+            "first" => Ok(Branch::First),
+            _ => Err(TaskError::Parameter {
+                name: "branch",
+                value: format!("`{name}`"),
+                expected: "\"best\", \"worst\" or \"first\"",
+            }),
+        }
+    }
+
+    /// The name the task file uses.
+    pub fn name(self) -> &'static str {
+        match self {
+            Branch::Best => "best",
+            Branch::Worst => "worst",
+            Branch::First => "first",
+        }
+    }
+}
+
+/// The workspace check's settings (6.4.1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorkspaceCheck {
-    /// Iteration cap per start: beyond it a point is out of reach.
+    /// Iteration cap per start in the first round.
     pub max_iterations: usize,
     /// The tolerance ε on the position (and orientation) error.
     pub tolerance: f64,
-    /// Seeded random restarts after the zero posture.
+    /// Seeded random restarts after the zero posture in the first round.
     pub restarts: usize,
     /// Seed of the restarts (the same for every configuration, so Ψ is a function
     /// of the AIM alone and every search sees the same value).
     pub seed: u64,
-    /// IK branches compared at each point: 1 takes the NIK's first solution (from
-    /// the zero posture, then restarts) as the thesis does; `b > 1` also solves from
-    /// `b − 1` seeded random postures and takes the largest TEC among the solutions
-    /// that converge, so μ_i no longer depends on which branch the NIK lands on.
-    pub branches: usize,
-    /// Rule out task points the reach bound ([`ReachBound`]) proves out of reach
-    /// before running the NIK there (6.4: a point out of reach makes Ψ = 0). Ψ is the
-    /// same either way. `false` (the default) runs no full-budget bound, in
-    /// [`Acef::evaluate`] the NIK at every point, as the thesis does ([`Acef::psi`]
-    /// still prunes with [`WorkspaceCheck::prune`]). Off by default: on Table 6.2 the
-    /// points the NIK misses lie inside the triangle-inequality reach of the chains,
-    /// and proving them out of reach with the full budget costs more than the NIK
-    /// saved (docs/benchmarks.md, "Task optimiser").
-    pub reach_bound: bool,
-    /// Let [`Acef::psi`] (what the exhaustive search, the GA and SA ask for; NSGA-II's
-    /// objectives come from [`Acef::evaluate`]) skip the NIK at a task point the
-    /// reach bound proves out of reach: first the cheap tests at every point (shells
-    /// and the axis boxes of [`ReachBound`], budget
-    /// [`tolerance::PRUNE_FIRST_BUDGET`]), then, at
-    /// a point where the NIK's first start (the zero posture) fails, the branch and
-    /// bound with a larger budget before the seeded restarts. The NIK's answer at a
-    /// point is never replaced, only skipped when the point is proved out of reach
-    /// (so the NIK could not converge there): Ψ is identical either way. `true` by
-    /// default; [`Acef::evaluate`] (the detailed evaluation) does not use it.
+    /// Which solution's TEC is μ_i.
+    pub branch: Branch,
+    /// How a point is decided.
+    pub mode: CheckMode,
+    /// Use the reach bound ([`ReachBound`]): its cheap tests at every point before
+    /// any NIK, its branch and bound where the NIK's first start fails and, in the
+    /// decided mode, between rounds. A point is only ever ruled out when no joint
+    /// values come within the tolerance of it, so Ψ is the same without it; without
+    /// it the decided mode cannot prove a point out of reach (it stays undecided).
     pub prune: bool,
 }
 
@@ -67,38 +146,39 @@ impl Default for WorkspaceCheck {
             tolerance: tolerance::IK_TOLERANCE,
             restarts: tolerance::IK_RESTARTS,
             seed: 0,
-            branches: 1,
-            reach_bound: false,
+            branch: Branch::Best,
+            mode: CheckMode::Decided,
             prune: true,
         }
     }
 }
 
 impl WorkspaceCheck {
-    fn options(&self) -> IkOptions {
-        IkOptions {
-            max_iterations: self.max_iterations,
-            tolerance: self.tolerance,
-            restarts: self.restarts,
-            seed: self.seed,
-            ..IkOptions::default()
+    /// The thesis' check: capped NIK, its first solution (6.4.1, 6.2.2).
+    pub fn thesis() -> Self {
+        WorkspaceCheck {
+            branch: Branch::First,
+            mode: CheckMode::ThesisCap,
+            ..WorkspaceCheck::default()
         }
     }
 
-    /// Refuses a zero iteration cap or a tolerance that is not positive and finite.
+    /// Refuses a zero iteration cap, a tolerance that is not positive and finite,
+    /// and restarts or iterations beyond [`tolerance::MAX_IK_ITERATIONS`] and
+    /// [`tolerance::MAX_IK_RESTARTS`].
     pub fn validate(&self) -> Result<(), TaskError> {
-        if self.branches == 0 {
-            return Err(TaskError::Parameter {
-                name: "branches",
-                value: "0".into(),
-                expected: "at least 1",
-            });
-        }
-        if self.max_iterations == 0 {
+        if self.max_iterations == 0 || self.max_iterations > tolerance::MAX_IK_ITERATIONS {
             return Err(TaskError::Parameter {
                 name: "max_iterations",
-                value: "0".into(),
-                expected: "at least 1",
+                value: self.max_iterations.to_string(),
+                expected: "from 1 to 10000",
+            });
+        }
+        if self.restarts > tolerance::MAX_IK_RESTARTS {
+            return Err(TaskError::Parameter {
+                name: "restarts",
+                value: self.restarts.to_string(),
+                expected: "at most 10000",
             });
         }
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
@@ -110,22 +190,78 @@ impl WorkspaceCheck {
         }
         Ok(())
     }
+
+    /// Round `k` of the check: iteration cap, number of starts and their seed.
+    fn round(&self, k: u32) -> (usize, usize, u64) {
+        let f = 4usize.pow(k);
+        (
+            self.max_iterations * f,
+            (self.restarts + 1) * f,
+            self.seed.wrapping_add(u64::from(k)),
+        )
+    }
+
+    fn rounds(&self) -> u32 {
+        match self.mode {
+            CheckMode::Decided => tolerance::DECIDE_ROUNDS,
+            CheckMode::ThesisCap => 1,
+        }
+    }
 }
 
-/// What the NIK found at one task point.
+/// Whether a task point is in the workspace.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PointStatus {
+    /// Some posture puts the end link within the tolerance of the point.
+    Reached,
+    /// Proved out of reach by the reach bound: no joint values come within the
+    /// tolerance.
+    Unreachable,
+    /// Neither: the NIK found no posture within the budget and nothing proves the
+    /// point out of reach (scored 0, as the thesis scores a miss).
+    Undecided,
+}
+
+/// One IK branch found at a task point.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct BranchEvaluation {
+    /// The TEC there.
+    pub tec: f64,
+    /// The joint values.
+    pub angles: Vec<f64>,
+}
+
+/// What the workspace check found at one task point.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct PointEvaluation {
-    /// Whether the point is in the workspace (the NIK converged within the cap).
-    pub reached: bool,
-    /// Joint values there (the best found when not reached).
+    /// Reached, unreachable or undecided.
+    pub status: PointStatus,
+    /// Joint values of the chosen branch (empty when not reached).
     pub angles: Vec<f64>,
     /// The measures of 6.2.2 of the Jacobian there (`None` when not reached).
     pub measures: Option<JacobianMeasures>,
     /// The TEC `μ_i` (0 when not reached).
     pub value: f64,
-    /// The point was ruled out by the reach bound ([`ReachBound`]): it is proved out
-    /// of reach, no NIK was run, and `angles` is empty.
-    pub ruled_out: bool,
+    /// Every distinct branch found, in the order found (one with [`Branch::First`]).
+    pub branches: Vec<BranchEvaluation>,
+}
+
+impl PointEvaluation {
+    /// Whether the point is reached.
+    pub fn reached(&self) -> bool {
+        self.status == PointStatus::Reached
+    }
+
+    fn not_reached(status: PointStatus) -> Self {
+        PointEvaluation {
+            status,
+            angles: Vec::new(),
+            measures: None,
+            value: 0.0,
+            branches: Vec::new(),
+        }
+    }
 }
 
 /// One configuration's ACEF in detail.
@@ -133,17 +269,31 @@ pub struct PointEvaluation {
 pub struct Evaluation {
     /// Φ(A), eq. (6.3).
     pub phi: u8,
-    /// The points evaluated, in task order; the evaluation stops at the first point
-    /// out of reach (6.4: "there is no need to proceed"), and is empty when Φ = 0.
+    /// The points evaluated, in task order; empty when Φ = 0. [`Acef::evaluate`]
+    /// evaluates every point; [`Acef::psi`] stops at the first unreachable one (6.4:
+    /// "there is no need to proceed").
     pub points: Vec<PointEvaluation>,
-    /// μ(A), eq. (6.1): 0 when a point is out of reach.
+    /// μ(A), eq. (6.1): 0 when a point is not reached.
     pub mu: f64,
     /// Ψ(A) = Φ(A)·μ(A), eq. (6.5).
     pub psi: f64,
 }
 
+impl Evaluation {
+    /// Whether Ψ = 0 only because some point is undecided (none is unreachable).
+    pub fn undecided(&self) -> bool {
+        self.points
+            .iter()
+            .any(|p| p.status == PointStatus::Undecided)
+            && !self
+                .points
+                .iter()
+                .any(|p| p.status == PointStatus::Unreachable)
+    }
+}
+
 /// The ACEF of a serial fixed-base robot for a task (Fig. 6.5): the task points,
-/// the TEC, the MAP and the workspace check.
+/// the TEC, the MAP, the workspace check and where the base stands in the world.
 #[derive(Debug)]
 pub struct Acef<'c> {
     catalog: &'c Catalog,
@@ -151,10 +301,14 @@ pub struct Acef<'c> {
     criterion: Criterion,
     preference: Preference,
     check: WorkspaceCheck,
+    /// The base module's frame in the world frame of the task points.
+    base_pose: Pose,
+    undecided: AtomicU64,
 }
 
 impl<'c> Acef<'c> {
-    /// The ACEF of `task` under `criterion` and `preference` on `catalog`.
+    /// The ACEF of `task` under `criterion` and `preference` on `catalog`, the base
+    /// module's own frame being the world frame of the task points.
     pub fn new(
         catalog: &'c Catalog,
         task: TaskSpec,
@@ -169,7 +323,16 @@ impl<'c> Acef<'c> {
             criterion,
             preference,
             check,
+            base_pose: Pose::identity(),
+            undecided: AtomicU64::new(0),
         })
+    }
+
+    /// The same ACEF with the base module's frame at `pose` in the world frame of
+    /// the task points (`base_pose` of the structure specification).
+    pub fn with_base_pose(mut self, pose: Pose) -> Self {
+        self.base_pose = pose;
+        self
     }
 
     /// The task.
@@ -192,6 +355,15 @@ impl<'c> Acef<'c> {
     pub fn workspace_check(&self) -> &WorkspaceCheck {
         &self.check
     }
+    /// The base module's pose in the world frame.
+    pub fn base_pose(&self) -> &Pose {
+        &self.base_pose
+    }
+    /// How many evaluations so far ended with Ψ = 0 because a point was undecided
+    /// (none unreachable): the answers a search could not rank for certain.
+    pub fn undecided_evaluations(&self) -> u64 {
+        self.undecided.load(Ordering::Relaxed)
+    }
 
     /// Def. 6.5 in detail for the AIM `aim` with its base at row 0: Φ by (6.3); if
     /// Φ = 1, the workspace check and the TEC at every task point (6.4.1), μ by
@@ -200,234 +372,305 @@ impl<'c> Acef<'c> {
     /// Errors when the AIM is not a serial chain from the base or does not fit the
     /// catalog.
     pub fn evaluate(&self, aim: &Aim) -> Result<Evaluation, TaskError> {
-        Ok(self.walk(aim, true)?.0)
+        self.walk(aim, true)
     }
 
-    /// The one walk over the task points behind [`Acef::evaluate`] (`detail`) and
-    /// [`Acef::psi_traced`] (not `detail`): Φ (6.3); if Φ = 1, the reach bound
-    /// before any NIK where it is asked for; then, in task order, the NIK and the
-    /// TEC (6.4.1) up to the first point out of reach (6.4: "there is no need to
-    /// proceed"); μ (6.1) and Ψ = Φ·μ.
-    ///
-    /// The reach bound ([`ReachBound`]) runs before any NIK at every point when
-    /// [`WorkspaceCheck::reach_bound`] is set (full budget), or for a Ψ with
-    /// [`WorkspaceCheck::prune`] (budget [`tolerance::PRUNE_FIRST_BUDGET`]); the
-    /// detailed evaluation runs the NIK up to the first point it rules out and
-    /// records that point as ruled out, a Ψ returns at once. With `prune` (Ψ only)
-    /// each point's NIK is staged: its first start alone (the zero posture, no
-    /// restart); where it converges, that is the NIK's answer (the restarts only run
-    /// after a failed start, 5.3), else the bound with the budget
-    /// [`tolerance::PRUNE_BUDGET`], and only if that proves nothing the seeded
-    /// restarts (the same call with its failed first start skipped,
-    /// [`IkOptions::skip_starts`]: the same answer whenever one converges). Every TEC
-    /// comes from the same NIK answer either way, and a point is only skipped when no
-    /// joint values come within the NIK's tolerance of it, so Ψ is bit for bit the
-    /// same with and without the bound.
-    fn walk(&self, aim: &Aim, detail: bool) -> Result<(Evaluation, PsiTrace), TaskError> {
+    /// Ψ(A), eq. (6.5): [`Acef::evaluate`] stopped at the first point proved out of
+    /// reach (the same Ψ).
+    pub fn psi(&self, aim: &Aim) -> Result<f64, TaskError> {
+        Ok(self.walk(aim, false)?.psi)
+    }
+
+    /// The task point `p` as the NIK's target in the base frame.
+    fn target(&self, p: &TaskPoint) -> IkTarget {
+        match p.ik_target() {
+            IkTarget::Position(x) => IkTarget::Position(
+                self.base_pose
+                    .inverse_transform_point(&Point3::from(x))
+                    .coords,
+            ),
+            IkTarget::Pose(t) => IkTarget::Pose(self.base_pose.inverse() * t),
+        }
+    }
+
+    /// The one walk over the task points: Φ (6.3); if Φ = 1, the reach bound's
+    /// cheap tests at every point before any NIK ([`WorkspaceCheck::prune`]); then
+    /// in task order the workspace check and the TEC at each point (6.4.1); μ (6.1)
+    /// and Ψ = Φ·μ. Without `all` the walk stops at the first unreachable point.
+    fn walk(&self, aim: &Aim, all: bool) -> Result<Evaluation, TaskError> {
         let phi = self.preference.structural_preference(self.catalog, aim)?;
-        let stop = |points: Vec<PointEvaluation>, trace: PsiTrace| {
-            (
-                Evaluation {
-                    phi,
-                    points,
-                    mu: 0.0,
-                    psi: 0.0,
-                },
-                trace,
-            )
+        let mut e = Evaluation {
+            phi,
+            points: Vec::new(),
+            mu: 0.0,
+            psi: 0.0,
         };
         if phi == 0 {
-            return Ok(stop(Vec::new(), PsiTrace::Unpreferred));
+            return Ok(e);
         }
         let model = Model::new(aim, self.catalog, 0)?;
         let end = end_link(&model)?;
         let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
-        let prune = self.check.prune && !detail;
-        let bound = if prune || self.check.reach_bound {
+        let bound = if self.check.prune {
             ReachBound::new(&model, end)
         } else {
             None
         };
-        let ruled_out = PointEvaluation {
-            reached: false,
-            angles: Vec::new(),
-            measures: None,
-            value: 0.0,
-            ruled_out: true,
-        };
-        let points = self.task.points();
-        // The first task point the bound proves out of reach before any NIK.
-        let cut = bound.as_ref().and_then(|b| {
-            let first = if self.check.reach_bound {
-                b.clone()
-            } else {
-                b.clone()
-                    .with_budget(tolerance::PRUNE_FIRST_BUDGET, crate::reach::GIVE_UP)
-            };
-            points
-                .iter()
-                .position(|p| first.proves_unreachable(&p.position(), threshold))
-        });
-        let before_nik = PsiTrace::Proved {
-            after_first_start: false,
-        };
-        if cut.is_some() && !detail {
-            return Ok(stop(vec![ruled_out], before_nik));
+        let targets: Vec<IkTarget> = self.task.points().iter().map(|p| self.target(p)).collect();
+        let proved: Vec<bool> = targets
+            .iter()
+            .map(|t| {
+                bound.as_ref().is_some_and(|b| {
+                    b.clone()
+                        .with_budget(tolerance::PRUNE_FIRST_BUDGET, crate::reach::GIVE_UP)
+                        .proves_unreachable(&target_position(t), threshold)
+                })
+            })
+            .collect();
+        if !all && proved.iter().any(|&p| p) {
+            e.points
+                .push(PointEvaluation::not_reached(PointStatus::Unreachable));
+            return Ok(e);
         }
-        // With pruning, the bound between a failed first start and the restarts.
-        let after = bound
-            .filter(|_| prune)
-            .map(|b| b.with_budget(tolerance::PRUNE_BUDGET, crate::reach::GIVE_UP));
         let mut data = Data::new(&model);
-        let options = self.check.options();
-        let first_start = IkOptions {
-            restarts: 0,
-            ..options.clone()
-        };
-        let restarts_only = IkOptions {
-            skip_starts: 1,
-            ..options.clone()
-        };
-        let mut evaluated = Vec::with_capacity(points.len());
-        let mut values = Vec::with_capacity(points.len());
-        for (i, p) in points.iter().enumerate() {
-            if cut == Some(i) {
-                evaluated.push(ruled_out);
-                return Ok(stop(evaluated, before_nik));
-            }
-            let target = p.ik_target();
-            let s = match &after {
-                // Without a bound (a joint that translates) there is nothing to try
-                // between the first start and the restarts: one call.
-                None => solve_ik(&model, &mut data, end, &target, None, &options)?,
-                Some(b) => {
-                    let s = solve_ik(&model, &mut data, end, &target, None, &first_start)?;
-                    if s.converged || options.restarts == 0 {
-                        s
-                    } else if b.proves_unreachable(&p.position(), threshold) {
-                        evaluated.push(ruled_out);
-                        let trace = PsiTrace::Proved {
-                            after_first_start: true,
-                        };
-                        return Ok(stop(evaluated, trace));
-                    } else {
-                        // The seeded restarts of the same call (the first start has
-                        // just failed): converged answers are those of the whole call.
-                        solve_ik(&model, &mut data, end, &target, None, &restarts_only)?
-                    }
-                }
+        for (i, p) in self.task.points().iter().enumerate() {
+            let point = if proved[i] {
+                PointEvaluation::not_reached(PointStatus::Unreachable)
+            } else {
+                self.check_point(&model, &mut data, end, p, &targets[i], bound.as_ref())?
             };
-            if !s.converged {
-                evaluated.push(PointEvaluation {
-                    reached: false,
-                    angles: s.angles,
-                    measures: None,
-                    value: 0.0,
-                    ruled_out: false,
-                });
-                return Ok(stop(evaluated, PsiTrace::Missed));
+            let stop = point.status == PointStatus::Unreachable && !all;
+            e.points.push(point);
+            if stop {
+                return Ok(e);
             }
-            let best = self.point_tec(&model, &mut data, end, p, s.angles)?;
-            let value = self.criterion.of(&best.0);
-            values.push(value);
-            evaluated.push(PointEvaluation {
-                reached: true,
-                angles: best.1,
-                measures: Some(best.0),
-                value,
-                ruled_out: false,
-            });
         }
-        let mu = total_performance(&values);
-        let e = Evaluation {
-            phi,
-            points: evaluated,
-            mu,
-            psi: f64::from(phi) * mu,
-        };
-        Ok((e, PsiTrace::Reached))
+        if e.points.iter().all(PointEvaluation::reached) {
+            let values: Vec<f64> = e.points.iter().map(|p| p.value).collect();
+            e.mu = total_performance(&values);
+            e.psi = f64::from(phi) * e.mu;
+        } else if e.undecided() {
+            self.undecided.fetch_add(1, Ordering::Relaxed);
+        }
+        Ok(e)
     }
 
-    /// The measures of 6.2.2 at task point `p` reached at joint values `angles` (the
-    /// NIK's first solution), and with [`WorkspaceCheck::branches`] `> 1` the branch
-    /// of largest TEC among those found from seeded random postures.
-    fn point_tec(
+    /// The workspace check at one task point (6.4.1) and its TEC by the branch
+    /// policy: rounds of the NIK from seeded starts, the reach bound between them
+    /// (see [`CheckMode`]), then the branches found, refined along the self-motion
+    /// manifold for a redundant robot, deduplicated, and the best, worst or first.
+    fn check_point(
         &self,
         model: &Model,
         data: &mut Data,
         end: usize,
         p: &TaskPoint,
-        angles: Vec<f64>,
-    ) -> Result<(JacobianMeasures, Vec<f64>), TaskError> {
-        let at = |data: &mut Data, q: &[f64]| -> Result<JacobianMeasures, TaskError> {
-            let j6 = end_link_jacobian_6(model, data, q, end)?;
-            Ok(measures(&DMatrix::from_fn(p.rows(), j6.ncols(), |r, c| {
-                j6[(r, c)]
-            })))
-        };
-        let mut best = (at(data, &angles)?, angles);
-        if self.check.branches > 1 {
-            let ranges = model.variable_ranges();
-            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(self.check.seed);
+        target: &IkTarget,
+        bound: Option<&ReachBound>,
+    ) -> Result<PointEvaluation, TaskError> {
+        let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
+        let position = target_position(target);
+        let mut q = vec![0.0; model.dof()];
+        let mut found: Vec<Vec<f64>> = Vec::new();
+        for round in 0..self.check.rounds() {
+            let (iterations, starts, seed) = self.check.round(round);
             let once = IkOptions {
+                max_iterations: iterations,
+                tolerance: self.check.tolerance,
                 restarts: 0,
-                ..self.check.options()
+                seed,
+                ..IkOptions::default()
             };
-            for _ in 1..self.check.branches {
-                let q0: Vec<f64> = ranges
-                    .iter()
-                    .map(|&(lo, hi)| rng.gen_range(lo..=hi))
-                    .collect();
-                let t = solve_ik(model, data, end, &p.ik_target(), Some(&q0), &once)?;
-                if t.converged {
-                    let m = at(data, &t.angles)?;
-                    if self.criterion.of(&m) > self.criterion.of(&best.0) {
-                        best = (m, t.angles);
+            let mut from = Starts::new(model, None, seed);
+            for k in 0..starts {
+                from.next_into(&mut q);
+                let s = solve_ik(model, data, end, target, Some(&q), &once)?;
+                if s.converged {
+                    found.push(s.angles);
+                    if self.check.branch == Branch::First {
+                        break;
+                    }
+                }
+                // Most points whose first start fails are out of reach: try the
+                // bound before the other starts.
+                if round == 0 && k == 0 && found.is_empty() {
+                    if let Some(b) = bound {
+                        let b = b
+                            .clone()
+                            .with_budget(tolerance::PRUNE_BUDGET, crate::reach::GIVE_UP);
+                        if b.proves_unreachable(&position, threshold) {
+                            return Ok(PointEvaluation::not_reached(PointStatus::Unreachable));
+                        }
                     }
                 }
             }
+            if !found.is_empty() {
+                break;
+            }
+            if let Some(b) = bound {
+                let f = 4usize.pow(round);
+                let b = b.clone().with_budget(
+                    crate::reach::REACH_BUDGET * f,
+                    crate::reach::GIVE_UP / 10f64.powi(round as i32),
+                );
+                if b.proves_unreachable(&position, threshold) {
+                    return Ok(PointEvaluation::not_reached(PointStatus::Unreachable));
+                }
+            }
         }
-        Ok(best)
+        if found.is_empty() {
+            return Ok(PointEvaluation::not_reached(PointStatus::Undecided));
+        }
+        let redundant = model.dof() > p.rows();
+        let sign = match self.check.branch {
+            Branch::Best => 1.0,
+            Branch::Worst => -1.0,
+            Branch::First => 0.0,
+        };
+        let mut branches: Vec<(JacobianMeasures, BranchEvaluation)> = Vec::new();
+        for angles in found {
+            let angles = if redundant && sign != 0.0 {
+                self.refine(model, data, end, p, target, angles, sign)?
+            } else {
+                angles
+            };
+            if branches
+                .iter()
+                .any(|(_, b)| same_posture(model, &b.angles, &angles))
+            {
+                continue;
+            }
+            let m = self.measures_at(model, data, end, p, &angles)?;
+            let tec = self.criterion.of(&m);
+            branches.push((m, BranchEvaluation { tec, angles }));
+        }
+        let pick = match self.check.branch {
+            Branch::First => 0,
+            Branch::Best => arg_extreme(&branches, |a, b| a > b),
+            Branch::Worst => arg_extreme(&branches, |a, b| a < b),
+        };
+        let (measures, chosen) = branches[pick].clone();
+        Ok(PointEvaluation {
+            status: PointStatus::Reached,
+            angles: chosen.angles,
+            measures: Some(measures),
+            value: chosen.tec,
+            branches: branches.into_iter().map(|b| b.1).collect(),
+        })
     }
 
-    /// Ψ(A), eq. (6.5).
-    pub fn psi(&self, aim: &Aim) -> Result<f64, TaskError> {
-        Ok(self.psi_traced(aim)?.0)
+    /// The measures of 6.2.2 of the end-link Jacobian (5.71) at `q`, on the rows the
+    /// task point constrains.
+    fn measures_at(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        end: usize,
+        p: &TaskPoint,
+        q: &[f64],
+    ) -> Result<JacobianMeasures, TaskError> {
+        let j6 = end_link_jacobian_6(model, data, q, end)?;
+        Ok(measures(&DMatrix::from_fn(p.rows(), j6.ncols(), |r, c| {
+            j6[(r, c)]
+        })))
     }
 
-    /// Ψ(A), eq. (6.5), and how it was decided. With [`WorkspaceCheck::prune`]
-    /// (the default) the reach bound skips the NIK at task points it proves out of
-    /// reach (6.4: one point out of reach makes Ψ = 0):
-    ///
-    /// 1. before any NIK, the bound with a small budget
-    ///    ([`tolerance::PRUNE_FIRST_BUDGET`]; [`crate::reach::REACH_BUDGET`] when
-    ///    [`WorkspaceCheck::reach_bound`] is set) at every task point;
-    /// 2. then, in task order, the NIK's first start alone (the zero posture, no
-    ///    restart); where it converges, that is the NIK's answer (the restarts only
-    ///    run after a failed start, 5.3), else the bound with the budget
-    ///    [`tolerance::PRUNE_BUDGET`], and only if that proves nothing the NIK's
-    ///    seeded restarts (the call [`Acef::evaluate`] makes with its failed first
-    ///    start skipped, [`IkOptions::skip_starts`]: the same answer whenever one
-    ///    converges).
-    ///
-    /// Every TEC is computed from the same NIK answer as without pruning, and a point
-    /// is only skipped when no joint values come within the NIK's tolerance of it, so
-    /// Ψ is bit for bit the one without pruning. Without `prune` this is
-    /// [`Acef::evaluate`] stopped at the first point out of reach.
-    pub fn psi_traced(&self, aim: &Aim) -> Result<(f64, PsiTrace), TaskError> {
-        let (e, trace) = self.walk(aim, false)?;
-        Ok((e.psi, trace))
+    /// Moves a solution of a redundant robot along its self-motion manifold to a
+    /// local maximum (`sign` = 1) or minimum (−1) of the TEC: the TEC's derivatives
+    /// along an orthonormal basis of the Jacobian's null space (central differences),
+    /// a step along their combination, the NIK pulling the step back onto the
+    /// manifold, halving the step until the TEC improves, until the step or the
+    /// gradient is negligible ([`tolerance::REFINE_MIN_STEP`],
+    /// [`tolerance::REFINE_GRADIENT`]) or [`tolerance::REFINE_ITERATIONS`] steps.
+    #[allow(clippy::too_many_arguments)]
+    fn refine(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        end: usize,
+        p: &TaskPoint,
+        target: &IkTarget,
+        mut q: Vec<f64>,
+        sign: f64,
+    ) -> Result<Vec<f64>, TaskError> {
+        let pull = IkOptions {
+            max_iterations: tolerance::REFINE_PULL_ITERATIONS,
+            tolerance: self.check.tolerance,
+            restarts: 0,
+            ..IkOptions::default()
+        };
+        let n = model.dof();
+        let rows = p.rows();
+        let tec = |data: &mut Data, q: &[f64]| -> Result<f64, TaskError> {
+            Ok(sign
+                * self
+                    .criterion
+                    .of(&self.measures_at(model, data, end, p, q)?))
+        };
+        let mut f = tec(data, &q)?;
+        let mut step = tolerance::REFINE_FIRST_STEP;
+        let mut probe = q.clone();
+        for _ in 0..tolerance::REFINE_ITERATIONS {
+            let j6 = end_link_jacobian_6(model, data, &q, end)?;
+            let j = DMatrix::from_fn(rows, n, |r, c| j6[(r, c)]);
+            let eig = (j.transpose() * &j).symmetric_eigen();
+            let mut order: Vec<usize> = (0..n).collect();
+            order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+            let mut g = vec![0.0; n];
+            for &k in &order[..n - rows.min(n)] {
+                let v = eig.eigenvectors.column(k);
+                let h = tolerance::REFINE_DIFFERENCE;
+                for c in 0..n {
+                    probe[c] = q[c] + h * v[c];
+                }
+                let up = tec(data, &probe)?;
+                for c in 0..n {
+                    probe[c] = q[c] - h * v[c];
+                }
+                let down = tec(data, &probe)?;
+                let d = (up - down) / (2.0 * h);
+                for c in 0..n {
+                    g[c] += d * v[c];
+                }
+            }
+            let norm = g.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if !norm.is_finite() || norm < tolerance::REFINE_GRADIENT {
+                break;
+            }
+            let mut moved = false;
+            while step >= tolerance::REFINE_MIN_STEP {
+                for c in 0..n {
+                    probe[c] = q[c] + step * g[c] / norm;
+                }
+                let s = solve_ik(model, data, end, target, Some(&probe), &pull)?;
+                if s.converged {
+                    let f2 = tec(data, &s.angles)?;
+                    if f2 > f {
+                        q = s.angles;
+                        f = f2;
+                        moved = true;
+                        step *= 2.0;
+                        break;
+                    }
+                }
+                step *= 0.5;
+            }
+            if !moved {
+                break;
+            }
+        }
+        Ok(q)
     }
 
     /// The TEC of every reachable point (for multi-objective searches): `None` when
-    /// Φ = 0 or a point is out of reach.
+    /// Φ = 0 or a point is not reached.
     pub fn point_values(
         &self,
         aim: &Aim,
         criterion: Criterion,
     ) -> Result<Option<Vec<f64>>, TaskError> {
         let e = self.evaluate(aim)?;
-        if e.psi <= 0.0 && (e.phi == 0 || e.points.iter().any(|p| !p.reached)) {
+        if e.phi == 0 || !e.points.iter().all(PointEvaluation::reached) {
             return Ok(None);
         }
         Ok(Some(
@@ -439,21 +682,43 @@ impl<'c> Acef<'c> {
     }
 }
 
-/// How [`Acef::psi_traced`] decided Ψ.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PsiTrace {
-    /// Φ = 0 (6.3): no NIK was run.
-    Unpreferred,
-    /// The NIK reached every task point: Ψ = Φ·μ.
-    Reached,
-    /// The reach bound proved a task point out of reach: Ψ = 0.
-    Proved {
-        /// Whether the NIK's first start had failed there (else the point was
-        /// ruled out before any NIK).
-        after_first_start: bool,
-    },
-    /// The NIK missed a task point from every start: Ψ = 0.
-    Missed,
+/// The position part of an IK target.
+fn target_position(t: &IkTarget) -> Vector3<f64> {
+    match t {
+        IkTarget::Position(p) => *p,
+        IkTarget::Pose(x) => x.translation.vector,
+    }
+}
+
+/// Whether two postures are the same branch: every joint variable within
+/// [`tolerance::BRANCH_SAME`], revolute angles compared modulo 2π.
+fn same_posture(model: &Model, a: &[f64], b: &[f64]) -> bool {
+    let ranges = model.variable_ranges();
+    a.iter().zip(b).zip(&ranges).all(|((x, y), &(lo, hi))| {
+        let d = (x - y).abs();
+        let period = hi - lo;
+        let d = if (period - std::f64::consts::TAU).abs() < 1e-9 {
+            d.rem_euclid(period).min(period - d.rem_euclid(period))
+        } else {
+            d
+        };
+        d < tolerance::BRANCH_SAME
+    })
+}
+
+/// The index of the branch whose TEC is extreme under `better` (the first among
+/// equals).
+fn arg_extreme(
+    branches: &[(JacobianMeasures, BranchEvaluation)],
+    better: impl Fn(f64, f64) -> bool,
+) -> usize {
+    let mut k = 0;
+    for (i, b) in branches.iter().enumerate() {
+        if better(b.1.tec, branches[k].1.tec) {
+            k = i;
+        }
+    }
+    k
 }
 
 /// The one end link of a serial chain from the base.

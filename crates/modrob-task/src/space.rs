@@ -43,6 +43,7 @@ impl Structure {
                 links: vec!["L".into(); dof],
                 joints: vec!["R".into(); dof],
                 base: Some("FB".into()),
+                base_port: None,
             },
             dof: Some(dof),
             prune: true,

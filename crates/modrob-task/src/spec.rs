@@ -12,6 +12,8 @@
 //! rules = ["different-ends", "no-collinear"]   # the MAP (6.3.3)
 //! prune = true                     # rules also prune the enumeration (else Φ filters)
 //! max_dof = 3                      # DOF escalation (6.3.1) up to this many DOFs
+//! base_port = 5                    # the base's port joint 1 stands on (default: the base type's own; FB: 5, its top face)
+//! base_pose = [0, 0, 0, 0, 0, 0]   # the base in the world frame: x, y, z, roll, pitch, yaw, or a 4×4 matrix
 //!
 //! [task]                           # 6.2
 //! criterion = "manipulability"     # or min-singular-value, conditioning-index
@@ -22,9 +24,9 @@
 //! tolerance = 1e-6
 //! restarts = 8
 //! seed = 0
-//! branches = 1                     # IK branches compared per point (1 = the NIK's first solution)
-//! reach_bound = false              # rule out points proved out of reach before the NIK (same Ψ)
-//! prune = true                     # Ψ alone: skip the NIK where the reach bound proves a miss (same Ψ)
+//! branch = "best"                  # best | worst | first: whose TEC is μ_i (first = the NIK's first solution)
+//! mode = "decided"                 # decided | thesis-cap: decide reachability, or the thesis' capped NIK
+//! prune = true                     # use the reach bound to prove points out of reach (same Ψ)
 //!
 //! [search]
 //! method = "exhaustive"            # exhaustive | ga | sa | nsga2
@@ -42,7 +44,7 @@
 //!
 //! Every section and key is optional; a missing one takes Example 6.6's value.
 
-use crate::acef::{Acef, WorkspaceCheck};
+use crate::acef::{Acef, Branch, CheckMode, WorkspaceCheck};
 use crate::error::TaskError;
 use crate::preference::Preference;
 use crate::search::{
@@ -50,8 +52,11 @@ use crate::search::{
 };
 use crate::space::Structure;
 use crate::task::{Criterion, TaskPoint, TaskSpec, TABLE_6_2};
+use crate::tolerance;
 use modrob_aim::enumerate::Inventory;
 use modrob_aim::Catalog;
+use modrob_kinematics::Pose;
+use nalgebra::{Matrix3, Rotation3, Translation3};
 use serde::Deserialize;
 
 #[derive(Deserialize, Default)]
@@ -74,6 +79,56 @@ struct RawStructure {
     rules: Option<Vec<String>>,
     prune: Option<bool>,
     max_dof: Option<usize>,
+    base_port: Option<usize>,
+    base_pose: Option<RawPose>,
+}
+
+/// `base_pose`: a 4×4 homogeneous matrix (rows), or `[x, y, z, roll, pitch, yaw]`
+/// with the rotation `Rz(yaw)·Ry(pitch)·Rx(roll)`.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum RawPose {
+    Xyzrpy([f64; 6]),
+    Matrix([[f64; 4]; 4]),
+}
+
+impl RawPose {
+    /// The pose, checked: finite, a proper rotation, a last row `0 0 0 1`.
+    fn pose(&self) -> Result<Pose, String> {
+        match self {
+            RawPose::Xyzrpy(v) => {
+                if v.iter().any(|x| !x.is_finite()) {
+                    return Err(format!("base_pose {v:?}: every number must be finite"));
+                }
+                let r = Rotation3::from_euler_angles(v[3], v[4], v[5]);
+                Ok(Pose::from_parts(Translation3::new(v[0], v[1], v[2]), r))
+            }
+            RawPose::Matrix(m) => {
+                if m.iter().flatten().any(|x| !x.is_finite()) {
+                    return Err("base_pose: every number of the matrix must be finite".into());
+                }
+                if m[3] != [0.0, 0.0, 0.0, 1.0] {
+                    return Err(format!(
+                        "base_pose: the last row is {:?}, not [0, 0, 0, 1]",
+                        m[3]
+                    ));
+                }
+                let r = Matrix3::from_fn(|i, j| m[i][j]);
+                let off = (r.transpose() * r - Matrix3::identity()).abs().max();
+                if off > tolerance::POSE_ROTATION || r.determinant() < 0.0 {
+                    return Err(format!(
+                        "base_pose: the upper-left 3×3 block is not a rotation (|RᵀR − I| = {off:.1e}, det = {:.6})",
+                        r.determinant()
+                    ));
+                }
+                let r = Rotation3::from_matrix(&r);
+                Ok(Pose::from_parts(
+                    Translation3::new(m[0][3], m[1][3], m[2][3]),
+                    r,
+                ))
+            }
+        }
+    }
 }
 
 #[derive(Deserialize, Default)]
@@ -90,8 +145,8 @@ struct RawCheck {
     tolerance: Option<f64>,
     restarts: Option<usize>,
     seed: Option<u64>,
-    branches: Option<usize>,
-    reach_bound: Option<bool>,
+    branch: Option<String>,
+    mode: Option<String>,
     prune: Option<bool>,
 }
 
@@ -157,6 +212,9 @@ pub struct TaskFile {
     pub rules: Vec<String>,
     /// DOF escalation limit (6.3.1); the structure's own DOF means no escalation.
     pub max_dof: Option<usize>,
+    /// The base module's frame in the world frame of the task points (identity:
+    /// the base module's own frame).
+    pub base_pose: Pose,
     /// The task (6.2.1).
     pub task: TaskSpec,
     /// The TEC (6.2.2).
@@ -199,10 +257,32 @@ impl TaskFile {
                 links,
                 joints,
                 base: Some(st.base.unwrap_or_else(|| "FB".into())),
+                base_port: match st.base_port {
+                    Some(0) => return Err(err("base_port = 0: ports are numbered from 1".into())),
+                    p => p.map(|p| p - 1),
+                },
             },
             dof: st.dof,
             prune: st.prune.unwrap_or(true),
         };
+        let base_pose = match &st.base_pose {
+            None => Pose::identity(),
+            Some(p) => p.pose().map_err(err)?,
+        };
+        if let Some(m) = st.max_dof {
+            if m > tolerance::MAX_DOF {
+                return Err(err(format!(
+                    "max_dof = {m}: at most {} (each DOF multiplies the space)",
+                    tolerance::MAX_DOF
+                )));
+            }
+            let dof = st.dof.unwrap_or(structure.inventory.joints.len());
+            if m < dof {
+                return Err(err(format!(
+                    "max_dof = {m} is below the structure's {dof} DOF; DOF escalation (6.3.1) only adds joints"
+                )));
+            }
+        }
         let rules = st
             .rules
             .unwrap_or_else(|| vec!["different-ends".into(), "no-collinear".into()]);
@@ -225,8 +305,14 @@ impl TaskFile {
             tolerance: ck.tolerance.unwrap_or(d.tolerance),
             restarts: ck.restarts.unwrap_or(d.restarts),
             seed: ck.seed.unwrap_or(d.seed),
-            branches: ck.branches.unwrap_or(d.branches),
-            reach_bound: ck.reach_bound.unwrap_or(d.reach_bound),
+            branch: match &ck.branch {
+                None => d.branch,
+                Some(b) => Branch::parse(b)?,
+            },
+            mode: match &ck.mode {
+                None => d.mode,
+                Some(m) => CheckMode::parse(m)?,
+            },
             prune: ck.prune.unwrap_or(d.prune),
         };
         check.validate()?;
@@ -237,6 +323,7 @@ impl TaskFile {
             structure,
             rules,
             max_dof: st.max_dof,
+            base_pose,
             task,
             criterion,
             check,
@@ -281,6 +368,7 @@ impl TaskFile {
             self.preference()?,
             self.check.clone(),
         )
+        .map(|a| a.with_base_pose(self.base_pose))
     }
 }
 

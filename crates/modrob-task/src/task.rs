@@ -38,7 +38,15 @@ impl TaskPoint {
         }
     }
 
-    /// The NIK target of this point (5.3).
+    /// The point's coordinates as written: `(x, y, z)` or `(x, y, z, θ, φ, ψ)`.
+    pub fn coordinates(&self) -> Vec<f64> {
+        match *self {
+            TaskPoint::Position(p) => vec![p.x, p.y, p.z],
+            TaskPoint::Pose(v) => v.to_vec(),
+        }
+    }
+
+    /// The NIK target of this point (5.3), in the frame the point is given in.
     pub fn ik_target(&self) -> IkTarget {
         match *self {
             TaskPoint::Position(p) => IkTarget::Position(p),

@@ -54,3 +54,53 @@ pub const FITNESS_EQUAL: f64 = 1e-4;
 /// The thesis' GA (6.5.2): how many times the initial population is redrawn when
 /// every string has fitness 0, before the run proceeds with it anyway.
 pub const GA_INITIAL_REDRAWS: usize = 1000;
+
+/// The decided workspace check (`CheckMode::Decided`): rounds of the NIK and the
+/// reach bound, each with four times the iterations, starts and bound budget of the
+/// one before (and a tenth of the bound's give-up distance), before a point is
+/// reported undecided. With the defaults the last round runs 480 iterations from
+/// each of 144 starts and the bound with 65,536 arc evaluations.
+pub const DECIDE_ROUNDS: u32 = 3;
+
+/// The largest iteration cap per start a task file may ask for.
+pub const MAX_IK_ITERATIONS: usize = 10_000;
+
+/// The most restarts per point a task file may ask for.
+pub const MAX_IK_RESTARTS: usize = 10_000;
+
+/// Two IK solutions are the same branch when every joint variable agrees to this
+/// (radians, revolute angles modulo 2π; catalog lengths for sliding joints).
+pub const BRANCH_SAME: f64 = 1e-4;
+
+/// Self-motion refinement of a redundant robot's branch (`Branch::Best`/`Worst`):
+/// the most gradient steps along the manifold.
+pub const REFINE_ITERATIONS: usize = 200;
+
+/// Self-motion refinement: the first step length (radians).
+pub const REFINE_FIRST_STEP: f64 = 0.1;
+
+/// Self-motion refinement: a step shorter than this (radians) ends the refinement;
+/// the TEC is flat at its extremum, so the TEC is then settled far below
+/// `FITNESS_EQUAL`.
+pub const REFINE_MIN_STEP: f64 = 1e-7;
+
+/// Self-motion refinement: a TEC gradient along the manifold below this ends it.
+pub const REFINE_GRADIENT: f64 = 1e-10;
+
+/// Self-motion refinement: the step of the central differences of the TEC.
+pub const REFINE_DIFFERENCE: f64 = 1e-6;
+
+/// Self-motion refinement: the NIK's iteration cap when it pulls a step back onto
+/// the manifold (the step starts near it).
+pub const REFINE_PULL_ITERATIONS: usize = 20;
+
+/// A `base_pose` matrix is a rotation when `|RᵀR − I|` (largest entry) is below this.
+pub const POSE_ROTATION: f64 = 1e-9;
+
+/// The largest `max_dof` a task file may ask for: each DOF multiplies the space of
+/// configurations (Table 4.3: by about 6 per DOF), and 12 is already beyond an
+/// exhaustive search.
+pub const MAX_DOF: usize = 12;
+
+/// The largest population of the GA and NSGA-II.
+pub const MAX_POPULATION: usize = 100_000;

@@ -3,7 +3,7 @@
 
 use modrob_aim::enumerate::Inventory;
 use modrob_aim::{Aim, Catalog};
-use modrob_task::acef::{Acef, WorkspaceCheck};
+use modrob_task::acef::{Acef, Branch, PointStatus, WorkspaceCheck};
 use modrob_task::escalate::escalate;
 use modrob_task::preference::Preference;
 use modrob_task::search::{
@@ -272,6 +272,7 @@ fn bad_input_is_an_error_naming_it() {
             links: vec!["L".into(), "Q".into()],
             joints: vec!["R".into(); 2],
             base: Some("FB".into()),
+            base_port: None,
         },
         dof: None,
         prune: true,
@@ -285,6 +286,7 @@ fn bad_input_is_an_error_naming_it() {
             links: vec!["L".into(); 2],
             joints: vec!["X".into(); 2],
             base: Some("FB".into()),
+            base_port: None,
         },
         dof: None,
         prune: true,
@@ -373,149 +375,220 @@ fn task_files() {
 }
 
 #[test]
-fn the_reach_bound_changes_no_psi_and_rules_points_out() {
+fn the_reach_bound_changes_no_psi_and_decides_points() {
     let c = Catalog::thesis();
     let map = || Preference::builtin(&["different-ends"]).unwrap();
-    // A point beyond every 3-DOF chain, then Table 6.2: the NIK and the bound must
-    // agree on every configuration's Ψ, and the bound must rule the far point out.
+    // A point beyond every 3-DOF chain, then Table 6.2: Ψ with and without the bound
+    // must agree on every configuration, and the bound must prove the far point out
+    // of reach where the NIK alone leaves it undecided.
     let mut pts: Vec<TaskPoint> = TaskSpec::table_6_2().points().to_vec();
     pts.insert(
         0,
         TaskPoint::from_coordinates(0, &[0.0, 0.0, 30.0]).unwrap(),
     );
-    for task in [TaskSpec::table_6_2(), TaskSpec::new(pts).unwrap()] {
-        let values = |reach_bound: bool| {
-            let check = WorkspaceCheck {
-                reach_bound,
-                prune: false,
-                ..WorkspaceCheck::default()
-            };
-            let a = Acef::new(&c, task.clone(), Criterion::Manipulability, map(), check).unwrap();
-            let p = Problem::new(a, &Structure::serial_r(3)).unwrap();
-            let all = exhaustive_all(&p).unwrap();
-            let ruled_out = p
-                .configurations()
-                .iter()
-                .filter(|cfg| {
-                    let e = p.acef().evaluate(&p.aim(cfg).unwrap()).unwrap();
-                    e.points.iter().any(|x| x.ruled_out)
-                })
-                .count();
-            (all, ruled_out)
-        };
-        let ((with, ruled), (without, none)) = (values(true), values(false));
-        assert_eq!(with.len(), 98);
-        assert_eq!(with, without, "Ψ with and without the reach bound");
-        assert_eq!(none, 0);
-        if task.points().len() == 7 {
-            assert!(with.iter().all(|x| x.1 == 0.0));
-            assert_eq!(
-                ruled, 98,
-                "the point at height 30 is out of every chain's reach"
-            );
-            let a = Acef::new(
-                &c,
-                task.clone(),
-                Criterion::Manipulability,
-                map(),
-                WorkspaceCheck {
-                    reach_bound: true,
+    let far = TaskSpec::new(pts).unwrap();
+    for (dof, task) in [
+        (3, TaskSpec::table_6_2()),
+        (3, TaskSpec::table_6_3()),
+        (3, far.clone()),
+        (4, TaskSpec::table_6_2()),
+    ] {
+        for branch in [Branch::First, Branch::Best] {
+            let problem = |prune: bool| {
+                let check = WorkspaceCheck {
+                    prune,
+                    branch,
                     ..WorkspaceCheck::default()
-                },
-            )
-            .unwrap();
-            let p = Problem::new(a, &Structure::serial_r(3)).unwrap();
-            let e = p
-                .acef()
-                .evaluate(&p.aim(&p.configurations()[0]).unwrap())
-                .unwrap();
-            assert_eq!(e.points.len(), 1, "no NIK after a point ruled out");
-            assert!(e.points[0].ruled_out && e.points[0].angles.is_empty());
+                };
+                let a =
+                    Acef::new(&c, task.clone(), Criterion::Manipulability, map(), check).unwrap();
+                Problem::new(a, &Structure::serial_r(dof)).unwrap()
+            };
+            let bits = |p: &Problem| -> Vec<(Configuration, u64)> {
+                exhaustive_all(p)
+                    .unwrap()
+                    .into_iter()
+                    .map(|(c, v)| (c, v.to_bits()))
+                    .collect()
+            };
+            let (with, without) = (problem(true), problem(false));
+            assert_eq!(
+                bits(&with),
+                bits(&without),
+                "{dof}-DOF {branch:?}: Ψ with and without the bound"
+            );
+            if task == far {
+                for cfg in with.configurations() {
+                    let aim = with.aim(&cfg).unwrap();
+                    let e = with.acef().evaluate(&aim).unwrap();
+                    assert_eq!(e.points.len(), 7, "evaluate checks every point");
+                    assert_eq!(e.points[0].status, PointStatus::Unreachable, "{cfg:?}");
+                    assert!(e.points[0].angles.is_empty() && !e.undecided());
+                    let e = without.acef().evaluate(&aim).unwrap();
+                    assert_eq!(e.points[0].status, PointStatus::Undecided, "{cfg:?}");
+                    assert!(
+                        e.undecided()
+                            || e.points
+                                .iter()
+                                .any(|p| p.status == PointStatus::Unreachable)
+                    );
+                }
+            }
         }
     }
 }
 
-/// The pruning of Ψ (`WorkspaceCheck::prune`, on by default) against the NIK alone:
-/// every configuration's Ψ bit for bit, at 3 DOF on Table 6.2, Table 6.3 and Table
-/// 6.2 behind a point out of every chain's reach, and at 4 DOF on Table 6.2 (686
-/// configurations); the pruning must also prove some misses, before the NIK and
-/// after its first start.
+/// Ψ* with the best branch is the robot's, not the NIK's path's: other seeds of
+/// the starts, another number of restarts and another iteration cap (each moves the
+/// NIK's iterates and which branch it meets first) leave the exhaustive optimum
+/// unchanged, on Tables 6.2 and 6.3 at 3 DOF and Table 6.3 at 4 DOF, where the
+/// robot is redundant and a branch is a local extremum on the self-motion manifold.
 #[test]
-fn pruning_changes_no_psi() {
-    use modrob_task::acef::PsiTrace;
+fn the_best_branch_optimum_does_not_move_with_the_ik() {
     let c = Catalog::thesis();
-    let map = || Preference::builtin(&["different-ends"]).unwrap();
-    let mut far: Vec<TaskPoint> = TaskSpec::table_6_2().points().to_vec();
-    far.push(TaskPoint::from_coordinates(6, &[0.0, 0.0, 30.0]).unwrap());
-    let cases = [
+    for (dof, task) in [
         (3, TaskSpec::table_6_2()),
         (3, TaskSpec::table_6_3()),
-        (3, TaskSpec::new(far).unwrap()),
-        (4, TaskSpec::table_6_2()),
-    ];
-    for (dof, task) in cases {
-        let problem = |prune: bool, branches: usize| {
+        (4, TaskSpec::table_6_3()),
+    ] {
+        let optimum = |seed: u64, restarts: usize, max_iterations: usize| {
             let check = WorkspaceCheck {
-                prune,
-                branches,
+                seed,
+                restarts,
+                max_iterations,
                 ..WorkspaceCheck::default()
             };
-            let a = Acef::new(&c, task.clone(), Criterion::Manipulability, map(), check).unwrap();
-            Problem::new(a, &Structure::serial_r(dof)).unwrap()
+            let a = Acef::new(
+                &c,
+                task.clone(),
+                Criterion::Manipulability,
+                Preference::example_6_4(),
+                check,
+            )
+            .unwrap();
+            let p = Problem::new(a, &Structure::serial_r(dof)).unwrap();
+            Exhaustive.run(&p).unwrap().best.unwrap().fitness
         };
-        let bits = |p: &Problem| -> Vec<(Configuration, u64)> {
-            exhaustive_all(p)
-                .unwrap()
-                .into_iter()
-                .map(|(c, v)| (c, v.to_bits()))
-                .collect()
-        };
-        let (pruned, plain) = (problem(true, 1), problem(false, 1));
-        assert!(WorkspaceCheck::default().prune);
-        assert_eq!(
-            bits(&pruned),
-            bits(&plain),
-            "{dof}-DOF: Ψ with and without pruning"
-        );
-        let mut before = 0;
-        let mut after = 0;
-        for cfg in pruned.configurations() {
-            let aim = pruned.aim(&cfg).unwrap();
-            let (psi, trace) = pruned.acef().psi_traced(&aim).unwrap();
-            let e = plain.acef().evaluate(&aim).unwrap();
-            assert_eq!(psi.to_bits(), e.psi.to_bits());
-            match trace {
-                PsiTrace::Proved { after_first_start } => {
-                    assert!(
-                        e.points.iter().any(|p| !p.reached),
-                        "{cfg:?} proved, NIK reached"
-                    );
-                    if after_first_start {
-                        after += 1;
-                    } else {
-                        before += 1;
-                    }
-                }
-                PsiTrace::Reached => assert!(e.points.iter().all(|p| p.reached)),
-                PsiTrace::Missed => assert!(e.points.iter().any(|p| !p.reached)),
-                PsiTrace::Unpreferred => assert_eq!(e.phi, 0),
-            }
-        }
-        assert!(
-            before > 0,
-            "{dof}-DOF: some configuration ruled out before the NIK"
-        );
-        if dof == 4 {
+        let reference = optimum(0, 8, 30);
+        assert!(reference > 0.0);
+        for (seed, restarts, iterations) in [(1, 8, 30), (7, 12, 30), (3, 8, 60)] {
+            let v = optimum(seed, restarts, iterations);
             assert!(
-                after > 0,
-                "some configuration ruled out after a failed first start"
+                same_fitness(v, reference),
+                "{dof}-DOF: Ψ* {v} with seed {seed}, {restarts} restarts, {iterations} iterations; {reference} by default"
             );
         }
-        if dof == 3 && task == TaskSpec::table_6_2() {
-            // Several IK branches (6.4.1) take the TEC from the same NIK answers.
-            assert_eq!(bits(&problem(true, 3)), bits(&problem(false, 3)));
+    }
+}
+
+/// The decided check against a dense sampling of postures: on every 3-DOF
+/// configuration with Tables 6.1–6.3 (a grid of joint angles) and on a sample of the
+/// 4- and 5-DOF configurations (random postures), a point whose nearest sampled
+/// posture the NIK then pulls onto it is reachable, so its status must be reached;
+/// a point proved unreachable must have no sampled posture within the tolerance.
+#[test]
+fn the_decided_check_agrees_with_dense_sampling() {
+    use modrob_kinematics::{forward_kinematics, solve_ik, Data, IkOptions, IkTarget, Model};
+    use rand::{Rng, SeedableRng};
+    let c = Catalog::thesis();
+    let tables = [
+        TaskSpec::positions(&modrob_task::task::TABLE_6_1).unwrap(),
+        TaskSpec::table_6_2(),
+        TaskSpec::table_6_3(),
+    ];
+    let mut checked = [0usize; 3];
+    for dof in [3usize, 4, 5] {
+        let a = Acef::new(
+            &c,
+            TaskSpec::table_6_2(),
+            Criterion::Manipulability,
+            Preference::builtin(&["different-ends"]).unwrap(),
+            WorkspaceCheck::default(),
+        )
+        .unwrap();
+        let space = Problem::new(a, &Structure::serial_r(dof)).unwrap();
+        let configs = space.configurations();
+        let stride = match dof {
+            3 => 1,
+            4 => 23,
+            _ => 301,
+        };
+        for cfg in configs.iter().step_by(stride) {
+            let aim = space.aim(cfg).unwrap();
+            let model = Model::new(&aim, &c, 0).unwrap();
+            let end = model.link_count() - 1;
+            let mut data = Data::new(&model);
+            // The sampled end positions.
+            let mut samples: Vec<(Vec<f64>, nalgebra::Vector3<f64>)> = Vec::new();
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+            let count = if dof == 3 { 24usize.pow(3) } else { 6000 };
+            for k in 0..count {
+                let q: Vec<f64> = if dof == 3 {
+                    let step = std::f64::consts::TAU / 24.0;
+                    vec![
+                        (k % 24) as f64 * step,
+                        (k / 24 % 24) as f64 * step,
+                        (k / 576) as f64 * step,
+                    ]
+                } else {
+                    (0..dof)
+                        .map(|_| rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI))
+                        .collect()
+                };
+                forward_kinematics(&model, &mut data, &q).unwrap();
+                samples.push((q, data.origin(end).unwrap()));
+            }
+            for task in &tables {
+                let check = Acef::new(
+                    &c,
+                    task.clone(),
+                    Criterion::Manipulability,
+                    Preference::builtin(&["different-ends"]).unwrap(),
+                    WorkspaceCheck::default(),
+                )
+                .unwrap();
+                let e = check.evaluate(&aim).unwrap();
+                for (pt, p) in task.points().iter().zip(&e.points) {
+                    let x = pt.position();
+                    let (q, y) = samples
+                        .iter()
+                        .min_by(|a, b| (a.1 - x).norm().total_cmp(&(b.1 - x).norm()))
+                        .unwrap();
+                    if p.status == PointStatus::Unreachable {
+                        assert!(
+                            (y - x).norm() > WorkspaceCheck::default().tolerance,
+                            "{cfg:?}: {x:?} proved unreachable, sampled within the tolerance"
+                        );
+                    }
+                    let pulled = solve_ik(
+                        &model,
+                        &mut data,
+                        end,
+                        &IkTarget::Position(x),
+                        Some(q),
+                        &IkOptions {
+                            restarts: 0,
+                            max_iterations: 200,
+                            ..IkOptions::default()
+                        },
+                    )
+                    .unwrap();
+                    if pulled.converged {
+                        assert_eq!(
+                            p.status,
+                            PointStatus::Reached,
+                            "{cfg:?}: {x:?} is reached from a sampled posture"
+                        );
+                        checked[dof - 3] += 1;
+                    }
+                }
+            }
         }
     }
+    assert!(
+        checked.iter().all(|&n| n > 0),
+        "reachable points checked per DOF: {checked:?}"
+    );
 }
 
 #[test]
@@ -574,5 +647,18 @@ fn task_files_with_bad_modules_or_dof_are_refused() {
             ..
         })
     ));
-    assert!(problem("[workspace_check]\nreach_bound = true").is_ok());
+    assert!(problem("[workspace_check]\nbranch = \"worst\"\nmode = \"thesis-cap\"").is_ok());
+    let bad = |src: &str| {
+        problem(src)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default()
+    };
+    assert!(bad("[workspace_check]\nbranch = \"all\"").contains("branch"));
+    assert!(bad("[workspace_check]\nmode = \"exact\"").contains("mode"));
+    assert!(bad("[workspace_check]\nrestarts = 1000000000").contains("restarts"));
+    assert!(bad("[structure]\nmax_dof = 2").contains("below"));
+    assert!(bad("[structure]\nmax_dof = 40").contains("max_dof"));
+    assert!(bad("[structure]\nbase_pose = [0, 0, 0, 0, 0]").contains("base_pose"));
+    assert!(bad("[search]\nmethod = \"ga\"\npopulation = 100000000").contains("population"));
 }

@@ -21,6 +21,10 @@ pub struct Args {
     /// A fixed base (a `fixed` link type): the trees are rooted at it.
     #[arg(long)]
     pub base: Option<String>,
+    /// The base's port (1-based) the first joint is mounted on; default: the base
+    /// type's own (`base_port` in the catalog; the built-in FB's top face, port 5).
+    #[arg(long, requires = "base")]
+    pub base_port: Option<usize>,
     /// all, serial (paths; the base at an end) or star.
     #[arg(long, default_value = "all")]
     pub topology: String,
@@ -89,6 +93,10 @@ pub fn run(args: &Args) -> Result<(), String> {
         links: args.links.iter().map(|s| s.trim().to_string()).collect(),
         joints: args.joints.iter().map(|s| s.trim().to_string()).collect(),
         base: args.base.clone(),
+        base_port: match args.base_port {
+            Some(0) => return Err("--base-port counts ports from 1".into()),
+            p => p.map(|p| p - 1),
+        },
     };
     let topology = Topology::parse(&args.topology).map_err(|e| e.to_string())?;
     let e = Enumeration::new(&catalog, &inventory, &topology, &rules, args.keyed_p)

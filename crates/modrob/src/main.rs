@@ -7,6 +7,7 @@ mod aim;
 mod common;
 mod draw;
 mod enumerate;
+mod evaluate;
 mod gallery;
 mod grasp;
 mod grasp2d;
@@ -52,6 +53,8 @@ enum Command {
     Draw(draw::Args),
     /// A task-optimal assembly configuration (thesis Ch. 6); Example 6.6 with no arguments.
     Optimize(optimize::Args),
+    /// One configuration's ACEF in detail (Def. 6.5): Φ, μ, Ψ and every task point's status and IK branches.
+    Evaluate(evaluate::Args),
 }
 
 fn main() -> ExitCode {
@@ -68,6 +71,7 @@ fn main() -> ExitCode {
         Command::Urdf(args) => kin::run_urdf(&args),
         Command::Draw(args) => draw::run(&args),
         Command::Optimize(args) => optimize::run(&args),
+        Command::Evaluate(args) => evaluate::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

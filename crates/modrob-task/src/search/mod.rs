@@ -260,11 +260,11 @@ pub(crate) fn check_operators(
     p_cross: f64,
     p_mutate: f64,
 ) -> Result<(), TaskError> {
-    if population == 0 {
+    if population == 0 || population > crate::tolerance::MAX_POPULATION {
         return Err(TaskError::Parameter {
             name: "population",
-            value: "0".into(),
-            expected: "at least 1 string",
+            value: population.to_string(),
+            expected: "from 1 to 100000 strings",
         });
     }
     check_probability("p_cross", p_cross)?;

@@ -104,7 +104,7 @@ fn objectives(
     objs: &[Objective],
 ) -> Result<(f64, Vec<f64>), TaskError> {
     let e = problem.acef().evaluate(&problem.aim(c)?)?;
-    if e.phi == 0 || e.points.iter().any(|p| !p.reached) || e.points.is_empty() {
+    if e.phi == 0 || !e.points.iter().all(|p| p.reached()) || e.points.is_empty() {
         return Ok((e.psi, vec![0.0; objs.len()]));
     }
     let values = |k: Criterion| -> Vec<f64> {
