@@ -76,7 +76,9 @@ impl CheckMode {
 /// along the manifold (projected gradient of the TEC in the Jacobian's null space,
 /// every step pulled back onto the manifold by the NIK) to a local maximum of the
 /// TEC for `Best` or a local minimum for `Worst`, so a branch is a local extremum
-/// of the TEC on the self-motion manifold, reached from the seeded starts.
+/// of the TEC on the self-motion manifold, reached from the seeded starts: the
+/// solutions of the starts are scored, and the most extreme few
+/// ([`tolerance::REFINE_BRANCHES`]) are refined.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Branch {
@@ -127,6 +129,11 @@ pub struct WorkspaceCheck {
     /// Seed of the restarts (the same for every configuration, so Ψ is a function
     /// of the AIM alone and every search sees the same value).
     pub seed: u64,
+    /// The NIK's damping and step (5.60): the damping λ at a singularity and the
+    /// longest joint step of one iteration (`IkOptions::lambda_max`, `max_step`).
+    /// They move the NIK's path, not the robot: with [`Branch::Best`] Ψ does not
+    /// depend on them.
+    pub damping: (f64, f64),
     /// Which solution's TEC is μ_i.
     pub branch: Branch,
     /// How a point is decided.
@@ -146,6 +153,10 @@ impl Default for WorkspaceCheck {
             tolerance: tolerance::IK_TOLERANCE,
             restarts: tolerance::IK_RESTARTS,
             seed: 0,
+            damping: (
+                modrob_kinematics::tolerance::IK_LAMBDA_MAX,
+                modrob_kinematics::tolerance::IK_MAX_STEP,
+            ),
             branch: Branch::Best,
             mode: CheckMode::Decided,
             prune: true,
@@ -179,6 +190,14 @@ impl WorkspaceCheck {
                 name: "restarts",
                 value: self.restarts.to_string(),
                 expected: "at most 10000",
+            });
+        }
+        let (lambda, step) = self.damping;
+        if !(lambda.is_finite() && lambda > 0.0 && step.is_finite() && step > 0.0) {
+            return Err(TaskError::Parameter {
+                name: "damping",
+                value: format!("{lambda}, {step}"),
+                expected: "a positive finite λ and step",
             });
         }
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
@@ -395,8 +414,13 @@ impl<'c> Acef<'c> {
 
     /// The one walk over the task points: Φ (6.3); if Φ = 1, the reach bound's
     /// cheap tests at every point before any NIK ([`WorkspaceCheck::prune`]); then
-    /// in task order the workspace check and the TEC at each point (6.4.1); μ (6.1)
-    /// and Ψ = Φ·μ. Without `all` the walk stops at the first unreachable point.
+    /// the workspace check (6.4.1) in three passes, each only where the ones before
+    /// leave Ψ open: (1) the first round at every point in task order, stopping at a
+    /// point proved unreachable; (2) the escalating rounds at the points still
+    /// undecided; (3) where every point is reached, the branches of each and the TEC
+    /// by the branch policy. μ (6.1) and Ψ = Φ·μ. With `all` (the detailed
+    /// evaluation) no pass stops early, so every point gets its status and branches;
+    /// Ψ is the same either way.
     fn walk(&self, aim: &Aim, all: bool) -> Result<Evaluation, TaskError> {
         let phi = self.preference.structural_preference(self.catalog, aim)?;
         let mut e = Evaluation {
@@ -417,35 +441,58 @@ impl<'c> Acef<'c> {
             None
         };
         let targets: Vec<IkTarget> = self.task.points().iter().map(|p| self.target(p)).collect();
-        let proved: Vec<bool> = targets
+        let mut found: Vec<Found> = targets
             .iter()
             .map(|t| {
-                bound.as_ref().is_some_and(|b| {
+                let proved = bound.as_ref().is_some_and(|b| {
                     b.clone()
                         .with_budget(tolerance::PRUNE_FIRST_BUDGET, crate::reach::GIVE_UP)
                         .proves_unreachable(&target_position(t), threshold)
-                })
+                });
+                if proved {
+                    Found::Unreachable
+                } else {
+                    Found::Open
+                }
             })
             .collect();
-        if !all && proved.iter().any(|&p| p) {
-            e.points
-                .push(PointEvaluation::not_reached(PointStatus::Unreachable));
-            return Ok(e);
-        }
+        let unreachable = |f: &[Found]| f.iter().any(|x| matches!(x, Found::Unreachable));
         let mut data = Data::new(&model);
-        for (i, p) in self.task.points().iter().enumerate() {
-            let point = if proved[i] {
-                PointEvaluation::not_reached(PointStatus::Unreachable)
-            } else {
-                self.check_point(&model, &mut data, end, p, &targets[i], bound.as_ref())?
-            };
-            let stop = point.status == PointStatus::Unreachable && !all;
-            e.points.push(point);
-            if stop {
-                return Ok(e);
+        let rounds = self.check.rounds();
+        'passes: for pass in 0..2 {
+            if !all && unreachable(&found) {
+                break;
+            }
+            let (from, to) = if pass == 0 { (0, 1) } else { (1, rounds) };
+            for (i, t) in targets.iter().enumerate() {
+                if !matches!(found[i], Found::Open) {
+                    continue;
+                }
+                found[i] = self.decide(&model, &mut data, end, t, bound.as_ref(), from..to)?;
+                if !all && matches!(found[i], Found::Unreachable) {
+                    break 'passes;
+                }
             }
         }
-        if e.points.iter().all(PointEvaluation::reached) {
+        let reached_all = found.iter().all(|f| matches!(f, Found::Reached { .. }));
+        for (i, f) in found.iter().enumerate() {
+            let status = match f {
+                Found::Reached { .. } => PointStatus::Reached,
+                Found::Unreachable => PointStatus::Unreachable,
+                Found::Open => PointStatus::Undecided,
+            };
+            if status != PointStatus::Reached || !(all || reached_all) {
+                e.points.push(PointEvaluation::not_reached(status));
+                if !all && status == PointStatus::Unreachable {
+                    break;
+                }
+                continue;
+            }
+            let p = &self.task.points()[i];
+            e.points
+                .push(self.branches(&model, &mut data, end, p, &targets[i], f)?);
+        }
+        if reached_all {
             let values: Vec<f64> = e.points.iter().map(|p| p.value).collect();
             e.mu = total_performance(&values);
             e.psi = f64::from(phi) * e.mu;
@@ -455,80 +502,138 @@ impl<'c> Acef<'c> {
         Ok(e)
     }
 
-    /// The workspace check at one task point (6.4.1) and its TEC by the branch
-    /// policy: rounds of the NIK from seeded starts, the reach bound between them
-    /// (see [`CheckMode`]), then the branches found, refined along the self-motion
-    /// manifold for a redundant robot, deduplicated, and the best, worst or first.
-    fn check_point(
+    /// The workspace check's rounds `rounds` at one target (6.4.1, [`CheckMode`]):
+    /// in each round the NIK from the round's seeded starts until one converges,
+    /// then, where none did, the reach bound with the round's budget; after the first
+    /// failed start of round 0 the bound with a small budget first (most such points
+    /// are out of reach).
+    fn decide(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        end: usize,
+        target: &IkTarget,
+        bound: Option<&ReachBound>,
+        rounds: std::ops::Range<u32>,
+    ) -> Result<Found, TaskError> {
+        let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
+        let position = target_position(target);
+        let proves = |budget: usize, give_up: f64| {
+            bound.is_some_and(|b| {
+                b.clone()
+                    .with_budget(budget, give_up)
+                    .proves_unreachable(&position, threshold)
+            })
+        };
+        let mut q = vec![0.0; model.dof()];
+        for round in rounds {
+            let (iterations, starts, seed) = self.check.round(round);
+            let once = self.once(iterations, seed);
+            let mut from = Starts::new(model, None, seed);
+            for k in 0..starts {
+                from.next_into(&mut q);
+                let s = solve_ik(model, data, end, target, Some(&q), &once)?;
+                if s.converged {
+                    return Ok(Found::Reached {
+                        round,
+                        start: k,
+                        first: s.angles,
+                    });
+                }
+                if round == 0
+                    && k == 0
+                    && starts > 1
+                    && proves(tolerance::PRUNE_BUDGET, crate::reach::GIVE_UP)
+                {
+                    return Ok(Found::Unreachable);
+                }
+            }
+            let f = 4usize.pow(round);
+            if proves(
+                crate::reach::REACH_BUDGET * f,
+                crate::reach::GIVE_UP / 10f64.powi(round as i32),
+            ) {
+                return Ok(Found::Unreachable);
+            }
+        }
+        Ok(Found::Open)
+    }
+
+    /// The NIK of one start: `iterations` at most, no restart.
+    fn once(&self, iterations: usize, seed: u64) -> IkOptions {
+        IkOptions {
+            max_iterations: iterations,
+            tolerance: self.check.tolerance,
+            restarts: 0,
+            seed,
+            lambda_max: self.check.damping.0,
+            max_step: self.check.damping.1,
+            ..IkOptions::default()
+        }
+    }
+
+    /// A reached point's branches and its TEC by the branch policy: the first
+    /// solution for [`Branch::First`]; else the converged solutions from every start
+    /// of the round that reached it — for a redundant robot the most extreme few
+    /// moved to a local extremum of the TEC on the self-motion manifold —,
+    /// deduplicated, and the best or worst of them.
+    fn branches(
         &self,
         model: &Model,
         data: &mut Data,
         end: usize,
         p: &TaskPoint,
         target: &IkTarget,
-        bound: Option<&ReachBound>,
+        found: &Found,
     ) -> Result<PointEvaluation, TaskError> {
-        let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
-        let position = target_position(target);
-        let mut q = vec![0.0; model.dof()];
-        let mut found: Vec<Vec<f64>> = Vec::new();
-        for round in 0..self.check.rounds() {
-            let (iterations, starts, seed) = self.check.round(round);
-            let once = IkOptions {
-                max_iterations: iterations,
-                tolerance: self.check.tolerance,
-                restarts: 0,
-                seed,
-                ..IkOptions::default()
-            };
-            let mut from = Starts::new(model, None, seed);
-            for k in 0..starts {
-                from.next_into(&mut q);
-                let s = solve_ik(model, data, end, target, Some(&q), &once)?;
-                if s.converged {
-                    found.push(s.angles);
-                    if self.check.branch == Branch::First {
-                        break;
-                    }
-                }
-                // Most points whose first start fails are out of reach: try the
-                // bound before the other starts.
-                if round == 0 && k == 0 && found.is_empty() {
-                    if let Some(b) = bound {
-                        let b = b
-                            .clone()
-                            .with_budget(tolerance::PRUNE_BUDGET, crate::reach::GIVE_UP);
-                        if b.proves_unreachable(&position, threshold) {
-                            return Ok(PointEvaluation::not_reached(PointStatus::Unreachable));
-                        }
-                    }
-                }
-            }
-            if !found.is_empty() {
-                break;
-            }
-            if let Some(b) = bound {
-                let f = 4usize.pow(round);
-                let b = b.clone().with_budget(
-                    crate::reach::REACH_BUDGET * f,
-                    crate::reach::GIVE_UP / 10f64.powi(round as i32),
-                );
-                if b.proves_unreachable(&position, threshold) {
-                    return Ok(PointEvaluation::not_reached(PointStatus::Unreachable));
-                }
-            }
-        }
-        if found.is_empty() {
+        let Found::Reached {
+            round,
+            start,
+            first,
+        } = found
+        else {
             return Ok(PointEvaluation::not_reached(PointStatus::Undecided));
-        }
-        let redundant = model.dof() > p.rows();
+        };
+        let mut solutions = vec![first.clone()];
         let sign = match self.check.branch {
             Branch::Best => 1.0,
             Branch::Worst => -1.0,
             Branch::First => 0.0,
         };
+        if sign != 0.0 {
+            let (iterations, starts, seed) = self.check.round(*round);
+            let once = self.once(iterations, seed);
+            let mut from = Starts::new(model, None, seed);
+            let mut q = vec![0.0; model.dof()];
+            // The starts up to the first converged one have been solved already.
+            for _ in 0..=*start {
+                from.next_into(&mut q);
+            }
+            for _ in start + 1..starts {
+                from.next_into(&mut q);
+                let s = solve_ik(model, data, end, target, Some(&q), &once)?;
+                if s.converged {
+                    solutions.push(s.angles);
+                }
+            }
+        }
+        let redundant = model.dof() > p.rows();
+        // A redundant robot's solutions lie on its self-motion manifold: the
+        // [`tolerance::REFINE_BRANCHES`] most extreme of them (by the policy) are
+        // moved to a local extremum of the TEC there.
+        let mut scored: Vec<(f64, Vec<f64>)> = Vec::with_capacity(solutions.len());
+        for angles in solutions {
+            let tec = self
+                .criterion
+                .of(&self.measures_at(model, data, end, p, &angles)?);
+            scored.push((tec, angles));
+        }
+        if redundant && sign != 0.0 {
+            scored.sort_by(|a, b| (sign * b.0).total_cmp(&(sign * a.0)));
+            scored.truncate(tolerance::REFINE_BRANCHES);
+        }
         let mut branches: Vec<(JacobianMeasures, BranchEvaluation)> = Vec::new();
-        for angles in found {
+        for (_, angles) in scored {
             let angles = if redundant && sign != 0.0 {
                 self.refine(model, data, end, p, target, angles, sign)?
             } else {
@@ -575,6 +680,26 @@ impl<'c> Acef<'c> {
         })))
     }
 
+    /// The TEC at `q`: for the manipulability `√det(J Jᵀ)` (6.2.2) from a
+    /// determinant, for the other criteria from the singular values.
+    fn tec_at(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        end: usize,
+        p: &TaskPoint,
+        q: &[f64],
+    ) -> Result<f64, TaskError> {
+        if self.criterion != Criterion::Manipulability {
+            return Ok(self
+                .criterion
+                .of(&self.measures_at(model, data, end, p, q)?));
+        }
+        let j6 = end_link_jacobian_6(model, data, q, end)?;
+        let j = DMatrix::from_fn(p.rows(), j6.ncols(), |r, c| j6[(r, c)]);
+        Ok((&j * j.transpose()).determinant().max(0.0).sqrt())
+    }
+
     /// Moves a solution of a redundant robot along its self-motion manifold to a
     /// local maximum (`sign` = 1) or minimum (−1) of the TEC: the TEC's derivatives
     /// along an orthonormal basis of the Jacobian's null space (central differences),
@@ -593,19 +718,11 @@ impl<'c> Acef<'c> {
         mut q: Vec<f64>,
         sign: f64,
     ) -> Result<Vec<f64>, TaskError> {
-        let pull = IkOptions {
-            max_iterations: tolerance::REFINE_PULL_ITERATIONS,
-            tolerance: self.check.tolerance,
-            restarts: 0,
-            ..IkOptions::default()
-        };
+        let pull = self.once(tolerance::REFINE_PULL_ITERATIONS, self.check.seed);
         let n = model.dof();
         let rows = p.rows();
         let tec = |data: &mut Data, q: &[f64]| -> Result<f64, TaskError> {
-            Ok(sign
-                * self
-                    .criterion
-                    .of(&self.measures_at(model, data, end, p, q)?))
+            Ok(sign * self.tec_at(model, data, end, p, q)?)
         };
         let mut f = tec(data, &q)?;
         let mut step = tolerance::REFINE_FIRST_STEP;
@@ -680,6 +797,20 @@ impl<'c> Acef<'c> {
                 .collect(),
         ))
     }
+}
+
+/// What the workspace check knows of one task point.
+enum Found {
+    /// Not decided yet (or undecided after every round).
+    Open,
+    /// Proved out of reach.
+    Unreachable,
+    /// Reached in round `round` from its start `start` (0-based), at `first`.
+    Reached {
+        round: u32,
+        start: usize,
+        first: Vec<f64>,
+    },
 }
 
 /// The position part of an IK target.

@@ -5,7 +5,7 @@
 
 use crate::acef::Acef;
 use crate::error::TaskError;
-use crate::search::{Scored, Search};
+use crate::search::{Observer, Scored, Search};
 use crate::space::{Problem, Structure};
 
 /// One round of the escalation.
@@ -59,6 +59,26 @@ pub fn escalate<'c>(
     max_dof: usize,
     search: &dyn Search,
 ) -> Result<Escalation, TaskError> {
+    escalate_observed(
+        acef,
+        structure,
+        max_dof,
+        search,
+        &crate::search::Quiet,
+        |_| {},
+    )
+}
+
+/// [`escalate`] reporting each round's search progress to `observer` and calling
+/// `round` with each round's DOF before its search starts.
+pub fn escalate_observed<'c>(
+    acef: impl Fn() -> Result<Acef<'c>, TaskError>,
+    structure: &Structure,
+    max_dof: usize,
+    search: &dyn Search,
+    observer: &dyn Observer,
+    round: impl Fn(usize),
+) -> Result<Escalation, TaskError> {
     let mut s = structure.clone();
     let mut steps = Vec::new();
     loop {
@@ -69,8 +89,9 @@ pub fn escalate<'c>(
             .iter()
             .map(|j| a.catalog().joint(j).map(|t| t.kind.dof()).unwrap_or(1))
             .sum();
+        round(dof);
         let problem = Problem::new(a, &s)?;
-        let out = search.run(&problem)?;
+        let out = search.run_observed(&problem, observer)?;
         let solved = out.best.as_ref().is_some_and(|b| b.fitness > 0.0);
         steps.push(EscalationStep {
             dof,

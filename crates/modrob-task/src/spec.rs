@@ -27,6 +27,8 @@
 //! branch = "best"                  # best | worst | first: whose TEC is μ_i (first = the NIK's first solution)
 //! mode = "decided"                 # decided | thesis-cap: decide reachability, or the thesis' capped NIK
 //! prune = true                     # use the reach bound to prove points out of reach (same Ψ)
+//! lambda_max = 0.1                 # the NIK's damping at a singularity (5.60)
+//! max_step = 2.0                   # the NIK's longest joint step per iteration
 //!
 //! [search]
 //! method = "exhaustive"            # exhaustive | ga | sa | nsga2
@@ -148,6 +150,8 @@ struct RawCheck {
     branch: Option<String>,
     mode: Option<String>,
     prune: Option<bool>,
+    lambda_max: Option<f64>,
+    max_step: Option<f64>,
 }
 
 /// The `[search]` table as written; kept in [`TaskFile`] so that `--search` can
@@ -314,6 +318,10 @@ impl TaskFile {
                 Some(m) => CheckMode::parse(m)?,
             },
             prune: ck.prune.unwrap_or(d.prune),
+            damping: (
+                ck.lambda_max.unwrap_or(d.damping.0),
+                ck.max_step.unwrap_or(d.damping.1),
+            ),
         };
         check.validate()?;
         let rs = raw.search.unwrap_or_default();

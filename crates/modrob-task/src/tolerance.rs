@@ -73,7 +73,11 @@ pub const MAX_IK_RESTARTS: usize = 10_000;
 pub const BRANCH_SAME: f64 = 1e-4;
 
 /// Self-motion refinement of a redundant robot's branch (`Branch::Best`/`Worst`):
-/// the most gradient steps along the manifold.
+/// how many of the solutions from the seeded starts (the best, or the worst, by
+/// their TEC) are moved to a local extremum on the self-motion manifold.
+pub const REFINE_BRANCHES: usize = 2;
+
+/// Self-motion refinement: the most gradient steps along the manifold.
 pub const REFINE_ITERATIONS: usize = 200;
 
 /// Self-motion refinement: the first step length (radians).
@@ -82,7 +86,7 @@ pub const REFINE_FIRST_STEP: f64 = 0.1;
 /// Self-motion refinement: a step shorter than this (radians) ends the refinement;
 /// the TEC is flat at its extremum, so the TEC is then settled far below
 /// `FITNESS_EQUAL`.
-pub const REFINE_MIN_STEP: f64 = 1e-7;
+pub const REFINE_MIN_STEP: f64 = 1e-5;
 
 /// Self-motion refinement: a TEC gradient along the manifold below this ends it.
 pub const REFINE_GRADIENT: f64 = 1e-10;

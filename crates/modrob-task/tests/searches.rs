@@ -438,24 +438,34 @@ fn the_reach_bound_changes_no_psi_and_decides_points() {
     }
 }
 
-/// Ψ* with the best branch is the robot's, not the NIK's path's: other seeds of
-/// the starts, another number of restarts and another iteration cap (each moves the
-/// NIK's iterates and which branch it meets first) leave the exhaustive optimum
-/// unchanged, on Tables 6.2 and 6.3 at 3 DOF and Table 6.3 at 4 DOF, where the
-/// robot is redundant and a branch is a local extremum on the self-motion manifold.
+/// Ψ* with the best branch is the robot's, not the NIK's path's: another damping λ
+/// or longest step of the NIK (5.60), other seeds of the starts, another number of
+/// restarts (each moves the NIK's iterates and which branch it meets first) leave
+/// the exhaustive optimum unchanged, on Tables 6.2 and 6.3 at 3 DOF and Table 6.3 at
+/// 4 DOF, where the robot is redundant and a branch is a local extremum on the
+/// self-motion manifold. The first branch (the thesis' μ_i) moves with them.
 #[test]
 fn the_best_branch_optimum_does_not_move_with_the_ik() {
     let c = Catalog::thesis();
+    let d = WorkspaceCheck::default();
+    let variants = [
+        (1, 8, (d.damping.0, 0.5)),
+        (7, 12, (d.damping.0, d.damping.1)),
+        (0, 8, (0.02, 1.0)),
+        (3, 8, (0.3, 3.0)),
+    ];
+    let mut first_moved = false;
     for (dof, task) in [
         (3, TaskSpec::table_6_2()),
         (3, TaskSpec::table_6_3()),
         (4, TaskSpec::table_6_3()),
     ] {
-        let optimum = |seed: u64, restarts: usize, max_iterations: usize| {
+        let optimum = |branch: Branch, seed: u64, restarts: usize, damping: (f64, f64)| {
             let check = WorkspaceCheck {
                 seed,
                 restarts,
-                max_iterations,
+                damping,
+                branch,
                 ..WorkspaceCheck::default()
             };
             let a = Acef::new(
@@ -469,16 +479,22 @@ fn the_best_branch_optimum_does_not_move_with_the_ik() {
             let p = Problem::new(a, &Structure::serial_r(dof)).unwrap();
             Exhaustive.run(&p).unwrap().best.unwrap().fitness
         };
-        let reference = optimum(0, 8, 30);
+        let reference = optimum(Branch::Best, 0, 8, d.damping);
+        let first = optimum(Branch::First, 0, 8, d.damping);
         assert!(reference > 0.0);
-        for (seed, restarts, iterations) in [(1, 8, 30), (7, 12, 30), (3, 8, 60)] {
-            let v = optimum(seed, restarts, iterations);
+        for (seed, restarts, damping) in variants {
+            let v = optimum(Branch::Best, seed, restarts, damping);
             assert!(
                 same_fitness(v, reference),
-                "{dof}-DOF: Ψ* {v} with seed {seed}, {restarts} restarts, {iterations} iterations; {reference} by default"
+                "{dof}-DOF: Ψ* {v} with seed {seed}, {restarts} restarts, damping {damping:?}; {reference} by default"
             );
+            first_moved |= !same_fitness(optimum(Branch::First, seed, restarts, damping), first);
         }
     }
+    assert!(
+        first_moved,
+        "the first branch's optimum moves with the NIK's path somewhere"
+    );
 }
 
 /// The decided check against a dense sampling of postures: on every 3-DOF

@@ -106,6 +106,11 @@ fn rows<R: AsRef<[f64]>>(m: &[R]) -> String {
 /// `modrob fk --aim FILE --angles a,b,c`: every link's pose in the base frame.
 pub fn run_fk(args: &AnglesArgs) -> Result<(), String> {
     let (_, model) = load(&args.robot)?;
+    if let Some(e) = args.end {
+        return Err(format!(
+            "--end {e}: fk prints every link's pose; --end is for jacobian and ik"
+        ));
+    }
     let mut data = Data::new(&model);
     forward_kinematics(&model, &mut data, &args.angles).map_err(|e| e.to_string())?;
     if args.robot.common.json {
@@ -181,7 +186,7 @@ pub fn run_ik(args: &IkArgs) -> Result<(), String> {
         ..IkOptions::default()
     };
     let s = solve_ik(&model, &mut data, end, &target, None, &opts).map_err(|e| e.to_string())?;
-    if args.robot.common.json {
+    let printed = if args.robot.common.json {
         print_json(
             &serde_json::json!({"angles": s.angles, "converged": s.converged, "residual": s.residual, "iterations": s.iterations}),
         )
@@ -201,6 +206,17 @@ pub fn run_ik(args: &IkArgs) -> Result<(), String> {
                 .map(|x| format!("{x:.6}"))
                 .collect::<Vec<_>>()
                 .join(",")
+        ))
+    };
+    printed?;
+    if s.converged {
+        Ok(())
+    } else {
+        Err(format!(
+            "the NIK did not reach the target within {} iterations from {} starts (residual {:.3e}); it may be out of reach",
+            opts.max_iterations,
+            s.starts,
+            s.residual
         ))
     }
 }

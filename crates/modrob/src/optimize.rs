@@ -4,10 +4,9 @@
 //! prisms, `no-collinear` + `different-ends`, manipulability.
 
 use crate::common::{emit, print_json, CommonArgs};
-use modrob_task::escalate::escalate;
+use modrob_task::escalate::escalate_observed;
 use modrob_task::search::{GenerationStats, Observer, Quiet, SearchOutcome};
 use modrob_task::space::Problem;
-use modrob_task::spec::TaskFile;
 use serde_json::json;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -44,17 +43,15 @@ pub struct Args {
 /// Runs `modrob optimize`.
 pub fn run(args: &Args) -> Result<(), String> {
     let catalog = args.common.load_catalog()?;
-    let (mut file, name) = match &args.task {
-        None => (
-            TaskFile::example_6_6(),
-            "Example 6.6 (Table 6.2)".to_string(),
-        ),
-        Some(p) => (
-            TaskFile::parse(&crate::common::read_input(p)?, &p.display().to_string())
-                .map_err(|e| e.to_string())?,
-            p.display().to_string(),
-        ),
-    };
+    if let Some(p) = &args.plot {
+        if !p.extension().is_some_and(|x| x == "svg") {
+            return Err(format!(
+                "--plot {}: the fitness plot is written as SVG; name the file *.svg",
+                p.display()
+            ));
+        }
+    }
+    let (mut file, name) = crate::evaluate::load_task(args.task.as_ref())?;
     file.with_search(args.search.as_deref(), args.seed)
         .map_err(|e| e.to_string())?;
     let strategy = file.search.strategy();
@@ -75,11 +72,13 @@ pub fn run(args: &Args) -> Result<(), String> {
     let dof: usize = file.structure.inventory.joints.len();
     let escalation = match file.max_dof {
         Some(max) if !solved && max > dof => Some(
-            escalate(
+            escalate_observed(
                 || file.acef(&catalog),
                 &file.structure,
                 max,
                 strategy.as_ref(),
+                observer,
+                |d| bar.set_label(format!("{} on {name}, {d} DOF", file.search.name())),
             )
             .map_err(|e| e.to_string())?,
         ),
@@ -117,6 +116,18 @@ pub fn run(args: &Args) -> Result<(), String> {
         ),
         _ => (outcome.best.clone(), outcome.evaluations, outcome.search),
     };
+    let check = &file.check;
+    let undecided = problem.acef().undecided_evaluations();
+    let base = file.structure.inventory.base.clone().unwrap_or_default();
+    let base_port = match file.structure.inventory.base_port {
+        Some(p) => Some(p + 1),
+        None => catalog
+            .link(&base)
+            .ok()
+            .and_then(|l| l.base_port)
+            .map(|p| p + 1),
+    }
+    .unwrap_or(1);
     if args.common.json {
         let v = json!({
             "best": best.as_ref().map(|b| json!({"aim": b.aim, "fitness": b.fitness})),
@@ -130,6 +141,9 @@ pub fn run(args: &Args) -> Result<(), String> {
             "history": outcome.history,
             "front": outcome.front.iter().map(|(c, v)| json!({"configuration": c, "objectives": v})).collect::<Vec<_>>(),
             "escalation": escalation,
+            "workspace_check": {"mode": check.mode.name(), "branch": check.branch.name()},
+            "base_port": base_port,
+            "undecided_evaluations": undecided,
         });
         return print_json(&v);
     }
@@ -139,9 +153,19 @@ pub fn run(args: &Args) -> Result<(), String> {
         file.criterion.name()
     ))?;
     emit(&format!(
-        "space: {space} distinct configurations (RobotEnumerate); rules: {}",
+        "space: {space} distinct configurations (RobotEnumerate) on {base} port {base_port}; rules: {}",
         file.rules.join(", ")
     ))?;
+    emit(&format!(
+        "workspace check: {}, branch {} (6.4.1)",
+        check.mode.name(),
+        check.branch.name()
+    ))?;
+    if undecided > 0 {
+        emit(&format!(
+            "{undecided} evaluations left a task point undecided (neither reached nor proved out of reach) and scored 0; `modrob evaluate` shows which points"
+        ))?;
+    }
     emit(&format!(
         "search: {search}; {evaluations} ACEF evaluations; {seconds:.3} s"
     ))?;

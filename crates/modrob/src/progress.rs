@@ -15,7 +15,7 @@ const REDRAW: Duration = Duration::from_millis(100);
 
 /// A progress bar on stderr: `label [#####·····] 45% 2150/4802 configurations, best Ψ 2.3486, 1.2 s`.
 pub struct Bar {
-    label: String,
+    label: Mutex<String>,
     start: Instant,
     /// When the bar was last drawn and how wide the line was.
     last: Mutex<(Option<Instant>, usize)>,
@@ -25,14 +25,22 @@ impl Bar {
     /// A bar that starts now, each line prefixed with `label`.
     pub fn new(label: impl Into<String>) -> Self {
         Bar {
-            label: label.into(),
+            label: Mutex::new(label.into()),
             start: Instant::now(),
             last: Mutex::new((None, 0)),
         }
     }
 
+    /// Changes the label (a new round of the same work, e.g. a DOF escalation step).
+    pub fn set_label(&self, label: impl Into<String>) {
+        if let Ok(mut l) = self.label.lock() {
+            *l = label.into();
+        }
+    }
+
     /// The line drawn for `p` after `elapsed`.
     pub fn line(&self, p: &Progress, elapsed: Duration) -> String {
+        let label = self.label.lock().map(|l| l.clone()).unwrap_or_default();
         let frac = if p.total == 0 {
             1.0
         } else {
@@ -41,7 +49,7 @@ impl Bar {
         let filled = (frac * WIDTH as f64).round() as usize;
         format!(
             "{} [{}{}] {:3.0}% {}/{} {}, best Ψ {:.4}, {:.1} s",
-            self.label,
+            label,
             "#".repeat(filled),
             "·".repeat(WIDTH - filled),
             frac * 100.0,

@@ -12,7 +12,7 @@ fn the_main_job_solves_example_6_6() {
     let (ok, out, err) = modrob(&["optimize"]);
     assert!(ok, "{err}");
     assert!(out.contains("best Ψ = "), "{out}");
-    assert!(out.contains("1 0 0 FB"), "{out}");
+    assert!(out.contains("on FB port 5"), "{out}");
     assert!(out.contains("72 ACEF evaluations"), "{out}");
     let (ok, out, err) = modrob(&["optimize", "--json"]);
     assert!(ok, "{err}");
@@ -22,12 +22,83 @@ fn the_main_job_solves_example_6_6() {
     let best = v["best"]["fitness"].as_f64().expect("fitness");
     assert!(best > 0.0);
     let aim = v["best"]["aim"].as_str().expect("aim");
-    assert!(aim.starts_with("1 0 0 FB"));
+    assert!(aim.starts_with("5 0"), "robots stand on FB's port 5: {aim}");
+    assert_eq!(v["workspace_check"]["branch"], "best");
+    assert_eq!(v["base_port"], 5);
     // the task file with the same content gives the same answer
     let (ok, out2, err) = modrob(&["optimize", "--json", "--task", &fixture("example-6.6.toml")]);
     assert!(ok, "{err}");
     let v2: serde_json::Value = serde_json::from_str(&out2).expect("JSON");
     assert_eq!(v2["best"], v["best"]);
+}
+
+/// Table 6.1 from the robot of Example 5.10 (its hashed AIM (5.29)): the printed
+/// manipulabilities, every point reached, under every branch policy.
+#[test]
+fn evaluate_reproduces_table_6_1() {
+    let aim = format!(
+        "{}/../../fixtures/aims/example-5.10.aim",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let (ok, out, err) = modrob(&[
+        "evaluate",
+        "--aim",
+        &aim,
+        "--task",
+        &fixture("table-6.1.toml"),
+    ]);
+    assert!(ok, "{err}");
+    for v in [
+        "μ_1 = 16.0997",
+        "μ_2 = 21.3534",
+        "μ_3 = 23.1894",
+        "Ψ = 16.0997",
+    ] {
+        assert!(out.contains(v), "{v}: {out}");
+    }
+    let (ok, out, err) = modrob(&[
+        "evaluate",
+        "--aim",
+        &aim,
+        "--task",
+        &fixture("table-6.1.toml"),
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    let points = v["points"].as_array().expect("points");
+    assert_eq!(points.len(), 3);
+    for (p, printed) in points.iter().zip([16.0997, 21.3534, 23.1894]) {
+        assert_eq!(p["status"], "reached");
+        assert!(
+            (p["tec"].as_f64().expect("tec") - printed).abs() < 5e-5,
+            "{p}"
+        );
+        assert!(!p["branches"].as_array().expect("branches").is_empty());
+    }
+    // Table 6.2's far points: the decided check proves them out of reach.
+    let (ok, out, err) = modrob(&["evaluate", "--aim", &aim, "--json"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    assert_eq!(v["points"].as_array().map(Vec::len), Some(6));
+}
+
+/// An IK that does not converge is not a success; a plot must be SVG.
+#[test]
+fn failures_are_not_success() {
+    let aim = format!(
+        "{}/../../fixtures/aims/example-5.10.aim",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let (ok, out, err) = modrob(&["ik", "--aim", &aim, "--target", "100,0,0"]);
+    assert!(
+        !ok && out.contains("did not converge") && err.contains("did not reach"),
+        "{out} {err}"
+    );
+    let (ok, _, err) = modrob(&["optimize", "--plot", "p.png"]);
+    assert!(!ok && err.contains("SVG"), "{err}");
+    let (ok, _, err) = modrob(&["fk", "--aim", &aim, "--angles", "0,0,0", "--end", "5"]);
+    assert!(!ok && err.contains("--end"), "{err}");
 }
 
 #[test]
