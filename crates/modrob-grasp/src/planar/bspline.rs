@@ -22,6 +22,7 @@ pub struct BSpline {
     spline: UniformCubic,
     orientation: f64,
     size: f64,
+    centre: Vector2<f64>,
 }
 
 /// The TOML form of a B-spline object (`bspline:FILE.toml` on the command line).
@@ -112,11 +113,15 @@ impl BSpline {
             lo = lo.inf(p);
             hi = hi.sup(p);
         }
-        let size = ((hi - lo).norm() / 2.0).max(f64::MIN_POSITIVE);
+        // The bounding box's centre and half diagonal, in halves so that a box of
+        // any finite extent has a finite size.
+        let centre = lo / 2.0 + hi / 2.0;
+        let size = super::curve::norm(hi / 2.0 - lo / 2.0).max(f64::MIN_POSITIVE);
         let mut s = BSpline {
             spline,
             orientation: 1.0,
             size,
+            centre,
         };
         s.check_regular()?;
         s.orientation = if closed {
@@ -227,6 +232,9 @@ impl PlanarCurve for BSpline {
     }
     fn size(&self) -> f64 {
         self.size
+    }
+    fn centre(&self) -> Vector2<f64> {
+        self.centre
     }
     fn orientation(&self) -> f64 {
         self.orientation

@@ -23,9 +23,17 @@ pub trait PlanarCurve: Sync {
     fn derivative(&self, u: f64) -> Vector2<f64>;
     /// `p″(u)`.
     fn second_derivative(&self, u: f64) -> Vector2<f64>;
-    /// A length that sets the curve's scale (for relative tolerances), e.g. the
-    /// radius of a bounding disk about the origin.
+    /// A length that sets the curve's scale (for relative tolerances and the
+    /// normalised moments of the force-closure tests), e.g. the radius of a disk
+    /// about [`centre`](Self::centre) that bounds the curve. Must be positive and
+    /// finite.
     fn size(&self) -> f64;
+    /// A point that sets the curve's position: moments are taken about it, in units
+    /// of [`size`](Self::size), before any sign test (so a grasp is decided the same
+    /// wherever the object lies and however large it is). The origin by default.
+    fn centre(&self) -> Vector2<f64> {
+        Vector2::zeros()
+    }
     /// `+1` if the object lies to the left of increasing `u`, `-1` if to the right.
     fn orientation(&self) -> f64 {
         1.0
@@ -47,8 +55,7 @@ pub trait PlanarCurve: Sync {
     }
     /// Eq. (7.2): the unit tangent `t(u) = p′(u)/‖p′(u)‖ = [x̂, ŷ]`.
     fn tangent(&self, u: f64) -> Vector2<f64> {
-        let d = self.derivative(u);
-        d / d.norm()
+        unit(self.derivative(u))
     }
     /// The unit outward normal `n⁺(u) = [ŷ, −x̂]` (errata 10b; the thesis' `[−ŷ, x̂]`
     /// points inward for a counter-clockwise curve), times [`orientation`](Self::orientation).
@@ -64,7 +71,14 @@ pub trait PlanarCurve: Sync {
     fn curvature(&self, u: f64) -> f64 {
         let d = self.derivative(u);
         let dd = self.second_derivative(u);
-        self.orientation() * (d.x * dd.y - d.y * dd.x) / d.norm().powi(3)
+        let n = norm(d);
+        if (NORM_SAFE_MIN..=NORM_SAFE_MAX).contains(&n) {
+            self.orientation() * (d.x * dd.y - d.y * dd.x) / n.powi(3)
+        } else {
+            // ((d/n) ⊗ (dd/n)) / n: no overflow or underflow of n³.
+            let (t, k) = (d / n, dd / n);
+            self.orientation() * (t.x * k.y - t.y * k.x) / n
+        }
     }
     /// Checks one contact parameter (1-based `index` for messages) and returns it
     /// wrapped into the domain.
@@ -104,9 +118,46 @@ impl<C: PlanarCurve + ?Sized> PlanarCurve for &C {
     fn size(&self) -> f64 {
         (**self).size()
     }
+    fn centre(&self) -> Vector2<f64> {
+        (**self).centre()
+    }
     fn orientation(&self) -> f64 {
         (**self).orientation()
     }
+}
+
+/// Norms in this range are computed directly; outside it the vector is first
+/// scaled by its largest component, so that squaring neither overflows (lengths
+/// above ~1e154) nor underflows (below ~1e-154).
+const NORM_SAFE_MIN: f64 = 1e-150;
+/// See [`NORM_SAFE_MIN`].
+const NORM_SAFE_MAX: f64 = 1e150;
+
+/// `‖v‖` without overflow or underflow (`v` finite).
+pub(crate) fn norm<const D: usize>(v: nalgebra::SVector<f64, D>) -> f64 {
+    let n = v.norm();
+    if (NORM_SAFE_MIN..=NORM_SAFE_MAX).contains(&n) {
+        return n;
+    }
+    let m = v.amax();
+    if m == 0.0 || !m.is_finite() {
+        return n;
+    }
+    (v / m).norm() * m
+}
+
+/// `v / ‖v‖` without overflow or underflow in `‖v‖`; NaN for a zero vector.
+pub(crate) fn unit<const D: usize>(v: nalgebra::SVector<f64, D>) -> nalgebra::SVector<f64, D> {
+    let n = v.norm();
+    if (NORM_SAFE_MIN..=NORM_SAFE_MAX).contains(&n) {
+        return v / n;
+    }
+    let m = v.amax();
+    if m == 0.0 || !m.is_finite() {
+        return v / n;
+    }
+    let s = v / m;
+    s / s.norm()
 }
 
 /// Checks a friction coefficient: μ must be positive and finite.
@@ -272,7 +323,7 @@ pub(crate) fn check_grasp<C: PlanarCurve + ?Sized>(
         let d = curve.derivative(u);
         let ok = p.iter().all(|x| x.is_finite())
             && d.iter().all(|x| x.is_finite())
-            && d.norm() > tol::ZERO_TANGENT * curve.size();
+            && norm(d) > tol::ZERO_TANGENT * curve.size();
         if !ok {
             return Err(PlanarError::DegenerateContact {
                 index: i + 1,
@@ -283,7 +334,8 @@ pub(crate) fn check_grasp<C: PlanarCurve + ?Sized>(
     let eps = tol::COINCIDENT * curve.size();
     for i in 0..w.len() {
         for j in i + 1..w.len() {
-            if (pts[i] - pts[j]).norm() <= eps {
+            // Halves: the difference of two points of a huge curve stays finite.
+            if norm(pts[i] / 2.0 - pts[j] / 2.0) <= eps / 2.0 {
                 return Err(PlanarError::CoincidentContacts {
                     i: i + 1,
                     j: j + 1,

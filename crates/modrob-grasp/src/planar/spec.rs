@@ -93,6 +93,9 @@ impl PlanarCurve for Object {
     fn size(&self) -> f64 {
         self.inner().size()
     }
+    fn centre(&self) -> Vector2<f64> {
+        self.inner().centre()
+    }
     fn orientation(&self) -> f64 {
         self.inner().orientation()
     }

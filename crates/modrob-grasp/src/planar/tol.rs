@@ -1,7 +1,10 @@
 //! Every floating-point tolerance of the planar code, in one place.
 //!
-//! Wrenches are scaled to unit length before any sign test (a positive scale does
-//! not change force closure), so the tolerances below are dimensionless.
+//! Wrenches are decided in normalised coordinates — moments about the curve's
+//! [`centre`](crate::planar::PlanarCurve::centre) divided by its
+//! [`size`](crate::planar::PlanarCurve::size), each wrench then scaled to unit
+//! length (neither changes force closure) — so the tolerances below are
+//! dimensionless and the verdicts do not depend on the object's scale.
 
 /// Two unit edge wrenches whose cross product is shorter than this span no plane:
 /// the pair is skipped in (7.30) (see [`crate::planar::GraspMap::face`]).
@@ -34,3 +37,15 @@ pub const SAME_CRITICAL_POINT: f64 = 1e-5;
 
 /// An antipodal pair satisfies (7.16) when `|n⁺(u_1) + n⁺(u_2)|` is below this.
 pub const ANTIPODAL_NORMALS: f64 = 1e-6;
+
+/// Friction coefficients above this are decided as this value by the grasp-map
+/// test (7.29)–(7.31). The normal component of a unit edge of the friction sector
+/// is about `1/μ`: beyond ~1e12 it would fall below [`TRIPLE_PRODUCT`] and a sector
+/// that tends to a half-plane would be read as the tangent line (losing force
+/// closure as μ grows), and the plane through one contact's two nearly opposite
+/// edges is only accurate to about `2.2e-16·μ`. At 10⁶ that error stays near
+/// 1e-10 and the sector's edges lie within 1e-6 rad of the tangent line.
+/// Saturating keeps the verdict monotone in μ and constant above this value; a
+/// grasp that needs a friction angle closer to 90° than that (two contacts less
+/// than ~2e-6 of the object's size apart) is not force closure for this test.
+pub const FRICTION_SATURATION: f64 = 1e6;

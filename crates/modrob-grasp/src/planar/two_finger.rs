@@ -25,9 +25,15 @@ impl TwoFingerGrasp {
 }
 
 /// `c_f = cos(tan⁻¹ μ) = 1/√(1 + μ²)`, the cosine of the friction sector's half angle
-/// (below 7.9).
+/// (below 7.9). For μ so large that `1 + μ²` overflows (μ > ~1.3e154) this is `1/μ`,
+/// which is then exact to the last bit; it tends to 0 (a half-plane) as μ → ∞.
 pub fn friction_cosine(mu: f64) -> f64 {
-    1.0 / (1.0 + mu * mu).sqrt()
+    let s = 1.0 + mu * mu;
+    if s.is_finite() {
+        1.0 / s.sqrt()
+    } else {
+        1.0 / mu
+    }
 }
 
 /// The four force-closure functions of a two-finger grasp, each positive where its
@@ -41,12 +47,12 @@ pub(crate) fn fc_functions(
     n2: Vector2<f64>,
     cf: f64,
 ) -> [f64; 4] {
-    let d = p1 - p2;
-    let len = d.norm();
-    if len == 0.0 {
+    // Halves: the difference of two points of a huge curve stays finite.
+    let d = p1 / 2.0 - p2 / 2.0;
+    if d == Vector2::zeros() {
         return [-1.0; 4];
     }
-    let d = d / len;
+    let d = super::curve::unit(d);
     let a = n1.dot(&d);
     let b = -n2.dot(&d);
     [a - cf, b - cf, -cf - a, -cf - b]
