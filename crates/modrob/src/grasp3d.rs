@@ -51,12 +51,12 @@ pub fn run_fc3d(args: &Fc3dArgs) -> Result<(), String> {
         let s = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
         crate::out!("{s}")?;
     } else {
-        print_text(&report, grasp.sides())?;
+        print_text(&report, grasp.sides(), grasp.mu())?;
     }
     Ok(())
 }
 
-fn print_text(r: &Report, sides: usize) -> Result<(), String> {
+fn print_text(r: &Report, sides: usize, mu: f64) -> Result<(), String> {
     let cones = if r.exact {
         "exact Coulomb cones".to_string()
     } else {
@@ -66,6 +66,24 @@ fn print_text(r: &Report, sides: usize) -> Result<(), String> {
         )
     };
     crate::out!("wrenches: {} ({cones})", r.wrenches)?;
+    if let Some(n) = &r.normalised {
+        if n.mu < mu {
+            crate::out!(
+                "mu = {mu:e} decided as mu = {:e} (friction saturation: the cone is a \
+                 half-space to within 1e-6 rad)",
+                n.mu
+            )?;
+        }
+        if n.length != 1.0 || n.origin != [0.0; 3] {
+            let o: Vec<String> = n.origin.iter().map(|x| format!("{x:e}")).collect();
+            crate::out!(
+                "decided in normalised coordinates: positions about [{}] in units of {:e} \
+                 (P, z_max and Liu's steps below are in these coordinates)",
+                o.join(", "),
+                n.length
+            )?;
+        }
+    }
     let p: Vec<String> = r.centroid.iter().map(|x| format!("{x:.4}")).collect();
     crate::out!("P = [{}]", p.join(", "))?;
     match r.z_max {

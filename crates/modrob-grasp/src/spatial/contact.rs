@@ -5,9 +5,34 @@ use super::error::SpatialError;
 use super::tolerance;
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
 /// The largest number of pyramid sides accepted (a guard against absurd inputs).
 pub const MAX_SIDES: usize = 100_000;
+
+/// The largest number of contacts accepted (the resolution check compares every
+/// pair).
+pub const MAX_CONTACTS: usize = 10_000;
+
+/// The largest number of primitive wrenches (contacts × sides, twice that for soft
+/// fingers) accepted: the test keeps a few copies of six coordinates each (about
+/// 50 MB per copy at this cap).
+pub const MAX_WRENCHES: usize = 1_000_000;
+
+/// How a grasp was brought into the coordinates its force closure is decided in
+/// ([`Grasp::for_decision`]); none of it changes the verdict of exact arithmetic.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Normalised {
+    /// The origin of the decision coordinates in object coordinates: the centroid
+    /// of the contact positions, or `[0, 0, 0]` when positions are used as given.
+    pub origin: [f64; 3],
+    /// Their unit of length: the grasp's size (the largest distance of a contact
+    /// from the centroid), or 1 when positions are used as given.
+    pub length: f64,
+    /// The friction coefficient decided with: μ, capped at
+    /// [`tolerance::FRICTION_SATURATION`].
+    pub mu: f64,
+}
 
 /// One contact: where it is and how its local frame sits in the object frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,6 +127,25 @@ impl Grasp {
         if contacts.is_empty() {
             return Err(SpatialError::NoContacts);
         }
+        if contacts.len() > MAX_CONTACTS {
+            return Err(SpatialError::TooLarge {
+                what: "contacts",
+                got: contacts.len(),
+                max: MAX_CONTACTS,
+            });
+        }
+        let per_edge = match model {
+            ContactModel::PointWithFriction => 1,
+            ContactModel::SoftFinger { .. } => 2,
+        };
+        let wrenches = contacts.len() * sides * per_edge;
+        if wrenches > MAX_WRENCHES {
+            return Err(SpatialError::TooLarge {
+                what: "primitive wrenches (contacts × sides, × 2 for soft fingers)",
+                got: wrenches,
+                max: MAX_WRENCHES,
+            });
+        }
         for (i, c) in contacts.iter().enumerate() {
             check_contact(i + 1, c)?;
         }
@@ -137,6 +181,95 @@ impl Grasp {
     pub fn with_sides(&self, sides: usize) -> Result<Self, SpatialError> {
         Self::new(self.mu, sides, self.model, self.contacts.clone())
     }
+    /// The grasp in the coordinates its force closure is decided in, and how it was
+    /// brought there (`None`: as given).
+    ///
+    /// Positions are used as given when the grasp is of moderate size and not far
+    /// from the origin ([`tolerance::SIZE_RANGE`], [`tolerance::CENTROID_OFFSET`]); otherwise they become
+    /// `(r − c)/L` about the centroid `c` of the positions in units of the grasp's
+    /// size `L` (γ becomes γ/L) — an invertible linear change of wrench
+    /// coordinates, so force closure is unchanged, but forces and moments keep
+    /// comparable sizes at every scale. μ above [`tolerance::FRICTION_SATURATION`]
+    /// is decided as that value. Refuses grasps whose positions span more than
+    /// `f64` holds, or with two distinct contacts closer than
+    /// [`tolerance::POSITION_RESOLUTION`]` · L` (their moments cannot be told apart).
+    pub fn for_decision(&self) -> Result<(Cow<'_, Grasp>, Option<Normalised>), SpatialError> {
+        let n = self.contacts.len() as f64;
+        // Sums of r/n and differences of halves: finite for every finite input.
+        let c: Vector3<f64> = self.contacts.iter().map(|k| k.position / n).sum();
+        let half = |v: Vector3<f64>| v / 2.0;
+        let mut size = 0.0f64;
+        for k in &self.contacts {
+            size = size.max(stable_norm(half(k.position) - half(c)));
+        }
+        let size = size * 2.0;
+        if !size.is_finite() {
+            return Err(SpatialError::Span { max: f64::MAX });
+        }
+        let length = if size > 0.0 { size } else { 1.0 };
+        let r = tolerance::SIZE_RANGE;
+        let as_given = (1.0 / r..=r).contains(&length)
+            && stable_norm(c) <= tolerance::CENTROID_OFFSET * length;
+        let scaled = |p: Vector3<f64>| half(p) / (length / 2.0) - half(c) / (length / 2.0);
+        // Two distinct contacts must stay distinct at the grasp's resolution.
+        for (i, a) in self.contacts.iter().enumerate() {
+            let pa = scaled(a.position);
+            for (j, b) in self.contacts.iter().enumerate().skip(i + 1) {
+                if a.position != b.position
+                    && stable_norm(pa - scaled(b.position)) < tolerance::POSITION_RESOLUTION
+                {
+                    return Err(SpatialError::Resolution {
+                        i: i + 1,
+                        j: j + 1,
+                        distance: stable_norm(half(a.position) - half(b.position)) * 2.0,
+                        size: length,
+                        resolution: tolerance::POSITION_RESOLUTION,
+                    });
+                }
+            }
+        }
+        let mu = self.mu.min(tolerance::FRICTION_SATURATION);
+        if as_given && mu == self.mu {
+            return Ok((Cow::Borrowed(self), None));
+        }
+        let (origin, length) = if as_given {
+            (Vector3::zeros(), 1.0)
+        } else {
+            (c, length)
+        };
+        let model = match self.model {
+            ContactModel::SoftFinger { gamma } if !as_given => ContactModel::SoftFinger {
+                gamma: gamma / length,
+            },
+            m => m,
+        };
+        let contacts = self
+            .contacts
+            .iter()
+            .map(|k| Contact {
+                position: if as_given {
+                    k.position
+                } else {
+                    scaled(k.position)
+                },
+                frame: k.frame,
+            })
+            .collect();
+        Ok((
+            Cow::Owned(Grasp {
+                mu,
+                sides: self.sides,
+                model,
+                contacts,
+            }),
+            Some(Normalised {
+                origin: [origin.x, origin.y, origin.z],
+                length,
+                mu,
+            }),
+        ))
+    }
+
     /// The same grasp moved rigidly: r ↦ R r + p, R_i ↦ R R_i.
     pub fn transformed(&self, rotation: &Matrix3<f64>, translation: &Vector3<f64>) -> Self {
         let contacts = self
@@ -151,6 +284,16 @@ impl Grasp {
             contacts,
             ..self.clone()
         }
+    }
+}
+
+/// `‖v‖` without overflow or underflow (`v` finite).
+fn stable_norm(v: Vector3<f64>) -> f64 {
+    let m = v.amax();
+    if m == 0.0 {
+        0.0
+    } else {
+        (v / m).norm() * m
     }
 }
 

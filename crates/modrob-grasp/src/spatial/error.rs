@@ -64,6 +64,40 @@ pub enum SpatialError {
     /// A surface definition violates (R-1)–(R-3) or is otherwise unusable.
     #[error("surface: {0}")]
     Surface(String),
+    /// More contacts or primitive wrenches than the test accepts.
+    #[error("{what} = {got}: at most {max} are accepted")]
+    TooLarge {
+        /// What was counted, e.g. `contacts` or `primitive wrenches (contacts × sides)`.
+        what: &'static str,
+        /// The count.
+        got: usize,
+        /// The cap.
+        max: usize,
+    },
+    /// Two contacts are distinct but closer than the grasp's size can resolve.
+    #[error(
+        "contacts {i} and {j} are {distance:e} apart, less than {resolution:e} of the grasp's \
+         size {size:e}: their moments cannot be told apart in double precision, so force \
+         closure cannot be decided (merge them, or give the grasp in units that fit it)"
+    )]
+    Resolution {
+        /// 1-based number of the first contact.
+        i: usize,
+        /// 1-based number of the second contact.
+        j: usize,
+        /// Their distance.
+        distance: f64,
+        /// The grasp's size (largest distance of a contact from the centroid).
+        size: f64,
+        /// [`super::tolerance::POSITION_RESOLUTION`].
+        resolution: f64,
+    },
+    /// The contact positions span more than floating point can hold.
+    #[error("the contact positions span more than {max:e}: the grasp's size is not finite")]
+    Span {
+        /// `f64::MAX`.
+        max: f64,
+    },
     /// The LP or SOCP solver failed to reach a verdict.
     #[error("solver failed: {0}")]
     Solver(String),

@@ -230,4 +230,56 @@ proptest! {
             (ours, theirs) => prop_assert!(false, "ipm {ours:?} vs clarabel {theirs:?}"),
         }
     }
+
+    #[test]
+    fn verdict_is_invariant_under_scaling(g in grasp(3..=5, 3..=16), e in -20i32..=20, shift in prop::array::uniform3(-1e3f64..1e3)) {
+        // The grasp scaled by 10^e and moved by 10^e · shift: the same grasp in
+        // other units, so the same verdict; raw z_max is even the same number.
+        let k = 10f64.powi(e);
+        let scaled = Grasp::new(
+            g.mu(),
+            g.sides(),
+            g.model(),
+            g.contacts()
+                .iter()
+                .map(|c| Contact { position: (c.position + Vector3::from(shift)) * k, frame: c.frame })
+                .collect(),
+        )
+        .unwrap();
+        let raw = run(&g, WrenchScaling::Raw, LpSolver::Dense);
+        if let Some(z) = raw.z_max {
+            prop_assume!((z - 1.0).abs() > 1e-6);
+        }
+        let raw_scaled = run(&scaled, WrenchScaling::Raw, LpSolver::Dense);
+        prop_assert_eq!(raw.force_closure, raw_scaled.force_closure, "{:?} vs {:?}", raw, raw_scaled);
+        if let (Some(a), Some(b)) = (raw.z_max, raw_scaled.z_max) {
+            prop_assert!((a - b).abs() <= 1e-6 * a.max(1.0), "{a} vs {b}");
+        }
+        for scaling in [WrenchScaling::Unit, WrenchScaling::Raw] {
+            prop_assert_eq!(run(&scaled, scaling, LpSolver::Dense).force_closure, raw.force_closure, "{:?}", scaling);
+        }
+        let (exact, exact_scaled) = (force_closure_exact(&g).unwrap(), force_closure_exact(&scaled).unwrap());
+        if let Some(z) = exact.z_max {
+            prop_assume!((z - 1.0).abs() > 1e-6);
+        }
+        prop_assert_eq!(exact.force_closure, exact_scaled.force_closure, "{:?} vs {:?}", exact, exact_scaled);
+    }
+
+    #[test]
+    fn verdict_is_monotone_in_mu(g in grasp(2..=4, 3..=12)) {
+        // More friction never removes force closure, up to μ = 1e300 and beyond.
+        let mut closed_at = None;
+        for mu in [g.mu(), 1.0, 3.0, 30.0, 1e3, 1e6, 1e9, 1e100, 1e154, 1e200, 1e300, f64::MAX] {
+            let r = run(&g.with_mu(mu).unwrap(), WrenchScaling::Unit, LpSolver::Dense);
+            prop_assert!(r.centroid.iter().all(|x| x.is_finite()), "mu = {mu}: {r:?}");
+            if let Some(z) = r.z_max {
+                prop_assert!(z.is_finite());
+            }
+            match closed_at {
+                Some(m) => prop_assert!(r.force_closure, "FC at mu = {m}, not at {mu}: {r:?}"),
+                None if r.force_closure => closed_at = Some(mu),
+                None => {}
+            }
+        }
+    }
 }

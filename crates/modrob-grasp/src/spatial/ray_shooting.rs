@@ -2,7 +2,7 @@
 //! the grasp is force closure iff z_max(−P) < 1 (Thm. 2).
 
 use super::conic::{exact_cone_rows, solve_ray_lp_clarabel, ConicOutcome, ExactConeSolver};
-use super::contact::Grasp;
+use super::contact::{Grasp, Normalised};
 use super::error::SpatialError;
 use super::simplex::{solve_ray_lp_shifted, DenseOutcome};
 use super::socp::{ExactConeIpm, SocpOutcome};
@@ -115,6 +115,11 @@ pub struct Report {
     pub solver: Option<LpSolver>,
     /// Liu's steps (Q, d_1, d_2, Thm. 1) when an LP was solved.
     pub liu: Option<LiuSteps>,
+    /// When the grasp was decided in other coordinates or with μ capped
+    /// ([`Grasp::for_decision`]): how. P, z_max and Liu's steps are then those of
+    /// the normalised grasp. Absent when the grasp was decided as given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub normalised: Option<Normalised>,
 }
 
 /// A reusable workspace for the force-closure test: after the first call on grasps of
@@ -193,7 +198,13 @@ impl ForceClosureTest {
     /// Thm. 2 with m-sided friction pyramids: builds W (eqs. (7), (8)), P = centroid,
     /// solves LP (2) for t = −P and reports z_max(−P) and the verdict z_max < 1,
     /// handling the degenerate cases explicitly (see [`Reason`]).
+    ///
+    /// The grasp is first brought into the coordinates it is decided in
+    /// ([`Grasp::for_decision`]: huge, tiny or far-away grasps are normalised, huge
+    /// μ is capped), so the verdict does not depend on the grasp's scale or position.
     pub fn test(&mut self, grasp: &Grasp, options: Options) -> Result<Report, SpatialError> {
+        let (grasp, normalised) = grasp.for_decision()?;
+        let grasp = grasp.as_ref();
         self.build_wrenches(grasp, options.scaling, grasp.sides());
         // P and max_j ‖w_j‖_∞, coordinate by coordinate.
         let (sum, big) = sum_and_amax(&self.wrenches);
@@ -209,6 +220,7 @@ impl ForceClosureTest {
             primitive_wrenches: n,
             solver: None,
             liu: None,
+            normalised,
         };
         if n < 7 {
             return Ok(report);
@@ -279,7 +291,8 @@ impl ForceClosureTest {
     /// [`raw_centroid`], identical to the pyramid's, so z_max(exact) ≤ z_max(pyramid)
     /// (the pyramid is inscribed) and the pyramid verdict "force closure" implies the
     /// exact one. The degenerate cases are decided on the pyramid wrenches, whose
-    /// affine hull equals that of the cone sections for m ≥ 3.
+    /// affine hull equals that of the cone sections for m ≥ 3. The grasp is
+    /// normalised first, as in [`Self::test`].
     pub fn test_exact(
         &mut self,
         grasp: &Grasp,
@@ -288,6 +301,8 @@ impl ForceClosureTest {
         if scaling != WrenchScaling::Raw {
             return Err(SpatialError::ExactNeedsRaw);
         }
+        let (grasp, normalised) = grasp.for_decision()?;
+        let grasp = grasp.as_ref();
         let p = raw_centroid(grasp);
         let mut report = Report {
             z_max: None,
@@ -299,6 +314,7 @@ impl ForceClosureTest {
             primitive_wrenches: 0,
             solver: Some(LpSolver::ConeIpm),
             liu: None,
+            normalised,
         };
         // Three points of each circle have the circle's affine hull, so the rank of
         // the cone sections is that of the 3-sided pyramids' wrenches.

@@ -651,3 +651,90 @@ fn liu_facet_count_of_the_dense_simplex_matches_a_direct_count() {
         );
     }
 }
+
+#[test]
+fn huge_scales_and_friction_are_decided_like_normal_ones() {
+    let g = fixture("zq-example1-mu05.json").to_grasp().unwrap();
+    let base = force_closure(&g, Options::default()).unwrap();
+    assert!(base.force_closure && base.normalised.is_none());
+    // The same grasp in other units and far away: normalised, same verdict, and
+    // raw z_max is the same number (an invertible linear change of coordinates).
+    let raw = z_of(&g, WrenchScaling::Raw, LpSolver::Dense);
+    for k in [1e-300, 1e-20, 1e20, 1e300] {
+        let contacts = g
+            .contacts()
+            .iter()
+            .map(|c| Contact {
+                position: (c.position + Vector3::new(3.0, -1.0, 2.0)) * k,
+                frame: c.frame,
+            })
+            .collect();
+        let moved = Grasp::new(g.mu(), g.sides(), g.model(), contacts).unwrap();
+        for scaling in [WrenchScaling::Unit, WrenchScaling::Raw] {
+            let r = force_closure(&moved, options(scaling, LpSolver::Dense)).unwrap();
+            assert!(r.force_closure, "k = {k}, {scaling}: {r:?}");
+            assert!(r.centroid.iter().all(|x| x.is_finite() && x.abs() < 10.0));
+            assert!(r.normalised.is_some());
+        }
+        assert!((z_of(&moved, WrenchScaling::Raw, LpSolver::Dense) - raw).abs() < 1e-9);
+        assert!(force_closure_exact(&moved).unwrap().force_closure);
+    }
+    // μ up to f64::MAX: finite P, capped μ, still force closure.
+    for mu in [1e153, 1e154, 1e308, f64::MAX] {
+        for scaling in [WrenchScaling::Unit, WrenchScaling::Raw] {
+            let r =
+                force_closure(&g.with_mu(mu).unwrap(), options(scaling, LpSolver::Dense)).unwrap();
+            assert!(r.force_closure, "mu = {mu}: {r:?}");
+            assert!(r.centroid.iter().all(|x| x.is_finite()));
+            assert_eq!(r.normalised.unwrap().mu, tolerance::FRICTION_SATURATION);
+        }
+    }
+}
+
+#[test]
+fn unresolvable_and_oversized_grasps_are_refused() {
+    let g = fixture("zq-example1-mu05.json").to_grasp().unwrap();
+    let mut contacts = g.contacts().to_vec();
+    contacts.push(contact([1e100, 0.0, 0.0], [-1.0, 0.0, 0.0]));
+    let far = Grasp::new(0.5, 100, ContactModel::PointWithFriction, contacts).unwrap();
+    for scaling in [WrenchScaling::Unit, WrenchScaling::Raw] {
+        let e = force_closure(&far, options(scaling, LpSolver::Dense)).unwrap_err();
+        assert!(
+            matches!(e, SpatialError::Resolution { i: 1, j: 2, .. }),
+            "{e}"
+        );
+    }
+    assert!(matches!(
+        force_closure_exact(&far),
+        Err(SpatialError::Resolution { .. })
+    ));
+    // Two contacts at exactly the same point are fine (two fingers, one spot).
+    let mut twice = g.contacts().to_vec();
+    twice.push(g.contacts()[0]);
+    let twice = Grasp::new(0.5, 100, ContactModel::PointWithFriction, twice).unwrap();
+    assert!(
+        force_closure(&twice, Options::default())
+            .unwrap()
+            .force_closure
+    );
+    // Caps on contacts and wrenches.
+    let many = vec![g.contacts()[0]; contact::MAX_CONTACTS + 1];
+    assert!(matches!(
+        Grasp::new(0.5, 3, ContactModel::PointWithFriction, many),
+        Err(SpatialError::TooLarge {
+            what: "contacts",
+            ..
+        })
+    ));
+    let e = Grasp::new(
+        0.5,
+        100_000,
+        ContactModel::PointWithFriction,
+        vec![g.contacts()[0]; 11],
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("1100000") && e.to_string().contains("at most 1000000"),
+        "{e}"
+    );
+}

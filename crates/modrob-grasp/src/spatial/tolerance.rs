@@ -115,3 +115,29 @@ pub const CRITICAL_GRADIENT: f64 = 1e-11;
 /// Step, as a fraction of each parameter domain, of the central differences of ∇E_3
 /// that make the Hessian of the Newton search.
 pub const NEWTON_DIFFERENCE: f64 = 1e-6;
+
+/// Friction coefficients above this are decided as this value: the edges of a
+/// friction pyramid then lie within 1e-6 rad of the tangent plane, and beyond it
+/// their normal components (≈ 1/μ) sink towards the rank and facet tolerances, so
+/// that a cone tending to a half-space would be read as the tangent plane (and the
+/// primitive wrenches overflow from μ ≈ 1e154). Saturating keeps the verdict
+/// monotone in μ and constant above this value.
+pub const FRICTION_SATURATION: f64 = 1e6;
+
+/// Positions are used as given when the grasp's size L (the largest distance of a
+/// contact from the centroid c of the contact positions) lies in
+/// [1/SIZE_RANGE, SIZE_RANGE] and ‖c‖ ≤ [`CENTROID_OFFSET`] · L; otherwise the
+/// grasp is decided with positions (r − c)/L (and γ/L), which changes no verdict
+/// but keeps forces and moments of comparable size (the moments of a grasp of
+/// size L are about L times its forces, and a far-away origin adds a large c × f
+/// to every moment, both of which drive the wrench set towards the rank
+/// tolerance). The paper's grasps (L ≈ 2 and ≈ 30) are used as given.
+pub const SIZE_RANGE: f64 = 100.0;
+
+/// See [`SIZE_RANGE`].
+pub const CENTROID_OFFSET: f64 = 10.0;
+
+/// Two contacts at different positions closer than this, relative to the grasp's
+/// size, cannot be told apart by their moments in double precision: the grasp is
+/// refused rather than decided as if they coincided.
+pub const POSITION_RESOLUTION: f64 = 1e-9;
