@@ -53,6 +53,28 @@ impl std::fmt::Display for BsplineError {
 
 impl std::error::Error for BsplineError {}
 
+/// Serde helper for control polygons written as `[[x, y], …]`: every point must
+/// have exactly two numbers. (A `[f64; 2]` field alone would let some formats drop a
+/// third number silently.) The error names the 1-based point and what it holds.
+pub fn deserialize_points<'de, D>(deserializer: D) -> Result<Vec<[f64; 2]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    use serde::de::Error;
+    let rows: Vec<Vec<f64>> = serde::Deserialize::deserialize(deserializer)?;
+    rows.iter()
+        .enumerate()
+        .map(|(i, r)| match r.as_slice() {
+            [x, y] => Ok([*x, *y]),
+            _ => Err(D::Error::custom(format!(
+                "control point {} is {r:?}: {} numbers, expected 2 ([x, y])",
+                i + 1,
+                r.len()
+            ))),
+        })
+        .collect()
+}
+
 /// A uniform cubic B-spline curve in the plane, open or closed, with the segment
 /// coefficients of eq. (7.23) precomputed.
 #[derive(Debug, Clone, PartialEq)]

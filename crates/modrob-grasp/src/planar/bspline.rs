@@ -38,7 +38,8 @@ pub struct BSpline {
 pub struct BSplineFile {
     /// Whether the curve is closed.
     pub closed: bool,
-    /// Control points `[x, y]`, in order.
+    /// Control points `[x, y]`, in order (exactly two numbers each).
+    #[serde(deserialize_with = "crate::bspline::deserialize_points")]
     pub control_points: Vec<[f64; 2]>,
     /// `"left"` (default) or `"right"`: the side of an open arc the object lies on.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -313,6 +314,18 @@ mod tests {
         ));
         assert!(BSpline::from_toml("closed = true\ncontrol_points = [[0,0]]").is_err());
         assert!(BSpline::from_toml("closed = 3").is_err());
+        // Three or five numbers per point are refused, not truncated.
+        for bad in ["[1, 1, 5]", "[1, 1, 5, 6, 7]", "[1]"] {
+            let e = BSpline::from_toml(&format!(
+                "closed = true\ncontrol_points = [[1, -1], {bad}, [-1, 1], [-1, -1]]"
+            ))
+            .unwrap_err()
+            .to_string();
+            assert!(
+                e.contains("control point 2") && e.contains("expected 2"),
+                "{e}"
+            );
+        }
     }
 
     #[test]

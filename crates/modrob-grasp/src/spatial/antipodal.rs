@@ -60,7 +60,7 @@ impl Subset {
 
 use super::tolerance::{
     ANTIPODAL, CLASSIFY_ENERGY, CLASSIFY_STEP, CRITICAL_GRADIENT, GEOMETRIC_ZERO,
-    NEWTON_DIFFERENCE, POLE, SAME_GRASP,
+    NEWTON_DIFFERENCE, POLE, SAME_GRASP, SIZE_RANGE,
 };
 
 /// The two-finger force-closure functions of a grasp (thesis 7.2.3 and 7.3.2): with
@@ -457,7 +457,29 @@ pub fn is_antipodal(s: &SphericalProduct, q: [f64; 4]) -> bool {
 /// the thesis' Table 7.2 (TRUST escapes them), unless `options.saddles` asks for
 /// them; then a damped Newton search for ∇E_3 = 0 from the same starts adds the
 /// critical points of every kind.
+///
+/// A surface whose size is outside [1/[`SIZE_RANGE`], [`SIZE_RANGE`]] is searched
+/// scaled by a power of two to about unit size (exact in floating point) and the
+/// grasps scaled back, so the answer does not depend on the units.
 pub fn antipodal_grasps(s: &SphericalProduct, options: AntipodalOptions) -> Vec<AntipodalGrasp> {
+    let size = s.size();
+    if !(1.0 / SIZE_RANGE..=SIZE_RANGE).contains(&size) && size > 0.0 {
+        let k = 2f64.powi(size.log2().round() as i32);
+        if let Ok(unit) = s.scaled(1.0 / k) {
+            let mut grasps = search(&unit, options);
+            for g in &mut grasps {
+                g.p1 = g.p1.map(|x| x * k);
+                g.p2 = g.p2.map(|x| x * k);
+                g.energy *= k * k;
+            }
+            return grasps;
+        }
+    }
+    search(s, options)
+}
+
+/// [`antipodal_grasps`] on the surface as given.
+fn search(s: &SphericalProduct, options: AntipodalOptions) -> Vec<AntipodalGrasp> {
     let (um, vm) = (s.u_max(), s.v_max());
     let us: Vec<f64> = (1..=options.starts_u)
         .map(|i| um * i as f64 / (options.starts_u + 1) as f64)

@@ -39,7 +39,8 @@ pub enum Curve {
     /// axes (the diamond at ε = 2), no regular parameterisation exists, and (R-1)
     /// rejects it.
     Superquadric {
-        /// Semi-axes [a_1, a_2].
+        /// Semi-axes [a_1, a_2] (exactly two numbers).
+        #[serde(deserialize_with = "deserialize_axes")]
         axes: [f64; 2],
         /// Exponent ε, 0 < ε < 2 (ε < 1 boxes, ε = 1 ellipses, 1 < ε < 2 pinched).
         epsilon: f64,
@@ -48,9 +49,54 @@ pub enum Curve {
     /// segments on [0, m], m + 3 control points) or closed (section, n segments on
     /// [0, n], n ≥ 3 control points).
     Bspline {
-        /// Control points.
+        /// Control points `[x, y]` (exactly two numbers each).
+        #[serde(deserialize_with = "crate::bspline::deserialize_points")]
         control: Vec<[f64; 2]>,
     },
+}
+
+/// Serde helper: superquadric semi-axes `[a_1, a_2]`, refusing any other count with
+/// the numbers named.
+fn deserialize_axes<'de, D>(deserializer: D) -> Result<[f64; 2], D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    use serde::de::Error;
+    let v: Vec<f64> = Deserialize::deserialize(deserializer)?;
+    match v.as_slice() {
+        [a, b] => Ok([*a, *b]),
+        _ => Err(D::Error::custom(format!(
+            "superquadric axes {v:?}: {} numbers, expected 2 ([a1, a2])",
+            v.len()
+        ))),
+    }
+}
+
+/// The largest coordinate magnitude of a curve (superquadric semi-axis or B-spline
+/// control coordinate) and of the surface (its [`SphericalProduct::size`])
+/// accepted, and the inverse of the smallest: the grasping energy ½‖s_1 − s_2‖²
+/// must be representable (it overflows from ~1e154).
+pub const SIZE_LIMIT: f64 = 1e150;
+
+/// The largest ratio of a superquadric's two semi-axes accepted: beyond it the
+/// derivative along the thin axis falls below the (R-1) regularity tolerance
+/// ([`SURFACE_REGULARITY`] relative to the curve's size), and a regular curve
+/// would be reported as singular.
+pub const MAX_ASPECT_RATIO: f64 = 1e6;
+
+impl Curve {
+    /// The same curve scaled by `k` about the origin.
+    fn scaled(&self, k: f64) -> Curve {
+        match self {
+            Curve::Superquadric { axes, epsilon } => Curve::Superquadric {
+                axes: [axes[0] * k, axes[1] * k],
+                epsilon: *epsilon,
+            },
+            Curve::Bspline { control } => Curve::Bspline {
+                control: control.iter().map(|p| [p[0] * k, p[1] * k]).collect(),
+            },
+        }
+    }
 }
 
 /// Which role a curve plays, deciding its domain and closure.
@@ -110,6 +156,23 @@ impl Curve {
                 if !(axes.iter().all(|a| a.is_finite() && *a > 0.0)) {
                     return Err(format!("superquadric axes {axes:?} must be positive"));
                 }
+                for (i, a) in axes.iter().enumerate() {
+                    if !(1.0 / SIZE_LIMIT..=SIZE_LIMIT).contains(a) {
+                        return Err(format!(
+                            "superquadric axes[{i}] = {a:e} is outside [{:e}, {SIZE_LIMIT:e}] \
+                             (the grasping energy would overflow or underflow); give the \
+                             surface in other units",
+                            1.0 / SIZE_LIMIT
+                        ));
+                    }
+                }
+                let ratio = axes[0].max(axes[1]) / axes[0].min(axes[1]);
+                if ratio > MAX_ASPECT_RATIO {
+                    return Err(format!(
+                        "superquadric axes {axes:?}: the aspect ratio {ratio:e} exceeds \
+                         {MAX_ASPECT_RATIO:e}, too thin for the regularity checks (R-1)"
+                    ));
+                }
                 if !(epsilon.is_finite() && *epsilon > 0.0) {
                     return Err(format!("superquadric epsilon = {epsilon} must be positive"));
                 }
@@ -127,6 +190,27 @@ impl Curve {
             }
             Curve::Bspline { control } => {
                 let closed = role == Role::Section;
+                let big = control
+                    .iter()
+                    .flat_map(|p| p.iter())
+                    .fold(0.0f64, |m, x| m.max(x.abs()));
+                if !control.is_empty()
+                    && big.is_finite()
+                    && !(1.0 / SIZE_LIMIT..=SIZE_LIMIT).contains(&big)
+                {
+                    let (i, p) = control
+                        .iter()
+                        .enumerate()
+                        .find(|(_, p)| p[0].abs() == big || p[1].abs() == big)
+                        .unwrap_or((0, &control[0]));
+                    return Err(format!(
+                        "B-spline control point {} = {p:?}: the largest coordinate {big:e} \
+                         is outside [{:e}, {SIZE_LIMIT:e}] (the grasping energy would \
+                         overflow or underflow); give the surface in other units",
+                        i + 1,
+                        1.0 / SIZE_LIMIT
+                    ));
+                }
                 UniformCubic::new(control, closed)
                     .map(Evaluator::Bspline)
                     .map_err(|e| {
@@ -256,13 +340,32 @@ impl SphericalProduct {
             .flat_map(|i| (0..32).map(move |j| (um * i as f64 / 32.0, vm * j as f64 / 32.0)))
             .map(|(u, v)| s.point(u, v).position.norm())
             .fold(0.0, f64::max);
+        if !(1.0 / SIZE_LIMIT..=SIZE_LIMIT).contains(&s.size) {
+            return Err(SpatialError::Surface(format!(
+                "the surface's size (largest |s(u, v)|) is {:e}, outside [{:e}, {SIZE_LIMIT:e}]: \
+                 the grasping energy would overflow or underflow; give it in other units",
+                s.size,
+                1.0 / SIZE_LIMIT
+            )));
+        }
         Ok(s)
     }
 
     /// Parses the JSON form ([`SurfaceInput`]) and checks it.
     pub fn from_json(text: &str) -> Result<Self, SpatialError> {
-        let s: SurfaceInput =
-            serde_json::from_str(text).map_err(|e| SpatialError::Parse(e.to_string()))?;
+        let s: SurfaceInput = serde_json::from_str(text).map_err(|e| {
+            // Name the curve of a malformed point list: serde's message cannot.
+            let value: Option<serde_json::Value> = serde_json::from_str(text).ok();
+            for role in ["profile", "section"] {
+                let curve = value.as_ref().and_then(|v| v.get(role));
+                if let Some(c) = curve {
+                    if let Err(ce) = Curve::deserialize(c) {
+                        return SpatialError::Surface(format!("{role}: {ce}"));
+                    }
+                }
+            }
+            SpatialError::Surface(e.to_string())
+        })?;
         Self::new(s.profile, s.section)
     }
 
@@ -272,6 +375,12 @@ impl SphericalProduct {
             profile: self.profile.clone(),
             section: self.section.clone(),
         }
+    }
+
+    /// The same surface scaled by `k` about the origin (checked again): the
+    /// profile scaled by `k`, since s = [f_1 g_1, f_1 g_2, f_2] is linear in f.
+    pub fn scaled(&self, k: f64) -> Result<Self, SpatialError> {
+        Self::new(self.profile.scaled(k), self.section.clone())
     }
 
     /// The profile domain [0, u_max] (u_max = m for a B-spline of m segments, π for a superquadric).

@@ -328,7 +328,7 @@ fn smoothness_conditions_are_checked() {
     assert!(e.to_string().contains("(R-3)"), "{e}");
     assert!(matches!(
         SphericalProduct::from_json("{\"profile\": 3}"),
-        Err(SpatialError::Parse(_))
+        Err(SpatialError::Surface(_))
     ));
 }
 
@@ -349,4 +349,77 @@ fn shipped_surface_has_local_maxima() {
             assert!(grad.iter().all(|x| x.abs() < 1e-5), "{g:?}: {grad:?}");
         }
     }
+}
+
+#[test]
+fn antipodal_grasps_do_not_depend_on_the_units() {
+    // The rounded box of the issue and the shipped peanut (a B-spline profile),
+    // scaled from 1e-20 to 1e20: the same grasps, scaled.
+    let boxy = superquadric([1.0, 0.8], 0.5, [1.2, 1.0], 0.5);
+    for s in [boxy, shipped()] {
+        let base = antipodal_grasps(&s, quick());
+        assert!(!base.is_empty());
+        for k in [1e-20, 1e-7, 1e7, 1e20] {
+            let big = s.scaled(k).unwrap();
+            let got = antipodal_grasps(&big, quick());
+            assert_eq!(got.len(), base.len(), "k = {k}");
+            let near = |x: [f64; 3], y: [f64; 3]| {
+                x.iter()
+                    .zip(&y)
+                    .all(|(a, b)| (a / k - b).abs() <= 1e-6 * s.size())
+            };
+            for (g, b) in got.iter().zip(&base) {
+                // Listed by decreasing E_3; mirror images share it, in any order.
+                assert!(
+                    (g.energy / (k * k) - b.energy).abs() <= 1e-6 * b.energy,
+                    "k = {k}"
+                );
+                assert!(
+                    base.iter().any(|b| (near(g.p1, b.p1) && near(g.p2, b.p2))
+                        || (near(g.p1, b.p2) && near(g.p2, b.p1))),
+                    "k = {k}: {g:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn unusable_numbers_are_refused_naming_the_field() {
+    let surface = |profile: &str| {
+        SphericalProduct::from_json(&format!(
+            r#"{{"profile": {profile}, "section": {{"kind": "superquadric", "axes": [1, 1], "epsilon": 1}}}}"#
+        ))
+        .unwrap_err()
+        .to_string()
+    };
+    let e = surface(r#"{"kind": "superquadric", "axes": [1e308, 1], "epsilon": 1}"#);
+    assert!(
+        e.contains("profile") && e.contains("axes[0] = 1e308"),
+        "{e}"
+    );
+    let e = surface(r#"{"kind": "superquadric", "axes": [1e20, 1], "epsilon": 0.5}"#);
+    assert!(e.contains("aspect ratio 1e20"), "{e}");
+    let e = surface(r#"{"kind": "superquadric", "axes": [1, 1, 3], "epsilon": 1}"#);
+    assert!(e.contains("profile") && e.contains("3 numbers"), "{e}");
+    for bad in ["[0, 1, 7]", "[0, 1, 7, 8, 9]", "[0]"] {
+        let e = surface(&format!(
+            r#"{{"kind": "bspline", "control": [[0, 1], {bad}, [1, -1], [0, -1]]}}"#
+        ));
+        assert!(e.contains("profile: control point 2"), "{e}");
+    }
+    // The surface itself: a profile × section product beyond the energy's range.
+    let e = SphericalProduct::new(
+        Curve::Superquadric {
+            axes: [1e100, 1e100],
+            epsilon: 1.0,
+        },
+        Curve::Superquadric {
+            axes: [1e100, 1e100],
+            epsilon: 1.0,
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("surface's size"), "{e}");
 }
