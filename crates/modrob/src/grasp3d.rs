@@ -4,7 +4,7 @@
 //! (thesis 7.3.2, Prop. 7.8).
 
 use modrob_grasp::spatial::{
-    antipodal_grasps, AntipodalOptions, ForceClosureTest, GraspInput, Options, Reason, Report,
+    antipodal_grasps, grasp_from_json, AntipodalOptions, ForceClosureTest, Options, Reason, Report,
     SphericalProduct, WrenchScaling,
 };
 use std::path::PathBuf;
@@ -12,7 +12,9 @@ use std::path::PathBuf;
 /// Flags of `modrob grasp fc3d`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct Fc3dArgs {
-    /// The grasp (JSON: mu, sides, contacts with position and frame row by row).
+    /// The grasp (JSON: mu, sides, contacts with position and frame row by row; or a
+    /// grasp of Zheng & Qian's snuff bottle: mu, sides, bottle {a, b1, b2}, contacts
+    /// with alpha_over_pi and beta_over_pi).
     #[arg(long, value_name = "FILE")]
     pub input: PathBuf,
     /// Use the true Coulomb cones (second-order cones) instead of m-sided pyramids.
@@ -30,9 +32,8 @@ pub struct Fc3dArgs {
 /// Runs the test on the file and prints the report.
 pub fn run_fc3d(args: &Fc3dArgs) -> Result<(), String> {
     let text = crate::common::read_input(&args.input)?;
-    let grasp = GraspInput::from_json(&text)
-        .and_then(|i| i.to_grasp())
-        .map_err(|e| format!("{}: {e}", args.input.display()))?;
+    let (grasp, _) =
+        grasp_from_json(&text).map_err(|e| format!("{}: {e}", args.input.display()))?;
     let mut test = ForceClosureTest::new();
     let report = if args.exact {
         test.test_exact(&grasp, args.wrenches.unwrap_or(WrenchScaling::Raw))

@@ -3,9 +3,8 @@
 
 use super::Page;
 use modrob_grasp::spatial::{
-    antipodal_grasps, force_closure, force_closure_exact, AntipodalOptions, BottleGraspInput,
-    Extremum, Grasp, GraspInput, LpSolver, Options, Printed, Report, SphericalProduct,
-    WrenchScaling,
+    antipodal_grasps, force_closure, force_closure_exact, grasp_from_json, AntipodalOptions,
+    Extremum, Grasp, LpSolver, Options, Printed, Report, SphericalProduct, WrenchScaling,
 };
 use std::fmt::Write;
 
@@ -16,22 +15,8 @@ fn fixture_text(name: &str) -> Result<String, String> {
 
 fn load(name: &str) -> Result<(Grasp, Printed), String> {
     let text = fixture_text(name)?;
-    let e = |e: modrob_grasp::spatial::SpatialError| format!("{name}: {e}");
-    if name.ends_with("-bottle.json") {
-        let input = BottleGraspInput::from_json(&text).map_err(e)?;
-        let printed = input
-            .printed
-            .clone()
-            .ok_or(format!("{name}: no printed values"))?;
-        Ok((input.to_grasp().map_err(e)?, printed))
-    } else {
-        let input = GraspInput::from_json(&text).map_err(e)?;
-        let printed = input
-            .printed
-            .clone()
-            .ok_or(format!("{name}: no printed values"))?;
-        Ok((input.to_grasp().map_err(e)?, printed))
-    }
+    let (grasp, printed) = grasp_from_json(&text).map_err(|e| format!("{name}: {e}"))?;
+    Ok((grasp, printed.ok_or(format!("{name}: no printed values"))?))
 }
 
 fn run(grasp: &Grasp, scaling: WrenchScaling) -> Result<Report, String> {

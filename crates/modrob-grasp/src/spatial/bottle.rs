@@ -114,15 +114,27 @@ impl BottleGraspInput {
         serde_json::from_str(text).map_err(|e| SpatialError::Parse(e.to_string()))
     }
 
-    /// Builds the grasp with frames rebuilt from (α_i, β_i).
+    /// Builds the grasp with frames rebuilt from (α_i, β_i). Refuses semi-axes that
+    /// are not positive and finite and contacts at a singular point of the
+    /// parameterisation, naming them.
     pub fn to_grasp(&self) -> Result<Grasp, SpatialError> {
+        let b = &self.bottle;
+        for (name, v) in [("a", b.a), ("b1", b.b1), ("b2", b.b2)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(SpatialError::Surface(format!(
+                    "snuff bottle semi-axis {name} = {v} must be positive and finite"
+                )));
+            }
+        }
         let pi = std::f64::consts::PI;
         let contacts = self
             .contacts
             .iter()
-            .map(|c| {
+            .enumerate()
+            .map(|(i, c)| {
                 self.bottle
                     .contact(c.alpha_over_pi * pi, c.beta_over_pi * pi)
+                    .map_err(|e| SpatialError::Parse(format!("contact {}: {e}", i + 1)))
             })
             .collect::<Result<Vec<_>, _>>()?;
         Grasp::new(

@@ -136,3 +136,21 @@ impl GraspInput {
         }
     }
 }
+
+/// Reads a grasp in either JSON form `modrob grasp fc3d` accepts: contacts by
+/// position and frame ([`GraspInput`]), or contacts on Zheng & Qian's snuff bottle
+/// by surface parameters ([`super::BottleGraspInput`], recognised by its `bottle`
+/// field; frames rebuilt from (α_i, β_i)). Returns the grasp and what the source
+/// printed, if it says.
+pub fn grasp_from_json(text: &str) -> Result<(Grasp, Option<Printed>), SpatialError> {
+    let is_bottle = serde_json::from_str::<serde_json::Value>(text)
+        .ok()
+        .is_some_and(|v| v.get("bottle").is_some());
+    if is_bottle {
+        let input = super::BottleGraspInput::from_json(text)?;
+        Ok((input.to_grasp()?, input.printed))
+    } else {
+        let input = GraspInput::from_json(text)?;
+        Ok((input.to_grasp()?, input.printed))
+    }
+}

@@ -66,7 +66,7 @@ pub use antipodal::{
 pub use bottle::{BottleContact, BottleGraspInput, SnuffBottle};
 pub use contact::{Contact, ContactModel, Grasp};
 pub use error::SpatialError;
-pub use input::{ContactInput, GraspInput, Printed};
+pub use input::{grasp_from_json, ContactInput, GraspInput, Printed};
 pub use ray_shooting::{
     affine_rank, force_closure, force_closure_exact, ForceClosureTest, LiuSteps, LpSolver, Options,
     Reason, Report,

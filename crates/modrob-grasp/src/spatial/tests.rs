@@ -738,3 +738,22 @@ fn unresolvable_and_oversized_grasps_are_refused() {
         "{e}"
     );
 }
+
+#[test]
+fn both_grasp_forms_are_read() {
+    for name in [
+        "zq-example2-three-fingers-bottle.json",
+        "zq-example2-four-fingers-bottle.json",
+    ] {
+        let (grasp, printed) = grasp_from_json(&fixture_text(name)).unwrap();
+        assert_eq!(grasp, bottle_fixture(name).to_grasp().unwrap());
+        assert!(printed.is_some());
+    }
+    let (grasp, _) = grasp_from_json(&fixture_text("zq-example1-mu05.json")).unwrap();
+    assert_eq!(grasp, fixture("zq-example1-mu05.json").to_grasp().unwrap());
+    let e = grasp_from_json(
+        r#"{"mu": 0.2, "sides": 8, "bottle": {"a": 7.5, "b1": -1, "b2": 35}, "contacts": [{"alpha_over_pi": 0.1, "beta_over_pi": 0.2}]}"#,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("b1 = -1"), "{e}");
+}
