@@ -35,7 +35,21 @@ pub enum BsplineError {
         /// See `x`.
         y: f64,
     },
+    /// A control point so large that the segment coefficients of (7.23), sums of up
+    /// to eight times its coordinates, overflow.
+    TooLarge {
+        /// 1-based index of the control point.
+        index: usize,
+        /// Its coordinates.
+        x: f64,
+        /// See `x`.
+        y: f64,
+    },
 }
+
+/// The largest control-point coordinate magnitude accepted: the coefficients of
+/// (7.23) combine up to eight coordinates (`|−p₀ + 3p₁ − 3p₂ + p₃| ≤ 8 max`).
+pub const MAX_COORDINATE: f64 = f64::MAX / 8.0;
 
 impl std::fmt::Display for BsplineError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -47,6 +61,11 @@ impl std::fmt::Display for BsplineError {
             BsplineError::NonFinite { index, x, y } => {
                 write!(f, "control point {index} = ({x}, {y}) is not finite")
             }
+            BsplineError::TooLarge { index, x, y } => write!(
+                f,
+                "control point {index} = ({x:e}, {y:e}) is too large: the spline's coefficients \
+                 would overflow (at most {MAX_COORDINATE:e} per coordinate)"
+            ),
         }
     }
 }
@@ -99,6 +118,13 @@ impl UniformCubic {
         for (i, p) in points.iter().enumerate() {
             if !(p[0].is_finite() && p[1].is_finite()) {
                 return Err(BsplineError::NonFinite {
+                    index: i + 1,
+                    x: p[0],
+                    y: p[1],
+                });
+            }
+            if p[0].abs() > MAX_COORDINATE || p[1].abs() > MAX_COORDINATE {
+                return Err(BsplineError::TooLarge {
                     index: i + 1,
                     x: p[0],
                     y: p[1],

@@ -153,6 +153,10 @@ struct Search<'c, C: PlanarCurve + ?Sized> {
     hi: f64,
     closed: bool,
     scale2: f64,
+    /// A power of two near `scale2`: the gradient and Hessian are searched in units
+    /// of it (an exact scaling), so that their squares neither overflow nor
+    /// underflow for any representable object size.
+    unit: f64,
     max_iter: usize,
 }
 
@@ -160,8 +164,17 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
     fn e(&self, q: [f64; 2]) -> f64 {
         grasping_energy(self.curve, q[0], q[1], self.kappa)
     }
+    /// `∇E / unit`.
     fn g(&self, q: [f64; 2]) -> [f64; 2] {
-        energy_gradient(self.curve, q[0], q[1], self.kappa)
+        energy_gradient(self.curve, q[0], q[1], self.kappa).map(|x| x / self.unit)
+    }
+    /// The Hessian of E over `unit`.
+    fn h(&self, q: [f64; 2]) -> [[f64; 2]; 2] {
+        energy_hessian(self.curve, q[0], q[1], self.kappa).map(|r| r.map(|x| x / self.unit))
+    }
+    /// `scale2` in units of `unit` (the scale of `g` and `h`).
+    fn rel2(&self) -> f64 {
+        self.scale2 / self.unit
     }
     fn verdict(&self, q: [f64; 2]) -> TwoFingerGrasp {
         let c = self.curve;
@@ -192,11 +205,12 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
         (self.hi - self.lo) / 16.0
     }
     fn off_diagonal(&self, q: [f64; 2]) -> bool {
-        (self.curve.point(q[0]) - self.curve.point(q[1])).norm() > 1e-6 * self.curve.size()
+        super::curve::norm(self.curve.point(q[0]) / 2.0 - self.curve.point(q[1]) / 2.0)
+            > tol::OFF_DIAGONAL / 2.0 * self.curve.size()
     }
     fn converged(&self, q: [f64; 2]) -> bool {
         let g = self.g(q);
-        (g[0] * g[0] + g[1] * g[1]).sqrt() <= tol::GRADIENT * self.scale2
+        (g[0] * g[0] + g[1] * g[1]).sqrt() <= tol::GRADIENT * self.rel2()
     }
 
     /// Damped Newton on `∇E = 0` (merit `‖∇E‖²`): finds critical points of every kind.
@@ -204,10 +218,10 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
         for _ in 0..self.max_iter {
             let g = self.g(q);
             let phi = g[0] * g[0] + g[1] * g[1];
-            if phi.sqrt() <= tol::GRADIENT * self.scale2 {
+            if phi.sqrt() <= tol::GRADIENT * self.rel2() {
                 return self.off_diagonal(q).then_some(q);
             }
-            let h = energy_hessian(self.curve, q[0], q[1], self.kappa);
+            let h = self.h(q);
             let det = h[0][0] * h[1][1] - h[0][1] * h[1][0];
             if det.abs() < 1e-300 {
                 return None;
@@ -248,10 +262,10 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
         for _ in 0..self.max_iter {
             let g = self.g(q);
             let gn = (g[0] * g[0] + g[1] * g[1]).sqrt();
-            if gn <= tol::GRADIENT * self.scale2 {
+            if gn <= tol::GRADIENT * self.rel2() {
                 return Some(q);
             }
-            let h = energy_hessian(self.curve, q[0], q[1], self.kappa);
+            let h = self.h(q);
             // sign·H negative definite: take the Newton step; otherwise steepest ascent.
             let (a, b, c) = (sign * h[0][0], sign * h[0][1], sign * h[1][1]);
             let det = a * c - b * b;
@@ -270,11 +284,11 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
                 d = [d[0] * self.max_step() / len, d[1] * self.max_step() / len];
             }
             let slope = sg[0] * d[0] + sg[1] * d[1];
-            let f0 = sign * self.e(q);
+            let f0 = sign * self.e(q) / self.unit;
             let mut alpha = 1.0;
             loop {
                 if let Some(r) = self.shift(q, [alpha * d[0], alpha * d[1]]) {
-                    if self.in_f(r) && sign * self.e(r) >= f0 + 1e-4 * alpha * slope {
+                    if self.in_f(r) && sign * self.e(r) / self.unit >= f0 + 1e-4 * alpha * slope {
                         q = r;
                         break;
                     }
@@ -320,11 +334,11 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
     fn describe(&self, q: [f64; 2], found_by: FoundBy) -> CriticalPoint {
         let q = self.canonical(q);
         let c = self.curve;
-        let h = energy_hessian(c, q[0], q[1], self.kappa);
+        let h = self.h(q);
         let (tr, det) = (h[0][0] + h[1][1], h[0][0] * h[1][1] - h[0][1] * h[1][0]);
         let disc = ((tr / 2.0).powi(2) - det).max(0.0).sqrt();
         let (l1, l2) = (tr / 2.0 - disc, tr / 2.0 + disc);
-        let t = tol::HESSIAN * self.scale2;
+        let t = tol::HESSIAN * self.rel2();
         let kind = if l2 < -t {
             CriticalKind::Maximum
         } else if l1 > t {
@@ -346,7 +360,7 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
             grasp,
             antipodal: grasp.is_force_closure() && residual < tol::ANTIPODAL_NORMALS,
             normal_residual: residual,
-            gradient_norm: (g[0] * g[0] + g[1] * g[1]).sqrt(),
+            gradient_norm: (g[0] * g[0] + g[1] * g[1]).sqrt() * self.unit,
             found_by,
         }
     }
@@ -399,6 +413,19 @@ pub fn critical_points<C: PlanarCurve + ?Sized>(
             reason: format!("must be between 2 and 1000, got {}", opts.starts_per_axis),
         });
     }
+    let size = curve.size();
+    let limit = tol::ENERGY_SIZE_LIMIT;
+    if !(1.0 / limit..=limit).contains(&size) || !(size * size * opts.kappa).is_normal() {
+        return Err(PlanarError::InvalidOption {
+            what: "object size",
+            reason: format!(
+                "the grasping energy of an object of size {size:e} with kappa = {} cannot be \
+                 represented (sizes must lie in [{:e}, {limit:e}]); give the object in other units",
+                opts.kappa,
+                1.0 / limit
+            ),
+        });
+    }
     let (lo, hi) = curve.domain();
     let s = Search {
         curve,
@@ -408,6 +435,7 @@ pub fn critical_points<C: PlanarCurve + ?Sized>(
         hi,
         closed: curve.is_closed(),
         scale2: opts.kappa * curve.size().powi(2),
+        unit: 2f64.powi((opts.kappa * curve.size().powi(2)).log2().round() as i32),
         max_iter: opts.max_iterations,
     };
     let mut found: Vec<CriticalPoint> = Vec::new();
@@ -512,6 +540,21 @@ mod tests {
     use super::*;
     use crate::planar::{Disk, Ellipse};
     use std::f64::consts::PI;
+
+    #[test]
+    fn energies_that_cannot_be_represented_are_refused() {
+        let opts = AntipodalOptions::default();
+        for r in [1e-200, 1e200, f64::MAX] {
+            let e = critical_points(&Disk::new(r).unwrap(), 0.3, &opts).unwrap_err();
+            assert!(e.to_string().contains("object size"), "{e}");
+        }
+        // The ellipse's two antipodal pairs at any representable scale.
+        for k in [1e-100, 1.0, 1e100] {
+            let e = Ellipse::new(4.0 * k, 2.5 * k).unwrap();
+            let r = critical_points(&e, 0.3, &opts).unwrap();
+            assert_eq!(r.antipodal().count(), 2, "k = {k}");
+        }
+    }
 
     #[test]
     fn gradient_and_hessian_match_finite_differences() {

@@ -107,6 +107,10 @@ impl BSpline {
             BsplineError::NonFinite { index, x, y } => {
                 PlanarError::NonFiniteControlPoint { index, x, y }
             }
+            e @ BsplineError::TooLarge { .. } => PlanarError::InvalidSpec {
+                spec: "bspline".into(),
+                reason: e.to_string(),
+            },
         })?;
         let control = spline.control_points();
         let (mut lo, mut hi) = (control[0], control[0]);
@@ -149,7 +153,7 @@ impl BSpline {
             }
             for t in ts.into_iter().filter(|t| (0.0..=1.0).contains(t)) {
                 let d = a * (3.0 * t * t) + b * (2.0 * t) + c;
-                if d.norm() <= eps {
+                if super::curve::norm(d) <= eps {
                     return Err(PlanarError::ZeroTangent {
                         segment: i + 1,
                         t,

@@ -299,11 +299,12 @@ impl ModeSlice {
             .collect();
         let w3 = unit_edge_wrenches(curve, u3, mu);
         let pairs = pair_table(&ws);
-        let p3 = curve.point(u3);
-        let eps = super::tol::COINCIDENT * curve.size();
+        // Halves and a scaled norm: no overflow or underflow at any size.
+        let p3 = curve.point(u3) / 2.0;
+        let eps = super::tol::COINCIDENT * curve.size() / 2.0;
         let near3: Vec<bool> = params
             .iter()
-            .map(|&u| (curve.point(u) - p3).norm() <= eps)
+            .map(|&u| super::curve::norm(curve.point(u) / 2.0 - p3) <= eps)
             .collect();
         let with3: Vec<bool> = ws
             .iter()
@@ -333,6 +334,28 @@ mod tests {
     use super::*;
     use crate::planar::{force_closure, Disk, Ellipse};
     use std::f64::consts::PI;
+
+    #[test]
+    fn slices_and_grids_do_not_depend_on_the_scale() {
+        let one = Disk::new(1.0).unwrap();
+        let slice = ModeSlice::compute(&one, 0.3, 0.0, 40).unwrap().shares();
+        let grid = ModeGrid3::compute(&one, 0.3, 16).unwrap().shares();
+        assert!(slice.not_fc > 0.0 && slice.fc2 > 0.0);
+        for r in [1e-300, 1e-20, 1e20, 1e300] {
+            let d = Disk::new(r).unwrap();
+            // (Was: every cell of a tiny disk's slice "outside C_3", all shares 0.)
+            assert_eq!(
+                ModeSlice::compute(&d, 0.3, 0.0, 40).unwrap().shares(),
+                slice,
+                "r = {r}"
+            );
+            assert_eq!(
+                ModeGrid3::compute(&d, 0.3, 16).unwrap().shares(),
+                grid,
+                "r = {r}"
+            );
+        }
+    }
 
     #[test]
     fn grid_codes_are_fcgraspid() {

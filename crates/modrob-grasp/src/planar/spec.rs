@@ -50,8 +50,7 @@ impl Object {
                 ))),
             },
             "bspline" => {
-                let text = std::fs::read_to_string(rest)
-                    .map_err(|e| bad(format!("cannot read `{rest}`: {e}")))?;
+                let text = read_capped(rest).map_err(bad)?;
                 BSpline::from_toml(&text)
                     .map(Object::BSpline)
                     .map_err(|e| match e {
@@ -65,6 +64,10 @@ impl Object {
         }
     }
 
+    /// The most bytes a `bspline:FILE` object file may have (64 MiB, the cap of every
+    /// input file of the command line).
+    pub const MAX_FILE_BYTES: u64 = 64 << 20;
+
     fn inner(&self) -> &dyn PlanarCurve {
         match self {
             Object::Disk(c) => c,
@@ -72,6 +75,28 @@ impl Object {
             Object::BSpline(c) => c,
         }
     }
+}
+
+/// Reads the text file `path`, at most [`Object::MAX_FILE_BYTES`] (so that
+/// `/dev/zero` or a disk image cannot fill the memory); the error says what failed.
+fn read_capped(path: &str) -> Result<String, String> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(Object::MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| format!("cannot read `{path}`: {e}"))?;
+    if bytes.len() as u64 > Object::MAX_FILE_BYTES {
+        return Err(format!(
+            "`{path}` is larger than the input limit of {} MiB",
+            Object::MAX_FILE_BYTES >> 20
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "`{path}` is not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        )
+    })
 }
 
 impl PlanarCurve for Object {

@@ -24,6 +24,16 @@ pub const ZERO_TANGENT: f64 = 1e-9;
 /// Slack allowed when a contact parameter is checked against the curve's domain.
 pub const DOMAIN: f64 = 1e-12;
 
+/// A local search of the grasping energy that ends with its two contacts closer
+/// than this (relative to the curve's size) has collapsed onto the diagonal of C_2
+/// (the trivial minimum E = 0) and is dropped.
+pub const OFF_DIAGONAL: f64 = 1e-6;
+
+/// The grasping energy `κ/2 ‖p(u₁) − p(u₂)‖²` must be representable: the antipodal
+/// search refuses curves whose size is outside [1/ENERGY_SIZE_LIMIT,
+/// ENERGY_SIZE_LIMIT] (the energy overflows from ~1e154 and underflows below ~1e-154).
+pub const ENERGY_SIZE_LIMIT: f64 = 1e150;
+
 /// A critical point of the grasping energy: `|∇E|` below this, relative to the
 /// curve's size squared.
 pub const GRADIENT: f64 = 1e-10;
