@@ -4,8 +4,8 @@
 //! (thesis 7.3.2, Prop. 7.8).
 
 use modrob_grasp::spatial::{
-    antipodal_grasps, grasp_from_json, AntipodalOptions, ForceClosureTest, Options, Reason, Report,
-    SphericalProduct, WrenchScaling,
+    antipodal_grasps, grasp_from_json, AntipodalOptions, ContactModel, ForceClosureTest, Grasp,
+    Options, Reason, Report, SphericalProduct, WrenchScaling,
 };
 use std::path::PathBuf;
 
@@ -52,12 +52,13 @@ pub fn run_fc3d(args: &Fc3dArgs) -> Result<(), String> {
         let s = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
         crate::out!("{s}")?;
     } else {
-        print_text(&report, grasp.sides(), grasp.mu())?;
+        print_text(&report, &grasp)?;
     }
     Ok(())
 }
 
-fn print_text(r: &Report, sides: usize, mu: f64) -> Result<(), String> {
+fn print_text(r: &Report, grasp: &Grasp) -> Result<(), String> {
+    let (sides, mu) = (grasp.sides(), grasp.mu());
     let cones = if r.exact {
         "exact Coulomb cones".to_string()
     } else {
@@ -71,9 +72,20 @@ fn print_text(r: &Report, sides: usize, mu: f64) -> Result<(), String> {
         if n.mu < mu {
             crate::out!(
                 "mu = {mu:e} decided as mu = {:e} (friction saturation: the cone is a \
-                 half-space to within 1e-6 rad)",
-                n.mu
+                 half-space to within {:.0e} rad)",
+                n.mu,
+                n.mu.atan().cos()
             )?;
+        }
+        if let (Some(g), ContactModel::SoftFinger { gamma }) = (n.gamma, grasp.model()) {
+            if g * n.length < gamma {
+                crate::out!(
+                    "gamma = {gamma:e} decided as gamma = {:e} (torsion saturation: {:e} times \
+                     the grasp's size)",
+                    g * n.length,
+                    modrob_grasp::spatial::tolerance::FRICTION_SATURATION
+                )?;
+            }
         }
         if n.length != 1.0 || n.origin != [0.0; 3] {
             let o: Vec<String> = n.origin.iter().map(|x| format!("{x:e}")).collect();

@@ -32,6 +32,11 @@ pub struct Normalised {
     /// The friction coefficient decided with: μ, capped at
     /// [`tolerance::FRICTION_SATURATION`].
     pub mu: f64,
+    /// The soft fingers' torsional friction decided with, in units of `length`:
+    /// γ/length, capped at [`tolerance::FRICTION_SATURATION`] times the grasp's
+    /// size; absent for point contacts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gamma: Option<f64>,
 }
 
 /// One contact: where it is and how its local frame sits in the object frame.
@@ -229,20 +234,24 @@ impl Grasp {
             }
         }
         let mu = self.mu.min(tolerance::FRICTION_SATURATION);
-        if as_given && mu == self.mu {
-            return Ok((Cow::Borrowed(self), None));
-        }
-        let (origin, length) = if as_given {
+        // γ is a length: in the decision coordinates, at most the saturation times
+        // the grasp's size (the torsion per unit normal force then dwarfs every
+        // moment the contacts can make, as a saturated μ dwarfs the normal force).
+        let (origin, unit) = if as_given {
             (Vector3::zeros(), 1.0)
         } else {
             (c, length)
         };
         let model = match self.model {
-            ContactModel::SoftFinger { gamma } if !as_given => ContactModel::SoftFinger {
-                gamma: gamma / length,
+            ContactModel::SoftFinger { gamma } => ContactModel::SoftFinger {
+                gamma: (gamma / unit).min(tolerance::FRICTION_SATURATION * length / unit),
             },
             m => m,
         };
+        if as_given && mu == self.mu && model == self.model {
+            return Ok((Cow::Borrowed(self), None));
+        }
+        let length = unit;
         let contacts = self
             .contacts
             .iter()
@@ -266,6 +275,10 @@ impl Grasp {
                 origin: [origin.x, origin.y, origin.z],
                 length,
                 mu,
+                gamma: match model {
+                    ContactModel::SoftFinger { gamma } => Some(gamma),
+                    ContactModel::PointWithFriction => None,
+                },
             }),
         ))
     }

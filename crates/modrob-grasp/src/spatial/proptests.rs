@@ -266,19 +266,48 @@ proptest! {
     }
 
     #[test]
-    fn verdict_is_monotone_in_mu(g in grasp(2..=4, 3..=12)) {
-        // More friction never removes force closure, up to μ = 1e300 and beyond.
-        let mut closed_at = None;
-        for mu in [g.mu(), 1.0, 3.0, 30.0, 1e3, 1e6, 1e9, 1e100, 1e154, 1e200, 1e300, f64::MAX] {
-            let r = run(&g.with_mu(mu).unwrap(), WrenchScaling::Unit, LpSolver::Dense);
-            prop_assert!(r.centroid.iter().all(|x| x.is_finite()), "mu = {mu}: {r:?}");
-            if let Some(z) = r.z_max {
-                prop_assert!(z.is_finite());
+    fn verdict_is_monotone_in_mu(g in grasp(2..=4, 3..=12), soft in prop::option::of(0.0f64..0.3)) {
+        // More friction never removes force closure, up to μ = 1e300 and beyond, for
+        // unit and raw pyramids and exact cones, point contacts and soft fingers.
+        let g = match soft {
+            Some(gamma) => Grasp::new(g.mu(), g.sides(), ContactModel::SoftFinger { gamma }, g.contacts().to_vec()).unwrap(),
+            None => g,
+        };
+        for kind in 0..3 {
+            let mut closed_at = None;
+            for mu in [g.mu(), 1.0, 3.0, 30.0, 1e3, 1e6, 1e9, 1e100, 1e154, 1e200, 1e300, f64::MAX] {
+                let h = g.with_mu(mu).unwrap();
+                let r = match kind {
+                    0 => run(&h, WrenchScaling::Unit, LpSolver::Dense),
+                    1 => run(&h, WrenchScaling::Raw, LpSolver::Dense),
+                    _ => force_closure_exact(&h).unwrap_or_else(|e| panic!("mu = {mu}, {h:?}: {e}")),
+                };
+                prop_assert!(r.centroid.iter().all(|x| x.is_finite()), "mu = {mu}: {r:?}");
+                if let Some(z) = r.z_max {
+                    prop_assert!(z.is_finite());
+                }
+                match closed_at {
+                    Some(m) => prop_assert!(r.force_closure, "kind {kind}: FC at mu = {m}, not at {mu}: {r:?}"),
+                    None if r.force_closure => closed_at = Some(mu),
+                    None => {}
+                }
             }
-            match closed_at {
-                Some(m) => prop_assert!(r.force_closure, "FC at mu = {m}, not at {mu}: {r:?}"),
-                None if r.force_closure => closed_at = Some(mu),
-                None => {}
+        }
+    }
+
+    #[test]
+    fn verdict_is_monotone_in_gamma(g in grasp(2..=3, 3..=8)) {
+        // More torsional friction never removes force closure either.
+        for exact in [false, true] {
+            let mut closed_at = None;
+            for gamma in [0.0, 0.05, 0.3, 3.0, 1e3, 1e6, 1e100, 1e200, f64::MAX] {
+                let h = Grasp::new(g.mu(), g.sides(), ContactModel::SoftFinger { gamma }, g.contacts().to_vec()).unwrap();
+                let r = if exact { force_closure_exact(&h).unwrap() } else { run(&h, WrenchScaling::Unit, LpSolver::Dense) };
+                match closed_at {
+                    Some(m) => prop_assert!(r.force_closure, "exact {exact}: FC at gamma = {m}, not at {gamma}: {r:?}"),
+                    None if r.force_closure => closed_at = Some(gamma),
+                    None => {}
+                }
             }
         }
     }

@@ -2,7 +2,7 @@
 //! the grasp is force closure iff z_max(−P) < 1 (Thm. 2).
 
 use super::conic::{exact_cone_rows, solve_ray_lp_clarabel, ConicOutcome, ExactConeSolver};
-use super::contact::{Grasp, Normalised};
+use super::contact::{ContactModel, Grasp, Normalised};
 use super::error::SpatialError;
 use super::simplex::{solve_ray_lp_shifted, DenseOutcome};
 use super::socp::{ExactConeIpm, SocpOutcome};
@@ -61,10 +61,12 @@ pub enum Reason {
         /// N = n·m (2n·m for soft fingers).
         count: usize,
     },
-    /// The wrenches span an affine subspace of dimension < 6: H(W) has no interior,
-    /// the origin is not interior, not force closure.
+    /// The wrench cone spans a linear subspace of dimension < 6: H(W) has no
+    /// interior, the origin is not interior, not force closure.
     RankDeficient {
-        /// The numerical affine rank of the wrench set.
+        /// The numerical dimension of the span of the wrench cone (computed on unit
+        /// generators with μ and γ set to 1 where positive, which span the same
+        /// space, so that a large μ does not fake a deficiency).
         rank: usize,
     },
     /// LP (2) is unbounded (its dual is infeasible): z_max = +∞, not force closure.
@@ -188,13 +190,48 @@ impl ForceClosureTest {
         &self.wrenches
     }
 
-    /// [`affine_rank`] of the current wrenches about `p`.
-    fn rank(&mut self, p: &Vector6<f64>) -> usize {
+    /// The dimension of the linear span of the grasp's wrench cone, the
+    /// [`affine_rank`] about the origin of unit-length generators of it: the
+    /// wrenches of 3-sided pyramids (and ±torsion of soft fingers) with μ and γ
+    /// replaced by 1 where they are positive. The span does not depend on the sizes
+    /// of μ > 0 and γ > 0, but the raw wrenches of a large μ are about μ times
+    /// longer along the tangent planes than along the normals (and a soft finger's
+    /// torsion γ/μ times shorter), so their scatter matrix would look rank deficient
+    /// to [`tolerance::RANK_RELATIVE`] long before the mathematics changes.
+    ///
+    /// A span below 6 means the cone is flat: not force closure. A full span with a
+    /// flat hull of the primitive wrenches (an affine hyperplane that misses the
+    /// origin) leaves the decision to LP (2), which is then unbounded.
+    fn rank(&mut self, grasp: &Grasp) -> usize {
+        let mu = if grasp.mu() > 0.0 { 1.0 } else { 0.0 };
+        let torsion = match grasp.model() {
+            ContactModel::SoftFinger { gamma } if gamma > 0.0 => Some(1.0),
+            ContactModel::SoftFinger { .. } => Some(0.0),
+            ContactModel::PointWithFriction => None,
+        };
         self.points.clear();
-        self.points.extend(self.wrenches.iter());
-        affine_rank(&self.points, p)
+        for c in grasp.contacts() {
+            let n = c.normal();
+            let (t1, t2) = (c.frame.column(1) * mu, c.frame.column(2) * mu);
+            for j in 1..=3 {
+                let angle = 2.0 * std::f64::consts::PI * j as f64 / 3.0;
+                let s: nalgebra::Vector3<f64> = n + t1 * angle.cos() + t2 * angle.sin();
+                let m = c.position.cross(&s);
+                let mut push = |m: nalgebra::Vector3<f64>| {
+                    let w = Vector6::new(s.x, s.y, s.z, m.x, m.y, m.z);
+                    self.points.push(w / w.norm());
+                };
+                match torsion {
+                    None => push(m),
+                    Some(g) => {
+                        push(m + n * g);
+                        push(m - n * g);
+                    }
+                }
+            }
+        }
+        affine_rank(&self.points, &Vector6::zeros())
     }
-
     /// Thm. 2 with m-sided friction pyramids: builds W (eqs. (7), (8)), P = centroid,
     /// solves LP (2) for t = −P and reports z_max(−P) and the verdict z_max < 1,
     /// handling the degenerate cases explicitly (see [`Reason`]).
@@ -227,7 +264,7 @@ impl ForceClosureTest {
         }
         let pn = p.norm();
         if pn <= tolerance::CENTROID_AT_ORIGIN {
-            return Ok(self.at_origin(report, &p));
+            return Ok(self.at_origin(report, grasp));
         }
         // Lemma 2: the ray does not depend on |t|; solve with a unit t and rescale.
         let t = -p / pn;
@@ -243,7 +280,7 @@ impl ForceClosureTest {
                 DenseOutcome::Unbounded { .. } => {
                     // Usually the wrenches miss the origin; a flat wrench set is the
                     // other cause, and its verdict should say so.
-                    let rank = self.rank(&p);
+                    let rank = self.rank(grasp);
                     if rank < 6 {
                         report.reason = Reason::RankDeficient { rank };
                         return Ok(report);
@@ -251,17 +288,21 @@ impl ForceClosureTest {
                     (ConicOutcome::Unbounded, LpSolver::Dense)
                 }
                 DenseOutcome::RankDeficient => {
-                    report.reason = Reason::RankDeficient {
-                        rank: self.rank(&p),
-                    };
-                    return Ok(report);
+                    let rank = self.rank(grasp);
+                    if rank < 6 {
+                        report.reason = Reason::RankDeficient { rank };
+                        return Ok(report);
+                    }
+                    // The cone spans ℝ⁶ but the simplex lost accuracy on the raw
+                    // wrenches: let clarabel decide.
+                    (self.clarabel_lp(&p, &t)?, LpSolver::Clarabel)
                 }
                 DenseOutcome::Failed => (self.clarabel_lp(&p, &t)?, LpSolver::Clarabel),
             },
             LpSolver::Clarabel | LpSolver::ConeIpm => {
                 // Clarabel does not see the rank of the columns: a rank-deficient set
                 // can give a bounded LP (2) and a meaningless z_max, so check first.
-                let rank = self.rank(&p);
+                let rank = self.rank(grasp);
                 if rank < 6 {
                     report.reason = Reason::RankDeficient { rank };
                     return Ok(report);
@@ -319,7 +360,7 @@ impl ForceClosureTest {
         // Three points of each circle have the circle's affine hull, so the rank of
         // the cone sections is that of the 3-sided pyramids' wrenches.
         self.build_wrenches(grasp, WrenchScaling::Raw, 3);
-        let rank = self.rank(&p);
+        let rank = self.rank(grasp);
         if rank < 6 {
             report.reason = Reason::RankDeficient { rank };
             report.solver = None;
@@ -328,7 +369,7 @@ impl ForceClosureTest {
         let pn = p.norm();
         if pn <= tolerance::CENTROID_AT_ORIGIN {
             report.solver = None;
-            return Ok(self.at_origin(report, &p));
+            return Ok(self.at_origin(report, grasp));
         }
         let t = -p / pn;
         exact_cone_rows(grasp, &p, &mut self.cone_rows);
@@ -348,8 +389,8 @@ impl ForceClosureTest {
         self.finish(report, solved, &p, None)
     }
 
-    fn at_origin(&mut self, mut report: Report, p: &Vector6<f64>) -> Report {
-        let rank = self.rank(p);
+    fn at_origin(&mut self, mut report: Report, grasp: &Grasp) -> Report {
+        let rank = self.rank(grasp);
         if rank < 6 {
             report.reason = Reason::RankDeficient { rank };
         } else {

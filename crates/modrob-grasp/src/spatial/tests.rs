@@ -312,7 +312,8 @@ fn frictionless_contacts_three_is_never_force_closure() {
     .unwrap();
     let r = force_closure(&g, Options::default()).unwrap();
     assert!(!r.force_closure);
-    assert!(matches!(r.reason, Reason::RankDeficient { rank } if rank <= 2));
+    // Three normal forces span (at most) three dimensions of wrench space.
+    assert!(matches!(r.reason, Reason::RankDeficient { rank } if rank <= 3));
 }
 
 #[test]

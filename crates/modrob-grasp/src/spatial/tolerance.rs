@@ -116,13 +116,19 @@ pub const CRITICAL_GRADIENT: f64 = 1e-11;
 /// that make the Hessian of the Newton search.
 pub const NEWTON_DIFFERENCE: f64 = 1e-6;
 
-/// Friction coefficients above this are decided as this value: the edges of a
-/// friction pyramid then lie within 1e-6 rad of the tangent plane, and beyond it
-/// their normal components (≈ 1/μ) sink towards the rank and facet tolerances, so
-/// that a cone tending to a half-space would be read as the tangent plane (and the
-/// primitive wrenches overflow from μ ≈ 1e154). Saturating keeps the verdict
-/// monotone in μ and constant above this value.
-pub const FRICTION_SATURATION: f64 = 1e6;
+/// Friction coefficients above this are decided as this value (and a soft
+/// finger's torsional friction γ above this times the grasp's size). The raw
+/// primitive wrenches of a pyramid are about μ times longer along the tangent
+/// planes than along the normals, and a soft finger's torsion γ/μ times shorter;
+/// the LP's pivot and condition tolerances ([`SIMPLEX_PIVOT`],
+/// [`SIMPLEX_CONDITION`]) and the exact-cone solvers lose their grip on such sets
+/// from μ ≈ 10³ (two soft fingers at μ = 10³ already stall clarabel), the normal
+/// components of unit wrenches (≈ 1/μ) sink towards the verdict margin, and from
+/// μ ≈ 1e154 the wrenches overflow. At 10² the edges lie within 0.01 rad (0.6°)
+/// of the tangent plane; a grasp that needs a steeper friction angle is decided
+/// as not force closure. Saturating keeps the verdict monotone in μ (and γ) and
+/// constant above this value.
+pub const FRICTION_SATURATION: f64 = 1e2;
 
 /// Positions are used as given when the grasp's size L (the largest distance of a
 /// contact from the centroid c of the contact positions) lies in
