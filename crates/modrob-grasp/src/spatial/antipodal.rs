@@ -92,15 +92,16 @@ impl TwoFingerFc {
     }
 }
 
-/// The two-finger FC functions at q = (u_1, v_1, u_2, v_2); coincident points are
-/// never force closure.
+/// The two-finger FC functions at q = (u_1, v_1, u_2, v_2); coincident points
+/// (closer than [`GEOMETRIC_ZERO`] times the surface's size) are never force
+/// closure.
 pub fn two_finger_fc(surface: &SphericalProduct, q: [f64; 4], mu: f64) -> TwoFingerFc {
     let a = surface.point(q[0], q[1]);
     let b = surface.point(q[2], q[3]);
     let d = b.position - a.position;
     let len = d.norm();
     let c = mu.atan().cos();
-    if len <= GEOMETRIC_ZERO {
+    if len <= GEOMETRIC_ZERO * surface.size() {
         return TwoFingerFc {
             g1_minus: -c,
             g2_minus: -c,
@@ -441,7 +442,7 @@ pub fn is_antipodal(s: &SphericalProduct, q: [f64; 4]) -> bool {
     let a = s.point(q[0], q[1]);
     let b = s.point(q[2], q[3]);
     let d = b.position - a.position;
-    if d.norm() < GEOMETRIC_ZERO {
+    if d.norm() < GEOMETRIC_ZERO * s.size() {
         return false;
     }
     let d = d / d.norm();

@@ -363,6 +363,14 @@ fn antipodal_grasps_do_not_depend_on_the_units() {
             let big = s.scaled(k).unwrap();
             let got = antipodal_grasps(&big, quick());
             assert_eq!(got.len(), base.len(), "k = {k}");
+            // The public tests agree at every scale too.
+            for b in &base {
+                assert!(is_antipodal(&big, b.q), "k = {k}");
+                assert!(
+                    two_finger_fc(&big, b.q, quick().mu).force_closure(),
+                    "k = {k}"
+                );
+            }
             let near = |x: [f64; 3], y: [f64; 3]| {
                 x.iter()
                     .zip(&y)

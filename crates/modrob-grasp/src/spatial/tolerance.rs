@@ -82,7 +82,8 @@ pub const SIMPLEX_DEGENERATE_STEP: f64 = 1e-14;
 pub const FACET: f64 = 1e-7;
 
 /// Vectors shorter than this (absolute) count as zero in frame and tangent
-/// constructions on surfaces.
+/// constructions on surfaces; two contact points closer than this times the
+/// surface's size coincide (two-finger FC functions, antipodality).
 pub const GEOMETRIC_ZERO: f64 = 1e-9;
 
 /// Relative size below which a curve value or derivative counts as zero when
