@@ -230,6 +230,11 @@ proptest! {
             (ours, theirs) => prop_assert!(false, "ipm {ours:?} vs clarabel {theirs:?}"),
         }
     }
+}
+
+proptest! {
+    // Each case runs a dozen tests (every μ or γ, or every scale): fewer cases.
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
 
     #[test]
     fn verdict_is_invariant_under_scaling(g in grasp(3..=5, 3..=16), e in -20i32..=20, shift in prop::array::uniform3(-1e3f64..1e3)) {
