@@ -214,6 +214,9 @@ pub fn run_regions(args: &RegionsArgs) -> Result<(), String> {
         json!({ "picture": args.output, "squeezing_share": s, "expanding_share": x })
     } else {
         let u3 = args.slice.unwrap_or(object.domain().0);
+        object
+            .check_contact(3, u3)
+            .map_err(|e| format!("--slice {u3}: {e}"))?;
         let fig = Figure::c3_slice(
             &object,
             mu,
