@@ -419,8 +419,9 @@ pub fn critical_points<C: PlanarCurve + ?Sized>(
         return Err(PlanarError::InvalidOption {
             what: "object size",
             reason: format!(
-                "the grasping energy of an object of size {size:e} with kappa = {} cannot be \
-                 represented (sizes must lie in [{:e}, {limit:e}]); give the object in other units",
+                "the grasping energy of an object of size {size:e} with kappa = {:e} cannot be \
+                 represented (sizes must lie in [{:e}, {limit:e}], kappa · size² must be a \
+                 normal number); give the object in other units",
                 opts.kappa,
                 1.0 / limit
             ),
