@@ -35,7 +35,21 @@ pub enum BsplineError {
         /// See `x`.
         y: f64,
     },
+    /// A control point so large that the segment coefficients of (7.23), sums of up
+    /// to eight times its coordinates, overflow.
+    TooLarge {
+        /// 1-based index of the control point.
+        index: usize,
+        /// Its coordinates.
+        x: f64,
+        /// See `x`.
+        y: f64,
+    },
 }
+
+/// The largest control-point coordinate magnitude accepted: the coefficients of
+/// (7.23) combine up to eight coordinates (`|−p₀ + 3p₁ − 3p₂ + p₃| ≤ 8 max`).
+pub const MAX_COORDINATE: f64 = f64::MAX / 8.0;
 
 impl std::fmt::Display for BsplineError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -47,11 +61,38 @@ impl std::fmt::Display for BsplineError {
             BsplineError::NonFinite { index, x, y } => {
                 write!(f, "control point {index} = ({x}, {y}) is not finite")
             }
+            BsplineError::TooLarge { index, x, y } => write!(
+                f,
+                "control point {index} = ({x:e}, {y:e}) is too large: the spline's coefficients \
+                 would overflow (at most {MAX_COORDINATE:e} per coordinate)"
+            ),
         }
     }
 }
 
 impl std::error::Error for BsplineError {}
+
+/// Serde helper for control polygons written as `[[x, y], …]`: every point must
+/// have exactly two numbers. (A `[f64; 2]` field alone would let some formats drop a
+/// third number silently.) The error names the 1-based point and what it holds.
+pub fn deserialize_points<'de, D>(deserializer: D) -> Result<Vec<[f64; 2]>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    use serde::de::Error;
+    let rows: Vec<Vec<f64>> = serde::Deserialize::deserialize(deserializer)?;
+    rows.iter()
+        .enumerate()
+        .map(|(i, r)| match r.as_slice() {
+            [x, y] => Ok([*x, *y]),
+            _ => Err(D::Error::custom(format!(
+                "control point {} is {r:?}: {} numbers, expected 2 ([x, y])",
+                i + 1,
+                r.len()
+            ))),
+        })
+        .collect()
+}
 
 /// A uniform cubic B-spline curve in the plane, open or closed, with the segment
 /// coefficients of eq. (7.23) precomputed.
@@ -77,6 +118,13 @@ impl UniformCubic {
         for (i, p) in points.iter().enumerate() {
             if !(p[0].is_finite() && p[1].is_finite()) {
                 return Err(BsplineError::NonFinite {
+                    index: i + 1,
+                    x: p[0],
+                    y: p[1],
+                });
+            }
+            if p[0].abs() > MAX_COORDINATE || p[1].abs() > MAX_COORDINATE {
+                return Err(BsplineError::TooLarge {
                     index: i + 1,
                     x: p[0],
                     y: p[1],

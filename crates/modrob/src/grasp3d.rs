@@ -4,15 +4,17 @@
 //! (thesis 7.3.2, Prop. 7.8).
 
 use modrob_grasp::spatial::{
-    antipodal_grasps, AntipodalOptions, ForceClosureTest, GraspInput, Options, Reason, Report,
-    SphericalProduct, WrenchScaling,
+    antipodal_grasps, grasp_from_json, AntipodalOptions, ContactModel, ForceClosureTest, Grasp,
+    Options, Reason, Report, SphericalProduct, WrenchScaling,
 };
 use std::path::PathBuf;
 
 /// Flags of `modrob grasp fc3d`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct Fc3dArgs {
-    /// The grasp (JSON: mu, sides, contacts with position and frame row by row).
+    /// The grasp (JSON: mu, sides, contacts with position and frame row by row; or a
+    /// grasp of Zheng & Qian's snuff bottle: mu, sides, bottle {a, b1, b2}, contacts
+    /// with alpha_over_pi and beta_over_pi).
     #[arg(long, value_name = "FILE")]
     pub input: PathBuf,
     /// Use the true Coulomb cones (second-order cones) instead of m-sided pyramids.
@@ -30,9 +32,8 @@ pub struct Fc3dArgs {
 /// Runs the test on the file and prints the report.
 pub fn run_fc3d(args: &Fc3dArgs) -> Result<(), String> {
     let text = crate::common::read_input(&args.input)?;
-    let grasp = GraspInput::from_json(&text)
-        .and_then(|i| i.to_grasp())
-        .map_err(|e| format!("{}: {e}", args.input.display()))?;
+    let (grasp, _) =
+        grasp_from_json(&text).map_err(|e| format!("{}: {e}", args.input.display()))?;
     let mut test = ForceClosureTest::new();
     let report = if args.exact {
         test.test_exact(&grasp, args.wrenches.unwrap_or(WrenchScaling::Raw))
@@ -51,12 +52,13 @@ pub fn run_fc3d(args: &Fc3dArgs) -> Result<(), String> {
         let s = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
         crate::out!("{s}")?;
     } else {
-        print_text(&report, grasp.sides())?;
+        print_text(&report, &grasp)?;
     }
     Ok(())
 }
 
-fn print_text(r: &Report, sides: usize) -> Result<(), String> {
+fn print_text(r: &Report, grasp: &Grasp) -> Result<(), String> {
+    let (sides, mu) = (grasp.sides(), grasp.mu());
     let cones = if r.exact {
         "exact Coulomb cones".to_string()
     } else {
@@ -66,6 +68,35 @@ fn print_text(r: &Report, sides: usize) -> Result<(), String> {
         )
     };
     crate::out!("wrenches: {} ({cones})", r.wrenches)?;
+    if let Some(n) = &r.normalised {
+        if n.mu < mu {
+            crate::out!(
+                "mu = {mu:e} decided as mu = {:e} (friction saturation: the cone is a \
+                 half-space to within {:.0e} rad)",
+                n.mu,
+                n.mu.atan().cos()
+            )?;
+        }
+        if let (Some(g), ContactModel::SoftFinger { gamma }) = (n.gamma, grasp.model()) {
+            if g * n.length < gamma {
+                crate::out!(
+                    "gamma = {gamma:e} decided as gamma = {:e} (torsion saturation: {:e} times \
+                     the grasp's size)",
+                    g * n.length,
+                    modrob_grasp::spatial::tolerance::FRICTION_SATURATION
+                )?;
+            }
+        }
+        if n.length != 1.0 || n.origin != [0.0; 3] {
+            let o: Vec<String> = n.origin.iter().map(|x| format!("{x:e}")).collect();
+            crate::out!(
+                "decided in normalised coordinates: positions about [{}] in units of {:e} \
+                 (P, z_max and Liu's steps below are in these coordinates)",
+                o.join(", "),
+                n.length
+            )?;
+        }
+    }
     let p: Vec<String> = r.centroid.iter().map(|x| format!("{x:.4}")).collect();
     crate::out!("P = [{}]", p.join(", "))?;
     match r.z_max {

@@ -22,6 +22,7 @@ pub struct BSpline {
     spline: UniformCubic,
     orientation: f64,
     size: f64,
+    centre: Vector2<f64>,
 }
 
 /// The TOML form of a B-spline object (`bspline:FILE.toml` on the command line).
@@ -37,7 +38,8 @@ pub struct BSpline {
 pub struct BSplineFile {
     /// Whether the curve is closed.
     pub closed: bool,
-    /// Control points `[x, y]`, in order.
+    /// Control points `[x, y]`, in order (exactly two numbers each).
+    #[serde(deserialize_with = "crate::bspline::deserialize_points")]
     pub control_points: Vec<[f64; 2]>,
     /// `"left"` (default) or `"right"`: the side of an open arc the object lies on.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -105,6 +107,10 @@ impl BSpline {
             BsplineError::NonFinite { index, x, y } => {
                 PlanarError::NonFiniteControlPoint { index, x, y }
             }
+            e @ BsplineError::TooLarge { .. } => PlanarError::InvalidSpec {
+                spec: "bspline".into(),
+                reason: e.to_string(),
+            },
         })?;
         let control = spline.control_points();
         let (mut lo, mut hi) = (control[0], control[0]);
@@ -112,11 +118,15 @@ impl BSpline {
             lo = lo.inf(p);
             hi = hi.sup(p);
         }
-        let size = ((hi - lo).norm() / 2.0).max(f64::MIN_POSITIVE);
+        // The bounding box's centre and half diagonal, in halves so that a box of
+        // any finite extent has a finite size.
+        let centre = lo / 2.0 + hi / 2.0;
+        let size = super::curve::norm(hi / 2.0 - lo / 2.0).max(f64::MIN_POSITIVE);
         let mut s = BSpline {
             spline,
             orientation: 1.0,
             size,
+            centre,
         };
         s.check_regular()?;
         s.orientation = if closed {
@@ -143,7 +153,7 @@ impl BSpline {
             }
             for t in ts.into_iter().filter(|t| (0.0..=1.0).contains(t)) {
                 let d = a * (3.0 * t * t) + b * (2.0 * t) + c;
-                if d.norm() <= eps {
+                if super::curve::norm(d) <= eps {
                     return Err(PlanarError::ZeroTangent {
                         segment: i + 1,
                         t,
@@ -228,6 +238,9 @@ impl PlanarCurve for BSpline {
     fn size(&self) -> f64 {
         self.size
     }
+    fn centre(&self) -> Vector2<f64> {
+        self.centre
+    }
     fn orientation(&self) -> f64 {
         self.orientation
     }
@@ -305,6 +318,18 @@ mod tests {
         ));
         assert!(BSpline::from_toml("closed = true\ncontrol_points = [[0,0]]").is_err());
         assert!(BSpline::from_toml("closed = 3").is_err());
+        // Three or five numbers per point are refused, not truncated.
+        for bad in ["[1, 1, 5]", "[1, 1, 5, 6, 7]", "[1]"] {
+            let e = BSpline::from_toml(&format!(
+                "closed = true\ncontrol_points = [[1, -1], {bad}, [-1, 1], [-1, -1]]"
+            ))
+            .unwrap_err()
+            .to_string();
+            assert!(
+                e.contains("control point 2") && e.contains("expected 2"),
+                "{e}"
+            );
+        }
     }
 
     #[test]

@@ -231,3 +231,89 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    // Each case runs a dozen tests (every μ or γ, or every scale): fewer cases.
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    #[test]
+    fn verdict_is_invariant_under_scaling(g in grasp(3..=5, 3..=16), e in -20i32..=20, shift in prop::array::uniform3(-1e3f64..1e3)) {
+        // The grasp scaled by 10^e and moved by 10^e · shift: the same grasp in
+        // other units, so the same verdict; raw z_max is even the same number.
+        let k = 10f64.powi(e);
+        let scaled = Grasp::new(
+            g.mu(),
+            g.sides(),
+            g.model(),
+            g.contacts()
+                .iter()
+                .map(|c| Contact { position: (c.position + Vector3::from(shift)) * k, frame: c.frame })
+                .collect(),
+        )
+        .unwrap();
+        let raw = run(&g, WrenchScaling::Raw, LpSolver::Dense);
+        if let Some(z) = raw.z_max {
+            prop_assume!((z - 1.0).abs() > 1e-6);
+        }
+        let raw_scaled = run(&scaled, WrenchScaling::Raw, LpSolver::Dense);
+        prop_assert_eq!(raw.force_closure, raw_scaled.force_closure, "{:?} vs {:?}", raw, raw_scaled);
+        if let (Some(a), Some(b)) = (raw.z_max, raw_scaled.z_max) {
+            prop_assert!((a - b).abs() <= 1e-6 * a.max(1.0), "{a} vs {b}");
+        }
+        for scaling in [WrenchScaling::Unit, WrenchScaling::Raw] {
+            prop_assert_eq!(run(&scaled, scaling, LpSolver::Dense).force_closure, raw.force_closure, "{:?}", scaling);
+        }
+        let (exact, exact_scaled) = (force_closure_exact(&g).unwrap(), force_closure_exact(&scaled).unwrap());
+        if let Some(z) = exact.z_max {
+            prop_assume!((z - 1.0).abs() > 1e-6);
+        }
+        prop_assert_eq!(exact.force_closure, exact_scaled.force_closure, "{:?} vs {:?}", exact, exact_scaled);
+    }
+
+    #[test]
+    fn verdict_is_monotone_in_mu(g in grasp(2..=4, 3..=12), soft in prop::option::of(0.0f64..0.3)) {
+        // More friction never removes force closure, up to μ = 1e300 and beyond, for
+        // unit and raw pyramids and exact cones, point contacts and soft fingers.
+        let g = match soft {
+            Some(gamma) => Grasp::new(g.mu(), g.sides(), ContactModel::SoftFinger { gamma }, g.contacts().to_vec()).unwrap(),
+            None => g,
+        };
+        for kind in 0..3 {
+            let mut closed_at = None;
+            for mu in [g.mu(), 1.0, 3.0, 30.0, 1e3, 1e6, 1e9, 1e100, 1e154, 1e200, 1e300, f64::MAX] {
+                let h = g.with_mu(mu).unwrap();
+                let r = match kind {
+                    0 => run(&h, WrenchScaling::Unit, LpSolver::Dense),
+                    1 => run(&h, WrenchScaling::Raw, LpSolver::Dense),
+                    _ => force_closure_exact(&h).unwrap_or_else(|e| panic!("mu = {mu}, {h:?}: {e}")),
+                };
+                prop_assert!(r.centroid.iter().all(|x| x.is_finite()), "mu = {mu}: {r:?}");
+                if let Some(z) = r.z_max {
+                    prop_assert!(z.is_finite());
+                }
+                match closed_at {
+                    Some(m) => prop_assert!(r.force_closure, "kind {kind}: FC at mu = {m}, not at {mu}: {r:?}"),
+                    None if r.force_closure => closed_at = Some(mu),
+                    None => {}
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn verdict_is_monotone_in_gamma(g in grasp(2..=3, 3..=8)) {
+        // More torsional friction never removes force closure either.
+        for exact in [false, true] {
+            let mut closed_at = None;
+            for gamma in [0.0, 0.05, 0.3, 3.0, 1e3, 1e6, 1e100, 1e200, f64::MAX] {
+                let h = Grasp::new(g.mu(), g.sides(), ContactModel::SoftFinger { gamma }, g.contacts().to_vec()).unwrap();
+                let r = if exact { force_closure_exact(&h).unwrap() } else { run(&h, WrenchScaling::Unit, LpSolver::Dense) };
+                match closed_at {
+                    Some(m) => prop_assert!(r.force_closure, "exact {exact}: FC at gamma = {m}, not at {gamma}: {r:?}"),
+                    None if r.force_closure => closed_at = Some(gamma),
+                    None => {}
+                }
+            }
+        }
+    }
+}

@@ -82,7 +82,8 @@ pub const SIMPLEX_DEGENERATE_STEP: f64 = 1e-14;
 pub const FACET: f64 = 1e-7;
 
 /// Vectors shorter than this (absolute) count as zero in frame and tangent
-/// constructions on surfaces.
+/// constructions on surfaces; two contact points closer than this times the
+/// surface's size coincide (two-finger FC functions, antipodality).
 pub const GEOMETRIC_ZERO: f64 = 1e-9;
 
 /// Relative size below which a curve value or derivative counts as zero when
@@ -115,3 +116,35 @@ pub const CRITICAL_GRADIENT: f64 = 1e-11;
 /// Step, as a fraction of each parameter domain, of the central differences of ∇E_3
 /// that make the Hessian of the Newton search.
 pub const NEWTON_DIFFERENCE: f64 = 1e-6;
+
+/// Friction coefficients above this are decided as this value (and a soft
+/// finger's torsional friction γ above this times the grasp's size). The raw
+/// primitive wrenches of a pyramid are about μ times longer along the tangent
+/// planes than along the normals, and a soft finger's torsion γ/μ times shorter;
+/// the LP's pivot and condition tolerances ([`SIMPLEX_PIVOT`],
+/// [`SIMPLEX_CONDITION`]) and the exact-cone solvers lose their grip on such sets
+/// from μ ≈ 10³ (two soft fingers at μ = 10³ already stall clarabel), the normal
+/// components of unit wrenches (≈ 1/μ) sink towards the verdict margin, and from
+/// μ ≈ 1e154 the wrenches overflow. At 10² the edges lie within 0.01 rad (0.6°)
+/// of the tangent plane; a grasp that needs a steeper friction angle is decided
+/// as not force closure. Saturating keeps the verdict monotone in μ (and γ) and
+/// constant above this value.
+pub const FRICTION_SATURATION: f64 = 1e2;
+
+/// Positions are used as given when the grasp's size L (the largest distance of a
+/// contact from the centroid c of the contact positions) lies in
+/// [1/SIZE_RANGE, SIZE_RANGE] and ‖c‖ ≤ [`CENTROID_OFFSET`] · L; otherwise the
+/// grasp is decided with positions (r − c)/L (and γ/L), which changes no verdict
+/// but keeps forces and moments of comparable size (the moments of a grasp of
+/// size L are about L times its forces, and a far-away origin adds a large c × f
+/// to every moment, both of which drive the wrench set towards the rank
+/// tolerance). The paper's grasps (L ≈ 2 and ≈ 30) are used as given.
+pub const SIZE_RANGE: f64 = 100.0;
+
+/// See [`SIZE_RANGE`].
+pub const CENTROID_OFFSET: f64 = 10.0;
+
+/// Two contacts at different positions closer than this, relative to the grasp's
+/// size, cannot be told apart by their moments in double precision: the grasp is
+/// refused rather than decided as if they coincided.
+pub const POSITION_RESOLUTION: f64 = 1e-9;
