@@ -656,7 +656,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
     // Example 5.10.
     let mut ad = Data::new(&arm);
     forward_kinematics(&arm, &mut ad, &[0.0, -PI / 6.0, 0.0]).map_err(|e| e.to_string())?;
-    let _ = writeln!(s, "## Example 5.10: the arm of (5.22) at (0, −π/6, 0)\n\nThe thesis shows only a picture (Fig. 5.7(b)); its hashed AIM (5.29) does not encode (5.22) (erratum 3). Link poses in the fixed base's frame:\n");
+    let _ = writeln!(s, "## Example 5.10: the arm of (5.22) at (0, −π/6, 0)\n\nThe thesis shows only a picture (Fig. 5.7(b)). This is the eAIM (5.22) as printed, joint 1 on FB port 1 (the +x face); its hashed AIM (5.29) encodes another robot, on FB port 5 (the top face), which is the robot of Table 6.1 (erratum 3; see the Chapter 6 page). Link poses in the fixed base's frame:\n");
     for i in 1..arm.link_count() {
         let _ = writeln!(
             s,
