@@ -6,11 +6,11 @@
 //! configuration's Ψ (Def. 6.5) is the same, bit for bit, with and without the
 //! bound.
 //!
-//! Run: `cargo run --release -p modrob-benches --example reach_bound [DOF] [first|best|worst]`
-//! (default 5, best).
+//! Run: `cargo run --release -p modrob-benches --example reach_bound [DOF] [first|best|worst] [decided|thesis-cap]`
+//! (default 5, best, decided).
 
 use modrob_aim::Catalog;
-use modrob_task::acef::{Acef, Branch, PointStatus, WorkspaceCheck};
+use modrob_task::acef::{Acef, Branch, CheckMode, PointStatus, WorkspaceCheck};
 use modrob_task::preference::Preference;
 use modrob_task::search::exhaustive_all;
 use modrob_task::space::{Problem, Structure};
@@ -26,12 +26,15 @@ fn main() -> Result<(), String> {
         .map_err(|e| format!("DOF: {e}"))?;
     let branch =
         Branch::parse(args.get(1).map_or("best", String::as_str)).map_err(|e| e.to_string())?;
+    let mode = CheckMode::parse(args.get(2).map_or("decided", String::as_str))
+        .map_err(|e| e.to_string())?;
     let catalog = Catalog::thesis();
     let mut results = Vec::new();
     for (name, prune) in [("reach bound (default)", true), ("NIK alone", false)] {
         let check = WorkspaceCheck {
             prune,
             branch,
+            mode,
             ..WorkspaceCheck::default()
         };
         let acef = Acef::new(
@@ -62,7 +65,8 @@ fn main() -> Result<(), String> {
             }
         }
         println!(
-            "{dof}-DOF, branch {}, {name}: {} configurations, {} with Ψ > 0, exhaustive ACEF {seconds:.3} s; {} evaluations undecided; points (every point of every configuration): {statuses:?}",
+            "{dof}-DOF, {}, branch {}, {name}: {} configurations, {} with Ψ > 0, exhaustive ACEF {seconds:.3} s; {} evaluations undecided; points (every point of every configuration): {statuses:?}",
+            mode.name(),
             branch.name(),
             all.len(),
             all.iter().filter(|x| x.1 > 0.0).count(),

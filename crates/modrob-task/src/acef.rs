@@ -475,22 +475,57 @@ impl<'c> Acef<'c> {
             }
         }
         let reached_all = found.iter().all(|f| matches!(f, Found::Reached { .. }));
-        for (i, f) in found.iter().enumerate() {
-            let status = match f {
-                Found::Reached { .. } => PointStatus::Reached,
-                Found::Unreachable => PointStatus::Unreachable,
-                Found::Open => PointStatus::Undecided,
-            };
-            if status != PointStatus::Reached || !(all || reached_all) {
-                e.points.push(PointEvaluation::not_reached(status));
-                if !all && status == PointStatus::Unreachable {
-                    break;
-                }
-                continue;
+        if reached_all && !all && self.check.branch == Branch::Best {
+            // Ψ = min μ_i, and refining moves a μ_i up only: refine the points in
+            // increasing order of their best unrefined TEC, and a point whose
+            // unrefined TEC is already at least the least refined μ so far cannot
+            // lower the minimum, so it keeps its unrefined branches (Ψ is the same
+            // as with every point refined, bit for bit).
+            let points = self.task.points();
+            let mut candidates = Vec::with_capacity(found.len());
+            for (i, f) in found.iter().enumerate() {
+                candidates.push(self.candidates(
+                    &model,
+                    &mut data,
+                    end,
+                    &points[i],
+                    &targets[i],
+                    f,
+                )?);
             }
-            let p = &self.task.points()[i];
-            e.points
-                .push(self.branches(&model, &mut data, end, p, &targets[i], f)?);
+            let lead = |c: &[(f64, Vec<f64>)]| c.first().map_or(0.0, |x| x.0);
+            let mut order: Vec<usize> = (0..found.len()).collect();
+            order.sort_by(|&a, &b| lead(&candidates[a]).total_cmp(&lead(&candidates[b])));
+            let mut settled: Vec<Option<PointEvaluation>> = vec![None; found.len()];
+            let mut least = f64::INFINITY;
+            for i in order {
+                let c = std::mem::take(&mut candidates[i]);
+                let refine = lead(&c) < least;
+                let pe = self.settle(&model, &mut data, end, &points[i], &targets[i], c, refine)?;
+                if refine {
+                    least = least.min(pe.value);
+                }
+                settled[i] = Some(pe);
+            }
+            e.points = settled.into_iter().flatten().collect();
+        } else {
+            for (i, f) in found.iter().enumerate() {
+                let status = match f {
+                    Found::Reached { .. } => PointStatus::Reached,
+                    Found::Unreachable => PointStatus::Unreachable,
+                    Found::Open => PointStatus::Undecided,
+                };
+                if status != PointStatus::Reached || !(all || reached_all) {
+                    e.points.push(PointEvaluation::not_reached(status));
+                    if !all && status == PointStatus::Unreachable {
+                        break;
+                    }
+                    continue;
+                }
+                let p = &self.task.points()[i];
+                e.points
+                    .push(self.branches(&model, &mut data, end, p, &targets[i], f)?);
+            }
         }
         if reached_all {
             let values: Vec<f64> = e.points.iter().map(|p| p.value).collect();
@@ -586,13 +621,29 @@ impl<'c> Acef<'c> {
         target: &IkTarget,
         found: &Found,
     ) -> Result<PointEvaluation, TaskError> {
+        let candidates = self.candidates(model, data, end, p, target, found)?;
+        self.settle(model, data, end, p, target, candidates, true)
+    }
+
+    /// The solutions of a reached point from every start of the round that reached
+    /// it (the first alone for [`Branch::First`]), with their TECs, the most
+    /// extreme by the policy first.
+    fn candidates(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        end: usize,
+        p: &TaskPoint,
+        target: &IkTarget,
+        found: &Found,
+    ) -> Result<Vec<(f64, Vec<f64>)>, TaskError> {
         let Found::Reached {
             round,
             start,
             first,
         } = found
         else {
-            return Ok(PointEvaluation::not_reached(PointStatus::Undecided));
+            return Ok(Vec::new());
         };
         let mut solutions = vec![first.clone()];
         let sign = match self.check.branch {
@@ -617,10 +668,6 @@ impl<'c> Acef<'c> {
                 }
             }
         }
-        let redundant = model.dof() > p.rows();
-        // A redundant robot's solutions lie on its self-motion manifold: the
-        // [`tolerance::REFINE_BRANCHES`] most extreme of them (by the policy) are
-        // moved to a local extremum of the TEC there.
         let mut scored: Vec<(f64, Vec<f64>)> = Vec::with_capacity(solutions.len());
         for angles in solutions {
             let tec = self
@@ -628,13 +675,42 @@ impl<'c> Acef<'c> {
                 .of(&self.measures_at(model, data, end, p, &angles)?);
             scored.push((tec, angles));
         }
-        if redundant && sign != 0.0 {
+        if sign != 0.0 {
             scored.sort_by(|a, b| (sign * b.0).total_cmp(&(sign * a.0)));
+        }
+        Ok(scored)
+    }
+
+    /// The branches of a reached point from its candidates ([`Acef::candidates`]):
+    /// for a redundant robot and `refine`, the [`tolerance::REFINE_BRANCHES`] most
+    /// extreme moved to a local extremum of the TEC on the self-motion manifold;
+    /// deduplicated; the best, worst or first of them.
+    #[allow(clippy::too_many_arguments)]
+    fn settle(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        end: usize,
+        p: &TaskPoint,
+        target: &IkTarget,
+        mut scored: Vec<(f64, Vec<f64>)>,
+        refine: bool,
+    ) -> Result<PointEvaluation, TaskError> {
+        if scored.is_empty() {
+            return Ok(PointEvaluation::not_reached(PointStatus::Undecided));
+        }
+        let sign = match self.check.branch {
+            Branch::Best => 1.0,
+            Branch::Worst => -1.0,
+            Branch::First => 0.0,
+        };
+        let redundant = refine && sign != 0.0 && model.dof() > p.rows();
+        if redundant {
             scored.truncate(tolerance::REFINE_BRANCHES);
         }
         let mut branches: Vec<(JacobianMeasures, BranchEvaluation)> = Vec::new();
         for (_, angles) in scored {
-            let angles = if redundant && sign != 0.0 {
+            let angles = if redundant {
                 self.refine(model, data, end, p, target, angles, sign)?
             } else {
                 angles

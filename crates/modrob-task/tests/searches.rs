@@ -412,11 +412,19 @@ fn the_reach_bound_changes_no_psi_and_decides_points() {
                     .collect()
             };
             let (with, without) = (problem(true), problem(false));
+            let psi = bits(&with);
             assert_eq!(
-                bits(&with),
+                psi,
                 bits(&without),
                 "{dof}-DOF {branch:?}: Ψ with and without the bound"
             );
+            if dof == 4 {
+                // Ψ alone (lazy refinement, early stops) is the detailed evaluation's Ψ.
+                for (cfg, v) in &psi {
+                    let e = with.acef().evaluate(&with.aim(cfg).unwrap()).unwrap();
+                    assert_eq!(e.psi.to_bits(), *v, "{cfg:?} {branch:?}");
+                }
+            }
             if task == far {
                 for cfg in with.configurations() {
                     let aim = with.aim(&cfg).unwrap();
