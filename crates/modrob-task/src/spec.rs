@@ -241,6 +241,17 @@ impl TaskFile {
     /// Reads a task file's text; `file` names it in errors. Unknown keys, wrong
     /// types, NaN coordinates, bad names and out-of-range parameters are errors.
     pub fn parse(src: &str, file: &str) -> Result<Self, TaskError> {
+        // Every error names the file, also those found after the TOML is read.
+        Self::parse_named(src, file).map_err(|e| match e {
+            TaskError::File { .. } => e,
+            other => TaskError::File {
+                file: file.to_string(),
+                message: other.to_string(),
+            },
+        })
+    }
+
+    fn parse_named(src: &str, file: &str) -> Result<Self, TaskError> {
         let err = |message: String| TaskError::File {
             file: file.to_string(),
             message,
