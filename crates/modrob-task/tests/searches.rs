@@ -686,3 +686,52 @@ fn task_files_with_bad_modules_or_dof_are_refused() {
     assert!(bad("[structure]\nbase_pose = [0, 0, 0, 0, 0]").contains("base_pose"));
     assert!(bad("[search]\nmethod = \"ga\"\npopulation = 100000000").contains("population"));
 }
+
+/// `base_pose` places the base in the world frame of the task points: moving and
+/// turning the base and the points alike changes no Ψ (Example 6.6's space), and a
+/// base moved alone changes which robots reach.
+#[test]
+fn the_base_pose_moves_the_robot_in_the_world() {
+    let c = Catalog::thesis();
+    let optimum = |src: &str| {
+        let f = TaskFile::parse(src, "t.toml").unwrap();
+        let p = Problem::new(f.acef(&c).unwrap(), &f.structure).unwrap();
+        exhaustive_all(&p).unwrap()
+    };
+    let at_origin = optimum("");
+    // Rz(π/2) then a shift of (10, −2, 3): the points of Table 6.2 mapped alike.
+    let points: Vec<String> = TaskSpec::table_6_2()
+        .points()
+        .iter()
+        .map(|p| {
+            let x = p.position();
+            format!("[{}, {}, {}]", 10.0 - x.y, -2.0 + x.x, 3.0 + x.z)
+        })
+        .collect();
+    let moved = optimum(&format!(
+        "[structure]\nbase_pose = [10.0, -2.0, 3.0, 0.0, 0.0, {}]\n[task]\npoints = [{}]\n",
+        std::f64::consts::FRAC_PI_2,
+        points.join(", ")
+    ));
+    assert_eq!(at_origin.len(), moved.len());
+    for (a, b) in at_origin.iter().zip(&moved) {
+        assert_eq!(a.0, b.0);
+        assert!(same_fitness(a.1, b.1), "{:?}: {} against {}", a.0, a.1, b.1);
+    }
+    let matrix = optimum(&format!(
+        "[structure]\nbase_pose = [[0.0, -1.0, 0.0, 10.0], [1.0, 0.0, 0.0, -2.0], [0.0, 0.0, 1.0, 3.0], [0.0, 0.0, 0.0, 1.0]]\n[task]\npoints = [{}]\n",
+        points.join(", ")
+    ));
+    assert!(
+        matrix
+            .iter()
+            .zip(&moved)
+            .all(|(a, b)| same_fitness(a.1, b.1)),
+        "the 4×4 form is the same pose"
+    );
+    let shifted = optimum("[structure]\nbase_pose = [0.0, 0.0, 50.0, 0.0, 0.0, 0.0]\n");
+    assert!(
+        shifted.iter().all(|x| x.1 == 0.0),
+        "a base 50 above the points reaches none"
+    );
+}
