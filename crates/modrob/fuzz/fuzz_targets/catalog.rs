@@ -1,0 +1,10 @@
+//! cargo-fuzz target: the catalog reader must return, never panic.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(s) = std::str::from_utf8(data) else {
+        return;
+    };
+    let _ = modrob_aim::Catalog::from_toml_str(s, "fuzz.toml");
+});

@@ -1,0 +1,202 @@
+//! Byte-level mutation runs over every reader, on stable, brief enough for CI:
+//! seeded mutants (bit flips, byte insertions and deletions, digit runs, splices
+//! of two seeds) of the checked-in corpus (`fuzz/corpus/<reader>/`, the seeds the
+//! coverage-guided targets in `fuzz/` start from) go through each reader, which
+//! must return — a value or an error with a message — and never panic. The
+//! coverage-guided targets (cargo-fuzz, nightly) run the same readers longer.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+
+/// Mutants per seed file.
+const MUTANTS: usize = 2000;
+
+/// One reader: its corpus folder and what it does with a text.
+struct Reader {
+    name: &'static str,
+    read: fn(&str) -> Result<(), String>,
+}
+
+fn readers() -> Vec<Reader> {
+    use modrob_grasp::{planar, spatial};
+    vec![
+        Reader {
+            name: "catalog",
+            read: |s| {
+                modrob_aim::Catalog::from_toml_str(s, "fuzz.toml")
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            },
+        },
+        Reader {
+            name: "aim",
+            read: |s| {
+                let aim = modrob_aim::Aim::parse(s).map_err(|e| e.to_string())?;
+                aim.validate(&modrob_aim::Catalog::thesis())
+                    .map_err(|e| e.to_string())
+            },
+        },
+        Reader {
+            name: "task",
+            read: |s| {
+                modrob_task::spec::TaskFile::parse(s, "fuzz.toml")
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            },
+        },
+        Reader {
+            name: "grasp",
+            read: |s| {
+                spatial::grasp_from_json(s)
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            },
+        },
+        Reader {
+            name: "surface",
+            read: |s| {
+                spatial::SphericalProduct::from_json(s)
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            },
+        },
+        Reader {
+            name: "bspline",
+            read: |s| {
+                planar::BSpline::from_toml(s)
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            },
+        },
+        Reader {
+            name: "object",
+            read: |s| {
+                // Object specs name files only through `bspline:`; leave file reads
+                // to the bspline reader.
+                if s.contains("bspline") {
+                    return Ok(());
+                }
+                planar::spec::Object::parse(s)
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            },
+        },
+    ]
+}
+
+/// A small deterministic generator (xorshift64*), so that a failure reproduces.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+fn mutate(seed: &[u8], other: &[u8], rng: &mut Rng) -> Vec<u8> {
+    let mut b = seed.to_vec();
+    for _ in 0..1 + rng.below(4) {
+        let at = rng.below(b.len() + 1);
+        match rng.below(7) {
+            0 if !b.is_empty() => {
+                let i = at.min(b.len() - 1);
+                b[i] ^= 1 << rng.below(8);
+            }
+            1 => b.insert(at, rng.next() as u8),
+            2 if at < b.len() => {
+                let end = (at + 1 + rng.below(16)).min(b.len());
+                b.drain(at..end);
+            }
+            3 => {
+                let digits: Vec<u8> = (0..1 + rng.below(24))
+                    .map(|_| b"0123456789"[rng.below(10)])
+                    .collect();
+                b.splice(at..at, digits);
+            }
+            4 => {
+                let token: &[u8] = [
+                    &b"nan"[..],
+                    b"-1e308",
+                    b"inf",
+                    b"\"\"",
+                    b"[]",
+                    b"{}",
+                    b"\n",
+                    b"0",
+                    b"-0",
+                    b"1e-320",
+                ][rng.below(10)];
+                b.splice(at..at, token.iter().copied());
+            }
+            5 if !other.is_empty() => {
+                let from = rng.below(other.len());
+                let end = (from + 1 + rng.below(64)).min(other.len());
+                b.splice(at..at, other[from..end].iter().copied());
+            }
+            _ if at < b.len() => {
+                let end = (at + rng.below(32)).min(b.len());
+                let copy: Vec<u8> = b[at..end].to_vec();
+                b.splice(at..at, copy);
+            }
+            _ => {}
+        }
+    }
+    b
+}
+
+#[test]
+fn mutated_inputs_never_panic_any_reader() {
+    let corpus = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus");
+    let mut failures = Vec::new();
+    let mut runs = 0;
+    for reader in readers() {
+        let dir = corpus.join(reader.name);
+        let mut seeds: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter_map(|p| std::fs::read(&p).ok().map(|b| (p, b)))
+            .collect();
+        seeds.sort();
+        assert!(!seeds.is_empty(), "no seeds in {}", dir.display());
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for (k, (path, seed)) in seeds.iter().enumerate() {
+            // The seed itself is a valid input.
+            let text = String::from_utf8_lossy(seed);
+            if let Err(e) = (reader.read)(&text) {
+                failures.push(format!("{}: the seed is refused: {e}", path.display()));
+            }
+            let other = &seeds[(k + 1) % seeds.len()].1;
+            for m in 0..MUTANTS {
+                let bytes = mutate(seed, other, &mut rng);
+                let text = String::from_utf8_lossy(&bytes).into_owned();
+                runs += 1;
+                match catch_unwind(AssertUnwindSafe(|| (reader.read)(&text))) {
+                    Ok(Err(e)) if e.trim().is_empty() => failures.push(format!(
+                        "{} mutant {m} of {}: an error without a message",
+                        reader.name,
+                        path.display()
+                    )),
+                    Ok(_) => {}
+                    Err(_) => failures.push(format!(
+                        "{} mutant {m} of {} panicked on {:?}",
+                        reader.name,
+                        path.display(),
+                        text.chars().take(400).collect::<String>()
+                    )),
+                }
+            }
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {runs} runs failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
