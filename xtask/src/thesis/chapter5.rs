@@ -677,7 +677,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
         Translation3::identity(),
         Rotation3::from_axis_angle(&Vector3::x_axis(), PI),
     );
-    let _ = writeln!(s, "## Example 5.14: kinematically equivalent pairs\n\nIn the world frame of (5.45)–(5.51) — the base frame turned 180° about x (erratum 10c) — and at the half-turn offsets between the thesis' zero postures and modrob's, the joint twists (columns) and end-link poses are:\n");
+    let _ = writeln!(s, "## Example 5.14: kinematically equivalent pairs\n\nThe AIMs (5.44) and (5.49) mount joint 1 on FB port 5, the top face, as Chapter 6's robots do. In the world frame of (5.45)–(5.51) — the base frame turned 180° about x (erratum 10c) — and at the half-turn offsets between the thesis' zero postures and modrob's, the joint twists (columns) and end-link poses are:\n");
     let mut models = Vec::new();
     for (name, text) in pairs {
         let (aim, m) = model(text, &c, 0)?;
