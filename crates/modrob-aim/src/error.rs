@@ -104,12 +104,12 @@ pub enum PatternError {
     NoJoints,
     /// The ORIENT listing would be too large to materialise.
     #[error(
-        "{count} realisable ORIENT patterns on link `{link}` exceed the listing limit of {limit}"
+        "listing the ORIENT patterns on link `{link}` generates {count} ordered placements, past the listing limit of {limit} (MAX_ORIENT_PATTERNS); `modrob patterns` without --list counts them without listing"
     )]
     TooManyOrientPatterns {
         /// The link's name.
         link: String,
-        /// How many there would be.
+        /// How many ordered placements the listing would generate.
         count: String,
         /// The limit.
         limit: usize,

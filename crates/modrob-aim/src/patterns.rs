@@ -15,9 +15,12 @@
 
 use crate::catalog::{JointType, LinkType};
 use crate::error::PatternError;
-use modrob_groups::{multinomial, orbit_enumerate, Colour, Content, OrbitReps, PermGroup};
+use modrob_groups::{
+    multinomial, orbit_enumerate, weighted_cycle_colourings, Colour, Content, OrbitReps, PermGroup,
+    WeightedCycle,
+};
 use num_bigint::BigUint;
-use num_traits::One;
+use num_traits::{One, Zero};
 use std::collections::HashSet;
 
 /// Listing limit for ORIENT patterns, which must be materialised (4.1.3).
@@ -37,8 +40,9 @@ pub enum Labelling {
 pub enum CountMethod {
     /// The coefficient of the pattern inventory (Thm. 3.12).
     Polya,
-    /// `OrbitEnumerate` over the realisable ORIENT patterns (4.1.2, 4.1.3).
-    OrbitEnumerate,
+    /// Burnside's lemma over the realisable ORIENT patterns (4.1.3), which
+    /// `OrbitEnumerate` (4.1.2) lists.
+    Burnside,
 }
 
 /// The number of distinct patterns and of patterns with symmetry ignored.
@@ -121,6 +125,12 @@ impl<'c> PatternRequest<'c> {
             }
         }
         let classes = class_of.iter().max().map_or(0, |m| m + 1);
+        // the classes and the empty port are colours of the orbit engine
+        if classes + 1 > usize::from(Colour::MAX) + 1 {
+            return Err(PatternError::Group(modrob_groups::GroupError::Colours {
+                colours: classes + 1,
+            }));
+        }
         let orient =
             link.orientations > 1 && joints.iter().any(|j| j.kind.is_keyed(keyed_prismatic));
         Ok(PatternRequest {
@@ -161,26 +171,25 @@ impl<'c> PatternRequest<'c> {
         c
     }
 
-    /// The number of distinct patterns and of all placements (Example 4.3).
+    /// The number of distinct patterns and of all placements (Example 4.3). Never
+    /// lists: Pólya's coefficient (Thm. 3.12) for plain patterns, Burnside's lemma
+    /// over the realisable ORIENT patterns (4.1.3) for keyed ones
+    /// ([`PatternRequest::orient_count`]); exact whatever the size.
     pub fn count(&self) -> PatternCount {
+        let content = self.content();
         if self.orient {
-            let f = self.realisable_orient_patterns();
-            let (distinct, placements) = match f {
-                Ok(f) => {
-                    let reps = orbit_enumerate(self.link.rotation_group().orientation_group(), &f)
-                        .map(|r| r.len())
-                        .unwrap_or(0);
-                    (BigUint::from(reps), BigUint::from(f.len()))
-                }
-                Err(_) => (BigUint::from(0u32), BigUint::from(0u32)),
-            };
+            let keyed = self
+                .joints
+                .iter()
+                .filter(|j| self.is_keyed_joint(j))
+                .count();
+            let k = BigUint::from(self.link.orientations);
             return PatternCount {
-                distinct,
-                placements,
-                method: CountMethod::OrbitEnumerate,
+                distinct: self.orient_count(),
+                placements: multinomial(&content) * num_traits::pow(k, keyed),
+                method: CountMethod::Burnside,
             };
         }
-        let content = self.content();
         let distinct = self
             .link
             .rotation_group()
@@ -192,6 +201,68 @@ impl<'c> PatternRequest<'c> {
             placements: multinomial(&content),
             method: CountMethod::Polya,
         }
+    }
+
+    /// The number of distinct realisable ORIENT patterns (4.1.3) by Burnside's lemma
+    /// over the link's action on orientations, without listing them. The realisable
+    /// patterns are a set the group maps onto itself, so the orbits number
+    /// `(1/|G|) Σ_g |Fix(g)|`; a pattern fixed by `g` is constant on each cycle of `g`
+    /// on ports, and a keyed joint can sit on a cycle of length `ℓ` from port `p` in
+    /// as many orientations as `g^ℓ` fixes at `p` (an unkeyed joint fills all `k`
+    /// orientations, so in one way).
+    pub fn orient_count(&self) -> BigUint {
+        let k = self.link.orientations;
+        let n = self.link.port_count();
+        let content = self.content();
+        // kinds: 0 keyed joint class, 1 unkeyed joint class, 2 the empty port
+        let kind: Vec<usize> = (0..=self.classes)
+            .map(|c| {
+                if c == self.classes {
+                    2
+                } else if self.class_is_keyed(c) {
+                    0
+                } else {
+                    1
+                }
+            })
+            .collect();
+        let group = self.link.rotation_group().orientation_group();
+        let mut total = BigUint::zero();
+        let mut seen = vec![false; n];
+        for g in group.elements() {
+            seen.fill(false);
+            let mut cycles = Vec::new();
+            for p in 0..n {
+                if seen[p] {
+                    continue;
+                }
+                let mut len = 0;
+                let mut q = p;
+                loop {
+                    seen[q] = true;
+                    len += 1;
+                    q = g.image(q * k) / k;
+                    if q == p {
+                        break;
+                    }
+                }
+                let fixed = (0..k)
+                    .filter(|&s| {
+                        let mut x = p * k + s;
+                        for _ in 0..len {
+                            x = g.image(x);
+                        }
+                        x == p * k + s
+                    })
+                    .count();
+                cycles.push(WeightedCycle {
+                    len,
+                    weights: vec![fixed as u64, 1, 1],
+                });
+            }
+            total += weighted_cycle_colourings(&cycles, &content, &kind);
+        }
+        total / BigUint::from(group.order())
     }
 
     /// The distinct patterns, one per equivalence class: the lexicographically least
@@ -340,7 +411,11 @@ impl<'c> PatternRequest<'c> {
     }
 
     fn keyed(&self, j: usize) -> bool {
-        self.joints[j].kind.is_keyed(self.keyed_prismatic)
+        self.is_keyed_joint(self.joints[j])
+    }
+
+    fn is_keyed_joint(&self, j: &JointType) -> bool {
+        j.kind.is_keyed(self.keyed_prismatic)
     }
 
     fn class_is_keyed(&self, class: usize) -> bool {
@@ -434,5 +509,82 @@ impl<'c> PatternRequest<'c> {
             self.link.rotation_group().port_group()
         };
         modrob_groups::canonical_image(group, &self.encode(pattern))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Catalog;
+
+    /// The ORIENT count by listing: `OrbitEnumerate` over every realisable pattern.
+    fn listed(req: &PatternRequest) -> (usize, usize) {
+        let f = req.realisable_orient_patterns().unwrap();
+        let reps = orbit_enumerate(req.link.rotation_group().orientation_group(), &f).unwrap();
+        (reps.len(), f.len())
+    }
+
+    #[test]
+    fn burnside_over_orient_equals_orbit_enumerate() {
+        let c = Catalog::thesis();
+        let cases: &[(&str, &[&str], Labelling, bool)] = &[
+            ("L", &["Rl"], Labelling::Labelled, false),
+            ("L", &["Rl", "R"], Labelling::Labelled, false),
+            ("L", &["Rl", "Rl"], Labelling::Labelled, false),
+            ("L", &["Rl", "Rl"], Labelling::Identical, false),
+            ("L", &["Rl", "Rl", "Rl"], Labelling::Identical, false),
+            ("L", &["Rl", "R", "R"], Labelling::Identical, false),
+            ("L", &["P", "R"], Labelling::Labelled, true),
+            ("L", &["P", "P", "Rl"], Labelling::Identical, true),
+            ("B", &["Rl", "Rl", "R"], Labelling::Identical, false),
+            ("B", &["Rl", "Rl", "Rl"], Labelling::Labelled, false),
+            ("FB", &["Rl", "Rl"], Labelling::Identical, false),
+        ];
+        for &(link, joints, labelling, keyed_p) in cases {
+            let l = c.link(link).unwrap();
+            let js = joints.iter().map(|j| c.joint(j).unwrap()).collect();
+            let req = PatternRequest::with_keyed_prismatic(l, js, labelling, keyed_p).unwrap();
+            assert!(req.uses_orientations());
+            let count = req.count();
+            let (d, p) = listed(&req);
+            assert_eq!(
+                count.distinct,
+                BigUint::from(d),
+                "{link} {joints:?} {labelling:?}"
+            );
+            assert_eq!(
+                count.placements,
+                BigUint::from(p),
+                "{link} {joints:?} {labelling:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn keyed_counts_beyond_the_listing_limit() {
+        let c = Catalog::thesis();
+        let l = c.link("L").unwrap();
+        let rl = c.joint("Rl").unwrap();
+        let four = PatternRequest::new(l, vec![rl; 4], Labelling::Identical).unwrap();
+        assert_eq!(four.count().distinct, BigUint::from(6814u32));
+        assert_eq!(four.count().placements, BigUint::from(53760u32));
+        // five: C(10,5)·4^5 = 258048 placements; listing would need 30 240·1024
+        // ordered ones, past MAX_ORIENT_PATTERNS, and used to print 0.
+        let five = PatternRequest::new(l, vec![rl; 5], Labelling::Identical).unwrap();
+        let n = five.count();
+        assert_eq!(n.placements, BigUint::from(258_048u32));
+        // an odd number of keyed joints: no rotation fixes a pattern (the end ports
+        // turn their keys, side ports move in pairs), so every orbit has 8
+        assert_eq!(n.distinct, BigUint::from(258_048u32 / 8));
+        assert!(matches!(
+            five.representatives().err(),
+            Some(PatternError::TooManyOrientPatterns { .. })
+        ));
+        // all ten ports keyed, labelled: every rotation moves a port, so the orbits
+        // are all of size 8: 10!·4^10 / 8
+        let ten = PatternRequest::new(l, vec![rl; 10], Labelling::Labelled).unwrap();
+        let expected =
+            BigUint::from(3_628_800u64) * BigUint::from(1u64 << 20) / BigUint::from(8u32);
+        assert_eq!(ten.count().distinct, expected);
     }
 }

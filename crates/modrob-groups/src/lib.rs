@@ -48,7 +48,7 @@ mod orbits;
 mod perm;
 mod polya;
 
-pub use burnside::burnside_count;
+pub use burnside::{burnside_count, weighted_cycle_colourings, WeightedCycle};
 pub use cycle_index::{CycleIndex, CycleIndexTerm};
 pub use error::GroupError;
 pub use group::PermGroup;

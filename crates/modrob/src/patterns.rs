@@ -26,7 +26,7 @@ pub struct Args {
     pub common: CommonArgs,
 }
 
-/// Counts (Pólya, or OrbitEnumerate for keyed orientations) and optionally lists.
+/// Counts (Pólya, or Burnside over the keyed orientations) and optionally lists.
 pub fn run(args: &Args) -> Result<(), String> {
     let catalog = args.common.load_catalog()?;
     let link = catalog.link(&args.link).map_err(|e| e.to_string())?;
@@ -46,7 +46,7 @@ pub fn run(args: &Args) -> Result<(), String> {
     let count = request.count();
     let method = match count.method {
         CountMethod::Polya => "polya",
-        CountMethod::OrbitEnumerate => "orbit-enumerate (keyed orientations, 4.1.3)",
+        CountMethod::Burnside => "burnside (keyed orientations, 4.1.3)",
     };
     let reps: Option<Vec<_>> = if args.list {
         Some(

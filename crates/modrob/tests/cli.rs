@@ -69,7 +69,7 @@ fn bad_input_fails_cleanly() {
         ),
         (
             vec!["group", "--catalog", "/nonexistent/catalog.toml"],
-            "cannot read catalog",
+            "cannot read /nonexistent/catalog.toml",
         ),
     ] {
         let (ok, _, err) = modrob(&args);
