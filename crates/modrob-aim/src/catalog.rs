@@ -39,6 +39,82 @@ use serde::Deserialize;
 use std::fmt::Write as _;
 use toml::Spanned;
 
+/// The most ports a link type may have. The thesis' modules have 6 and 10; a cap keeps
+/// a mistyped or generated catalog from making the symmetry search (cubic in the
+/// ports for a symmetric link) and the groups on ports and orientations unbounded.
+pub const MAX_PORTS: usize = 256;
+
+/// The most keyed orientations per port (ORIENT, 4.1.3): the thesis' ports have four
+/// (Fig. 4.4). The rotation group acts on `ports × orientations` points, so the cap
+/// bounds its memory (`|R| · MAX_PORTS · MAX_ORIENTATIONS` images at most).
+pub const MAX_ORIENTATIONS: usize = 64;
+
+/// The largest length a catalog may give (dimensions, joint lengths, helical pitch
+/// per radian, port coordinates), in the catalog's own unit: 10⁵ is 100 m in
+/// millimetres. Larger numbers are typos (`1e308`) that turn forward kinematics into
+/// infinities and the drawings into dots.
+pub const MAX_LENGTH: f64 = 1e5;
+
+/// The longest type name, in characters; names are printed in every AIM.
+pub const MAX_NAME_CHARS: usize = 64;
+
+/// The most bytes [`Catalog::from_file`] reads: 64 MiB, the CLI's input cap.
+pub const MAX_CATALOG_BYTES: u64 = 64 << 20;
+
+/// `[dimensions]` checked field by field (each a length > 0 and at most
+/// [`MAX_LENGTH`]), the thesis' value where a field is absent.
+fn dimensions_of(
+    raw: &RawDimensions,
+    at: &impl Fn(usize) -> Location,
+) -> Result<Dimensions, CatalogError> {
+    let mut d = Dimensions::thesis();
+    for (field, value, slot) in [
+        ("joint_length", &raw.joint_length, &mut d.joint_length),
+        ("link_width", &raw.link_width, &mut d.link_width),
+        (
+            "port_separation",
+            &raw.port_separation,
+            &mut d.port_separation,
+        ),
+        ("link_length", &raw.link_length, &mut d.link_length),
+        ("link_height", &raw.link_height, &mut d.link_height),
+    ] {
+        if let Some(v) = value {
+            check_length(*v.get_ref(), false).map_err(|problem| CatalogError::Dimension {
+                location: at(v.span().start),
+                field,
+                problem,
+            })?;
+            *slot = *v.get_ref();
+        }
+    }
+    Ok(d)
+}
+
+/// Whether `name` can name a link or joint type: what the AIM text form
+/// ([`crate::Aim::parse`]) reads back as a type — non-empty, not starting with a
+/// digit (an entry would be read), no whitespace or `#` (a separator and a comment),
+/// at most [`MAX_NAME_CHARS`] characters — the rule the catalog reader enforces.
+pub fn valid_type_name(name: &str) -> bool {
+    crate::aim::printable_name(name) && name.chars().count() <= MAX_NAME_CHARS
+}
+
+/// What [`valid_type_name`] asks of a name, for messages.
+pub const TYPE_NAME_RULE: &str = "a type name must be what an AIM's text form reads back: non-empty, not starting with a digit, without spaces or `#`, at most 64 characters";
+
+/// Checks a length read from a catalog: finite, and positive (or ≥ 0 when
+/// `zero_ok`) and at most [`MAX_LENGTH`]; the message says which.
+fn check_length(value: f64, zero_ok: bool) -> Result<(), String> {
+    let low_ok = if zero_ok { value >= 0.0 } else { value > 0.0 };
+    if !value.is_finite() || !low_ok || value > MAX_LENGTH {
+        let low = if zero_ok { "≥ 0" } else { "> 0" };
+        return Err(format!(
+            "{value:?} is not a length: give a finite number {low} and at most {MAX_LENGTH:e} (MAX_LENGTH)"
+        ));
+    }
+    Ok(())
+}
+
 /// The module dimensions of Section 2.3 (Figs. 2.5, 2.6).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -194,8 +270,19 @@ impl LinkType {
         if ports.is_empty() {
             return Err(link_err("has no ports".into()));
         }
-        if orientations == 0 {
-            return Err(link_err("orientations must be at least 1".into()));
+        if orientations == 0 || orientations > MAX_ORIENTATIONS {
+            return Err(link_err(format!(
+                "orientations = {orientations}: give 1 to {MAX_ORIENTATIONS} (MAX_ORIENTATIONS) keyed orientations per port"
+            )));
+        }
+        if ports.len() > MAX_PORTS {
+            return Err(link_err(format!(
+                "has {} ports; a link type may have at most {MAX_PORTS} (MAX_PORTS)",
+                ports.len()
+            )));
+        }
+        if !valid_type_name(name) {
+            return Err(link_err(TYPE_NAME_RULE.into()));
         }
         let ports = validate_ports(name, ports, location, port_locations)?;
         if orientations > 1 && ports.iter().any(|p| p.key.is_none()) {
@@ -254,10 +341,6 @@ fn validate_ports(
     port_locations: &[Location],
 ) -> Result<Vec<Port>, CatalogError> {
     let loc = |i: usize| port_locations.get(i).unwrap_or(location).clone();
-    let scale = ports
-        .iter()
-        .map(|p| p.position.norm())
-        .fold(1.0f64, f64::max);
     let mut out: Vec<Port> = Vec::with_capacity(ports.len());
     for (i, p) in ports.into_iter().enumerate() {
         let err = |problem: String| CatalogError::Port {
@@ -270,6 +353,12 @@ fn validate_ports(
         if !finite(&p.position) || !finite(&p.normal) || p.key.as_ref().is_some_and(|k| !finite(k))
         {
             return Err(err("a coordinate is not a finite number".into()));
+        }
+        if let Some(x) = p.position.iter().find(|x| x.abs() > MAX_LENGTH) {
+            return Err(err(format!(
+                "position {:?}: coordinate {x} is farther than {MAX_LENGTH:e} (MAX_LENGTH) from the module centre",
+                p.position.as_slice()
+            )));
         }
         let normal = unit(&p.normal).map_err(|l| {
             err(format!(
@@ -298,17 +387,23 @@ fn validate_ports(
                 Some(k)
             }
         };
+        // relative to the two ports' own distance from the centre: one far port
+        // must not make two near ones "coincident"
         for (j, q) in out.iter().enumerate() {
-            if (q.position - p.position).norm() < tolerance::COINCIDENT * scale {
+            let scale = 1.0f64.max(p.position.norm()).max(q.position.norm());
+            let gap = (q.position - p.position).norm();
+            if gap < tolerance::COINCIDENT * scale {
                 let what = if (q.normal - normal).norm() < tolerance::COINCIDENT {
                     "duplicates"
                 } else {
                     "is coincident with"
                 };
                 return Err(err(format!(
-                    "{what} port {} (both at {:?})",
+                    "{what} port {} (at {:?} and {:?}, {gap:.1e} apart, within {:.1e} of each other)",
                     j + 1,
-                    p.position.as_slice()
+                    p.position.as_slice(),
+                    q.position.as_slice(),
+                    tolerance::COINCIDENT * scale
                 )));
             }
         }
@@ -347,11 +442,22 @@ pub struct Catalog {
 #[serde(deny_unknown_fields)]
 struct RawCatalog {
     #[serde(default)]
-    dimensions: Dimensions,
+    dimensions: RawDimensions,
     #[serde(default)]
     joint: Vec<Spanned<RawJoint>>,
     #[serde(default)]
     link: Vec<Spanned<RawLink>>,
+}
+
+/// `[dimensions]` as written: each field with where it is, for messages.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawDimensions {
+    joint_length: Option<Spanned<f64>>,
+    link_width: Option<Spanned<f64>>,
+    port_separation: Option<Spanned<f64>>,
+    link_length: Option<Spanned<f64>>,
+    link_height: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -359,8 +465,8 @@ struct RawCatalog {
 struct RawJoint {
     name: String,
     kind: JointKind,
-    length: Option<f64>,
-    pitch: Option<f64>,
+    length: Option<Spanned<f64>>,
+    pitch: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -369,7 +475,7 @@ struct RawLink {
     name: String,
     ports: Vec<Spanned<RawPort>>,
     #[serde(default)]
-    orientations: Option<usize>,
+    orientations: Option<Spanned<usize>>,
     #[serde(default)]
     fixed: bool,
     #[serde(default)]
@@ -384,49 +490,100 @@ struct RawPort {
     key: Option<[f64; 3]>,
 }
 
-fn line_of(src: &str, offset: usize) -> usize {
-    src.as_bytes()[..offset.min(src.len())]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
+/// Line numbers of byte offsets, by binary search over the line starts: one pass
+/// over the text, not one per item (which made 8 000 link types take seconds).
+struct Lines {
+    starts: Vec<usize>,
+}
+
+impl Lines {
+    fn new(src: &str) -> Self {
+        let mut starts = vec![0];
+        starts.extend(src.match_indices('\n').map(|(i, _)| i + 1));
+        Lines { starts }
+    }
+
+    /// The 1-based line of byte `offset`.
+    fn line_of(&self, offset: usize) -> usize {
+        self.starts.partition_point(|&s| s <= offset)
+    }
+}
+
+/// The most characters of one line of a parser message: the toml parser quotes
+/// what it read (an unknown variant, a value), which for a one-line file of megabytes
+/// can be megabytes of message.
+pub const MAX_QUOTED_CHARS: usize = 160;
+
+/// A parser message with every line longer than [`MAX_QUOTED_CHARS`] cut to its
+/// head and tail around a note of how much was left out.
+fn cut_message(message: &str) -> String {
+    let half = MAX_QUOTED_CHARS / 2;
+    message
+        .lines()
+        .map(|line| {
+            let n = line.chars().count();
+            if n <= MAX_QUOTED_CHARS {
+                return line.to_string();
+            }
+            let head: String = line.chars().take(half).collect();
+            let tail: String = line.chars().skip(n - half).collect();
+            format!("{head}…[{} characters cut]…{tail}", n - 2 * half)
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 impl Catalog {
-    /// Reads a catalog from TOML text; `file` names it in error messages.
+    /// Reads a catalog from TOML text; `file` names it in error messages. Every
+    /// number is checked at the boundary (finite, in a physical range, at most
+    /// [`MAX_LENGTH`]), every name against [`valid_type_name`], and the counts against
+    /// [`MAX_PORTS`] and [`MAX_ORIENTATIONS`]; a message names the field, the type and
+    /// the line.
     pub fn from_toml_str(src: &str, file: &str) -> Result<Self, CatalogError> {
+        let lines = Lines::new(src);
         let at = |offset: usize| Location {
             file: file.to_string(),
-            line: line_of(src, offset),
+            line: lines.line_of(offset),
         };
         let raw: RawCatalog = toml::from_str(src).map_err(|e| CatalogError::Syntax {
             location: at(e.span().map(|s| s.start).unwrap_or(0)),
-            message: e.message().to_string(),
+            message: cut_message(e.message()),
         })?;
+        let dimensions = dimensions_of(&raw.dimensions, &at)?;
+        let mut names: std::collections::HashSet<String> = std::collections::HashSet::new();
         let mut joints: Vec<JointType> = Vec::new();
         for j in raw.joint {
             let location = at(j.span().start);
             let j = j.into_inner();
-            let err = |problem: String| CatalogError::Joint {
+            let err_at = |location: &Location, problem: String| CatalogError::Joint {
                 location: location.clone(),
                 joint: j.name.clone(),
                 problem,
             };
-            if j.name.is_empty() || j.name.contains(char::is_whitespace) || j.name == "0" {
-                return Err(err(
-                    "a name must be non-empty, not `0`, with no spaces".into()
-                ));
+            let err = |problem: String| err_at(&location, problem);
+            let length_at = j
+                .length
+                .as_ref()
+                .map_or(location.clone(), |v| at(v.span().start));
+            let pitch_at = j
+                .pitch
+                .as_ref()
+                .map_or(location.clone(), |v| at(v.span().start));
+            let length = j.length.as_ref().map(|v| *v.get_ref());
+            let pitch = j.pitch.as_ref().map(|v| *v.get_ref());
+            if !valid_type_name(&j.name) {
+                return Err(err(TYPE_NAME_RULE.into()));
             }
-            if joints.iter().any(|k| k.name == j.name) {
+            if !names.insert(j.name.clone()) {
                 return Err(err("is defined twice".into()));
             }
-            let length = j.length.unwrap_or(raw.dimensions.joint_length);
-            if !length.is_finite() || length < 0.0 {
-                return Err(err(format!("length {length} must be a finite number ≥ 0")));
-            }
-            match (j.kind, j.pitch) {
-                (JointKind::Helical, Some(p)) if !p.is_finite() => {
-                    return Err(err("pitch must be finite".into()))
+            let length = length.unwrap_or(dimensions.joint_length);
+            check_length(length, false).map_err(|e| err_at(&length_at, format!("length: {e}")))?;
+            match (j.kind, pitch) {
+                (JointKind::Helical, Some(p)) if !p.is_finite() || p.abs() > MAX_LENGTH => {
+                    return Err(err_at(&pitch_at, format!(
+                        "pitch {p:?} must be a finite advance per radian of at most {MAX_LENGTH:e} (MAX_LENGTH) either way"
+                    )))
                 }
                 (JointKind::Helical, None) => {
                     return Err(err("a helical joint needs a `pitch`".into()))
@@ -440,30 +597,40 @@ impl Catalog {
                 name: j.name,
                 kind: j.kind,
                 length,
-                pitch: j.pitch,
+                pitch,
             });
         }
         let mut links: Vec<LinkType> = Vec::new();
         for l in raw.link {
             let location = at(l.span().start);
             let l = l.into_inner();
-            if l.name.is_empty() || l.name.contains(char::is_whitespace) || l.name == "0" {
+            if !valid_type_name(&l.name) {
                 return Err(CatalogError::Link {
                     location,
                     link: l.name,
-                    problem: "a name must be non-empty, not `0`, with no spaces".into(),
+                    problem: TYPE_NAME_RULE.into(),
                 });
             }
-            if links.iter().any(|k| k.name == l.name) || joints.iter().any(|k| k.name == l.name) {
+            if !names.insert(l.name.clone()) {
                 return Err(CatalogError::Link {
                     location,
                     link: l.name,
                     problem: "the name is already used by another link or joint type".into(),
                 });
             }
+            if l.ports.len() > MAX_PORTS {
+                return Err(CatalogError::Link {
+                    location,
+                    link: l.name,
+                    problem: format!(
+                        "has {} ports; a link type may have at most {MAX_PORTS} (MAX_PORTS)",
+                        l.ports.len()
+                    ),
+                });
+            }
             let port_locations: Vec<Location> =
                 l.ports.iter().map(|p| at(p.span().start)).collect();
-            let ports = l
+            let ports: Vec<Port> = l
                 .ports
                 .into_iter()
                 .map(|p| {
@@ -475,6 +642,18 @@ impl Catalog {
                     }
                 })
                 .collect();
+            let orientations = l.orientations.as_ref().map_or(1, |v| *v.get_ref());
+            if let Some(v) = &l.orientations {
+                if orientations == 0 || orientations > MAX_ORIENTATIONS {
+                    return Err(CatalogError::Link {
+                        location: at(v.span().start),
+                        link: l.name,
+                        problem: format!(
+                            "orientations = {orientations}: give 1 to {MAX_ORIENTATIONS} (MAX_ORIENTATIONS) keyed orientations per port"
+                        ),
+                    });
+                }
+            }
             let symmetry = match (l.fixed, l.generators) {
                 (true, Some(_)) => {
                     return Err(CatalogError::Link {
@@ -489,11 +668,21 @@ impl Catalog {
                     gens.iter()
                         .enumerate()
                         .map(|(i, g)| {
-                            Perm::from_one_based(g).map_err(|e| CatalogError::Link {
+                            let bad = |problem: String| CatalogError::Link {
                                 location: location.clone(),
                                 link: l.name.clone(),
-                                problem: format!("generator {}: {e}", i + 1),
-                            })
+                                problem,
+                            };
+                            if g.len() != ports.len() {
+                                return Err(bad(format!(
+                                    "generator {} lists {} images; the link has {} ports (give the 1-based image of every port)",
+                                    i + 1,
+                                    g.len(),
+                                    ports.len()
+                                )));
+                            }
+                            Perm::from_one_based(g)
+                                .map_err(|e| bad(format!("generator {}: {e}", i + 1)))
                         })
                         .collect::<Result<_, _>>()?,
                 ),
@@ -501,26 +690,45 @@ impl Catalog {
             links.push(LinkType::new(
                 &l.name,
                 ports,
-                l.orientations.unwrap_or(1),
+                orientations,
                 symmetry,
                 &location,
                 &port_locations,
             )?);
         }
         Ok(Catalog {
-            dimensions: raw.dimensions,
+            dimensions,
             joints,
             links,
         })
     }
 
-    /// Reads a catalog file.
+    /// Reads a catalog file, refusing files over [`MAX_CATALOG_BYTES`] without
+    /// reading past the cap.
     pub fn from_file(path: &std::path::Path) -> Result<Self, CatalogError> {
-        let src = std::fs::read_to_string(path).map_err(|e| CatalogError::Io {
-            file: path.display().to_string(),
-            message: e.to_string(),
+        use std::io::Read;
+        let file = path.display().to_string();
+        let io = |message: String| CatalogError::Io {
+            file: file.clone(),
+            message,
+        };
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(MAX_CATALOG_BYTES + 1).read_to_end(&mut bytes))
+            .map_err(|e| io(e.to_string()))?;
+        if bytes.len() as u64 > MAX_CATALOG_BYTES {
+            return Err(io(format!(
+                "larger than the input limit of {} MiB (MAX_CATALOG_BYTES)",
+                MAX_CATALOG_BYTES >> 20
+            )));
+        }
+        let src = String::from_utf8(bytes).map_err(|e| {
+            io(format!(
+                "not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ))
         })?;
-        Self::from_toml_str(&src, &path.display().to_string())
+        Self::from_toml_str(&src, &file)
     }
 
     /// The built-in thesis catalog, built from [`Dimensions::thesis`]; see

@@ -17,6 +17,23 @@ impl fmt::Display for Location {
     }
 }
 
+/// The most type names an unknown-name message lists.
+const LISTED_NAMES: usize = 20;
+
+/// `a, b, c` (the first [`LISTED_NAMES`], then how many more), or `none` when the
+/// list is empty.
+fn list_or_none(names: &[String], none: &str) -> String {
+    if names.is_empty() {
+        return none.to_string();
+    }
+    let shown = names[..names.len().min(LISTED_NAMES)].join(", ");
+    if names.len() > LISTED_NAMES {
+        format!("{shown} and {} more", names.len() - LISTED_NAMES)
+    } else {
+        shown
+    }
+}
+
 /// A catalog that cannot be used, or a name it does not have.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CatalogError {
@@ -50,6 +67,16 @@ pub enum CatalogError {
         /// What is wrong.
         problem: String,
     },
+    /// A `[dimensions]` value is unusable.
+    #[error("{location}: [dimensions] {field}: {problem}")]
+    Dimension {
+        /// Where the value is written.
+        location: Location,
+        /// The field's name.
+        field: &'static str,
+        /// What is wrong.
+        problem: String,
+    },
     /// A joint type is unusable.
     #[error("{location}: joint `{joint}`: {problem}")]
     Joint {
@@ -61,7 +88,10 @@ pub enum CatalogError {
         problem: String,
     },
     /// A link type name the catalog does not have.
-    #[error("unknown link type `{name}`; the catalog has {}", known.join(", "))]
+    #[error(
+        "unknown link type `{name}`; the catalog has {}",
+        list_or_none(known, "no link types")
+    )]
     UnknownLink {
         /// The name asked for.
         name: String,
@@ -69,7 +99,10 @@ pub enum CatalogError {
         known: Vec<String>,
     },
     /// A joint type name the catalog does not have.
-    #[error("unknown joint type `{name}`; the catalog has {}", known.join(", "))]
+    #[error(
+        "unknown joint type `{name}`; the catalog has {}",
+        list_or_none(known, "no joint types")
+    )]
     UnknownJoint {
         /// The name asked for.
         name: String,

@@ -13,6 +13,11 @@ use modrob_groups::{Perm, PermGroup};
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use std::f64::consts::TAU;
 
+/// The largest polyhedral rotation group (the icosahedron's, 60 elements); with the
+/// dihedral groups (order at most twice the number of ports) it bounds every group
+/// of rotations of a rigid link acting on its ports.
+pub const MAX_ROTATIONS: usize = 60;
+
 /// One symmetric rotation: its matrix (when known) and the permutations it induces.
 #[derive(Clone, Debug)]
 pub struct SymmetricRotation {
@@ -59,7 +64,15 @@ impl RotationGroup {
         if orientations != 1 {
             return Err("a declared group acts on ports only; use orientations = 1".into());
         }
-        let group = PermGroup::generate(ports, generators).map_err(|e| e.to_string())?;
+        // A rigid link's rotation group acting on its ports is cyclic (order at most
+        // the number of ports), dihedral (at most twice it) or polyhedral (at most 60).
+        let limit = MAX_ROTATIONS.max(2 * ports);
+        let group = PermGroup::generate_with_limit(ports, generators, limit).map_err(|e| match e {
+            modrob_groups::GroupError::TooLarge { .. } => format!(
+                "the generators generate more than {limit} permutations; a rigid link's rotation group has at most max(60, 2 × ports) elements (cyclic, dihedral or polyhedral)"
+            ),
+            e => e.to_string(),
+        })?;
         Ok(RotationGroup {
             rotations: group
                 .elements()

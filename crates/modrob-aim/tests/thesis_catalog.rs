@@ -223,3 +223,135 @@ fn triangular_prism_and_asymmetric_link() {
     let (d, _, _) = count(&c, "TRI", &["R"], Labelling::Identical);
     assert_eq!(d, "2");
 }
+
+const TWO_PORTS: &str = "ports = [ { position = [1.0, 0.0, 0.0], normal = [1.0, 0.0, 0.0] }, { position = [-1.0, 0.0, 0.0], normal = [-1.0, 0.0, 0.0] } ]\n";
+
+#[test]
+fn catalog_numbers_are_checked_at_the_boundary() {
+    // every [dimensions] field: NaN, infinite, zero, negative, past MAX_LENGTH
+    for field in [
+        "joint_length",
+        "link_width",
+        "port_separation",
+        "link_length",
+        "link_height",
+    ] {
+        for value in ["nan", "inf", "-inf", "0.0", "-4.0", "1e308", "100001.0"] {
+            let e = err(&format!("[dimensions]\n# a comment\n{field} = {value}\n"));
+            assert!(
+                e.contains("bad.toml:3") && e.contains(&format!("[dimensions] {field}")),
+                "{field} = {value}: {e}"
+            );
+            assert!(e.contains("MAX_LENGTH"), "{e}");
+        }
+        // the bound itself is accepted
+        let ok = format!("[dimensions]\n{field} = 100000.0\n");
+        assert!(Catalog::from_toml_str(&ok, "ok.toml").is_ok(), "{field}");
+    }
+    // joint length and pitch name the joint and the line of the value
+    let e = err("[[joint]]\nname = \"R\"\nkind = \"revolute\"\nlength = 1e308\n");
+    assert!(
+        e.contains("bad.toml:4") && e.contains("joint `R`") && e.contains("length"),
+        "{e}"
+    );
+    let e = err("[[joint]]\nname = \"R\"\nkind = \"revolute\"\nlength = nan\n");
+    assert!(e.contains("NaN"), "{e}");
+    let e = err("[[joint]]\nname = \"H\"\nkind = \"helical\"\npitch = 1e300\n");
+    assert!(e.contains("bad.toml:4") && e.contains("pitch"), "{e}");
+    // a port coordinate past MAX_LENGTH
+    let e = err("[[link]]\nname = \"X\"\nports = [ { position = [1e6, 0.0, 0.0], normal = [1.0, 0.0, 0.0] } ]\n");
+    assert!(e.contains("port 1") && e.contains("MAX_LENGTH"), "{e}");
+    // keyed orientations: 0 and past MAX_ORIENTATIONS, at the line that says so
+    for k in [0, modrob_aim::catalog::MAX_ORIENTATIONS + 1, 10_000_000] {
+        let e = err(&format!(
+            "[[link]]\nname = \"X\"\norientations = {k}\n{TWO_PORTS}"
+        ));
+        assert!(
+            e.contains("bad.toml:3") && e.contains("MAX_ORIENTATIONS"),
+            "{k}: {e}"
+        );
+    }
+    // too many ports
+    let many: Vec<String> = (0..=modrob_aim::catalog::MAX_PORTS)
+        .map(|i| format!("{{ position = [{i}.0, 0.0, 0.0], normal = [1.0, 0.0, 0.0] }}"))
+        .collect();
+    let e = err(&format!(
+        "[[link]]\nname = \"X\"\nports = [{}]\n",
+        many.join(", ")
+    ));
+    assert!(e.contains("257 ports") && e.contains("MAX_PORTS"), "{e}");
+}
+
+#[test]
+fn names_are_what_the_aim_text_form_reads_back() {
+    for bad in ["1", "2R", "", "a b", "R#", &"x".repeat(65)] {
+        let e = err(&format!(
+            "[[joint]]\nname = \"{bad}\"\nkind = \"revolute\"\n"
+        ));
+        assert!(
+            e.contains("bad.toml:1") && e.contains("text form"),
+            "{bad:?}: {e}"
+        );
+        let e = err(&format!("[[link]]\nname = \"{bad}\"\n{TWO_PORTS}"));
+        assert!(
+            e.contains("bad.toml:1") && e.contains("link"),
+            "{bad:?}: {e}"
+        );
+    }
+    for good in ["R", "Rl", "L2", "ü", "a-b_c"] {
+        assert!(modrob_aim::catalog::valid_type_name(good), "{good}");
+    }
+}
+
+#[test]
+fn far_ports_do_not_make_near_ones_coincident() {
+    // one port 10⁴ away used to widen the coincidence tolerance for all of them
+    let src = "[[link]]\nname = \"X\"\nports = [\n { position = [0.5, 0.0, 1.5], normal = [1.0, 0.0, 0.0] },\n { position = [0.5, 0.0, -1.5], normal = [1.0, 0.0, 0.0] },\n { position = [1e4, 0.0, 1.5], normal = [1.0, 0.0, 0.0] },\n { position = [0.0, 0.5, -1.5], normal = [0.0, 1.0, 0.0] },\n]\n";
+    assert!(Catalog::from_toml_str(src, "far.toml").is_ok());
+    // truly coincident ports name both positions
+    let e = err("[[link]]\nname = \"X\"\nports = [\n { position = [0.5, 0.0, 1.5], normal = [1.0, 0.0, 0.0] },\n { position = [0.5, 0.0, 1.5000001], normal = [0.0, 1.0, 0.0] },\n]\n");
+    assert!(
+        e.contains("port 2")
+            && e.contains("coincident with port 1")
+            && e.contains("1.5000001")
+            && e.contains("[0.5, 0.0, 1.5]"),
+        "{e}"
+    );
+}
+
+#[test]
+fn catalog_messages_stay_short() {
+    // a 9 MB quoted value is cut, not echoed
+    let src = format!(
+        "[[joint]]\nname = \"R\"\nkind = \"{}\"\n",
+        "r".repeat(9_000_000)
+    );
+    let e = err(&src);
+    assert!(
+        e.len() < 1000 && e.contains("characters cut"),
+        "{}",
+        e.len()
+    );
+    // an empty catalog says it has none
+    let c = Catalog::from_toml_str("", "empty.toml").unwrap();
+    let e = c.link("L").unwrap_err().to_string();
+    assert!(e.ends_with("the catalog has no link types"), "{e}");
+    let e = c.joint("R").unwrap_err().to_string();
+    assert!(e.ends_with("the catalog has no joint types"), "{e}");
+    // declared generators: 1-based, the wrong length named
+    let e = err(&format!(
+        "[[link]]\nname = \"X\"\ngenerators = [[2, 1], [1]]\n{TWO_PORTS}"
+    ));
+    assert!(e.contains("generator 2 lists 1 images"), "{e}");
+}
+
+#[test]
+fn catalog_files_are_read_under_a_cap() {
+    let e = Catalog::from_file(std::path::Path::new("/dev/zero"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("input limit") && e.contains("MAX_CATALOG_BYTES"),
+        "{e}"
+    );
+}

@@ -12,9 +12,9 @@ pub enum GroupError {
         reason: String,
     },
     /// A generator acts on a different number of points than the group.
-    #[error("generator {index} acts on {found} points, the group on {expected}")]
+    #[error("generator {} acts on {found} points, the group on {expected}", index + 1)]
     DegreeMismatch {
-        /// 0-based index of the generator.
+        /// 0-based index of the generator (printed 1-based).
         index: usize,
         /// The group's degree.
         expected: usize,
@@ -38,9 +38,9 @@ pub enum GroupError {
         colours: usize,
     },
     /// A colouring of the wrong length or with a colour out of range.
-    #[error("colouring {index}: {reason}")]
+    #[error("colouring {}: {reason}", index + 1)]
     BadColouring {
-        /// 0-based index of the colouring in the input.
+        /// 0-based index of the colouring in the input (printed 1-based).
         index: usize,
         /// What is wrong with it.
         reason: String,
