@@ -23,7 +23,7 @@
 
 use crate::aim::{Aim, End, Entry};
 use crate::canon::Canonizer;
-use crate::catalog::{Catalog, JointType, LinkType, SymmetrySource};
+use crate::catalog::{Catalog, JointType, LinkType, SymmetrySource, TYPE_NAME_RULE};
 use crate::name::TypeName;
 use crate::patterns::{JointPattern, Labelling, PatternRequest};
 use crate::rules::PatternRule;
@@ -97,6 +97,144 @@ pub enum EnumerateError {
     /// A pattern or group computation failed.
     #[error("{0}")]
     Pattern(String),
+    /// An empty name in the inventory (`--links ""`, or two commas in a row).
+    #[error("{what} {position} of {count} has an empty name; name a type of the catalog")]
+    EmptyName {
+        /// `link` or `joint`.
+        what: &'static str,
+        /// 1-based position in the list given.
+        position: usize,
+        /// How many were given.
+        count: usize,
+    },
+    /// A type name the AIM text form cannot print (a catalog built in code).
+    #[error("type `{0}`: {TYPE_NAME_RULE}")]
+    Unprintable(String),
+    /// The enumeration would exceed one of the named work limits.
+    #[error("{what}: {size} exceeds the limit of {limit} ({name}); {hint}")]
+    TooLarge {
+        /// What would be too large.
+        what: String,
+        /// How large it would be (a lower bound where so stated).
+        size: String,
+        /// The limit.
+        limit: u64,
+        /// The limit's constant.
+        name: &'static str,
+        /// What to do instead.
+        hint: String,
+    },
+}
+
+/// The most tree shapes (free trees of `n` vertices, OEIS A000055, or rooted trees,
+/// A000081) an enumeration over every topology builds: 18 links have 123 867 free
+/// trees, and their specialised trees and look-up tables grow with them.
+pub const MAX_TREE_SHAPES: u64 = 100_000;
+
+/// The most specialised trees (Step 3's distinct type assignments) an enumeration
+/// prepares, each with its per-link tables.
+pub const MAX_SPECIALISED_TREES: u64 = 200_000;
+
+/// The most distinct patterns one link with its incident joints may have (Step 5a's
+/// look-up table is listed): the prism with 6 labelled joints has 18 900.
+pub const MAX_LINK_PATTERNS: u64 = 1_000_000;
+
+/// The most entries of the tables of `H(G̃)` acting on pattern tuples (Step 5c), summed
+/// over the specialised trees: `(|H(G̃)| − 1) × Σ_v patterns(v)`, each entry a
+/// canonical form to compute. A star of 7 prisms round a prism has
+/// `5039 × 75 602` — 381 million, minutes and gigabytes.
+pub const MAX_ACTION_ENTRIES: u64 = 20_000_000;
+
+/// The hint of a refused enumeration.
+const NARROW: &str = "narrow it: --topology serial (counted by formula), --rule different-ends or no-collinear, or fewer modules";
+
+/// The number of free trees (`rooted = false`, OEIS A000055) or rooted trees
+/// (A000081) of `n` vertices, exactly: the rooted counts by the recurrence
+/// `a(n+1) = (1/n) Σ_{k=1..n} (Σ_{d|k} d·a(d)) a(n−k+1)`, the free ones by Otter's
+/// formula `a(n) − (Σ_{i+j=n} a(i)a(j) − [n even] a(n/2))/2`.
+pub fn tree_count(n: usize, rooted: bool) -> BigUint {
+    if n == 0 {
+        return BigUint::zero();
+    }
+    let mut a = vec![BigUint::zero(), BigUint::one()]; // a[1] = 1
+    for m in 1..n {
+        // a[m + 1]
+        let mut sum = BigUint::zero();
+        for k in 1..=m {
+            let mut inner = BigUint::zero();
+            for d in (1..=k).filter(|d| k % d == 0) {
+                inner += &a[d] * BigUint::from(d);
+            }
+            sum += inner * &a[m - k + 1];
+        }
+        a.push(sum / BigUint::from(m));
+    }
+    if rooted {
+        return a[n].clone();
+    }
+    let mut pairs = BigUint::zero();
+    for i in 1..n {
+        pairs += &a[i] * &a[n - i];
+    }
+    if n % 2 == 0 {
+        pairs -= &a[n / 2];
+    }
+    &a[n] - pairs / BigUint::from(2u32)
+}
+
+/// The level sequences of the tree shapes of `topology` on `n` vertices, in the
+/// order [`FreeTrees`] (free) or [`RootedTrees`] (`fixed`, rooted at the base) lists
+/// them — built directly for paths and stars, which are one or two of the many.
+fn shapes(topology: &Topology, n: usize, fixed: bool) -> Result<Vec<Vec<usize>>, EnumerateError> {
+    let path = |n: usize| -> Vec<usize> {
+        if fixed {
+            (0..n).collect()
+        } else {
+            // rooted at the centre: the longer half first
+            let a = n / 2;
+            let mut l: Vec<usize> = (0..=a).collect();
+            l.extend(1..n - a);
+            l
+        }
+    };
+    Ok(match topology {
+        Topology::Serial => vec![path(n)],
+        Topology::Star => {
+            let mut v = Vec::new();
+            if fixed && n >= 3 {
+                // the base a leaf of the star, then the base its centre
+                let mut l = vec![0, 1];
+                l.extend(std::iter::repeat(2).take(n - 2));
+                v.push(l);
+            }
+            let mut l = vec![0];
+            l.extend(std::iter::repeat(1).take(n - 1));
+            if !v.contains(&l) {
+                v.push(l);
+            }
+            v
+        }
+        Topology::All | Topology::Given(_) => {
+            let count = tree_count(n, fixed);
+            if count > BigUint::from(MAX_TREE_SHAPES) {
+                return Err(EnumerateError::TooLarge {
+                    what: format!(
+                        "{} of {n} vertices",
+                        if fixed { "rooted trees" } else { "free trees" }
+                    ),
+                    size: count.to_string(),
+                    limit: MAX_TREE_SHAPES,
+                    name: "MAX_TREE_SHAPES",
+                    hint: NARROW.into(),
+                });
+            }
+            if fixed {
+                RootedTrees::new(n).collect()
+            } else {
+                FreeTrees::new(n).collect()
+            }
+        }
+    })
 }
 
 /// An inventory of modules: LINK and JOINT (4.3.1), and an optional fixed base. The
@@ -142,6 +280,335 @@ impl Inventory {
     pub fn example_4_17() -> Self {
         Inventory::new(&["B", "L", "L"], &["R", "R"], None)
     }
+}
+
+/// The inventory checked against the catalog (names non-empty and known and
+/// printable, the base a fixed link type, one joint fewer than links) and with the
+/// base taken out of LINK if listed there (LINK contains the base, 4.3.1).
+fn checked_inventory(
+    catalog: &Catalog,
+    inventory: &Inventory,
+) -> Result<Inventory, EnumerateError> {
+    let mut inventory = inventory.clone();
+    if let Some(b) = &inventory.base {
+        if let Some(i) = inventory.links.iter().position(|l| l == b) {
+            inventory.links.remove(i);
+        }
+    }
+    let inventory = &inventory;
+    for (what, list) in [("link", &inventory.links), ("joint", &inventory.joints)] {
+        if let Some(i) = list.iter().position(|x| x.is_empty()) {
+            return Err(EnumerateError::EmptyName {
+                what,
+                position: i + 1,
+                count: list.len(),
+            });
+        }
+    }
+    if let Some(b) = &inventory.base {
+        let link = catalog.link(b)?;
+        if link.symmetry != SymmetrySource::Fixed {
+            return Err(EnumerateError::Base(
+                b.clone(),
+                "is not a fixed link type (declare it `fixed = true` in the catalog)".into(),
+            ));
+        }
+        if inventory.links.iter().any(|l| l == b) {
+            return Err(EnumerateError::Base(
+                b.clone(),
+                "is listed more than once among the links; a robot has one base".into(),
+            ));
+        }
+    }
+    let n = inventory.links.len() + usize::from(inventory.base.is_some());
+    if n == 0 {
+        return Err(EnumerateError::NoLinks);
+    }
+    if inventory.joints.len() + 1 != n {
+        return Err(EnumerateError::JointCount {
+            links: n,
+            joints: inventory.joints.len(),
+        });
+    }
+    for l in &inventory.links {
+        catalog.link(l)?;
+    }
+    for j in &inventory.joints {
+        catalog.joint(j)?;
+    }
+    for name in inventory.links.iter().chain(&inventory.joints) {
+        if !crate::catalog::valid_type_name(name) {
+            return Err(EnumerateError::Unprintable(name.clone()));
+        }
+    }
+    Ok(inventory.clone())
+}
+
+/// The counts of the serial robots of an inventory, see [`serial_count`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SerialCount {
+    /// Distinct serial configurations (as [`Enumeration::count`] with
+    /// [`Topology::Serial`]).
+    pub distinct: BigUint,
+    /// Configurations with symmetry ignored (Remark 3), summed over the distinct
+    /// type assignments as [`EnumerationCount::brute_force`] is.
+    pub brute_force: BigUint,
+    /// The path's level sequence as the enumeration reports its shape.
+    pub levels: Vec<usize>,
+}
+
+/// Per (link type, incident joint types): distinct patterns (rules applied), placements
+/// allowed, and for two joints of one type the patterns fixed by exchanging them.
+type Weights = (BigUint, BigUint, Option<BigUint>);
+
+/// The number of distinct serial configurations of an inventory (RobotEnumerate,
+/// 4.3, restricted to paths) by a transfer matrix over the per-link pattern counts,
+/// without building a specialised tree or an AIM: exact, in memory that depends on
+/// the number of module types and their multiplicities, not on the length of the
+/// chain (one state for a chain of one link and one joint type).
+///
+/// A chain is a sequence `l_0 j_0 l_1 … j_{n−2} l_{n−1}` with the inventory's content;
+/// a sequence's configurations number `Π_v w(l_v; j_{v−1}, j_v)`, the distinct
+/// patterns of each link with its labelled joints (4.1, Step 5a). With a fixed base
+/// (`l_0`, trees rooted there) no automorphism remains and the count is the sum over
+/// sequences. A free chain's automorphism is the reversal η, so by Burnside's lemma
+/// over `{e, η}` the count is `(Σ_all Π w + Σ_palindromes |Fix η|)/2`; in a palindrome
+/// η swaps vertex `v` with `n−1−v` (all `w_v` patterns come back) and turns the middle
+/// link of an odd chain over its two joints of one type (those of its patterns that
+/// exchanging the joints maps to themselves).
+pub fn serial_count(
+    catalog: &Catalog,
+    inventory: &Inventory,
+    rules: &[Box<dyn PatternRule>],
+    keyed_prismatic: bool,
+) -> Result<SerialCount, EnumerateError> {
+    let inv = checked_inventory(catalog, inventory)?;
+    let fixed = inv.base.is_some();
+    let n = inv.links.len() + usize::from(fixed);
+    let levels = shapes(&Topology::Serial, n, fixed)?.remove(0);
+    // type numbering: link types, then joint types; the base is its own type
+    let mut link_names: Vec<&str> = Vec::new();
+    for l in &inv.links {
+        if !link_names.contains(&l.as_str()) {
+            link_names.push(l);
+        }
+    }
+    let mut joint_names: Vec<&str> = Vec::new();
+    for j in &inv.joints {
+        if !joint_names.contains(&j.as_str()) {
+            joint_names.push(j);
+        }
+    }
+    let (a, b) = (link_names.len(), joint_names.len());
+    let mut content = vec![0usize; a + b];
+    for l in &inv.links {
+        content[link_names.iter().position(|x| x == l).unwrap_or(0)] += 1;
+    }
+    for j in &inv.joints {
+        content[a + joint_names.iter().position(|x| x == j).unwrap_or(0)] += 1;
+    }
+    const BASE: usize = usize::MAX;
+    let mut cache: HashMap<(usize, Vec<usize>), Weights> = HashMap::new();
+    let mut weights = |link: usize, joints: &[usize]| -> Result<Weights, EnumerateError> {
+        if let Some(w) = cache.get(&(link, joints.to_vec())) {
+            return Ok(w.clone());
+        }
+        let w = if joints.is_empty() {
+            (BigUint::one(), BigUint::one(), None)
+        } else {
+            let lt = if link == BASE {
+                catalog.link(inv.base.as_deref().unwrap_or_default())?
+            } else {
+                catalog.link(link_names[link])?
+            };
+            let js: Vec<&JointType> = joints
+                .iter()
+                .map(|&j| catalog.joint(joint_names[j]))
+                .collect::<Result<_, _>>()?;
+            let lp = link_patterns(lt, js, rules, link == BASE, keyed_prismatic)?;
+            let swap_fixed = if joints.len() == 2 && joints[0] == joints[1] {
+                let mut fixed = 0u64;
+                for (i, p) in lp.patterns.iter().enumerate() {
+                    let moved = JointPattern {
+                        ports: vec![p.ports[1], p.ports[0]],
+                        orientations: vec![p.orientations[1], p.orientations[0]],
+                    };
+                    match lp.index.get(&lp.request.canonical(&moved)) {
+                        Some(&c) => fixed += u64::from(c == i),
+                        None => {
+                            return Err(EnumerateError::RuleNotInvariant(
+                                "a rule (under exchanging a link's two joints)".into(),
+                            ))
+                        }
+                    }
+                }
+                Some(BigUint::from(fixed))
+            } else {
+                None
+            };
+            (
+                BigUint::from(lp.patterns.len()),
+                BigUint::from(lp.allowed),
+                swap_fixed,
+            )
+        };
+        cache.insert((link, joints.to_vec()), w.clone());
+        Ok(w)
+    };
+    if n == 1 {
+        return Ok(SerialCount {
+            distinct: BigUint::one(),
+            brute_force: BigUint::one(),
+            levels,
+        });
+    }
+    // State of the walk along the chain: remaining content, the type of the last
+    // link placed and of the joint before it (NONE at the start). The value is
+    // (Σ Π w, Σ Π allowed) over the prefixes, the last link's factor still open.
+    const NONE: usize = usize::MAX;
+    type State = (Vec<usize>, usize, usize);
+    let mut ways: HashMap<State, (BigUint, BigUint)> = HashMap::new();
+    let one = (BigUint::one(), BigUint::one());
+    if fixed {
+        ways.insert((content.clone(), BASE, NONE), one.clone());
+    } else {
+        for l in 0..a {
+            let mut rem = content.clone();
+            rem[l] -= 1;
+            ways.insert((rem, l, NONE), one.clone());
+        }
+    }
+    for _ in 1..n {
+        let mut next: HashMap<State, (BigUint, BigUint)> = HashMap::new();
+        for ((rem, last, before), (w, al)) in &ways {
+            for j in 0..b {
+                if rem[a + j] == 0 {
+                    continue;
+                }
+                let joints: Vec<usize> = if *before == NONE {
+                    vec![j]
+                } else {
+                    vec![*before, j]
+                };
+                let (wl, all, _) = weights(*last, &joints)?;
+                for l in 0..a {
+                    if rem[l] == 0 {
+                        continue;
+                    }
+                    let mut r = rem.clone();
+                    r[a + j] -= 1;
+                    r[l] -= 1;
+                    let e = next
+                        .entry((r, l, j))
+                        .or_insert_with(|| (BigUint::zero(), BigUint::zero()));
+                    e.0 += w * &wl;
+                    e.1 += al * &all;
+                }
+            }
+        }
+        ways = next;
+    }
+    let mut total = (BigUint::zero(), BigUint::zero());
+    for ((_, last, before), (w, al)) in &ways {
+        let (wl, all, _) = weights(*last, &[*before])?;
+        total.0 += w * wl;
+        total.1 += al * all;
+    }
+    if fixed {
+        return Ok(SerialCount {
+            distinct: total.0,
+            brute_force: total.1,
+            levels,
+        });
+    }
+    // Palindromes, walked from an end to the middle: each paired link and joint
+    // takes two of its type. Values: (Σ |Fix η|, Σ Π allowed over the whole chain).
+    let m = n / 2;
+    let mut pal: HashMap<State, (BigUint, BigUint)> = HashMap::new();
+    for l in 0..a {
+        if content[l] >= 2 || (n == 1 && content[l] >= 1) {
+            let mut rem = content.clone();
+            rem[l] -= 2;
+            pal.insert((rem, l, NONE), one.clone());
+        }
+    }
+    // place links 1..m−1 in pairs (and their joints 0..m−2)
+    for _ in 1..m {
+        let mut next: HashMap<State, (BigUint, BigUint)> = HashMap::new();
+        for ((rem, last, before), (w, al)) in &pal {
+            for j in 0..b {
+                if rem[a + j] < 2 {
+                    continue;
+                }
+                let joints: Vec<usize> = if *before == NONE {
+                    vec![j]
+                } else {
+                    vec![*before, j]
+                };
+                let (wl, all, _) = weights(*last, &joints)?;
+                for l in 0..a {
+                    if rem[l] < 2 {
+                        continue;
+                    }
+                    let mut r = rem.clone();
+                    r[a + j] -= 2;
+                    r[l] -= 2;
+                    let e = next
+                        .entry((r, l, j))
+                        .or_insert_with(|| (BigUint::zero(), BigUint::zero()));
+                    e.0 += w * &wl;
+                    e.1 += al * &all * &all;
+                }
+            }
+        }
+        pal = next;
+    }
+    let mut fixed_sum = BigUint::zero();
+    let mut pal_brute = BigUint::zero();
+    for ((rem, last, before), (w, al)) in &pal {
+        for j in 0..b {
+            let joints: Vec<usize> = if *before == NONE {
+                vec![j]
+            } else {
+                vec![*before, j]
+            };
+            if n % 2 == 0 {
+                // the middle joint, its own mirror, joins link m−1 to its mirror
+                if rem[a + j] != 1 || rem.iter().enumerate().any(|(t, &c)| t != a + j && c != 0) {
+                    continue;
+                }
+                let (wl, all, _) = weights(*last, &joints)?;
+                fixed_sum += w * &wl;
+                pal_brute += al * &all * &all;
+            } else {
+                // joints m−1 and m (one type) round the middle link m
+                if rem[a + j] != 2 {
+                    continue;
+                }
+                let (wl, all, _) = weights(*last, &joints)?;
+                for l in 0..a {
+                    if rem[l] != 1
+                        || rem
+                            .iter()
+                            .enumerate()
+                            .any(|(t, &c)| t != a + j && t != l && c != 0)
+                    {
+                        continue;
+                    }
+                    let (_, mid_all, mid_fixed) = weights(l, &[j, j])?;
+                    let mid_fixed = mid_fixed.unwrap_or_else(BigUint::zero);
+                    fixed_sum += w * &wl * mid_fixed;
+                    pal_brute += al * &all * &all * mid_all;
+                }
+            }
+        }
+    }
+    let two = BigUint::from(2u32);
+    Ok(SerialCount {
+        distinct: (total.0 + fixed_sum) / &two,
+        brute_force: (total.1 + pal_brute) / &two,
+        levels,
+    })
 }
 
 /// The distinct patterns of one link with its incident joints, and how to find the
@@ -252,57 +719,14 @@ impl<'c> Enumeration<'c> {
         rules: &[Box<dyn PatternRule>],
         keyed_prismatic: bool,
     ) -> Result<Self, EnumerateError> {
-        // The base may be listed among the links (LINK contains it, 4.3.1) or given
-        // only as the base; one occurrence in LINK is the base itself.
-        let normalised;
-        let inventory = match &inventory.base {
-            Some(b) if inventory.links.iter().any(|l| l == b) => {
-                let mut links = inventory.links.clone();
-                if let Some(i) = links.iter().position(|l| l == b) {
-                    links.remove(i);
-                }
-                normalised = Inventory {
-                    links,
-                    joints: inventory.joints.clone(),
-                    base: Some(b.clone()),
-                };
-                &normalised
-            }
-            _ => inventory,
-        };
+        let normalised = checked_inventory(catalog, inventory)?;
+        let inventory = &normalised;
         let n = inventory.links.len() + usize::from(inventory.base.is_some());
-        if n == 0 {
-            return Err(EnumerateError::NoLinks);
-        }
-        if inventory.joints.len() + 1 != n {
-            return Err(EnumerateError::JointCount {
-                links: n,
-                joints: inventory.joints.len(),
-            });
-        }
-        for l in &inventory.links {
-            catalog.link(l)?;
-        }
         let joint_types: Vec<&JointType> = inventory
             .joints
             .iter()
             .map(|j| catalog.joint(j))
             .collect::<Result<_, _>>()?;
-        if let Some(b) = &inventory.base {
-            let link = catalog.link(b)?;
-            if inventory.links.iter().any(|l| l == b) {
-                return Err(EnumerateError::Base(
-                    b.clone(),
-                    "is also listed among the links; a robot has one base".into(),
-                ));
-            }
-            if link.symmetry != SymmetrySource::Fixed {
-                return Err(EnumerateError::Base(
-                    b.clone(),
-                    "is not a fixed link type (declare it `fixed = true` in the catalog)".into(),
-                ));
-            }
-        }
         // colours: distinct link types (base first if any), then distinct joint types
         let mut link_names: Vec<TypeName> = Vec::new();
         if let Some(b) = &inventory.base {
@@ -330,37 +754,32 @@ impl<'c> Enumeration<'c> {
         for j in &inventory.joints {
             content[a + joint_names.iter().position(|x| x == j).unwrap_or(0)] += 1;
         }
-        let trees: Vec<(Tree, bool)> = {
-            let fixed = inventory.base.is_some();
-            let raw: Vec<Tree> = match topology {
-                Topology::Given(t) => {
-                    if t.vertex_count() != n {
-                        return Err(EnumerateError::TreeSize {
-                            expected: n,
-                            found: t.vertex_count(),
-                        });
-                    }
-                    vec![t.clone()]
+        let fixed = inventory.base.is_some();
+        let trees: Vec<Tree> = match topology {
+            Topology::Given(t) => {
+                if t.vertex_count() != n {
+                    return Err(EnumerateError::TreeSize {
+                        expected: n,
+                        found: t.vertex_count(),
+                    });
                 }
-                _ if fixed => RootedTrees::new(n)
-                    .filter_map(|l| Tree::from_level_sequence(&l).ok())
-                    .collect(),
-                _ => FreeTrees::new(n)
-                    .filter_map(|l| Tree::from_level_sequence(&l).ok())
-                    .collect(),
-            };
-            raw.into_iter()
+                vec![t.clone()]
+            }
+            _ => shapes(topology, n, fixed)?
+                .iter()
+                .filter_map(|l| Tree::from_level_sequence(l).ok())
                 .filter(|t| match topology {
                     Topology::All | Topology::Given(_) => true,
                     Topology::Serial => t.is_path() && (!fixed || t.neighbours(0).len() <= 1),
                     Topology::Star => t.is_star(),
                 })
-                .map(|t| (t, fixed))
-                .collect()
+                .collect(),
         };
+        let mut specialised_count = 0u64;
+        let mut action_entries = 0u64;
         let mut table: HashMap<(TypeName, Vec<TypeName>), Arc<LinkPatterns<'c>>> = HashMap::new();
         let mut specialised = Vec::new();
-        for (tree, fixed) in trees {
+        for tree in trees {
             let aut = if fixed {
                 tree.rooted_automorphisms(0)
             } else {
@@ -387,6 +806,16 @@ impl<'c> Enumeration<'c> {
             let reps = OrbitReps::with_palettes(group, &Content::Exact(content.clone()), palettes)
                 .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
             for colouring in reps {
+                specialised_count += 1;
+                if specialised_count > MAX_SPECIALISED_TREES {
+                    return Err(EnumerateError::TooLarge {
+                        what: "specialised trees (distinct type assignments, Step 3)".into(),
+                        size: format!("more than {MAX_SPECIALISED_TREES}"),
+                        limit: MAX_SPECIALISED_TREES,
+                        name: "MAX_SPECIALISED_TREES",
+                        hint: NARROW.into(),
+                    });
+                }
                 let stabiliser = group.colouring_stabiliser(&colouring);
                 let link_types: Vec<TypeName> = colouring[..n]
                     .iter()
@@ -436,6 +865,23 @@ impl<'c> Enumeration<'c> {
                     per_link.push(entry);
                 }
                 let _ = &joint_types;
+                let patterns: u64 = per_link.iter().map(|p| p.patterns.len() as u64).sum();
+                action_entries = action_entries
+                    .saturating_add((stabiliser.order() as u64 - 1).saturating_mul(patterns));
+                if action_entries > MAX_ACTION_ENTRIES {
+                    return Err(EnumerateError::TooLarge {
+                        what: format!(
+                            "the symmetry tables of Step 5c (a tree of shape {:?} with {} automorphisms keeping its types, and {} link patterns, among others)",
+                            level_sequence_of(&tree, 0),
+                            stabiliser.order(),
+                            patterns
+                        ),
+                        size: format!("at least {action_entries} entries"),
+                        limit: MAX_ACTION_ENTRIES,
+                        name: "MAX_ACTION_ENTRIES",
+                        hint: NARROW.into(),
+                    });
+                }
                 let mut s = Specialised {
                     tree: tree.clone(),
                     link_types,
@@ -730,6 +1176,21 @@ fn link_patterns<'c>(
         PatternRequest::with_keyed_prismatic(link, joints, Labelling::Labelled, keyed_prismatic)
             .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
     let js = request.joints().to_vec();
+    let distinct = request.count().distinct;
+    if distinct > BigUint::from(MAX_LINK_PATTERNS) {
+        let names: Vec<&str> = js.iter().map(|j| j.name.as_str()).collect();
+        return Err(EnumerateError::TooLarge {
+            what: format!(
+                "distinct patterns of link `{}` with labelled joints {} (Step 5a)",
+                link.name,
+                names.join(",")
+            ),
+            size: distinct.to_string(),
+            limit: MAX_LINK_PATTERNS,
+            name: "MAX_LINK_PATTERNS",
+            hint: NARROW.into(),
+        });
+    }
     let allowed = |p: &JointPattern| rules.iter().all(|r| r.allows(link, &js, p));
     let mut patterns: Vec<JointPattern> = if request.joints().is_empty() {
         vec![JointPattern {

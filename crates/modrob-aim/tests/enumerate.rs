@@ -217,3 +217,81 @@ fn every_inventory_of_four_links() {
     // free flying: 5 link multisets × 10 joint multisets; fixed base: 4 × 10
     assert_eq!(check_every_inventory(4), 90);
 }
+
+/// The serial-chain transfer matrix equals RobotEnumerate's count (and its count with
+/// symmetry ignored) on every inventory of up to five links of prisms and cubes
+/// with R and P joints, free flying or on the fixed base, with and without rules;
+/// and RobotEnumerate's own count is the number of AIMs it lists, each once.
+#[test]
+fn serial_formula_equals_the_enumeration() {
+    use modrob_aim::enumerate::serial_count;
+    let c = Catalog::thesis();
+    let mut checked = 0;
+    for n in 2..=5usize {
+        for base in [None, Some("FB")] {
+            let free = n - usize::from(base.is_some());
+            if free == 0 {
+                continue;
+            }
+            for links in multisets(&["L", "B"], free) {
+                for joints in multisets(&["R", "P"], n - 1) {
+                    for rule in [&[][..], &["different-ends"][..]] {
+                        let i = Inventory::new(&links, &joints, base);
+                        let r = rules(rule);
+                        let e = Enumeration::new(&c, &i, &Topology::Serial, &r, false).unwrap();
+                        let count = e.count();
+                        let formula = serial_count(&c, &i, &r, false).unwrap();
+                        let what = format!("{links:?} {joints:?} {base:?} {rule:?}");
+                        assert_eq!(formula.distinct, count.distinct, "{what}");
+                        assert_eq!(formula.brute_force, count.brute_force, "{what}");
+                        if count.distinct <= BigUint::from(20_000u32) {
+                            let listed: HashSet<_> = e.aims().collect();
+                            assert_eq!(BigUint::from(listed.len()), count.distinct, "{what}");
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 100, "{checked}");
+}
+
+/// A chain of 40 prisms is counted in no time and little memory: by the formula for
+/// a free chain of identical links and joints, `(2²·12³⁸ + 2·12¹⁹)/2` (two patterns
+/// on each end link, twelve on each middle one with its two labelled joints; the
+/// reversal fixes the mirror pairs, 2 · 12¹⁹ of them).
+#[test]
+fn long_chains_by_formula() {
+    use modrob_aim::enumerate::serial_count;
+    let c = Catalog::thesis();
+    let i = Inventory::new(&["L"; 40], &["R"; 39], None);
+    let got = serial_count(&c, &i, &[], false).unwrap();
+    let twelve = BigUint::from(12u32);
+    let expected = (BigUint::from(4u32) * num_traits::pow(twelve.clone(), 38)
+        + BigUint::from(2u32) * num_traits::pow(twelve, 19))
+        / BigUint::from(2u32);
+    assert_eq!(got.distinct, expected);
+    // the enumeration (one specialised path) agrees
+    let e = Enumeration::new(&c, &i, &Topology::Serial, &[], false).unwrap();
+    assert_eq!(e.count().distinct, expected);
+    // mixed types: 20 prisms and 20 cubes have C(40, 20)/2 type assignments, too
+    // many to prepare one by one; the transfer matrix does not prepare them
+    let mut links = vec!["L"; 20];
+    links.extend(["B"; 20]);
+    let i = Inventory::new(&links, &["R"; 39], None);
+    assert!(serial_count(&c, &i, &[], false).unwrap().distinct > BigUint::from(0u32));
+    assert!(Enumeration::new(&c, &i, &Topology::Serial, &[], false).is_err());
+    // and a mixed chain both can do, with a palindrome-rich middle and a base
+    for base in [None, Some("FB")] {
+        let i = Inventory::new(
+            &["L", "L", "L", "B", "B", "B"],
+            &["R", "R", "P", "P", "R", "R"][..6 - usize::from(base.is_none())],
+            base,
+        );
+        let e = Enumeration::new(&c, &i, &Topology::Serial, &[], false).unwrap();
+        let f = serial_count(&c, &i, &[], false).unwrap();
+        assert_eq!(f.distinct, e.count().distinct, "{base:?}");
+        assert_eq!(f.brute_force, e.count().brute_force, "{base:?}");
+    }
+}

@@ -2,7 +2,7 @@
 //! assembly configuration of an inventory (RobotEnumerate, thesis 4.3).
 
 use crate::common::{big_json, print_json, CommonArgs};
-use modrob_aim::enumerate::{Enumeration, Inventory, Topology};
+use modrob_aim::enumerate::{serial_count, Enumeration, Inventory, Topology};
 use modrob_aim::rules::{builtin_rule, PatternRule, BUILTIN_RULES};
 use modrob_aim::trees::Tree;
 use num_bigint::BigUint;
@@ -91,6 +91,31 @@ pub fn run(args: &Args) -> Result<(), String> {
         base: args.base.clone(),
     };
     let topology = Topology::parse(&args.topology).map_err(|e| e.to_string())?;
+    if topology == Topology::Serial
+        && !args.list
+        && args.gallery.is_none()
+        && !args.kinematic_classes
+        && inventory.links.len() + usize::from(inventory.base.is_some()) >= 2
+    {
+        // counted by the transfer matrix: no specialised tree is built
+        let c =
+            serial_count(&catalog, &inventory, &rules, args.keyed_p).map_err(|e| e.to_string())?;
+        let shape = shape_name(&c.levels, args.base.is_some());
+        if args.common.json {
+            return print_json(&json!({
+                "distinct": big_json(&c.distinct),
+                "by_topology": [{"topology": shape, "levels": c.levels, "distinct": big_json(&c.distinct)}],
+                "brute_force": big_json(&c.brute_force),
+            }));
+        }
+        crate::out!(
+            "{} distinct configurations ({} with symmetry ignored)",
+            c.distinct,
+            c.brute_force
+        )?;
+        crate::out!("  {:<24} {}", shape, c.distinct)?;
+        return Ok(());
+    }
     let e = Enumeration::new(&catalog, &inventory, &topology, &rules, args.keyed_p)
         .map_err(|e| e.to_string())?;
     let count = e.count();
