@@ -1376,3 +1376,59 @@ pub fn brute_force(
     }
     Ok((seen, generated))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tree_counts_are_what_the_generators_list() {
+        for n in 1..=13 {
+            assert_eq!(
+                tree_count(n, false),
+                BigUint::from(FreeTrees::new(n).count()),
+                "free {n}"
+            );
+            assert_eq!(
+                tree_count(n, true),
+                BigUint::from(RootedTrees::new(n).count()),
+                "rooted {n}"
+            );
+        }
+        // OEIS A000055(40), A000081(30)
+        assert_eq!(tree_count(40, false).to_string(), "363990257783343");
+        assert_eq!(tree_count(30, true).to_string(), "354426847597");
+    }
+
+    #[test]
+    fn paths_and_stars_are_built_as_the_generators_list_them() {
+        for n in 1..=11 {
+            for fixed in [false, true] {
+                let all: Vec<Vec<usize>> = if fixed {
+                    RootedTrees::new(n).collect()
+                } else {
+                    FreeTrees::new(n).collect()
+                };
+                for topology in [Topology::Serial, Topology::Star] {
+                    let keep = |l: &Vec<usize>| {
+                        let t = Tree::from_level_sequence(l).unwrap();
+                        match topology {
+                            Topology::Serial => {
+                                t.is_path() && (!fixed || t.neighbours(0).len() <= 1)
+                            }
+                            _ => t.is_star(),
+                        }
+                    };
+                    let filtered: Vec<Vec<usize>> =
+                        all.iter().filter(|l| keep(l)).cloned().collect();
+                    let built: Vec<Vec<usize>> = shapes(&topology, n, fixed)
+                        .unwrap()
+                        .into_iter()
+                        .filter(|l| keep(l))
+                        .collect();
+                    assert_eq!(built, filtered, "{topology:?} n = {n} fixed = {fixed}");
+                }
+            }
+        }
+    }
+}
