@@ -139,11 +139,30 @@ pub const MAX_SPECIALISED_TREES: u64 = 200_000;
 /// look-up table is listed): the prism with 6 labelled joints has 18 900.
 pub const MAX_LINK_PATTERNS: u64 = 1_000_000;
 
-/// The most entries of the tables of `H(G̃)` acting on pattern tuples (Step 5c), summed
-/// over the specialised trees: `(|H(G̃)| − 1) × Σ_v patterns(v)`, each entry a
-/// canonical form to compute. A star of 7 prisms round a prism has
-/// `5039 × 75 602` — 381 million, minutes and gigabytes.
-pub const MAX_ACTION_ENTRIES: u64 = 20_000_000;
+/// The most work the canonical forms of link patterns may take, in point images
+/// examined (a few nanoseconds each): a pattern's canonical form looks at `|S| · n` images
+/// for a link whose group `S` acts on `n` points (ports, or keyed orientations).
+/// Charged for listing each link's distinct patterns and indexing them (Step 5a:
+/// `patterns × |S| · n`) and for the tables of `H(G̃)` acting on pattern tuples
+/// (Step 5c: `(|H(G̃)| − 1) × Σ_v patterns(v) · |S_v| · n_v`), summed over the
+/// enumeration. A star of 7 prisms round a prism needs `5039 × 75 602 × 80` —
+/// 3·10¹⁰, once 221 s and 3 GB; the limit keeps the worst case under a minute.
+pub const MAX_CANONICAL_WORK: u64 = 2_000_000_000;
+
+/// The point images one canonical form of a pattern of `request` examines.
+fn canonical_cost(request: &PatternRequest) -> u64 {
+    let g = if request.uses_orientations() {
+        request.link().rotation_group().orientation_group()
+    } else {
+        request.link().rotation_group().port_group()
+    };
+    (g.order() as u64).saturating_mul(g.degree() as u64)
+}
+
+/// The most placements of one link (symmetry ignored) tested one by one against the
+/// rules for the count with symmetry ignored (Remark 3); without rules it is a
+/// formula.
+pub const MAX_RULE_PLACEMENTS: u64 = 20_000_000;
 
 /// The hint of a refused enumeration.
 const NARROW: &str = "narrow it: --topology serial (counted by formula), --rule different-ends or no-collinear, or fewer modules";
@@ -448,7 +467,7 @@ pub fn serial_count(
             };
             (
                 BigUint::from(lp.patterns.len()),
-                BigUint::from(lp.allowed),
+                lp.allowed.clone(),
                 swap_fixed,
             )
         };
@@ -618,7 +637,7 @@ struct LinkPatterns<'c> {
     /// A base with one joint: one attachment only (Example 4.18).
     single_attachment: bool,
     /// How many placements the rules allow, symmetry ignored (Remark 3).
-    allowed: usize,
+    allowed: BigUint,
     patterns: Vec<JointPattern>,
     index: HashMap<Vec<Colour>, usize>,
 }
@@ -719,6 +738,26 @@ impl<'c> Enumeration<'c> {
         rules: &[Box<dyn PatternRule>],
         keyed_prismatic: bool,
     ) -> Result<Self, EnumerateError> {
+        Self::with_progress(
+            catalog,
+            inventory,
+            topology,
+            rules,
+            keyed_prismatic,
+            &|_, _| {},
+        )
+    }
+
+    /// As [`Enumeration::new`], calling `progress(done, total)` after each tree shape
+    /// is prepared (`total` tree shapes in all), for a progress bar on long work.
+    pub fn with_progress(
+        catalog: &'c Catalog,
+        inventory: &Inventory,
+        topology: &Topology,
+        rules: &[Box<dyn PatternRule>],
+        keyed_prismatic: bool,
+        progress: &dyn Fn(usize, usize),
+    ) -> Result<Self, EnumerateError> {
         let normalised = checked_inventory(catalog, inventory)?;
         let inventory = &normalised;
         let n = inventory.links.len() + usize::from(inventory.base.is_some());
@@ -776,10 +815,12 @@ impl<'c> Enumeration<'c> {
                 .collect(),
         };
         let mut specialised_count = 0u64;
-        let mut action_entries = 0u64;
+        let mut work = 0u64;
         let mut table: HashMap<(TypeName, Vec<TypeName>), Arc<LinkPatterns<'c>>> = HashMap::new();
         let mut specialised = Vec::new();
-        for tree in trees {
+        let total_trees = trees.len();
+        for (done, tree) in trees.into_iter().enumerate() {
+            progress(done, total_trees);
             let aut = if fixed {
                 tree.rooted_automorphisms(0)
             } else {
@@ -866,9 +907,12 @@ impl<'c> Enumeration<'c> {
                 }
                 let _ = &joint_types;
                 let patterns: u64 = per_link.iter().map(|p| p.patterns.len() as u64).sum();
-                action_entries = action_entries
-                    .saturating_add((stabiliser.order() as u64 - 1).saturating_mul(patterns));
-                if action_entries > MAX_ACTION_ENTRIES {
+                let cost: u64 = per_link
+                    .iter()
+                    .map(|p| (p.patterns.len() as u64).saturating_mul(canonical_cost(&p.request)))
+                    .fold(0, u64::saturating_add);
+                work = work.saturating_add((stabiliser.order() as u64 - 1).saturating_mul(cost));
+                if work > MAX_CANONICAL_WORK {
                     return Err(EnumerateError::TooLarge {
                         what: format!(
                             "the symmetry tables of Step 5c (a tree of shape {:?} with {} automorphisms keeping its types, and {} link patterns, among others)",
@@ -876,9 +920,9 @@ impl<'c> Enumeration<'c> {
                             stabiliser.order(),
                             patterns
                         ),
-                        size: format!("at least {action_entries} entries"),
-                        limit: MAX_ACTION_ENTRIES,
-                        name: "MAX_ACTION_ENTRIES",
+                        size: format!("at least {work} point images"),
+                        limit: MAX_CANONICAL_WORK,
+                        name: "MAX_CANONICAL_WORK",
                         hint: NARROW.into(),
                     });
                 }
@@ -900,6 +944,7 @@ impl<'c> Enumeration<'c> {
                 specialised.push(s);
             }
         }
+        progress(total_trees, total_trees);
         Ok(Enumeration {
             catalog,
             specialised,
@@ -947,7 +992,7 @@ impl<'c> Enumeration<'c> {
             let brute = s
                 .per_link
                 .iter()
-                .fold(BigUint::one(), |acc, p| acc * BigUint::from(p.allowed));
+                .fold(BigUint::one(), |acc, p| acc * &p.allowed);
             brute_force += &brute;
             by_specialised.push(SpecialisedCount {
                 links: s.link_types.clone(),
@@ -1191,6 +1236,21 @@ fn link_patterns<'c>(
             hint: NARROW.into(),
         });
     }
+    let work = distinct.clone() * BigUint::from(canonical_cost(&request));
+    if work > BigUint::from(MAX_CANONICAL_WORK) {
+        let names: Vec<&str> = js.iter().map(|j| j.name.as_str()).collect();
+        return Err(EnumerateError::TooLarge {
+            what: format!(
+                "listing and indexing the {distinct} distinct patterns of link `{}` with labelled joints {} (Step 5a)",
+                link.name,
+                names.join(",")
+            ),
+            size: format!("{work} point images"),
+            limit: MAX_CANONICAL_WORK,
+            name: "MAX_CANONICAL_WORK",
+            hint: NARROW.into(),
+        });
+    }
     let allowed = |p: &JointPattern| rules.iter().all(|r| r.allows(link, &js, p));
     let mut patterns: Vec<JointPattern> = if request.joints().is_empty() {
         vec![JointPattern {
@@ -1218,11 +1278,38 @@ fn link_patterns<'c>(
     let mut lp = LinkPatterns {
         request,
         single_attachment,
-        allowed: 0,
+        allowed: BigUint::zero(),
         patterns,
         index,
     };
-    lp.allowed = lp.allowed_placements(rules).len();
+    // Remark 3's placements: by formula without rules, else tested one by one
+    let placements = lp.request.placement_count();
+    lp.allowed = if lp.request.joints().is_empty() {
+        BigUint::one()
+    } else if rules.is_empty() {
+        placements
+    } else {
+        if placements > BigUint::from(MAX_RULE_PLACEMENTS) {
+            return Err(EnumerateError::TooLarge {
+                what: format!(
+                    "placements of link `{}` to test against the rules (the count with symmetry ignored, Remark 3)",
+                    link.name
+                ),
+                size: placements.to_string(),
+                limit: MAX_RULE_PLACEMENTS,
+                name: "MAX_RULE_PLACEMENTS",
+                hint: NARROW.into(),
+            });
+        }
+        let mut n = 0u64;
+        lp.request.for_each_placement(&mut |p| {
+            n += u64::from(rules.iter().all(|r| r.allows(link, &js, p)));
+        });
+        BigUint::from(n)
+    };
+    if lp.single_attachment {
+        lp.allowed = lp.allowed.clone().min(BigUint::one());
+    }
     Ok(lp)
 }
 

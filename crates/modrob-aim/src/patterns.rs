@@ -460,8 +460,34 @@ impl<'c> PatternRequest<'c> {
             orientations: vec![None; self.joints.len()],
         };
         let mut used = vec![false; self.link.port_count()];
-        self.place(0, &mut pattern, &mut used, &mut out);
+        self.place(0, &mut pattern, &mut used, &mut |p| out.push(p.clone()));
         out
+    }
+
+    /// The number of [`PatternRequest::placements`], without listing them:
+    /// `n!/(n−d)!` ordered ports for `d` joints on `n` ports, times `k` for each keyed
+    /// joint.
+    pub fn placement_count(&self) -> BigUint {
+        let n = self.link.port_count();
+        let mut count = BigUint::one();
+        for (i, j) in self.joints.iter().enumerate() {
+            count *= BigUint::from(n - i);
+            if self.is_keyed_joint(j) {
+                count *= BigUint::from(self.link.orientations);
+            }
+        }
+        count
+    }
+
+    /// Visits every one of [`PatternRequest::placements`] in the same order without
+    /// collecting them (memory `O(d)`).
+    pub fn for_each_placement(&self, visit: &mut impl FnMut(&JointPattern)) {
+        let mut pattern = JointPattern {
+            ports: vec![0; self.joints.len()],
+            orientations: vec![None; self.joints.len()],
+        };
+        let mut used = vec![false; self.link.port_count()];
+        self.place(0, &mut pattern, &mut used, &mut |p| visit(p));
     }
 
     fn place(
@@ -469,10 +495,10 @@ impl<'c> PatternRequest<'c> {
         j: usize,
         pat: &mut JointPattern,
         used: &mut [bool],
-        out: &mut Vec<JointPattern>,
+        out: &mut impl FnMut(&JointPattern),
     ) {
         if j == self.joints.len() {
-            out.push(pat.clone());
+            out(pat);
             return;
         }
         let keyed = self.keyed(j);
@@ -557,6 +583,24 @@ mod tests {
                 BigUint::from(p),
                 "{link} {joints:?} {labelling:?}"
             );
+        }
+    }
+
+    #[test]
+    fn placement_count_is_the_number_listed() {
+        let c = Catalog::thesis();
+        for (link, joints) in [
+            ("L", &["Rl", "R"][..]),
+            ("B", &["R", "P", "R"][..]),
+            ("L", &["R"][..]),
+        ] {
+            let l = c.link(link).unwrap();
+            let js = joints.iter().map(|j| c.joint(j).unwrap()).collect();
+            let req = PatternRequest::new(l, js, Labelling::Labelled).unwrap();
+            let mut streamed = Vec::new();
+            req.for_each_placement(&mut |p| streamed.push(p.clone()));
+            assert_eq!(streamed, req.placements());
+            assert_eq!(req.placement_count(), BigUint::from(streamed.len()));
         }
     }
 

@@ -116,8 +116,21 @@ pub fn run(args: &Args) -> Result<(), String> {
         crate::out!("  {:<24} {}", shape, c.distinct)?;
         return Ok(());
     }
-    let e = Enumeration::new(&catalog, &inventory, &topology, &rules, args.keyed_p)
-        .map_err(|e| e.to_string())?;
+    // a bar while the trees are prepared (Steps 1–5a), when someone is watching
+    let bar = std::io::stderr()
+        .is_terminal()
+        .then(|| crate::progress::Bar::new("enumerate: preparing"));
+    let draw = |done: usize, total: usize| {
+        if let Some(b) = &bar {
+            b.plain(done as u64, total as u64, "tree shapes");
+        }
+    };
+    let prepared =
+        Enumeration::with_progress(&catalog, &inventory, &topology, &rules, args.keyed_p, &draw);
+    if let Some(b) = &bar {
+        b.finish();
+    }
+    let e = prepared.map_err(|e| e.to_string())?;
     let count = e.count();
     if let Some(dir) = &args.gallery {
         write_gallery(args, &e, &catalog, &count.distinct, dir)?;

@@ -53,6 +53,44 @@ impl Bar {
         )
     }
 
+    /// The line drawn for `done` of `total` `unit` after `elapsed`, for work that has
+    /// no best value to show (`modrob enumerate` preparing its trees).
+    pub fn plain_line(&self, done: u64, total: u64, unit: &str, elapsed: Duration) -> String {
+        let frac = if total == 0 {
+            1.0
+        } else {
+            (done as f64 / total as f64).clamp(0.0, 1.0)
+        };
+        let filled = (frac * WIDTH as f64).round() as usize;
+        format!(
+            "{} [{}{}] {:3.0}% {done}/{total} {unit}, {:.1} s",
+            self.label,
+            "#".repeat(filled),
+            "·".repeat(WIDTH - filled),
+            frac * 100.0,
+            elapsed.as_secs_f64()
+        )
+    }
+
+    /// Draws [`Bar::plain_line`] for `done` of `total`, at most every 100 ms (and at
+    /// the end).
+    pub fn plain(&self, done: u64, total: u64, unit: &str) {
+        let Ok(mut last) = self.last.lock() else {
+            return;
+        };
+        let now = Instant::now();
+        let due = last.0.map_or(true, |t| now.duration_since(t) >= REDRAW);
+        if !due && done < total {
+            return;
+        }
+        let line = self.plain_line(done, total, unit, now.duration_since(self.start));
+        let width = line.chars().count();
+        let pad = last.1.saturating_sub(width);
+        eprint!("\r{line}{}", " ".repeat(pad));
+        let _ = std::io::stderr().flush();
+        *last = (Some(now), width.max(last.1));
+    }
+
     /// Erases the bar's line.
     pub fn finish(&self) {
         if let Ok(last) = self.last.lock() {
@@ -104,6 +142,8 @@ mod tests {
             "{line}"
         );
         assert_eq!(line.matches('#').count(), 14);
+        let plain = bar.plain_line(3, 12, "tree shapes", Duration::from_millis(2500));
+        assert!(plain.contains(" 25% 3/12 tree shapes, 2.5 s"), "{plain}");
         let full = bar.line(&Progress { done: 11, ..p }, Duration::ZERO);
         assert!(full.contains("100%") && !full.contains('·'), "{full}");
     }
