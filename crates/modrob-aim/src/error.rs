@@ -163,6 +163,16 @@ pub enum AimError {
     /// No rows at all.
     #[error("the AIM is empty: expected one row per link (port numbers, then the link type) and a last row of joint types closed by 0")]
     Empty,
+    /// More links (rows) or joints (columns) than the text form reads.
+    #[error("line {line}: more than {limit} {what} (MAX_AIM_LINKS); the text form is a dense matrix and reads robots of at most {limit} links")]
+    TooLarge {
+        /// `links` or `joints`.
+        what: &'static str,
+        /// The line where the limit was passed.
+        line: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// Only one row: the joint-type row is missing.
     #[error("line {line}: only one row; expected the links' rows and then a last row of joint types closed by 0")]
     MissingTypeRow {

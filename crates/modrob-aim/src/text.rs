@@ -28,6 +28,12 @@ use std::str::FromStr;
 
 const ENTRY: &str = "a port number, `port/orientation` or 0";
 
+/// The most links (rows before the joint-type row) and joints (columns before the
+/// link-type column) [`Aim::parse`] reads. The text form is dense — `m × n` entries
+/// for `m` links and `n` joints — so a robot of 1000 links is already a megabyte
+/// of zeros; past that the matrix, not the robot, would fill memory.
+pub const MAX_AIM_LINKS: usize = 1000;
+
 /// One entry token: `0` (`Ok(None)`), `p` or `p/s` with `p, s ≥ 1`; `Err(())` otherwise.
 fn parse_entry(tok: &str) -> Result<Option<Entry>, ()> {
     let number = |t: &str| -> Result<usize, ()> {
@@ -73,8 +79,25 @@ impl Aim {
         let mut rows: Vec<(usize, Vec<&str>)> = Vec::new();
         for (i, line) in text.lines().enumerate() {
             let content = line.split('#').next().unwrap_or("");
-            let toks: Vec<&str> = content.split_whitespace().collect();
+            let mut toks: Vec<&str> = Vec::new();
+            for t in content.split_whitespace() {
+                if toks.len() > MAX_AIM_LINKS {
+                    return Err(AimError::TooLarge {
+                        what: "joints",
+                        line: i + 1,
+                        limit: MAX_AIM_LINKS,
+                    });
+                }
+                toks.push(t);
+            }
             if !toks.is_empty() {
+                if rows.len() > MAX_AIM_LINKS {
+                    return Err(AimError::TooLarge {
+                        what: "links",
+                        line: i + 1,
+                        limit: MAX_AIM_LINKS,
+                    });
+                }
                 rows.push((i + 1, toks));
             }
         }
