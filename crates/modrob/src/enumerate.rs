@@ -9,6 +9,11 @@ use num_bigint::BigUint;
 use serde_json::json;
 use std::io::IsTerminal;
 
+/// The most configurations `--kinematic-classes` holds as AIMs at once (it compares
+/// every pair's kinematics, Def. 5.12): a million AIMs of a few links is about a
+/// gigabyte.
+pub const MAX_KINEMATIC_AIMS: u64 = 200_000;
+
 /// Arguments of `modrob enumerate`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -137,9 +142,10 @@ pub fn run(args: &Args) -> Result<(), String> {
     }
     if !args.list {
         let classes = if args.kinematic_classes {
-            if count.distinct > BigUint::from(args.max) {
+            let limit = args.max.min(MAX_KINEMATIC_AIMS);
+            if count.distinct > BigUint::from(limit) {
                 return Err(format!(
-                    "{} configurations exceed --max {}; kinematic classes need every AIM",
+                    "{} configurations exceed the limit of {limit} (--max {}, at most MAX_KINEMATIC_AIMS = {MAX_KINEMATIC_AIMS}); kinematic classes need every AIM in memory: narrow with --rule or --topology, or count without --kinematic-classes",
                     count.distinct, args.max
                 ));
             }

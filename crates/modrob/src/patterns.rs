@@ -4,6 +4,10 @@ use crate::common::{big_json, print_json, CommonArgs};
 use modrob_aim::patterns::{CountMethod, Labelling, PatternRequest};
 use serde_json::json;
 
+/// The most patterns `--list` prints (and holds: the list is gathered before
+/// printing): ten million lines are already more than anyone reads.
+pub const MAX_LISTED: u64 = 10_000_000;
+
 /// Arguments of `modrob patterns`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -48,6 +52,12 @@ pub fn run(args: &Args) -> Result<(), String> {
         CountMethod::Polya => "polya",
         CountMethod::Burnside => "burnside (keyed orientations, 4.1.3)",
     };
+    if args.list && count.distinct > num_bigint::BigUint::from(MAX_LISTED) {
+        return Err(format!(
+            "{} distinct patterns exceed the listing limit of {MAX_LISTED}; omit --list for the count",
+            count.distinct
+        ));
+    }
     let reps: Option<Vec<_>> = if args.list {
         Some(
             request
