@@ -159,6 +159,12 @@ fn canonical_cost(request: &PatternRequest) -> u64 {
     (g.order() as u64).saturating_mul(g.degree() as u64)
 }
 
+/// The most states [`serial_count`]'s transfer matrix may have: the remaining
+/// content (`Π (multiplicity + 1)` over the module types) times the last link and
+/// joint types. One state for a chain of one link type and one joint type; 40 links
+/// of 40 different types would have 2⁴⁰.
+pub const MAX_SERIAL_STATES: u64 = 2_000_000;
+
 /// The most placements of one link (symmetry ignored) tested one by one against the
 /// rules for the count with symmetry ignored (Remark 3); without rules it is a
 /// formula.
@@ -425,6 +431,21 @@ pub fn serial_count(
     }
     for j in &inv.joints {
         content[a + joint_names.iter().position(|x| x == j).unwrap_or(0)] += 1;
+    }
+    // the walk's states: remaining content × last link type × last joint type
+    let states = content.iter().fold(BigUint::from(a * (b + 1)), |acc, &c| {
+        acc * BigUint::from(c + 1)
+    });
+    if states > BigUint::from(MAX_SERIAL_STATES) {
+        return Err(EnumerateError::TooLarge {
+            what: format!(
+                "states of the serial transfer matrix ({a} link and {b} joint types, each with its multiplicity)"
+            ),
+            size: format!("up to {states}"),
+            limit: MAX_SERIAL_STATES,
+            name: "MAX_SERIAL_STATES",
+            hint: "fewer distinct module types".into(),
+        });
     }
     const BASE: usize = usize::MAX;
     let mut cache: HashMap<(usize, Vec<usize>), Weights> = HashMap::new();

@@ -17,6 +17,15 @@ impl fmt::Display for Location {
     }
 }
 
+/// A name in backquotes, or `(an empty name)` — never a bare pair of backquotes.
+fn quoted(name: &str) -> String {
+    if name.is_empty() {
+        "(an empty name)".into()
+    } else {
+        format!("`{name}`")
+    }
+}
+
 /// The most type names an unknown-name message lists.
 const LISTED_NAMES: usize = 20;
 
@@ -89,7 +98,8 @@ pub enum CatalogError {
     },
     /// A link type name the catalog does not have.
     #[error(
-        "unknown link type `{name}`; the catalog has {}",
+        "unknown link type {}; the catalog has {}",
+        quoted(name),
         list_or_none(known, "no link types")
     )]
     UnknownLink {
@@ -100,7 +110,8 @@ pub enum CatalogError {
     },
     /// A joint type name the catalog does not have.
     #[error(
-        "unknown joint type `{name}`; the catalog has {}",
+        "unknown joint type {}; the catalog has {}",
+        quoted(name),
         list_or_none(known, "no joint types")
     )]
     UnknownJoint {
@@ -254,7 +265,10 @@ pub enum AimError {
         second: usize,
     },
     /// A link type name the catalog does not have.
-    #[error("row {row}, column {column}: unknown link type `{name}`; the catalog has {}", known.join(", "))]
+    #[error(
+        "row {row}, column {column}: unknown link type `{name}`; the catalog has {}",
+        list_or_none(known, "no link types")
+    )]
     UnknownLinkType {
         /// 1-based row.
         row: usize,
@@ -266,7 +280,10 @@ pub enum AimError {
         known: Vec<String>,
     },
     /// A joint type name the catalog does not have.
-    #[error("row {row}, column {column}: unknown joint type `{name}`; the catalog has {}", known.join(", "))]
+    #[error(
+        "row {row}, column {column}: unknown joint type `{name}`; the catalog has {}",
+        list_or_none(known, "no joint types")
+    )]
     UnknownJointType {
         /// 1-based row (the last).
         row: usize,

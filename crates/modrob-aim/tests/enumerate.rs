@@ -295,3 +295,29 @@ fn long_chains_by_formula() {
         assert_eq!(f.brute_force, e.count().brute_force, "{base:?}");
     }
 }
+
+/// Many distinct module types make the transfer matrix's content states grow as
+/// `2^types`; past MAX_SERIAL_STATES the count is refused by name, not attempted.
+#[test]
+fn serial_formula_refuses_too_many_types() {
+    use modrob_aim::enumerate::{serial_count, EnumerateError};
+    let mut src = String::from("[[joint]]\nname = \"R\"\nkind = \"revolute\"\n");
+    let names: Vec<String> = (0..24).map(|i| format!("T{i}")).collect();
+    for n in &names {
+        src += &format!("\n[[link]]\nname = \"{n}\"\nports = [ {{ position = [1.0, 0.0, 0.0], normal = [1.0, 0.0, 0.0] }}, {{ position = [-1.0, 0.0, 0.0], normal = [-1.0, 0.0, 0.0] }} ]\n");
+    }
+    let c = Catalog::from_toml_str(&src, "types.toml").unwrap();
+    let links: Vec<&str> = names.iter().map(String::as_str).collect();
+    let i = Inventory::new(&links, &["R"; 23], None);
+    match serial_count(&c, &i, &[], false) {
+        Err(EnumerateError::TooLarge { name, .. }) => assert_eq!(name, "MAX_SERIAL_STATES"),
+        other => panic!("{other:?}"),
+    }
+    // four types are fine, and agree with the enumeration
+    let i = Inventory::new(&links[..4], &["R"; 3], None);
+    let e = Enumeration::new(&c, &i, &Topology::Serial, &[], false).unwrap();
+    assert_eq!(
+        serial_count(&c, &i, &[], false).unwrap().distinct,
+        e.count().distinct
+    );
+}

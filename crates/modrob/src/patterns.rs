@@ -33,6 +33,16 @@ pub struct Args {
 /// Counts (Pólya, or Burnside over the keyed orientations) and optionally lists.
 pub fn run(args: &Args) -> Result<(), String> {
     let catalog = args.common.load_catalog()?;
+    if args.link.trim().is_empty() {
+        return Err("--link: the link type's name is empty".into());
+    }
+    if let Some(i) = args.joints.iter().position(|j| j.trim().is_empty()) {
+        return Err(format!(
+            "--joints: joint {} of {} has an empty name; name a joint type of the catalog",
+            i + 1,
+            args.joints.len()
+        ));
+    }
     let link = catalog.link(&args.link).map_err(|e| e.to_string())?;
     let joints = args
         .joints
