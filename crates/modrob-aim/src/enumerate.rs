@@ -74,6 +74,9 @@ pub enum EnumerateError {
     /// No links.
     #[error("no links given")]
     NoLinks,
+    /// One link and no joint: nothing to assemble.
+    #[error("one link and no joints: nothing to assemble; RobotEnumerate needs two links and a joint at least")]
+    NoJoints,
     /// A name the catalog lacks.
     #[error(transparent)]
     Catalog(#[from] crate::error::CatalogError),
@@ -355,6 +358,9 @@ fn checked_inventory(
             joints: inventory.joints.len(),
         });
     }
+    if n == 1 {
+        return Err(EnumerateError::NoJoints);
+    }
     for l in &inventory.links {
         catalog.link(l)?;
     }
@@ -495,13 +501,6 @@ pub fn serial_count(
         cache.insert((link, joints.to_vec()), w.clone());
         Ok(w)
     };
-    if n == 1 {
-        return Ok(SerialCount {
-            distinct: BigUint::one(),
-            brute_force: BigUint::one(),
-            levels,
-        });
-    }
     // State of the walk along the chain: remaining content, the type of the last
     // link placed and of the joint before it (NONE at the start). The value is
     // (Σ Π w, Σ Π allowed) over the prefixes, the last link's factor still open.
@@ -566,7 +565,7 @@ pub fn serial_count(
     let m = n / 2;
     let mut pal: HashMap<State, (BigUint, BigUint)> = HashMap::new();
     for l in 0..a {
-        if content[l] >= 2 || (n == 1 && content[l] >= 1) {
+        if content[l] >= 2 {
             let mut rem = content.clone();
             rem[l] -= 2;
             pal.insert((rem, l, NONE), one.clone());

@@ -313,6 +313,16 @@ fn serial_formula_refuses_too_many_types() {
         Err(EnumerateError::TooLarge { name, .. }) => assert_eq!(name, "MAX_SERIAL_STATES"),
         other => panic!("{other:?}"),
     }
+    // one link and no joint is refused by both, by name
+    let one = Inventory::new(&["T0"], &[], None);
+    assert!(matches!(
+        serial_count(&c, &one, &[], false),
+        Err(EnumerateError::NoJoints)
+    ));
+    assert!(matches!(
+        Enumeration::new(&c, &one, &Topology::All, &[], false).err(),
+        Some(EnumerateError::NoJoints)
+    ));
     // four types are fine, and agree with the enumeration
     let i = Inventory::new(&links[..4], &["R"; 3], None);
     let e = Enumeration::new(&c, &i, &Topology::Serial, &[], false).unwrap();
