@@ -17,6 +17,32 @@ impl fmt::Display for Location {
     }
 }
 
+/// A name in backquotes, or `(an empty name)` — never a bare pair of backquotes.
+fn quoted(name: &str) -> String {
+    if name.is_empty() {
+        "(an empty name)".into()
+    } else {
+        format!("`{name}`")
+    }
+}
+
+/// The most type names an unknown-name message lists.
+const LISTED_NAMES: usize = 20;
+
+/// `a, b, c` (the first [`LISTED_NAMES`], then how many more), or `none` when the
+/// list is empty.
+fn list_or_none(names: &[String], none: &str) -> String {
+    if names.is_empty() {
+        return none.to_string();
+    }
+    let shown = names[..names.len().min(LISTED_NAMES)].join(", ");
+    if names.len() > LISTED_NAMES {
+        format!("{shown} and {} more", names.len() - LISTED_NAMES)
+    } else {
+        shown
+    }
+}
+
 /// A catalog that cannot be used, or a name it does not have.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CatalogError {
@@ -50,6 +76,16 @@ pub enum CatalogError {
         /// What is wrong.
         problem: String,
     },
+    /// A `[dimensions]` value is unusable.
+    #[error("{location}: [dimensions] {field}: {problem}")]
+    Dimension {
+        /// Where the value is written.
+        location: Location,
+        /// The field's name.
+        field: &'static str,
+        /// What is wrong.
+        problem: String,
+    },
     /// A joint type is unusable.
     #[error("{location}: joint `{joint}`: {problem}")]
     Joint {
@@ -61,7 +97,11 @@ pub enum CatalogError {
         problem: String,
     },
     /// A link type name the catalog does not have.
-    #[error("unknown link type `{name}`; the catalog has {}", known.join(", "))]
+    #[error(
+        "unknown link type {}; the catalog has {}",
+        quoted(name),
+        list_or_none(known, "no link types")
+    )]
     UnknownLink {
         /// The name asked for.
         name: String,
@@ -69,7 +109,11 @@ pub enum CatalogError {
         known: Vec<String>,
     },
     /// A joint type name the catalog does not have.
-    #[error("unknown joint type `{name}`; the catalog has {}", known.join(", "))]
+    #[error(
+        "unknown joint type {}; the catalog has {}",
+        quoted(name),
+        list_or_none(known, "no joint types")
+    )]
     UnknownJoint {
         /// The name asked for.
         name: String,
@@ -104,12 +148,12 @@ pub enum PatternError {
     NoJoints,
     /// The ORIENT listing would be too large to materialise.
     #[error(
-        "{count} realisable ORIENT patterns on link `{link}` exceed the listing limit of {limit}"
+        "listing the ORIENT patterns on link `{link}` generates {count} ordered placements, past the listing limit of {limit} (MAX_ORIENT_PATTERNS); `modrob patterns` without --list counts them without listing"
     )]
     TooManyOrientPatterns {
         /// The link's name.
         link: String,
-        /// How many there would be.
+        /// How many ordered placements the listing would generate.
         count: String,
         /// The limit.
         limit: usize,
@@ -130,6 +174,16 @@ pub enum AimError {
     /// No rows at all.
     #[error("the AIM is empty: expected one row per link (port numbers, then the link type) and a last row of joint types closed by 0")]
     Empty,
+    /// More links (rows) or joints (columns) than the text form reads.
+    #[error("line {line}: more than {limit} {what} (MAX_AIM_LINKS); the text form is a dense matrix and reads robots of at most {limit} links")]
+    TooLarge {
+        /// `links` or `joints`.
+        what: &'static str,
+        /// The line where the limit was passed.
+        line: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// Only one row: the joint-type row is missing.
     #[error("line {line}: only one row; expected the links' rows and then a last row of joint types closed by 0")]
     MissingTypeRow {
@@ -211,7 +265,10 @@ pub enum AimError {
         second: usize,
     },
     /// A link type name the catalog does not have.
-    #[error("row {row}, column {column}: unknown link type `{name}`; the catalog has {}", known.join(", "))]
+    #[error(
+        "row {row}, column {column}: unknown link type `{name}`; the catalog has {}",
+        list_or_none(known, "no link types")
+    )]
     UnknownLinkType {
         /// 1-based row.
         row: usize,
@@ -223,7 +280,10 @@ pub enum AimError {
         known: Vec<String>,
     },
     /// A joint type name the catalog does not have.
-    #[error("row {row}, column {column}: unknown joint type `{name}`; the catalog has {}", known.join(", "))]
+    #[error(
+        "row {row}, column {column}: unknown joint type `{name}`; the catalog has {}",
+        list_or_none(known, "no joint types")
+    )]
     UnknownJointType {
         /// 1-based row (the last).
         row: usize,

@@ -2,12 +2,17 @@
 //! assembly configuration of an inventory (RobotEnumerate, thesis 4.3).
 
 use crate::common::{big_json, print_json, CommonArgs};
-use modrob_aim::enumerate::{Enumeration, Inventory, Topology};
+use modrob_aim::enumerate::{serial_count, Enumeration, Inventory, Topology};
 use modrob_aim::rules::{builtin_rule, PatternRule, BUILTIN_RULES};
 use modrob_aim::trees::Tree;
 use num_bigint::BigUint;
 use serde_json::json;
 use std::io::IsTerminal;
+
+/// The most configurations `--kinematic-classes` holds as AIMs at once (it compares
+/// every pair's kinematics, Def. 5.12): a million AIMs of a few links is about a
+/// gigabyte.
+pub const MAX_KINEMATIC_AIMS: u64 = 200_000;
 
 /// Arguments of `modrob enumerate`.
 #[derive(clap::Args, Debug)]
@@ -99,17 +104,56 @@ pub fn run(args: &Args) -> Result<(), String> {
         },
     };
     let topology = Topology::parse(&args.topology).map_err(|e| e.to_string())?;
-    let e = Enumeration::new(&catalog, &inventory, &topology, &rules, args.keyed_p)
-        .map_err(|e| e.to_string())?;
+    if topology == Topology::Serial
+        && !args.list
+        && args.gallery.is_none()
+        && !args.kinematic_classes
+        && inventory.links.len() + usize::from(inventory.base.is_some()) >= 2
+    {
+        // counted by the transfer matrix: no specialised tree is built
+        let c =
+            serial_count(&catalog, &inventory, &rules, args.keyed_p).map_err(|e| e.to_string())?;
+        let shape = shape_name(&c.levels, args.base.is_some());
+        if args.common.json {
+            return print_json(&json!({
+                "distinct": big_json(&c.distinct),
+                "by_topology": [{"topology": shape, "levels": c.levels, "distinct": big_json(&c.distinct)}],
+                "brute_force": big_json(&c.brute_force),
+            }));
+        }
+        crate::out!(
+            "{} distinct configurations ({} with symmetry ignored)",
+            c.distinct,
+            c.brute_force
+        )?;
+        crate::out!("  {:<24} {}", shape, c.distinct)?;
+        return Ok(());
+    }
+    // a bar while the trees are prepared (Steps 1–5a), when someone is watching
+    let bar = std::io::stderr()
+        .is_terminal()
+        .then(|| crate::progress::Bar::new("enumerate: preparing"));
+    let draw = |done: usize, total: usize| {
+        if let Some(b) = &bar {
+            b.plain(done as u64, total as u64, "tree shapes");
+        }
+    };
+    let prepared =
+        Enumeration::with_progress(&catalog, &inventory, &topology, &rules, args.keyed_p, &draw);
+    if let Some(b) = &bar {
+        b.finish();
+    }
+    let e = prepared.map_err(|e| e.to_string())?;
     let count = e.count();
     if let Some(dir) = &args.gallery {
         write_gallery(args, &e, &catalog, &count.distinct, dir)?;
     }
     if !args.list {
         let classes = if args.kinematic_classes {
-            if count.distinct > BigUint::from(args.max) {
+            let limit = args.max.min(MAX_KINEMATIC_AIMS);
+            if count.distinct > BigUint::from(limit) {
                 return Err(format!(
-                    "{} configurations exceed --max {}; kinematic classes need every AIM",
+                    "{} configurations exceed the limit of {limit} (--max {}, at most MAX_KINEMATIC_AIMS = {MAX_KINEMATIC_AIMS}); kinematic classes need every AIM in memory: narrow with --rule or --topology, or count without --kinematic-classes",
                     count.distinct, args.max
                 ));
             }

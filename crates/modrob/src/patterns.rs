@@ -4,6 +4,10 @@ use crate::common::{big_json, print_json, CommonArgs};
 use modrob_aim::patterns::{CountMethod, Labelling, PatternRequest};
 use serde_json::json;
 
+/// The most patterns `--list` prints (and holds: the list is gathered before
+/// printing): ten million lines are already more than anyone reads.
+pub const MAX_LISTED: u64 = 10_000_000;
+
 /// Arguments of `modrob patterns`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -26,9 +30,19 @@ pub struct Args {
     pub common: CommonArgs,
 }
 
-/// Counts (Pólya, or OrbitEnumerate for keyed orientations) and optionally lists.
+/// Counts (Pólya, or Burnside over the keyed orientations) and optionally lists.
 pub fn run(args: &Args) -> Result<(), String> {
     let catalog = args.common.load_catalog()?;
+    if args.link.trim().is_empty() {
+        return Err("--link: the link type's name is empty".into());
+    }
+    if let Some(i) = args.joints.iter().position(|j| j.trim().is_empty()) {
+        return Err(format!(
+            "--joints: joint {} of {} has an empty name; name a joint type of the catalog",
+            i + 1,
+            args.joints.len()
+        ));
+    }
     let link = catalog.link(&args.link).map_err(|e| e.to_string())?;
     let joints = args
         .joints
@@ -46,8 +60,14 @@ pub fn run(args: &Args) -> Result<(), String> {
     let count = request.count();
     let method = match count.method {
         CountMethod::Polya => "polya",
-        CountMethod::OrbitEnumerate => "orbit-enumerate (keyed orientations, 4.1.3)",
+        CountMethod::Burnside => "burnside (keyed orientations, 4.1.3)",
     };
+    if args.list && count.distinct > num_bigint::BigUint::from(MAX_LISTED) {
+        return Err(format!(
+            "{} distinct patterns exceed the listing limit of {MAX_LISTED}; omit --list for the count",
+            count.distinct
+        ));
+    }
     let reps: Option<Vec<_>> = if args.list {
         Some(
             request
