@@ -541,8 +541,9 @@ impl Lines {
 pub const MAX_QUOTED_CHARS: usize = 160;
 
 /// A parser message with every line longer than [`MAX_QUOTED_CHARS`] cut to its
-/// head and tail around a note of how much was left out.
-fn cut_message(message: &str) -> String {
+/// head and tail around a note of how much was left out (for every TOML reader:
+/// catalogs here, task files in modrob-task).
+pub fn cut_message(message: &str) -> String {
     let half = MAX_QUOTED_CHARS / 2;
     message
         .lines()

@@ -44,7 +44,7 @@ pub enum TaskError {
     #[error("unknown rule `{0}`; the built-in rules are different-ends and no-collinear")]
     UnknownRule(String),
     /// An unknown or unusable criterion name.
-    #[error("criterion `{0}`")]
+    #[error("criterion {0}")]
     Criterion(String),
     /// The enumeration cannot be set up (unknown module names, joint count, …).
     #[error(transparent)]

@@ -256,7 +256,8 @@ impl TaskFile {
             file: file.to_string(),
             message,
         };
-        let raw: RawFile = toml::from_str(src).map_err(|e| err(e.to_string()))?;
+        let raw: RawFile = toml::from_str(src)
+            .map_err(|e| err(modrob_aim::catalog::cut_message(&e.to_string())))?;
         let st = raw.structure.unwrap_or_default();
         if let Some(t) = &st.topology {
             if t != "serial" {

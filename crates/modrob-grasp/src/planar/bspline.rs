@@ -61,9 +61,19 @@ impl BSpline {
     }
     /// Reads the TOML form ([`BSplineFile`]).
     pub fn from_toml(text: &str) -> Result<Self, PlanarError> {
-        let file: BSplineFile = toml::from_str(text).map_err(|e| PlanarError::InvalidSpec {
-            spec: "bspline".into(),
-            reason: e.to_string(),
+        let file: BSplineFile = toml::from_str(text).map_err(|e| {
+            // The parser's own text quotes the offending line, which in a one-line
+            // file of megabytes is megabytes: give its message and the line number.
+            let line = e.span().map_or(1, |s| {
+                1 + text.as_bytes()[..s.start.min(text.len())]
+                    .iter()
+                    .filter(|&&b| b == b'\n')
+                    .count()
+            });
+            PlanarError::InvalidSpec {
+                spec: "bspline".into(),
+                reason: format!("line {line}: {}", e.message().trim()),
+            }
         })?;
         Self::from_file(&file)
     }
