@@ -60,14 +60,29 @@ use modrob_aim::Catalog;
 use modrob_kinematics::Pose;
 use nalgebra::{Matrix3, Rotation3, Translation3};
 use serde::Deserialize;
+use toml::Spanned;
 
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct RawFile {
-    structure: Option<RawStructure>,
-    task: Option<RawTask>,
-    workspace_check: Option<RawCheck>,
-    search: Option<RawSearch>,
+    structure: Option<Spanned<RawStructure>>,
+    task: Option<Spanned<RawTask>>,
+    workspace_check: Option<Spanned<RawCheck>>,
+    search: Option<Spanned<RawSearch>>,
+}
+
+/// A section's value and the line it starts on (0 when the file leaves it out).
+fn section<T: Default>(src: &str, s: Option<Spanned<T>>) -> (T, usize) {
+    match s {
+        None => (T::default(), 0),
+        Some(s) => {
+            let line = 1 + src.as_bytes()[..s.span().start.min(src.len())]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count();
+            (s.into_inner(), line)
+        }
+    }
 }
 
 #[derive(Deserialize, Default)]
@@ -258,7 +273,55 @@ impl TaskFile {
         };
         let raw: RawFile = toml::from_str(src)
             .map_err(|e| err(modrob_aim::catalog::cut_message(&e.to_string())))?;
-        let st = raw.structure.unwrap_or_default();
+        // Errors found in a section name it and the line it starts on.
+        let within = |name: &str, line: usize| {
+            let file = file.to_string();
+            let name = name.to_string();
+            move |e: TaskError| {
+                let message = match e {
+                    TaskError::File { message, .. } => message,
+                    other => other.to_string(),
+                };
+                TaskError::File {
+                    file: file.clone(),
+                    message: if line == 0 {
+                        message
+                    } else {
+                        format!("[{name}] (line {line}): {message}")
+                    },
+                }
+            }
+        };
+        let (st, st_line) = section(src, raw.structure);
+        let (tk, tk_line) = section(src, raw.task);
+        let (ck, ck_line) = section(src, raw.workspace_check);
+        let (rs, rs_line) = section(src, raw.search);
+        let (structure, rules, base_pose, max_dof) =
+            Self::structure(st, &err).map_err(within("structure", st_line))?;
+        let (criterion, task) = Self::task(tk).map_err(within("task", tk_line))?;
+        let check = Self::check(ck).map_err(within("workspace_check", ck_line))?;
+        let method = rs.method.clone().unwrap_or_else(|| "exhaustive".into());
+        let search = build_search(&method, &rs, None).map_err(within("search", rs_line))?;
+        Ok(TaskFile {
+            structure,
+            rules,
+            max_dof,
+            base_pose,
+            task,
+            criterion,
+            check,
+            search,
+            raw_search: rs,
+        })
+    }
+
+    /// The `[structure]` section: the structure, the MAP's rules, the base pose and
+    /// the DOF escalation limit.
+    #[allow(clippy::type_complexity)]
+    fn structure(
+        st: RawStructure,
+        err: &dyn Fn(String) -> TaskError,
+    ) -> Result<(Structure, Vec<String>, Pose, Option<usize>), TaskError> {
         if let Some(t) = &st.topology {
             if t != "serial" {
                 return Err(err(format!(
@@ -303,7 +366,11 @@ impl TaskFile {
             .rules
             .unwrap_or_else(|| vec!["different-ends".into(), "no-collinear".into()]);
         Preference::builtin(&rules)?;
-        let tk = raw.task.unwrap_or_default();
+        Ok((structure, rules, base_pose, st.max_dof))
+    }
+
+    /// The `[task]` section: the TEC and the task points.
+    fn task(tk: RawTask) -> Result<(Criterion, TaskSpec), TaskError> {
         let criterion = Criterion::parse(tk.criterion.as_deref().unwrap_or("manipulability"))?;
         let task = match tk.points {
             None => TaskSpec::positions(&TABLE_6_2)?,
@@ -314,7 +381,11 @@ impl TaskFile {
                     .collect::<Result<Vec<_>, _>>()?,
             )?,
         };
-        let ck = raw.workspace_check.unwrap_or_default();
+        Ok((criterion, task))
+    }
+
+    /// The `[workspace_check]` section.
+    fn check(ck: RawCheck) -> Result<WorkspaceCheck, TaskError> {
         let d = WorkspaceCheck::default();
         let check = WorkspaceCheck {
             max_iterations: ck.max_iterations.unwrap_or(d.max_iterations),
@@ -336,20 +407,7 @@ impl TaskFile {
             ),
         };
         check.validate()?;
-        let rs = raw.search.unwrap_or_default();
-        let method = rs.method.clone().unwrap_or_else(|| "exhaustive".into());
-        let search = build_search(&method, &rs, None)?;
-        Ok(TaskFile {
-            structure,
-            rules,
-            max_dof: st.max_dof,
-            base_pose,
-            task,
-            criterion,
-            check,
-            search,
-            raw_search: rs,
-        })
+        Ok(check)
     }
 
     /// Reads a task file from disk.
