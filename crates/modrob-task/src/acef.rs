@@ -43,26 +43,47 @@ pub enum CheckMode {
 }
 
 impl CheckMode {
+    const NAMES: [(CheckMode, &'static str); 2] = [
+        (CheckMode::Decided, "decided"),
+        (CheckMode::ThesisCap, "thesis-cap"),
+    ];
+
     /// Reads `decided` or `thesis-cap`.
     pub fn parse(name: &str) -> Result<Self, TaskError> {
-        match name {
-            "decided" => Ok(CheckMode::Decided),
-            "thesis-cap" => Ok(CheckMode::ThesisCap),
-            _ => Err(TaskError::Parameter {
-                name: "mode",
-                value: format!("`{name}`"),
-                expected: "\"decided\" or \"thesis-cap\"",
-            }),
-        }
+        from_name(&Self::NAMES, "mode", name, "\"decided\" or \"thesis-cap\"")
     }
 
     /// The name the task file uses.
     pub fn name(self) -> &'static str {
-        match self {
-            CheckMode::Decided => "decided",
-            CheckMode::ThesisCap => "thesis-cap",
-        }
+        name_of(&Self::NAMES, self)
     }
+}
+
+/// The value called `name` in `table`; errors name the task-file key `field` and
+/// the choices `expected`.
+fn from_name<T: Copy>(
+    table: &[(T, &'static str)],
+    field: &'static str,
+    name: &str,
+    expected: &'static str,
+) -> Result<T, TaskError> {
+    table
+        .iter()
+        .find(|(_, n)| *n == name)
+        .map(|&(v, _)| v)
+        .ok_or_else(|| TaskError::Parameter {
+            name: field,
+            value: format!("`{name}`"),
+            expected,
+        })
+}
+
+/// The name of `value` in `table`.
+fn name_of<T: Copy + PartialEq>(table: &[(T, &'static str)], value: T) -> &'static str {
+    table
+        .iter()
+        .find(|(v, _)| *v == value)
+        .map_or("", |&(_, n)| n)
 }
 
 /// Which IK solution's TEC is μ_i (6.2.2: "μ_i is obtained by substituting the
@@ -93,27 +114,25 @@ pub enum Branch {
 }
 
 impl Branch {
+    const NAMES: [(Branch, &'static str); 3] = [
+        (Branch::Best, "best"),
+        (Branch::Worst, "worst"),
+        (Branch::First, "first"),
+    ];
+
     /// Reads `best`, `worst` or `first`.
     pub fn parse(name: &str) -> Result<Self, TaskError> {
-        match name {
-            "best" => Ok(Branch::Best),
-            "worst" => Ok(Branch::Worst),
-            "first" => Ok(Branch::First),
-            _ => Err(TaskError::Parameter {
-                name: "branch",
-                value: format!("`{name}`"),
-                expected: "\"best\", \"worst\" or \"first\"",
-            }),
-        }
+        from_name(
+            &Self::NAMES,
+            "branch",
+            name,
+            "\"best\", \"worst\" or \"first\"",
+        )
     }
 
     /// The name the task file uses.
     pub fn name(self) -> &'static str {
-        match self {
-            Branch::Best => "best",
-            Branch::Worst => "worst",
-            Branch::First => "first",
-        }
+        name_of(&Self::NAMES, self)
     }
 }
 
