@@ -10,7 +10,7 @@
 //! (default 5, best, decided).
 
 use modrob_aim::Catalog;
-use modrob_task::acef::{Acef, Branch, CheckMode, PointStatus, WorkspaceCheck};
+use modrob_task::acef::{Acef, Branch, CheckMode, WorkspaceCheck};
 use modrob_task::preference::Preference;
 use modrob_task::search::exhaustive_all;
 use modrob_task::space::{Problem, Structure};
@@ -55,12 +55,7 @@ fn main() -> Result<(), String> {
                 let aim = problem.aim(&c).map_err(|e| e.to_string())?;
                 let e = problem.acef().evaluate(&aim).map_err(|e| e.to_string())?;
                 for p in &e.points {
-                    let key = match p.status {
-                        PointStatus::Reached => "reached",
-                        PointStatus::Unreachable => "unreachable",
-                        PointStatus::Undecided => "undecided",
-                    };
-                    *statuses.entry(key).or_default() += 1;
+                    *statuses.entry(p.status.name()).or_default() += 1;
                 }
             }
         }

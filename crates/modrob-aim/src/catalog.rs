@@ -518,19 +518,20 @@ struct RawPort {
 
 /// Line numbers of byte offsets, by binary search over the line starts: one pass
 /// over the text, not one per item (which made 8 000 link types take seconds).
-struct Lines {
+pub struct Lines {
     starts: Vec<usize>,
 }
 
 impl Lines {
-    fn new(src: &str) -> Self {
+    /// The line starts of `src`.
+    pub fn new(src: &str) -> Self {
         let mut starts = vec![0];
         starts.extend(src.match_indices('\n').map(|(i, _)| i + 1));
         Lines { starts }
     }
 
     /// The 1-based line of byte `offset`.
-    fn line_of(&self, offset: usize) -> usize {
+    pub fn line_of(&self, offset: usize) -> usize {
         self.starts.partition_point(|&s| s <= offset)
     }
 }

@@ -302,6 +302,28 @@ impl Inventory {
         }
     }
 
+    /// The base's port (0-based) the first joint is mounted on: the inventory's
+    /// [`Inventory::base_port`], else the base type's [`LinkType::base_port`], else
+    /// port 1; `None` without a base. Errors when the base has no such port.
+    pub fn mounting_port(&self, catalog: &Catalog) -> Result<Option<usize>, EnumerateError> {
+        let Some(b) = &self.base else {
+            return Ok(None);
+        };
+        let link = catalog.link(b)?;
+        let mount = self.base_port.or(link.base_port).unwrap_or(0);
+        if mount >= link.port_count() {
+            return Err(EnumerateError::Base(
+                b.clone(),
+                format!(
+                    "has ports 1 to {}; there is no port {} to mount the first joint on",
+                    link.port_count(),
+                    mount + 1
+                ),
+            ));
+        }
+        Ok(Some(mount))
+    }
+
     /// The same inventory with the first joint mounted on the base's port `port`
     /// (0-based); see [`Inventory::base_port`].
     pub fn on_base_port(mut self, port: usize) -> Self {
@@ -327,31 +349,6 @@ impl Inventory {
 /// The inventory checked against the catalog (names non-empty and known and
 /// printable, the base a fixed link type, one joint fewer than links) and with the
 /// base taken out of LINK if listed there (LINK contains the base, 4.3.1).
-/// The base's port (0-based) the first joint is mounted on: the inventory's
-/// [`Inventory::base_port`], else the base type's [`LinkType::base_port`], else
-/// port 1; `None` without a base. Errors when the base has no such port.
-fn mounting_port(
-    catalog: &Catalog,
-    inventory: &Inventory,
-) -> Result<Option<usize>, EnumerateError> {
-    let Some(b) = &inventory.base else {
-        return Ok(None);
-    };
-    let link = catalog.link(b)?;
-    let mount = inventory.base_port.or(link.base_port).unwrap_or(0);
-    if mount >= link.port_count() {
-        return Err(EnumerateError::Base(
-            b.clone(),
-            format!(
-                "has ports 1 to {}; there is no port {} to mount the first joint on",
-                link.port_count(),
-                mount + 1
-            ),
-        ));
-    }
-    Ok(Some(mount))
-}
-
 fn checked_inventory(
     catalog: &Catalog,
     inventory: &Inventory,
@@ -453,7 +450,7 @@ pub fn serial_count(
     keyed_prismatic: bool,
 ) -> Result<SerialCount, EnumerateError> {
     let inv = checked_inventory(catalog, inventory)?;
-    let mount = mounting_port(catalog, &inv)?;
+    let mount = inv.mounting_port(catalog)?;
     let fixed = inv.base.is_some();
     let n = inv.links.len() + usize::from(fixed);
     let levels = shapes(&Topology::Serial, n, fixed)?.remove(0);
@@ -563,26 +560,38 @@ pub fn serial_count(
             ways.insert((rem, l, NONE), one.clone());
         }
     }
-    for _ in 1..n {
+    /// The joints of a link entered by joint `j`, after `before` (NONE at a chain's end).
+    fn incident(before: usize, j: usize) -> Vec<usize> {
+        if before == NONE {
+            vec![j]
+        } else {
+            vec![before, j]
+        }
+    }
+    /// One step of a walk: every state extended by a joint and a link, `take` of
+    /// each type (1 along the chain, 2 for a palindrome's mirrored pairs), the
+    /// brute-force factor of the link closed to the power `take`.
+    fn extend(
+        ways: &HashMap<State, (BigUint, BigUint)>,
+        take: usize,
+        (a, b): (usize, usize),
+        weights: &mut impl FnMut(usize, &[usize]) -> Result<Weights, EnumerateError>,
+    ) -> Result<HashMap<State, (BigUint, BigUint)>, EnumerateError> {
         let mut next: HashMap<State, (BigUint, BigUint)> = HashMap::new();
-        for ((rem, last, before), (w, al)) in &ways {
+        for ((rem, last, before), (w, al)) in ways {
             for j in 0..b {
-                if rem[a + j] == 0 {
+                if rem[a + j] < take {
                     continue;
                 }
-                let joints: Vec<usize> = if *before == NONE {
-                    vec![j]
-                } else {
-                    vec![*before, j]
-                };
-                let (wl, all, _) = weights(*last, &joints)?;
+                let (wl, all, _) = weights(*last, &incident(*before, j))?;
+                let all = num_traits::pow(all, take);
                 for l in 0..a {
-                    if rem[l] == 0 {
+                    if rem[l] < take {
                         continue;
                     }
                     let mut r = rem.clone();
-                    r[a + j] -= 1;
-                    r[l] -= 1;
+                    r[a + j] -= take;
+                    r[l] -= take;
                     let e = next
                         .entry((r, l, j))
                         .or_insert_with(|| (BigUint::zero(), BigUint::zero()));
@@ -591,7 +600,10 @@ pub fn serial_count(
                 }
             }
         }
-        ways = next;
+        Ok(next)
+    }
+    for _ in 1..n {
+        ways = extend(&ways, 1, (a, b), &mut weights)?;
     }
     let mut total = (BigUint::zero(), BigUint::zero());
     for ((_, last, before), (w, al)) in &ways {
@@ -619,44 +631,13 @@ pub fn serial_count(
     }
     // place links 1..m−1 in pairs (and their joints 0..m−2)
     for _ in 1..m {
-        let mut next: HashMap<State, (BigUint, BigUint)> = HashMap::new();
-        for ((rem, last, before), (w, al)) in &pal {
-            for j in 0..b {
-                if rem[a + j] < 2 {
-                    continue;
-                }
-                let joints: Vec<usize> = if *before == NONE {
-                    vec![j]
-                } else {
-                    vec![*before, j]
-                };
-                let (wl, all, _) = weights(*last, &joints)?;
-                for l in 0..a {
-                    if rem[l] < 2 {
-                        continue;
-                    }
-                    let mut r = rem.clone();
-                    r[a + j] -= 2;
-                    r[l] -= 2;
-                    let e = next
-                        .entry((r, l, j))
-                        .or_insert_with(|| (BigUint::zero(), BigUint::zero()));
-                    e.0 += w * &wl;
-                    e.1 += al * &all * &all;
-                }
-            }
-        }
-        pal = next;
+        pal = extend(&pal, 2, (a, b), &mut weights)?;
     }
     let mut fixed_sum = BigUint::zero();
     let mut pal_brute = BigUint::zero();
     for ((rem, last, before), (w, al)) in &pal {
         for j in 0..b {
-            let joints: Vec<usize> = if *before == NONE {
-                vec![j]
-            } else {
-                vec![*before, j]
-            };
+            let joints = incident(*before, j);
             if n % 2 == 0 {
                 // the middle joint, its own mirror, joins link m−1 to its mirror
                 if rem[a + j] != 1 || rem.iter().enumerate().any(|(t, &c)| t != a + j && c != 0) {
@@ -832,7 +813,7 @@ impl<'c> Enumeration<'c> {
             .iter()
             .map(|j| catalog.joint(j))
             .collect::<Result<_, _>>()?;
-        let mount = mounting_port(catalog, inventory)?.unwrap_or(0);
+        let mount = inventory.mounting_port(catalog)?.unwrap_or(0);
         // colours: distinct link types (base first if any), then distinct joint types
         let mut link_names: Vec<TypeName> = Vec::new();
         if let Some(b) = &inventory.base {

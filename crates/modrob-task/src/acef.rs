@@ -134,6 +134,16 @@ impl Branch {
     pub fn name(self) -> &'static str {
         name_of(&Self::NAMES, self)
     }
+
+    /// The direction a redundant robot's branch is refined in: up the TEC for
+    /// `Best` (1), down for `Worst` (−1), not at all for `First` (0).
+    fn sign(self) -> f64 {
+        match self {
+            Branch::Best => 1.0,
+            Branch::Worst => -1.0,
+            Branch::First => 0.0,
+        }
+    }
 }
 
 /// The workspace check's settings (6.4.1).
@@ -283,6 +293,17 @@ pub struct PointEvaluation {
     pub value: f64,
     /// Every distinct branch found, in the order found (one with [`Branch::First`]).
     pub branches: Vec<BranchEvaluation>,
+}
+
+impl PointStatus {
+    /// `reached`, `unreachable` or `undecided`, as text and JSON print it.
+    pub fn name(self) -> &'static str {
+        match self {
+            PointStatus::Reached => "reached",
+            PointStatus::Unreachable => "unreachable",
+            PointStatus::Undecided => "undecided",
+        }
+    }
 }
 
 impl PointEvaluation {
@@ -464,9 +485,12 @@ impl<'c> Acef<'c> {
             .iter()
             .map(|t| {
                 let proved = bound.as_ref().is_some_and(|b| {
-                    b.clone()
-                        .with_budget(tolerance::PRUNE_FIRST_BUDGET, crate::reach::GIVE_UP)
-                        .proves_unreachable(&target_position(t), threshold)
+                    b.proves_unreachable_within(
+                        &target_position(t),
+                        threshold,
+                        tolerance::PRUNE_FIRST_BUDGET,
+                        crate::reach::GIVE_UP,
+                    )
                 });
                 if proved {
                     Found::Unreachable
@@ -573,11 +597,8 @@ impl<'c> Acef<'c> {
         let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
         let position = target_position(target);
         let proves = |budget: usize, give_up: f64| {
-            bound.is_some_and(|b| {
-                b.clone()
-                    .with_budget(budget, give_up)
-                    .proves_unreachable(&position, threshold)
-            })
+            bound
+                .is_some_and(|b| b.proves_unreachable_within(&position, threshold, budget, give_up))
         };
         let mut q = vec![0.0; model.dof()];
         for round in rounds {
@@ -665,11 +686,7 @@ impl<'c> Acef<'c> {
             return Ok(Vec::new());
         };
         let mut solutions = vec![first.clone()];
-        let sign = match self.check.branch {
-            Branch::Best => 1.0,
-            Branch::Worst => -1.0,
-            Branch::First => 0.0,
-        };
+        let sign = self.check.branch.sign();
         if sign != 0.0 {
             let (iterations, starts, seed) = self.check.round(*round);
             let once = self.once(iterations, seed);
@@ -718,15 +735,12 @@ impl<'c> Acef<'c> {
         if scored.is_empty() {
             return Ok(PointEvaluation::not_reached(PointStatus::Undecided));
         }
-        let sign = match self.check.branch {
-            Branch::Best => 1.0,
-            Branch::Worst => -1.0,
-            Branch::First => 0.0,
-        };
+        let sign = self.check.branch.sign();
         let redundant = refine && sign != 0.0 && model.dof() > p.rows();
         if redundant {
             scored.truncate(tolerance::REFINE_BRANCHES);
         }
+        let periodic = periodic_variables(model);
         let mut branches: Vec<(JacobianMeasures, BranchEvaluation)> = Vec::new();
         for (_, angles) in scored {
             let angles = if redundant {
@@ -736,7 +750,7 @@ impl<'c> Acef<'c> {
             };
             if branches
                 .iter()
-                .any(|(_, b)| same_posture(model, &b.angles, &angles))
+                .any(|(_, b)| same_posture(&periodic, &b.angles, &angles))
             {
                 continue;
             }
@@ -769,10 +783,7 @@ impl<'c> Acef<'c> {
         p: &TaskPoint,
         q: &[f64],
     ) -> Result<JacobianMeasures, TaskError> {
-        let j6 = end_link_jacobian_6(model, data, q, end)?;
-        Ok(measures(&DMatrix::from_fn(p.rows(), j6.ncols(), |r, c| {
-            j6[(r, c)]
-        })))
+        Ok(measures(&task_jacobian(model, data, q, end, p.rows())?))
     }
 
     /// The TEC at `q`: for the manipulability `√det(J Jᵀ)` (6.2.2) from a
@@ -790,8 +801,7 @@ impl<'c> Acef<'c> {
                 .criterion
                 .of(&self.measures_at(model, data, end, p, q)?));
         }
-        let j6 = end_link_jacobian_6(model, data, q, end)?;
-        let j = DMatrix::from_fn(p.rows(), j6.ncols(), |r, c| j6[(r, c)]);
+        let j = task_jacobian(model, data, q, end, p.rows())?;
         Ok((&j * j.transpose()).determinant().max(0.0).sqrt())
     }
 
@@ -823,8 +833,7 @@ impl<'c> Acef<'c> {
         let mut step = tolerance::REFINE_FIRST_STEP;
         let mut probe = q.clone();
         for _ in 0..tolerance::REFINE_ITERATIONS {
-            let j6 = end_link_jacobian_6(model, data, &q, end)?;
-            let j = DMatrix::from_fn(rows, n, |r, c| j6[(r, c)]);
+            let j = task_jacobian(model, data, &q, end, rows)?;
             let eig = (j.transpose() * &j).symmetric_eigen();
             let mut order: Vec<usize> = (0..n).collect();
             order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
@@ -908,6 +917,19 @@ enum Found {
     },
 }
 
+/// The end-link Jacobian (5.71) at `q` on the first `rows` rows: the ones a task
+/// point constrains (3 for a position, 6 for a pose).
+fn task_jacobian(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    end: usize,
+    rows: usize,
+) -> Result<DMatrix<f64>, TaskError> {
+    let j6 = end_link_jacobian_6(model, data, q, end)?;
+    Ok(DMatrix::from_fn(rows, j6.ncols(), |r, c| j6[(r, c)]))
+}
+
 /// The position part of an IK target.
 fn target_position(t: &IkTarget) -> Vector3<f64> {
     match t {
@@ -916,15 +938,24 @@ fn target_position(t: &IkTarget) -> Vector3<f64> {
     }
 }
 
+/// Which joint variables are angles that wrap (revolute: their sampling range is
+/// one turn).
+fn periodic_variables(model: &Model) -> Vec<bool> {
+    model
+        .variable_ranges()
+        .iter()
+        .map(|&(lo, hi)| ((hi - lo) - std::f64::consts::TAU).abs() < 1e-9)
+        .collect()
+}
+
 /// Whether two postures are the same branch: every joint variable within
-/// [`tolerance::BRANCH_SAME`], revolute angles compared modulo 2π.
-fn same_posture(model: &Model, a: &[f64], b: &[f64]) -> bool {
-    let ranges = model.variable_ranges();
-    a.iter().zip(b).zip(&ranges).all(|((x, y), &(lo, hi))| {
+/// [`tolerance::BRANCH_SAME`], the `periodic` ones compared modulo 2π.
+fn same_posture(periodic: &[bool], a: &[f64], b: &[f64]) -> bool {
+    use std::f64::consts::TAU;
+    a.iter().zip(b).zip(periodic).all(|((x, y), &wraps)| {
         let d = (x - y).abs();
-        let period = hi - lo;
-        let d = if (period - std::f64::consts::TAU).abs() < 1e-9 {
-            d.rem_euclid(period).min(period - d.rem_euclid(period))
+        let d = if wraps {
+            d.rem_euclid(TAU).min(TAU - d.rem_euclid(TAU))
         } else {
             d
         };

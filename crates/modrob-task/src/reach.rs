@@ -259,8 +259,21 @@ impl ReachBound {
     /// Whether it is proved that no joint values put the end link's origin within
     /// `tolerance` of `p` (base frame). `false` means "not proved", not "reachable".
     pub fn proves_unreachable(&self, p: &Vector3<f64>, tolerance: f64) -> bool {
-        let mut budget = self.budget;
-        self.prove(0, p, tolerance, &mut budget)
+        self.proves_unreachable_within(p, tolerance, self.budget, self.give_up)
+    }
+
+    /// [`ReachBound::proves_unreachable`] with another budget and give-up distance
+    /// (see [`ReachBound::with_budget`]) for this one point, without a copy of the
+    /// bound.
+    pub fn proves_unreachable_within(
+        &self,
+        p: &Vector3<f64>,
+        tolerance: f64,
+        budget: usize,
+        give_up: f64,
+    ) -> bool {
+        let mut budget = budget;
+        self.prove(0, p, tolerance, give_up, &mut budget)
     }
 
     /// A lower bound on `L_i(y)` from joint `i`'s [`AxisBox`]: the distance, in the
@@ -275,7 +288,7 @@ impl ReachBound {
     }
 
     /// `L_i(y) > t`, proved within `budget` arc evaluations.
-    fn prove(&self, i: usize, y: &Vector3<f64>, t: f64, budget: &mut usize) -> bool {
+    fn prove(&self, i: usize, y: &Vector3<f64>, t: f64, give_up: f64, budget: &mut usize) -> bool {
         let r = y.norm();
         if r - self.outer[i] > t || self.inner[i] - r > t {
             return true;
@@ -299,7 +312,7 @@ impl ReachBound {
             let a = e.dot(&j.w);
             let rho = (e - j.w * a).norm();
             let dist = (a * a + (rho - radius).powi(2)).sqrt();
-            if dist <= self.give_up {
+            if dist <= give_up {
                 *budget = 0;
             }
             return dist > t;
@@ -317,7 +330,7 @@ impl ReachBound {
                 return false;
             }
             *budget -= 1;
-            return self.prove(i + 1, &centre, t + rho, budget);
+            return self.prove(i + 1, &centre, t + rho, give_up, budget);
         }
         let (cu, cv) = (j.r0t * u, j.r0t * j.w.cross(&u));
         let h0 = std::f64::consts::PI / FIRST_ARCS as f64;
@@ -331,7 +344,7 @@ impl ReachBound {
             *budget -= 1;
             let z = centre + cu * phi.cos() + cv * phi.sin();
             let chord = 2.0 * rho * (h / 2.0).sin();
-            if self.prove(i + 1, &z, t + chord, budget) {
+            if self.prove(i + 1, &z, t + chord, give_up, budget) {
                 continue;
             }
             if h <= MIN_HALF_WIDTH {

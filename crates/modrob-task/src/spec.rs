@@ -55,6 +55,7 @@ use crate::search::{
 use crate::space::Structure;
 use crate::task::{Criterion, TaskPoint, TaskSpec, TABLE_6_2};
 use crate::tolerance;
+use modrob_aim::catalog::Lines;
 use modrob_aim::enumerate::Inventory;
 use modrob_aim::Catalog;
 use modrob_kinematics::Pose;
@@ -72,14 +73,11 @@ struct RawFile {
 }
 
 /// A section's value and the line it starts on (0 when the file leaves it out).
-fn section<T: Default>(src: &str, s: Option<Spanned<T>>) -> (T, usize) {
+fn section<T: Default>(lines: &Lines, s: Option<Spanned<T>>) -> (T, usize) {
     match s {
         None => (T::default(), 0),
         Some(s) => {
-            let line = 1 + src.as_bytes()[..s.span().start.min(src.len())]
-                .iter()
-                .filter(|&&b| b == b'\n')
-                .count();
+            let line = lines.line_of(s.span().start);
             (s.into_inner(), line)
         }
     }
@@ -292,10 +290,11 @@ impl TaskFile {
                 }
             }
         };
-        let (st, st_line) = section(src, raw.structure);
-        let (tk, tk_line) = section(src, raw.task);
-        let (ck, ck_line) = section(src, raw.workspace_check);
-        let (rs, rs_line) = section(src, raw.search);
+        let lines = Lines::new(src);
+        let (st, st_line) = section(&lines, raw.structure);
+        let (tk, tk_line) = section(&lines, raw.task);
+        let (ck, ck_line) = section(&lines, raw.workspace_check);
+        let (rs, rs_line) = section(&lines, raw.search);
         let (structure, rules, base_pose, max_dof) =
             Self::structure(st, &err).map_err(within("structure", st_line))?;
         let (criterion, task) = Self::task(tk).map_err(within("task", tk_line))?;

@@ -37,14 +37,6 @@ pub fn load_task(task: Option<&PathBuf>) -> Result<(TaskFile, String), String> {
     }
 }
 
-fn status_name(s: PointStatus) -> &'static str {
-    match s {
-        PointStatus::Reached => "reached",
-        PointStatus::Unreachable => "unreachable",
-        PointStatus::Undecided => "undecided",
-    }
-}
-
 /// Runs `modrob evaluate`.
 pub fn run(args: &Args) -> Result<(), String> {
     let catalog = args.common.load_catalog()?;
@@ -69,7 +61,7 @@ pub fn run(args: &Args) -> Result<(), String> {
             "psi": e.psi,
             "points": e.points.iter().zip(points).map(|(p, t)| json!({
                 "point": t.coordinates(),
-                "status": status_name(p.status),
+                "status": p.status.name(),
                 "tec": p.measures.map(|_| p.value),
                 "angles": p.angles,
                 "branches": p.branches,
@@ -89,12 +81,7 @@ pub fn run(args: &Args) -> Result<(), String> {
     }
     for (i, (p, t)) in e.points.iter().zip(points).enumerate() {
         let c: Vec<String> = t.coordinates().iter().map(|x| format!("{x}")).collect();
-        let head = format!(
-            "point {} ({}): {}",
-            i + 1,
-            c.join(", "),
-            status_name(p.status)
-        );
+        let head = format!("point {} ({}): {}", i + 1, c.join(", "), p.status.name());
         if p.status != PointStatus::Reached {
             emit(&head)?;
             continue;

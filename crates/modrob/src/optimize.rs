@@ -119,15 +119,12 @@ pub fn run(args: &Args) -> Result<(), String> {
     let check = &file.check;
     let undecided = problem.acef().undecided_evaluations();
     let base = file.structure.inventory.base.clone().unwrap_or_default();
-    let base_port = match file.structure.inventory.base_port {
-        Some(p) => Some(p + 1),
-        None => catalog
-            .link(&base)
-            .ok()
-            .and_then(|l| l.base_port)
-            .map(|p| p + 1),
-    }
-    .unwrap_or(1);
+    let base_port = file
+        .structure
+        .inventory
+        .mounting_port(&catalog)
+        .map_err(|e| e.to_string())?
+        .map_or(1, |p| p + 1);
     if args.common.json {
         let v = json!({
             "best": best.as_ref().map(|b| json!({"aim": b.aim, "fitness": b.fitness})),

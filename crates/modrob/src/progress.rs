@@ -38,9 +38,14 @@ impl Bar {
         }
     }
 
+    /// The current label.
+    fn label(&self) -> String {
+        self.label.lock().map(|l| l.clone()).unwrap_or_default()
+    }
+
     /// The line drawn for `p` after `elapsed`.
     pub fn line(&self, p: &Progress, elapsed: Duration) -> String {
-        let label = self.label.lock().map(|l| l.clone()).unwrap_or_default();
+        let label = self.label();
         let frac = if p.total == 0 {
             1.0
         } else {
@@ -70,7 +75,7 @@ impl Bar {
             (done as f64 / total as f64).clamp(0.0, 1.0)
         };
         let filled = (frac * WIDTH as f64).round() as usize;
-        let label = self.label.lock().map(|l| l.clone()).unwrap_or_default();
+        let label = self.label();
         format!(
             "{} [{}{}] {:3.0}% {done}/{total} {unit}, {:.1} s",
             label,

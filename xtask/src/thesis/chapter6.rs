@@ -4,7 +4,7 @@
 
 use super::Page;
 use modrob_aim::{Aim, Catalog};
-use modrob_task::acef::{Acef, Branch, CheckMode, PointStatus, WorkspaceCheck};
+use modrob_task::acef::{Acef, Branch, CheckMode, WorkspaceCheck};
 use modrob_task::escalate::escalate;
 use modrob_task::preference::Preference;
 use modrob_task::search::{exhaustive_all, same_fitness, Exhaustive, Ga, GaParams, Search};
@@ -104,8 +104,7 @@ fn code(aim: &str) -> String {
 /// The Chapter 6 page.
 pub fn pages() -> Result<Vec<Page>, String> {
     let c = Catalog::thesis();
-    let fb = c.link("FB").map_err(|e| e.to_string())?;
-    let port = fb.base_port.map_or(1, |p| p + 1);
+    let port = super::mounting_port(&c);
     let d = WorkspaceCheck::default();
     let mut p = String::new();
     let _ = writeln!(p, "# Chapter 6: task-optimal assembly configurations\n");
@@ -177,7 +176,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
             pt[0],
             pt[1],
             pt[2],
-            status(best.status),
+            best.status.name(),
             best.branches.len(),
             show(0),
             show(1),
@@ -374,12 +373,4 @@ pub fn pages() -> Result<Vec<Page>, String> {
         name: "chapter6-task-optimal.md".into(),
         content: p,
     }])
-}
-
-fn status(s: PointStatus) -> &'static str {
-    match s {
-        PointStatus::Reached => "reached",
-        PointStatus::Unreachable => "unreachable",
-        PointStatus::Undecided => "undecided",
-    }
 }

@@ -157,7 +157,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
         .enumerate()
         .map(|(k, a)| cell(a, &c, format!("{}", k + 1)))
         .collect::<Result<Vec<_>, _>>()?;
-    let _ = writeln!(md, "## Example 4.18: Figs. 4.12–4.15\n\nThe {} distinct configurations of a fixed base FB with three prisms L and three R joints, serial, `different-ends` (printed: 98), joint 1 on FB port {} (the catalog's `base_port`; the thesis says only that there is one way to attach it), in RobotEnumerate's order over four sheets as the thesis' four figures; the fixed base is dark.\n", aims.len(), c.link("FB").ok().and_then(|l| l.base_port).map_or(1, |p| p + 1));
+    let _ = writeln!(md, "## Example 4.18: Figs. 4.12–4.15\n\nThe {} distinct configurations of a fixed base FB with three prisms L and three R joints, serial, `different-ends` (printed: 98), joint 1 on FB port {} (the catalog's `base_port`; the thesis says only that there is one way to attach it), in RobotEnumerate's order over four sheets as the thesis' four figures; the fixed base is dark.\n", aims.len(), super::mounting_port(&c));
     let per_sheet = cells.len().div_ceil(4).max(1);
     for (k, chunk) in cells.chunks(per_sheet).enumerate() {
         let fig = 12 + k;

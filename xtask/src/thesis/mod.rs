@@ -16,6 +16,16 @@ mod figures;
 mod section4_3;
 mod zheng_qian;
 
+/// The 1-based port of the fixed base FB that the thesis' robots stand on: the
+/// mounting port RobotEnumerate uses for an inventory on FB (port 1 if none is set).
+fn mounting_port(c: &modrob_aim::Catalog) -> usize {
+    modrob_aim::enumerate::Inventory::new(&[], &[], Some("FB"))
+        .mounting_port(c)
+        .ok()
+        .flatten()
+        .map_or(1, |p| p + 1)
+}
+
 /// One generated file under `docs/thesis/`.
 pub struct Page {
     /// File name relative to `docs/thesis/`.

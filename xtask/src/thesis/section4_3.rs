@@ -124,11 +124,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
         p,
         "## Example 4.18 and Table 4.3: FB + n prisms, n R joints, serial, `different-ends`\n"
     );
-    let fb_port = c
-        .link("FB")
-        .ok()
-        .and_then(|l| l.base_port)
-        .map_or(1, |p| p + 1);
+    let fb_port = super::mounting_port(&c);
     let _ = writeln!(p, "Per link, with the rule: an intermediate prism (two labelled joints) has {mid} distinct patterns (printed 7) of {mid_placements} placements; the last prism {last} (printed 2) of {last_placements}; the base offers one attachment (joint 1 on FB's mounting port, port {fb_port}: `base_port` in the catalog). The thesis' brute-force factors are 25 and 5: it fixes which end of a prism each joint uses, halving the placements.\n");
     let _ = writeln!(p, "| DOF | printed RobotEnumerate | distinct (count) | listed (streamed) | 2·7^(n−1) | printed brute force | 5·25^(n−1) | brute force (computed) |\n|---|---|---|---|---|---|---|---|");
     let printed = [
