@@ -740,7 +740,12 @@ impl<'c> Acef<'c> {
         if redundant {
             scored.truncate(tolerance::REFINE_BRANCHES);
         }
-        let periodic = periodic_variables(model);
+        // Only several solutions need comparing.
+        let periodic = if scored.len() > 1 {
+            periodic_variables(model)
+        } else {
+            Vec::new()
+        };
         let mut branches: Vec<(JacobianMeasures, BranchEvaluation)> = Vec::new();
         for (_, angles) in scored {
             let angles = if redundant {
