@@ -17,8 +17,9 @@
 //!    in its `H(G̃)`-orbit — no pairwise comparison, nothing remembered.
 //!
 //! Counting ([`Enumeration::count`]) uses the product of the per-link pattern counts
-//! where `H(G̃)` is trivial and Burnside's lemma over `H(G̃)` otherwise, without
-//! building AIMs. [`brute_force`] is the obviously correct enumerator of Remark 3,
+//! where `H(G̃)` is trivial and Burnside's lemma over `H(G̃)` otherwise, one fixed
+//! count per conjugacy class weighted by its size, without building AIMs;
+//! [`Enumeration::counting`] prepares the symmetry tables for a count alone. [`brute_force`] is the obviously correct enumerator of Remark 3,
 //! kept for tests.
 
 use crate::aim::{Aim, End, Entry};
@@ -28,12 +29,12 @@ use crate::name::TypeName;
 use crate::patterns::{JointPattern, Labelling, PatternRequest};
 use crate::rules::PatternRule;
 use crate::trees::{FreeTrees, RootedTrees, Tree};
-use modrob_groups::{Colour, Content, OrbitReps, Perm};
+use modrob_groups::{Colour, Content, OrbitReps, Perm, PermGroup};
 use num_bigint::BigUint;
 use num_traits::{One, Zero};
 use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Tree shapes to enumerate.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -689,6 +690,11 @@ struct LinkPatterns<'c> {
     index: HashMap<Vec<Colour>, usize>,
 }
 
+/// How η ∈ H(G̃) acts on tuples of pattern indices: the source vertex of each
+/// target `w`, and σ maps indexed by target (`σ[w][i]` = the class at `w` of η
+/// applied to pattern `i` at `η⁻¹(w)`).
+type Action = (Vec<usize>, Vec<Vec<usize>>);
+
 /// One specialised tree with its per-link patterns and `H(G̃)` acting on tuples.
 struct Specialised<'c> {
     tree: Tree,
@@ -697,10 +703,14 @@ struct Specialised<'c> {
     /// Incident edges of each vertex, sorted.
     incident: Vec<Vec<usize>>,
     per_link: Vec<Arc<LinkPatterns<'c>>>,
-    /// For each non-identity η of H(G̃): (source vertex of each target w, σ maps
-    /// indexed by target: σ[w][i] = class at w of η applied to pattern i at η⁻¹(w)).
-    actions: Vec<(Vec<usize>, Vec<Vec<usize>>)>,
-    order: usize,
+    /// H(G̃) itself.
+    stabiliser: PermGroup,
+    /// Per non-identity conjugacy class of H(G̃): its size and its representative's
+    /// action (Burnside needs one fixed count per class).
+    classes: Vec<(usize, Action)>,
+    /// Every non-identity element's action, for listing (Step 5c): computed when the
+    /// enumeration is prepared for listing, else when first needed.
+    actions: OnceLock<Vec<Action>>,
 }
 
 /// A prepared enumeration: every specialised tree with its look-up tables.
@@ -775,6 +785,301 @@ fn level_sequence_of(tree: &Tree, root: usize) -> Vec<usize> {
     order
 }
 
+/// What an enumeration is prepared for: the symmetry tables of Step 5c it builds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Purpose {
+    /// Counting only: one action per conjugacy class of every `H(G̃)` (and one per
+    /// generator, to check the rules are invariant).
+    Count,
+    /// Counting and listing: the action of every element of every `H(G̃)`.
+    List,
+}
+
+/// The distinct link and joint types of an inventory as colours (Step 3): link types
+/// first (the base's first, if any), then joint types, with the multiset's content.
+struct Colours {
+    link_names: Vec<TypeName>,
+    joint_names: Vec<TypeName>,
+    content: Vec<usize>,
+}
+
+impl Colours {
+    fn of(inventory: &Inventory) -> Self {
+        let mut link_names: Vec<TypeName> = Vec::new();
+        if let Some(b) = &inventory.base {
+            link_names.push(b.into());
+        }
+        for l in &inventory.links {
+            if !link_names.iter().any(|x| x == l) {
+                link_names.push(l.into());
+            }
+        }
+        let mut joint_names: Vec<TypeName> = Vec::new();
+        for j in &inventory.joints {
+            if !joint_names.iter().any(|x| x == j) {
+                joint_names.push(j.into());
+            }
+        }
+        let a = link_names.len();
+        let mut content = vec![0usize; a + joint_names.len()];
+        if inventory.base.is_some() {
+            content[0] = 1;
+        }
+        for l in &inventory.links {
+            content[link_names.iter().position(|x| x == l).unwrap_or(0)] += 1;
+        }
+        for j in &inventory.joints {
+            content[a + joint_names.iter().position(|x| x == j).unwrap_or(0)] += 1;
+        }
+        Colours {
+            link_names,
+            joint_names,
+            content,
+        }
+    }
+
+    /// The colours allowed at each of the `2n − 1` points (vertices, then edges) of a
+    /// tree of `n` vertices: the base colour at vertex 0 of a fixed-base robot, link
+    /// colours at the other vertices, joint colours at edges.
+    fn palettes(&self, n: usize, fixed: bool) -> Vec<(usize, usize)> {
+        let (a, b) = (self.link_names.len(), self.joint_names.len());
+        (0..2 * n - 1)
+            .map(|p| match (p < n, fixed, p) {
+                (true, true, 0) => (0, 1),
+                (true, true, _) => (1, a),
+                (true, false, _) => (0, a),
+                (false, _, _) => (a, a + b),
+            })
+            .collect()
+    }
+}
+
+/// Step 1: the tree shapes of `n` vertices the topology asks for.
+fn tree_shapes(topology: &Topology, n: usize, fixed: bool) -> Result<Vec<Tree>, EnumerateError> {
+    match topology {
+        Topology::Given(t) => {
+            if t.vertex_count() != n {
+                return Err(EnumerateError::TreeSize {
+                    expected: n,
+                    found: t.vertex_count(),
+                });
+            }
+            Ok(vec![t.clone()])
+        }
+        _ => Ok(shapes(topology, n, fixed)?
+            .iter()
+            .filter_map(|l| Tree::from_level_sequence(l).ok())
+            .filter(|t| match topology {
+                Topology::All | Topology::Given(_) => true,
+                Topology::Serial => t.is_path() && (!fixed || t.neighbours(0).len() <= 1),
+                Topology::Star => t.is_star(),
+            })
+            .collect()),
+    }
+}
+
+/// Steps 3–5a for every tree shape: the state shared across specialised trees (the
+/// look-up tables of Step 5a, keyed by link type and incident joint types) and the
+/// work charged against the limits.
+struct Preparation<'c, 'r> {
+    catalog: &'c Catalog,
+    rules: &'r [Box<dyn PatternRule>],
+    /// The base's mounting port (fixed-base robots).
+    mount: usize,
+    fixed: bool,
+    keyed_prismatic: bool,
+    purpose: Purpose,
+    colours: Colours,
+    table: HashMap<(TypeName, Vec<TypeName>), Arc<LinkPatterns<'c>>>,
+    specialised_count: u64,
+    work: u64,
+    specialised: Vec<Specialised<'c>>,
+}
+
+impl<'c> Preparation<'c, '_> {
+    /// Steps 2–4 for one tree: its automorphism group, the distinct type assignments
+    /// (Step 3) and each one's stabiliser `H(G̃)`, prepared by [`Preparation::specialise`].
+    fn tree(&mut self, tree: &Tree) -> Result<(), EnumerateError> {
+        let n = tree.vertex_count();
+        let aut = if self.fixed {
+            tree.rooted_automorphisms(0)
+        } else {
+            tree.automorphisms()
+        };
+        let group = &aut.vertices_and_edges;
+        let palettes = self.colours.palettes(n, self.fixed);
+        let reps = OrbitReps::with_palettes(
+            group,
+            &Content::Exact(self.colours.content.clone()),
+            palettes,
+        )
+        .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
+        for colouring in reps {
+            self.specialised_count += 1;
+            if self.specialised_count > MAX_SPECIALISED_TREES {
+                return Err(EnumerateError::TooLarge {
+                    what: "specialised trees (distinct type assignments, Step 3)".into(),
+                    size: format!("more than {MAX_SPECIALISED_TREES}"),
+                    limit: MAX_SPECIALISED_TREES,
+                    name: "MAX_SPECIALISED_TREES",
+                    hint: NARROW.into(),
+                });
+            }
+            let stabiliser = group.colouring_stabiliser(&colouring);
+            let s = self.specialise(tree, &colouring, stabiliser)?;
+            self.specialised.push(s);
+        }
+        Ok(())
+    }
+
+    /// Step 5a for one specialised tree (the types of `colouring` on `tree`): every
+    /// link's patterns from the look-up table, then `H(G̃)`'s actions on tuples —
+    /// per conjugacy class for counting, per element for listing — within
+    /// [`MAX_CANONICAL_WORK`].
+    fn specialise(
+        &mut self,
+        tree: &Tree,
+        colouring: &[Colour],
+        stabiliser: PermGroup,
+    ) -> Result<Specialised<'c>, EnumerateError> {
+        let n = tree.vertex_count();
+        let a = self.colours.link_names.len();
+        let link_types: Vec<TypeName> = colouring[..n]
+            .iter()
+            .map(|&c| self.colours.link_names[c as usize].clone())
+            .collect();
+        let joint_types: Vec<TypeName> = colouring[n..]
+            .iter()
+            .map(|&c| self.colours.joint_names[c as usize - a].clone())
+            .collect();
+        let mut incident = vec![Vec::new(); n];
+        for (e, &(x, y)) in tree.edges().iter().enumerate() {
+            incident[x].push(e);
+            incident[y].push(e);
+        }
+        for list in incident.iter_mut() {
+            list.sort_unstable();
+        }
+        let per_link = (0..n)
+            .map(|v| {
+                let joints = incident[v]
+                    .iter()
+                    .map(|&e| joint_types[e].clone())
+                    .collect();
+                self.link_table(link_types[v].clone(), joints, self.fixed && v == 0)
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let classes = stabiliser.conjugacy_classes();
+        let generators = stabiliser.small_generators();
+        let charged = match self.purpose {
+            Purpose::Count => classes.len() - 1 + generators.len(),
+            Purpose::List => stabiliser.order() - 1,
+        };
+        self.charge(tree, &per_link, stabiliser.order(), charged)?;
+        let mut s = Specialised {
+            tree: tree.clone(),
+            link_types,
+            joint_types,
+            incident,
+            per_link,
+            stabiliser,
+            classes: Vec::new(),
+            actions: OnceLock::new(),
+        };
+        s.classes = match self.purpose {
+            Purpose::List => {
+                // the identity is element 0, so element i's action is all[i − 1]
+                let all = s.all_actions_checked()?;
+                let classes = classes
+                    .iter()
+                    .skip(1)
+                    .map(|&(rep, size)| (size, all[rep - 1].clone()))
+                    .collect();
+                let _ = s.actions.set(all);
+                classes
+            }
+            Purpose::Count => {
+                // the rules are invariant under H(G̃) when they are under its generators
+                for g in &generators {
+                    s.action(g, n)?;
+                }
+                classes[1..]
+                    .par_iter()
+                    .map(|&(rep, size)| Ok((size, s.action(&s.stabiliser.elements()[rep], n)?)))
+                    .collect::<Result<_, EnumerateError>>()?
+            }
+        };
+        Ok(s)
+    }
+
+    /// The look-up table entry of Step 5a: the distinct patterns of `link` with the
+    /// `joints` incident to it, built on first use.
+    fn link_table(
+        &mut self,
+        link: TypeName,
+        joints: Vec<TypeName>,
+        is_base: bool,
+    ) -> Result<Arc<LinkPatterns<'c>>, EnumerateError> {
+        let key = (link, joints);
+        if let Some(e) = self.table.get(&key) {
+            return Ok(e.clone());
+        }
+        let link: &'c LinkType = self.catalog.link(&key.0)?;
+        let js: Vec<&'c JointType> = key
+            .1
+            .iter()
+            .map(|j| self.catalog.joint(j))
+            .collect::<Result<_, _>>()?;
+        let lp = Arc::new(link_patterns(
+            link,
+            js,
+            self.rules,
+            is_base.then_some(self.mount),
+            self.keyed_prismatic,
+        )?);
+        self.table.insert(key, lp.clone());
+        Ok(lp)
+    }
+
+    /// Charges the canonical forms of `actions` group elements acting on the patterns
+    /// of `per_link` against [`MAX_CANONICAL_WORK`].
+    fn charge(
+        &mut self,
+        tree: &Tree,
+        per_link: &[Arc<LinkPatterns<'c>>],
+        order: usize,
+        actions: usize,
+    ) -> Result<(), EnumerateError> {
+        let patterns: u64 = per_link.iter().map(|p| p.patterns.len() as u64).sum();
+        let cost: u64 = per_link
+            .iter()
+            .map(|p| (p.patterns.len() as u64).saturating_mul(canonical_cost(&p.request)))
+            .fold(0, u64::saturating_add);
+        self.work = self
+            .work
+            .saturating_add((actions as u64).saturating_mul(cost));
+        if self.work > MAX_CANONICAL_WORK {
+            let hint = match self.purpose {
+                Purpose::List => {
+                    format!("{NARROW}; a count alone (--count) needs one table per conjugacy class")
+                }
+                Purpose::Count => NARROW.to_string(),
+            };
+            return Err(EnumerateError::TooLarge {
+                what: format!(
+                    "the symmetry tables of Step 5c (a tree of shape {:?} with {order} automorphisms keeping its types, and {patterns} link patterns, among others)",
+                    level_sequence_of(tree, 0),
+                ),
+                size: format!("at least {} point images", self.work),
+                limit: MAX_CANONICAL_WORK,
+                name: "MAX_CANONICAL_WORK",
+                hint,
+            });
+        }
+        Ok(())
+    }
+}
+
 impl<'c> Enumeration<'c> {
     /// Steps 1–5a for `inventory` on `catalog`, with `rules` restricting link patterns.
     /// P joints take keyed orientations when `keyed_prismatic` (Remark of 4.2).
@@ -805,197 +1110,77 @@ impl<'c> Enumeration<'c> {
         keyed_prismatic: bool,
         progress: &dyn Fn(usize, usize),
     ) -> Result<Self, EnumerateError> {
-        let normalised = checked_inventory(catalog, inventory)?;
-        let inventory = &normalised;
+        Self::prepare(
+            catalog,
+            inventory,
+            topology,
+            (rules, keyed_prismatic),
+            Purpose::List,
+            progress,
+        )
+    }
+
+    /// As [`Enumeration::with_progress`], prepared for [`Enumeration::count`]: Step
+    /// 5c's symmetry tables are built for one element per conjugacy class of each
+    /// `H(G̃)` instead of every element (Burnside's lemma needs no more), so a star
+    /// of 7 prisms round a prism (`H(G̃) = S₇`, 5040 elements, 15 classes) is counted
+    /// in a fraction of a second. Listing from it still works: the per-element tables
+    /// are then built on first use, without the [`MAX_CANONICAL_WORK`] check.
+    pub fn counting(
+        catalog: &'c Catalog,
+        inventory: &Inventory,
+        topology: &Topology,
+        rules: &[Box<dyn PatternRule>],
+        keyed_prismatic: bool,
+        progress: &dyn Fn(usize, usize),
+    ) -> Result<Self, EnumerateError> {
+        Self::prepare(
+            catalog,
+            inventory,
+            topology,
+            (rules, keyed_prismatic),
+            Purpose::Count,
+            progress,
+        )
+    }
+
+    fn prepare(
+        catalog: &'c Catalog,
+        inventory: &Inventory,
+        topology: &Topology,
+        (rules, keyed_prismatic): (&[Box<dyn PatternRule>], bool),
+        purpose: Purpose,
+        progress: &dyn Fn(usize, usize),
+    ) -> Result<Self, EnumerateError> {
+        let inventory = &checked_inventory(catalog, inventory)?;
         let n = inventory.links.len() + usize::from(inventory.base.is_some());
-        let joint_types: Vec<&JointType> = inventory
-            .joints
-            .iter()
-            .map(|j| catalog.joint(j))
-            .collect::<Result<_, _>>()?;
-        let mount = inventory.mounting_port(catalog)?.unwrap_or(0);
-        // colours: distinct link types (base first if any), then distinct joint types
-        let mut link_names: Vec<TypeName> = Vec::new();
-        if let Some(b) = &inventory.base {
-            link_names.push(b.into());
-        }
-        for l in &inventory.links {
-            if !link_names.iter().any(|x| x == l) {
-                link_names.push(l.into());
-            }
-        }
-        let mut joint_names: Vec<TypeName> = Vec::new();
         for j in &inventory.joints {
-            if !joint_names.iter().any(|x| x == j) {
-                joint_names.push(j.into());
-            }
-        }
-        let (a, b) = (link_names.len(), joint_names.len());
-        let mut content = vec![0usize; a + b];
-        if inventory.base.is_some() {
-            content[0] = 1;
-        }
-        for l in &inventory.links {
-            content[link_names.iter().position(|x| x == l).unwrap_or(0)] += 1;
-        }
-        for j in &inventory.joints {
-            content[a + joint_names.iter().position(|x| x == j).unwrap_or(0)] += 1;
+            catalog.joint(j)?;
         }
         let fixed = inventory.base.is_some();
-        let trees: Vec<Tree> = match topology {
-            Topology::Given(t) => {
-                if t.vertex_count() != n {
-                    return Err(EnumerateError::TreeSize {
-                        expected: n,
-                        found: t.vertex_count(),
-                    });
-                }
-                vec![t.clone()]
-            }
-            _ => shapes(topology, n, fixed)?
-                .iter()
-                .filter_map(|l| Tree::from_level_sequence(l).ok())
-                .filter(|t| match topology {
-                    Topology::All | Topology::Given(_) => true,
-                    Topology::Serial => t.is_path() && (!fixed || t.neighbours(0).len() <= 1),
-                    Topology::Star => t.is_star(),
-                })
-                .collect(),
+        let trees = tree_shapes(topology, n, fixed)?;
+        let mut prep = Preparation {
+            catalog,
+            rules,
+            mount: inventory.mounting_port(catalog)?.unwrap_or(0),
+            fixed,
+            keyed_prismatic,
+            purpose,
+            colours: Colours::of(inventory),
+            table: HashMap::new(),
+            specialised_count: 0,
+            work: 0,
+            specialised: Vec::new(),
         };
-        let mut specialised_count = 0u64;
-        let mut work = 0u64;
-        let mut table: HashMap<(TypeName, Vec<TypeName>), Arc<LinkPatterns<'c>>> = HashMap::new();
-        let mut specialised = Vec::new();
         let total_trees = trees.len();
-        for (done, tree) in trees.into_iter().enumerate() {
+        for (done, tree) in trees.iter().enumerate() {
             progress(done, total_trees);
-            let aut = if fixed {
-                tree.rooted_automorphisms(0)
-            } else {
-                tree.automorphisms()
-            };
-            let group = &aut.vertices_and_edges;
-            let palettes: Vec<(usize, usize)> = (0..2 * n - 1)
-                .map(|p| {
-                    if p < n {
-                        if fixed {
-                            if p == 0 {
-                                (0, 1)
-                            } else {
-                                (1, a)
-                            }
-                        } else {
-                            (0, a)
-                        }
-                    } else {
-                        (a, a + b)
-                    }
-                })
-                .collect();
-            let reps = OrbitReps::with_palettes(group, &Content::Exact(content.clone()), palettes)
-                .map_err(|e| EnumerateError::Pattern(e.to_string()))?;
-            for colouring in reps {
-                specialised_count += 1;
-                if specialised_count > MAX_SPECIALISED_TREES {
-                    return Err(EnumerateError::TooLarge {
-                        what: "specialised trees (distinct type assignments, Step 3)".into(),
-                        size: format!("more than {MAX_SPECIALISED_TREES}"),
-                        limit: MAX_SPECIALISED_TREES,
-                        name: "MAX_SPECIALISED_TREES",
-                        hint: NARROW.into(),
-                    });
-                }
-                let stabiliser = group.colouring_stabiliser(&colouring);
-                let link_types: Vec<TypeName> = colouring[..n]
-                    .iter()
-                    .map(|&c| link_names[c as usize].clone())
-                    .collect();
-                let edge_types: Vec<TypeName> = colouring[n..]
-                    .iter()
-                    .map(|&c| joint_names[c as usize - a].clone())
-                    .collect();
-                let mut incident = vec![Vec::new(); n];
-                for (e, &(x, y)) in tree.edges().iter().enumerate() {
-                    incident[x].push(e);
-                    incident[y].push(e);
-                }
-                for list in incident.iter_mut() {
-                    list.sort_unstable();
-                }
-                let mut per_link = Vec::with_capacity(n);
-                for v in 0..n {
-                    let key = (
-                        link_types[v].clone(),
-                        incident[v]
-                            .iter()
-                            .map(|&e| edge_types[e].clone())
-                            .collect::<Vec<_>>(),
-                    );
-                    let entry = match table.get(&key) {
-                        Some(e) => e.clone(),
-                        None => {
-                            let link: &'c LinkType = catalog.link(&key.0)?;
-                            let js: Vec<&'c JointType> = key
-                                .1
-                                .iter()
-                                .map(|j| catalog.joint(j))
-                                .collect::<Result<_, _>>()?;
-                            let lp = Arc::new(link_patterns(
-                                link,
-                                js,
-                                rules,
-                                (fixed && v == 0).then_some(mount),
-                                keyed_prismatic,
-                            )?);
-                            table.insert(key, lp.clone());
-                            lp
-                        }
-                    };
-                    per_link.push(entry);
-                }
-                let _ = &joint_types;
-                let patterns: u64 = per_link.iter().map(|p| p.patterns.len() as u64).sum();
-                let cost: u64 = per_link
-                    .iter()
-                    .map(|p| (p.patterns.len() as u64).saturating_mul(canonical_cost(&p.request)))
-                    .fold(0, u64::saturating_add);
-                work = work.saturating_add((stabiliser.order() as u64 - 1).saturating_mul(cost));
-                if work > MAX_CANONICAL_WORK {
-                    return Err(EnumerateError::TooLarge {
-                        what: format!(
-                            "the symmetry tables of Step 5c (a tree of shape {:?} with {} automorphisms keeping its types, and {} link patterns, among others)",
-                            level_sequence_of(&tree, 0),
-                            stabiliser.order(),
-                            patterns
-                        ),
-                        size: format!("at least {work} point images"),
-                        limit: MAX_CANONICAL_WORK,
-                        name: "MAX_CANONICAL_WORK",
-                        hint: NARROW.into(),
-                    });
-                }
-                let mut s = Specialised {
-                    tree: tree.clone(),
-                    link_types,
-                    joint_types: edge_types,
-                    incident,
-                    per_link,
-                    actions: Vec::new(),
-                    order: stabiliser.order(),
-                };
-                s.actions = stabiliser
-                    .elements()
-                    .iter()
-                    .filter(|p| !p.is_identity())
-                    .map(|eta| s.action(eta, n))
-                    .collect::<Result<_, _>>()?;
-                specialised.push(s);
-            }
+            prep.tree(tree)?;
         }
         progress(total_trees, total_trees);
         Ok(Enumeration {
             catalog,
-            specialised,
+            specialised: prep.specialised,
         })
     }
 
@@ -1022,7 +1207,8 @@ impl<'c> Enumeration<'c> {
 
     /// Counts without building AIMs: per specialised tree, the product of per-link
     /// pattern counts when `H(G̃)` is trivial, else Burnside's lemma over `H(G̃)`
-    /// acting on tuples of patterns.
+    /// acting on tuples of patterns, with one fixed-tuple count per
+    /// conjugacy class of `H(G̃)` times the class's size.
     pub fn count(&self) -> EnumerationCount {
         let mut distinct = BigUint::zero();
         let mut brute_force = BigUint::zero();
@@ -1033,10 +1219,10 @@ impl<'c> Enumeration<'c> {
             let mut total: BigUint = sizes
                 .iter()
                 .fold(BigUint::one(), |acc, &x| acc * BigUint::from(x));
-            for (source, sigma) in &s.actions {
-                total += fixed_tuples(source, sigma, &sizes);
+            for (size, (source, sigma)) in &s.classes {
+                total += fixed_tuples(source, sigma, &sizes) * BigUint::from(*size);
             }
-            let c = total / BigUint::from(s.order);
+            let c = total / BigUint::from(s.stabiliser.order());
             let brute = s
                 .per_link
                 .iter()
@@ -1373,9 +1559,28 @@ impl Specialised<'_> {
 
     /// Whether tuple `t` is the least in its `H(G̃)`-orbit (Step 5c): the one kept.
     fn is_least(&self, t: &[usize]) -> bool {
-        self.actions
+        self.all_actions()
             .iter()
             .all(|(src, sigma)| least_against(t, src, sigma))
+    }
+
+    /// Every non-identity element's action, built on first use.
+    fn all_actions(&self) -> &[Action] {
+        // an enumeration prepared for counting checked the rules' invariance on the
+        // generators, so no element's action fails; none is dropped in practice
+        self.actions
+            .get_or_init(|| self.all_actions_checked().unwrap_or_default())
+    }
+
+    /// Every non-identity element's action, or the first failure.
+    fn all_actions_checked(&self) -> Result<Vec<Action>, EnumerateError> {
+        let n = self.tree.vertex_count();
+        self.stabiliser
+            .elements()
+            .par_iter()
+            .filter(|p| !p.is_identity())
+            .map(|eta| self.action(eta, n))
+            .collect()
     }
 
     /// Visits every tuple from `t` on that is least in its orbit, running positions
@@ -1413,11 +1618,7 @@ impl Specialised<'_> {
     }
 
     /// η's action on tuples (see [`Specialised::actions`]).
-    fn action(
-        &self,
-        eta: &Perm,
-        n: usize,
-    ) -> Result<(Vec<usize>, Vec<Vec<usize>>), EnumerateError> {
+    fn action(&self, eta: &Perm, n: usize) -> Result<Action, EnumerateError> {
         let mut source = vec![0usize; n];
         let mut sigma = vec![Vec::new(); n];
         for v in 0..n {

@@ -194,6 +194,10 @@ fn check_every_inventory(n: usize) -> usize {
                 );
                 assert_eq!(set, brute, "{links:?} {joints:?} {base:?}");
                 assert_eq!(e.count().distinct, BigUint::from(fast.len()));
+                // the count over conjugacy classes is the count over every element
+                let counting =
+                    Enumeration::counting(&c, &i, &Topology::All, &[], false, &|_, _| {}).unwrap();
+                assert_eq!(counting.count(), e.count(), "{links:?} {joints:?} {base:?}");
             });
         }
     });
@@ -330,4 +334,78 @@ fn serial_formula_refuses_too_many_types() {
         serial_count(&c, &i, &[], false).unwrap().distinct,
         e.count().distinct
     );
+}
+
+/// Stars of identical leaves: the count over the conjugacy classes of `H(G̃) = S_k`
+/// equals the count over all `k!` elements and the number of configurations listed,
+/// for stars of up to 5 prisms round a prism (with R or P joints, with and without the
+/// different-ends rule), and a star of 7 leaves — refused when prepared for listing
+/// (its 5040-element tables exceed `MAX_CANONICAL_WORK`) — is counted.
+#[test]
+fn stars_counted_over_conjugacy_classes() {
+    let c = Catalog::thesis();
+    let none = || &|_: usize, _: usize| {};
+    for k in 2..=5usize {
+        let links = vec!["L"; k + 1];
+        for joint in ["R", "P"] {
+            let joints = vec![joint; k];
+            let i = Inventory::new(&links, &joints, None);
+            for r in [vec![], vec!["different-ends"]] {
+                let listing = Enumeration::new(&c, &i, &Topology::Star, &rules(&r), false).unwrap();
+                let counting =
+                    Enumeration::counting(&c, &i, &Topology::Star, &rules(&r), false, none())
+                        .unwrap();
+                let listed = listing.for_each_tuple(|_, _| {});
+                assert_eq!(counting.count(), listing.count(), "{k} {joint} {r:?}");
+                assert_eq!(counting.count().distinct, BigUint::from(listed));
+                // listing from a counting enumeration builds its tables on first use
+                assert_eq!(counting.for_each_tuple(|_, _| {}), listed);
+            }
+        }
+    }
+    let links = vec!["L"; 8];
+    let joints = vec!["R"; 7];
+    let i = Inventory::new(&links, &joints, None);
+    let refused = Enumeration::new(&c, &i, &Topology::Star, &[], false)
+        .err()
+        .unwrap();
+    assert!(
+        refused.to_string().contains("MAX_CANONICAL_WORK"),
+        "{refused}"
+    );
+    assert!(refused.to_string().contains("--count"), "{refused}");
+    let counted = Enumeration::counting(&c, &i, &Topology::Star, &[], false, none()).unwrap();
+    assert_eq!(counted.count().distinct, star_by_polya(&c, 7));
+    for k in 2..=6 {
+        let links = vec!["L"; k + 1];
+        let joints = vec!["R"; k];
+        let i = Inventory::new(&links, &joints, None);
+        let e = Enumeration::counting(&c, &i, &Topology::Star, &[], false, none()).unwrap();
+        assert_eq!(e.count().distinct, star_by_polya(&c, k), "star of {k}");
+    }
+}
+
+/// An independent count of the star of `k ≥ 2` prisms joined by R joints round a
+/// prism (Pólya on the centre alone): the leaves are alike, so a configuration is a
+/// colouring of the centre's 10 ports by "empty" or one of the `m` distinct patterns
+/// of a leaf with its one joint (the orbits of the leaf's ports), `k` ports
+/// coloured, up to the centre's rotations: `[xᵏ] (1/|G|) Σ_g Π_cycles (1 + m x^ℓ)`.
+fn star_by_polya(c: &Catalog, k: usize) -> BigUint {
+    let group = c.link("L").unwrap().rotation_group().port_group();
+    let m = group.orbits().len() as u64;
+    let n = group.degree();
+    let mut total = BigUint::from(0u32);
+    for g in group.elements() {
+        let mut poly = vec![BigUint::from(0u32); n + 1];
+        poly[0] = BigUint::from(1u32);
+        for len in g.cycles().iter().map(Vec::len) {
+            let mut next = poly.clone();
+            for d in 0..=n - len {
+                next[d + len] += &poly[d] * m;
+            }
+            poly = next;
+        }
+        total += &poly[k];
+    }
+    total / BigUint::from(group.order())
 }

@@ -110,17 +110,7 @@ impl PermGroup {
                 });
             }
         }
-        let mut picked: Vec<Perm> = Vec::new();
-        let mut closure = Self::trivial(n);
-        let mut members: std::collections::HashSet<Perm> =
-            closure.elements.iter().cloned().collect();
-        for e in elements {
-            if !members.contains(e) {
-                picked.push(e.clone());
-                closure = Self::generate(n, &picked)?;
-                members = closure.elements.iter().cloned().collect();
-            }
-        }
+        let (_, closure) = Self::generating_subset(n, elements)?;
         let mut listed: std::collections::HashSet<&Perm> = std::collections::HashSet::new();
         let id = Perm::identity(n);
         let mut ordered: Vec<Perm> = vec![id.clone()];
@@ -139,6 +129,81 @@ impl PermGroup {
                 .collect(),
             elements: ordered,
         })
+    }
+
+    /// A small generating set picked from `elements` (each pick at least doubles the
+    /// group generated so far, so at most `log₂ |G|` picks) and the group it generates.
+    fn generating_subset(n: usize, elements: &[Perm]) -> Result<(Vec<Perm>, Self), GroupError> {
+        let mut picked: Vec<Perm> = Vec::new();
+        let mut closure = Self::trivial(n);
+        let mut members: std::collections::HashSet<Perm> =
+            closure.elements.iter().cloned().collect();
+        for e in elements {
+            if !members.contains(e) {
+                picked.push(e.clone());
+                closure = Self::generate(n, &picked)?;
+                members = closure.elements.iter().cloned().collect();
+            }
+        }
+        Ok((picked, closure))
+    }
+
+    /// A small generating set of the group: its generators when they are few, else at
+    /// most `log₂ |G|` elements picked from the listing (a stabiliser keeps all its
+    /// elements as generators).
+    pub fn small_generators(&self) -> Vec<Perm> {
+        let bound = (usize::BITS - self.order().leading_zeros()) as usize;
+        if self.generators.len() <= bound {
+            return self.generators.clone();
+        }
+        // the group is listed already, so its closure from a subset stays within limits
+        Self::generating_subset(self.degree, &self.elements)
+            .map(|(picked, _)| picked)
+            .unwrap_or_else(|_| self.generators.clone())
+    }
+
+    /// The conjugacy classes `{h g h⁻¹ : h ∈ G}`, each as the index of its first
+    /// element in [`PermGroup::elements`] (its representative) and its size, in the
+    /// order of their representatives: the identity's class `(0, 1)` first. Burnside's
+    /// lemma needs one fixed-point count per class, weighted by its size, when the
+    /// count is a class function (a function of the action, as every fixed count is).
+    ///
+    /// Each class is the orbit of its representative under conjugation by
+    /// [`PermGroup::small_generators`]: `|G| · |generators|` compositions in all.
+    pub fn conjugacy_classes(&self) -> Vec<(usize, usize)> {
+        let gens = self.small_generators();
+        let inverses: Vec<Perm> = gens.iter().map(Perm::inverse).collect();
+        let position: HashMap<&Perm, usize> = self
+            .elements
+            .iter()
+            .enumerate()
+            .map(|(i, e)| (e, i))
+            .collect();
+        let mut class_of = vec![usize::MAX; self.elements.len()];
+        let mut classes = Vec::new();
+        for start in 0..self.elements.len() {
+            if class_of[start] != usize::MAX {
+                continue;
+            }
+            let c = classes.len();
+            class_of[start] = c;
+            let mut queue = vec![start];
+            let mut size = 0;
+            while let Some(i) = queue.pop() {
+                size += 1;
+                let x = &self.elements[i];
+                for (g, gi) in gens.iter().zip(&inverses) {
+                    let y = gi.then(x).then(g);
+                    let j = position[&y];
+                    if class_of[j] == usize::MAX {
+                        class_of[j] = c;
+                        queue.push(j);
+                    }
+                }
+            }
+            classes.push((start, size));
+        }
+        classes
     }
 
     /// The number of points acted on.
@@ -249,6 +314,42 @@ mod tests {
         assert_eq!(g.orbits(), vec![(0..8).collect::<Vec<_>>(), vec![8, 9]]);
         assert_eq!(g.stabiliser(8).order(), 4);
         assert_eq!(g.stabiliser(0).order(), 1);
+    }
+
+    #[test]
+    fn conjugacy_classes_partition_the_group() {
+        // the prism's rotations (dihedral of order 8): 5 classes
+        let g = PermGroup::generate(10, &prism_generators()).unwrap();
+        let classes = g.conjugacy_classes();
+        assert_eq!(classes.len(), 5);
+        assert_eq!(classes[0], (0, 1));
+        assert_eq!(classes.iter().map(|c| c.1).sum::<usize>(), 8);
+        // S_5 on 5 points: one class per partition of 5, of size 5!/z_λ
+        let s5 = PermGroup::generate(
+            5,
+            &[
+                Perm::from_images(vec![1, 2, 3, 4, 0]).unwrap(),
+                Perm::from_images(vec![1, 0, 2, 3, 4]).unwrap(),
+            ],
+        )
+        .unwrap();
+        let mut sizes: Vec<usize> = s5.conjugacy_classes().iter().map(|c| c.1).collect();
+        sizes.sort_unstable();
+        assert_eq!(sizes, vec![1, 10, 15, 20, 20, 24, 30]);
+        // in S_5 a class is a cycle type: the representatives' types are all different
+        let mut types: Vec<Vec<usize>> = s5
+            .conjugacy_classes()
+            .iter()
+            .map(|&(rep, _)| s5.elements()[rep].cycle_type())
+            .collect();
+        types.sort();
+        types.dedup();
+        assert_eq!(types.len(), 7);
+        // a stabiliser keeps every element as a generator; its small set is small
+        let stab = s5.stabiliser(4);
+        assert_eq!(stab.order(), 24);
+        assert!(stab.small_generators().len() <= 5);
+        assert_eq!(stab.conjugacy_classes().len(), 5);
     }
 
     #[test]

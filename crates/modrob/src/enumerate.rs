@@ -138,8 +138,14 @@ pub fn run(args: &Args) -> Result<(), String> {
             b.plain(done as u64, total as u64, "tree shapes");
         }
     };
-    let prepared =
-        Enumeration::with_progress(&catalog, &inventory, &topology, &rules, args.keyed_p, &draw);
+    // a count alone needs Step 5c's tables for one element per conjugacy class only
+    let listing = args.list || args.gallery.is_some() || args.kinematic_classes;
+    let prepare = if listing {
+        Enumeration::with_progress
+    } else {
+        Enumeration::counting
+    };
+    let prepared = prepare(&catalog, &inventory, &topology, &rules, args.keyed_p, &draw);
     if let Some(b) = &bar {
         b.finish();
     }
