@@ -73,6 +73,20 @@ pub enum TaskError {
         /// What is wrong (with the line where TOML knows it).
         message: String,
     },
+    /// A search whose size, estimated before it starts, exceeds a named limit.
+    #[error("{what}: {size} exceeds the limit of {limit} ({name}); {hint}")]
+    TooLarge {
+        /// What would be too large.
+        what: String,
+        /// How large it would be.
+        size: String,
+        /// The limit.
+        limit: u64,
+        /// The limit's constant.
+        name: &'static str,
+        /// What to do instead.
+        hint: &'static str,
+    },
     /// The search space is empty (the rules leave a link no pattern).
     #[error("no assembly configuration satisfies the structure specification (the rules leave some link no joint pattern)")]
     EmptySpace,

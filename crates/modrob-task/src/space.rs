@@ -14,6 +14,7 @@ use crate::acef::Acef;
 use crate::error::TaskError;
 use modrob_aim::enumerate::{Enumeration, Inventory, SpecialisedTree, Topology};
 use modrob_aim::{Aim, Catalog};
+use num_bigint::BigUint;
 use std::collections::HashMap;
 
 /// The structure specification (6.3): inventory (which fixes the DOF), topology and
@@ -243,6 +244,12 @@ impl<'c> Problem<'c> {
     /// The RobotEnumerate space.
     pub fn enumeration(&self) -> &Enumeration<'c> {
         &self.enumeration
+    }
+
+    /// The number of distinct configurations (RobotEnumerate's count, Section 4.3),
+    /// without listing them.
+    pub fn size(&self) -> BigUint {
+        self.enumeration.count().distinct
     }
 
     /// Every distinct configuration, in RobotEnumerate's order.

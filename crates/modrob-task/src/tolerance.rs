@@ -106,5 +106,11 @@ pub const POSE_ROTATION: f64 = 1e-9;
 /// exhaustive search.
 pub const MAX_DOF: usize = 12;
 
+/// The most configurations an exhaustive search evaluates: its size (RobotEnumerate's
+/// count, Section 4.3) is known before it starts, and a space past this is refused
+/// with a hint instead of running for hours (the 4802 configurations of the 5-DOF
+/// space of Table 4.3 take seconds; each DOF multiplies them by about 6).
+pub const MAX_EXHAUSTIVE_CONFIGURATIONS: u64 = 1_000_000;
+
 /// The largest population of the GA and NSGA-II.
 pub const MAX_POPULATION: usize = 100_000;

@@ -64,7 +64,7 @@ pub fn run(args: &Args) -> Result<(), String> {
         &file.structure,
     )
     .map_err(|e| e.to_string())?;
-    let space = problem.configurations().len();
+    let space = problem.size();
     let outcome: SearchOutcome = strategy
         .run_observed(&problem, observer)
         .map_err(|e| e.to_string())?;
@@ -132,7 +132,7 @@ pub fn run(args: &Args) -> Result<(), String> {
             "search": search,
             "task": name,
             "criterion": file.criterion.name(),
-            "space": space,
+            "space": crate::common::big_json(&space),
             "seconds": seconds,
             "final_best": outcome.final_best.as_ref().map(|b| json!({"aim": b.aim, "fitness": b.fitness})),
             "history": outcome.history,

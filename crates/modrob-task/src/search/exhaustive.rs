@@ -4,6 +4,7 @@
 use super::{pick_best, scored, stats, Observer, Progress, Quiet, Scored, Search, SearchOutcome};
 use crate::error::TaskError;
 use crate::space::{Configuration, Problem};
+use crate::tolerance::MAX_EXHAUSTIVE_CONFIGURATIONS;
 use rayon::prelude::*;
 
 /// Exhaustive search over the whole space, in parallel.
@@ -27,6 +28,19 @@ pub fn exhaustive_all_observed(
     problem: &Problem,
     observer: &dyn Observer,
 ) -> Result<Vec<(Configuration, f64)>, TaskError> {
+    let size = problem.size();
+    if size > MAX_EXHAUSTIVE_CONFIGURATIONS.into() {
+        return Err(TaskError::TooLarge {
+            what: format!(
+                "an exhaustive search over {} task points",
+                problem.acef().task().points().len()
+            ),
+            size: format!("{size} configurations"),
+            limit: MAX_EXHAUSTIVE_CONFIGURATIONS,
+            name: "MAX_EXHAUSTIVE_CONFIGURATIONS",
+            hint: "search the space with search = \"ga\", \"sa\" or \"nsga2\", or make it smaller (fewer joints, a lower max_dof, prune = true)",
+        });
+    }
     let configs = problem.configurations();
     let total = configs.len() as u64;
     let mut out = Vec::with_capacity(configs.len());
