@@ -245,6 +245,37 @@ struct Node {
     code: u32,
 }
 
+/// Buffers reused across the links of one canonical form.
+struct Scratch {
+    /// Per joint of the current link: (port, orientation, what is attached).
+    arms: Vec<(u32, u32, u64)>,
+    /// A candidate list of the current link.
+    current: Vec<Item>,
+    /// A height's links as (code start, code end, link).
+    sorted: Vec<(usize, usize, usize)>,
+}
+
+/// The links grouped by height (a counting sort, breadth-first `order` kept within a
+/// height): the links of height `h` are `by_height[level_start[h]..level_start[h + 1]]`.
+fn by_height(node: &[Node], order: &[usize]) -> (Vec<usize>, Vec<usize>) {
+    let max_h = order.iter().map(|&v| node[v].height).max().unwrap_or(0) as usize;
+    let mut level_start = vec![0usize; max_h + 2];
+    for &v in order {
+        level_start[node[v].height as usize + 1] += 1;
+    }
+    for h in 0..=max_h {
+        level_start[h + 1] += level_start[h];
+    }
+    let mut by_height = vec![0usize; order.len()];
+    let mut fill = level_start.clone();
+    for &v in order {
+        let h = node[v].height as usize;
+        by_height[fill[h]] = v;
+        fill[h] += 1;
+    }
+    (level_start, by_height)
+}
+
 /// The data of one AIM while its canonical form is computed.
 struct Work<'a> {
     aim: &'a Aim,
@@ -360,8 +391,49 @@ impl<'a> Work<'a> {
     }
 
     /// Steps 2 and 3 from `roots` (one root, or the two centres of a bicentral tree,
-    /// each the other's parent).
+    /// each the other's parent): the links rooted and grouped by height, every
+    /// link's least code height by height ([`Work::least_code`]), the codes of each
+    /// height ranked ([`rank_level`]), then the relabelling from the least root.
     fn canonical(&self, roots: &[usize], bicentral: bool) -> Result<Aim, AimError> {
+        let m = self.link_type.len();
+        let (mut node, order) = self.rooted(roots, bicentral);
+        let (level_start, by_height) = by_height(&node, &order);
+        // Every link's code, stored flat: its type, then its least list.
+        let mut codes: Vec<Item> = Vec::with_capacity(m + self.adjacency.len());
+        let max_degree = (0..m).map(|v| self.offset[v + 1] - self.offset[v]).max();
+        let max_degree = max_degree.unwrap_or(0) as usize;
+        let mut scratch = Scratch {
+            arms: Vec::with_capacity(max_degree),
+            current: Vec::with_capacity(max_degree),
+            sorted: Vec::with_capacity(m),
+        };
+        let mut next_rank = 0u32;
+        for h in 0..level_start.len() - 1 {
+            let level = &by_height[level_start[h]..level_start[h + 1]];
+            for &v in level {
+                node[v].code = codes.len() as u32;
+                node[v].rotation = self.least_code(v, &node, &mut codes, &mut scratch);
+            }
+            self.rank_level(
+                level,
+                &mut node,
+                &codes,
+                &mut scratch.sorted,
+                &mut next_rank,
+            );
+        }
+        let root = if bicentral && node[roots[1]].rank < node[roots[0]].rank {
+            roots[1]
+        } else {
+            roots[0]
+        };
+        self.relabel(root, &node)
+    }
+
+    /// The tree hung from `roots`: every link's parent (breadth first; a root is its
+    /// own parent, bicentral centres each other's) and height above the leaves, and
+    /// the links in breadth-first order.
+    fn rooted(&self, roots: &[usize], bicentral: bool) -> (Vec<Node>, Vec<usize>) {
         let m = self.link_type.len();
         let unset = Node {
             parent: u32::MAX,
@@ -377,7 +449,6 @@ impl<'a> Work<'a> {
         } else {
             node[roots[0]].parent = roots[0] as u32;
         }
-        // Breadth first from the roots.
         let mut order: Vec<usize> = Vec::with_capacity(m);
         order.extend_from_slice(roots);
         let mut head = 0;
@@ -398,110 +469,95 @@ impl<'a> Work<'a> {
                 node[p].height = node[p].height.max(node[v].height + 1);
             }
         }
-        let max_h = roots.iter().map(|&r| node[r].height).max().unwrap_or(0) as usize;
-        // The links by height (counting sort, breadth-first order within a height).
-        let mut level_start = vec![0usize; max_h + 2];
-        for &v in &order {
-            level_start[node[v].height as usize + 1] += 1;
-        }
-        for h in 0..=max_h {
-            level_start[h + 1] += level_start[h];
-        }
-        let mut by_height = vec![0usize; m];
-        let mut fill = level_start.clone();
-        for &v in &order {
-            let h = node[v].height as usize;
-            by_height[fill[h]] = v;
-            fill[h] += 1;
-        }
+        (node, order)
+    }
 
-        // Every link's code, stored flat: its type, then its least list.
-        let mut codes: Vec<Item> = Vec::with_capacity(m + self.adjacency.len());
-        let max_degree = (0..m).map(|v| self.offset[v + 1] - self.offset[v]).max();
-        let max_degree = max_degree.unwrap_or(0) as usize;
-        // Per joint of the current link: (port, orientation, what is attached).
-        let mut arms: Vec<(u32, u32, u64)> = Vec::with_capacity(max_degree);
-        let mut current: Vec<Item> = Vec::with_capacity(max_degree);
-        // A height's links as (code start, code end, link).
-        let mut sorted: Vec<(usize, usize, usize)> = Vec::with_capacity(m);
-        let mut next_rank = 0u32;
-        for h in 0..=max_h {
-            let level = &by_height[level_start[h]..level_start[h + 1]];
-            for &v in level {
-                let rot = self.table(v);
-                let parent = node[v].parent as usize;
-                arms.clear();
-                arms.extend(self.neighbours(v).iter().map(|a| {
-                    let w = a.other as usize;
-                    let jt = self.joint_type[a.joint as usize] as u32;
-                    let up = w == parent && parent != v;
-                    let rank = if up { 0 } else { node[w].rank };
-                    (a.port, a.orientation, attached(!up, jt, rank))
-                }));
-                let d = arms.len();
-                node[v].code = codes.len() as u32;
-                codes.push(self.link_type[v] as Item);
-                let best = codes.len();
-                // Above every real item, so the first candidate is the best so far.
-                codes.resize(best + d, Item::MAX);
-                let mut best_g = 0;
-                // Only rotations that bring some joint to the least port any joint
-                // can reach can attain the least list, and then that joint's item
-                // comes first.
-                let reach = arms.iter().map(|a| rot.orbit_min[a.0 as usize]).min();
-                let reach = reach.unwrap_or(0);
-                for (i, &(p, s, up)) in arms.iter().enumerate() {
-                    if rot.orbit_min[p as usize] != reach {
-                        continue;
-                    }
-                    for &g in rot.to_min(p) {
-                        let g = g as usize;
+    /// Step 2 for link `v` (its children already ranked): pushes its code — its type,
+    /// then the least list of its joints' items over its rotations — onto `codes`
+    /// and returns the rotation attaining it.
+    fn least_code(
+        &self,
+        v: usize,
+        node: &[Node],
+        codes: &mut Vec<Item>,
+        scratch: &mut Scratch,
+    ) -> u32 {
+        let Scratch { arms, current, .. } = scratch;
+        let rot = self.table(v);
+        let parent = node[v].parent as usize;
+        arms.clear();
+        arms.extend(self.neighbours(v).iter().map(|a| {
+            let w = a.other as usize;
+            let jt = self.joint_type[a.joint as usize] as u32;
+            let up = w == parent && parent != v;
+            let rank = if up { 0 } else { node[w].rank };
+            (a.port, a.orientation, attached(!up, jt, rank))
+        }));
+        let d = arms.len();
+        codes.push(self.link_type[v] as Item);
+        let best = codes.len();
+        // Above every real item, so the first candidate is the best so far.
+        codes.resize(best + d, Item::MAX);
+        let mut best_g = 0;
+        // Only rotations that bring some joint to the least port any joint can reach
+        // can attain the least list, and then that joint's item comes first.
+        let reach = arms.iter().map(|a| rot.orbit_min[a.0 as usize]).min();
+        let reach = reach.unwrap_or(0);
+        for (i, &(p, s, up)) in arms.iter().enumerate() {
+            if rot.orbit_min[p as usize] != reach {
+                continue;
+            }
+            for &g in rot.to_min(p) {
+                let g = g as usize;
+                let (q, o) = rot.image(g, p, s);
+                if item(q, o, up) > codes[best] {
+                    continue;
+                }
+                current.clear();
+                current.extend(arms.iter().enumerate().map(|(i2, &(p, s, up))| {
+                    if i2 == i {
+                        item(q, o, up)
+                    } else {
                         let (q, o) = rot.image(g, p, s);
-                        if item(q, o, up) > codes[best] {
-                            continue;
-                        }
-                        current.clear();
-                        current.extend(arms.iter().enumerate().map(|(i2, &(p, s, up))| {
-                            if i2 == i {
-                                item(q, o, up)
-                            } else {
-                                let (q, o) = rot.image(g, p, s);
-                                item(q, o, up)
-                            }
-                        }));
-                        // Rotated ports are distinct: ordering items orders ports.
-                        insertion_sort(&mut current, |&x| x);
-                        if current[..] < codes[best..] {
-                            codes[best..].copy_from_slice(&current);
-                            best_g = g;
-                        }
+                        item(q, o, up)
                     }
+                }));
+                // Rotated ports are distinct: ordering items orders ports.
+                insertion_sort(current, |&x| x);
+                if current[..] < codes[best..] {
+                    codes[best..].copy_from_slice(current);
+                    best_g = g;
                 }
-                node[v].rotation = best_g as u32;
             }
-            // Rank this height's codes: by type, then least list.
-            sorted.clear();
-            sorted.extend(level.iter().map(|&v| {
-                let at = node[v].code as usize;
-                let d = (self.offset[v + 1] - self.offset[v]) as usize;
-                (at, at + 1 + d, v)
-            }));
-            let code = |&(at, end, _): &(usize, usize, usize)| &codes[at..end];
-            sorted.sort_unstable_by(|a, b| code(a).cmp(code(b)));
-            for (i, s) in sorted.iter().enumerate() {
-                if i > 0 && code(&sorted[i - 1]) != code(s) {
-                    next_rank += 1;
-                }
-                node[s.2].rank = next_rank;
-            }
-            next_rank += 1;
         }
-        let root = if bicentral && node[roots[1]].rank < node[roots[0]].rank {
-            roots[1]
-        } else {
-            roots[0]
-        };
-        self.relabel(root, &node)
+        best_g as u32
+    }
+
+    /// Ranks the codes of one height's links (by type, then least list; equal codes
+    /// share a rank), continuing from `next_rank`.
+    fn rank_level(
+        &self,
+        level: &[usize],
+        node: &mut [Node],
+        codes: &[Item],
+        sorted: &mut Vec<(usize, usize, usize)>,
+        next_rank: &mut u32,
+    ) {
+        sorted.clear();
+        sorted.extend(level.iter().map(|&v| {
+            let at = node[v].code as usize;
+            let d = (self.offset[v + 1] - self.offset[v]) as usize;
+            (at, at + 1 + d, v)
+        }));
+        let code = |&(at, end, _): &(usize, usize, usize)| &codes[at..end];
+        sorted.sort_unstable_by(|a, b| code(a).cmp(code(b)));
+        for (i, s) in sorted.iter().enumerate() {
+            if i > 0 && code(&sorted[i - 1]) != code(s) {
+                *next_rank += 1;
+            }
+            node[s.2].rank = *next_rank;
+        }
+        *next_rank += 1;
     }
 
     /// Step 3: depth-first relabelling with the chosen rotations.
