@@ -50,6 +50,7 @@ pub mod model;
 pub mod ports;
 pub mod se3;
 pub mod tolerance;
+pub mod trig;
 pub mod urdf;
 
 pub use equivalence::{

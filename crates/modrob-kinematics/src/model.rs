@@ -582,7 +582,7 @@ fn screw_motion(g: &mut Pose, m: &ScrewFrame, value: f64, twists: &mut Matrix6xX
     if m.prismatic {
         g.translation.vector += z * t;
     } else {
-        let (s, c) = crate::se3::sin_cos(t);
+        let (s, c) = crate::trig::sin_cos(t);
         let r = g.rotation.matrix_mut_unchecked();
         for row in 0..3 {
             let (x, y) = (r[(row, 0)], r[(row, 1)]);

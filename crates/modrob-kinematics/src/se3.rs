@@ -86,108 +86,6 @@ pub fn transform_twist_inverse(g: &Pose, xi: &Twist) -> Twist {
     )
 }
 
-/// `(sin x, cos x)`, for the joint rotations of forward kinematics (5.8), (5.12):
-/// the argument reduction and polynomial kernels of FreeBSD's msun and musl
-/// (`__rem_pio2`'s Cody–Waite reduction by π/2 in three parts, `__sin`, `__cos`),
-/// with errors below one ulp. Inlined, and without the rounding-mode save and
-/// restore of glibc's `sincos`, which made it a fifth of the time of an IK
-/// iteration. Arguments beyond `1e5` in magnitude, infinities and NaN go to
-/// [`f64::sin_cos`].
-///
-/// ```
-/// use modrob_kinematics::se3::sin_cos;
-/// let (s, c) = sin_cos(2.0);
-/// assert!((s - 2f64.sin()).abs() < 2e-16 && (c - 2f64.cos()).abs() < 2e-16);
-/// assert_eq!(sin_cos(0.0), (0.0, 1.0));
-/// assert!(sin_cos(f64::NAN).0.is_nan());
-/// ```
-#[inline]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    let ax = x.abs();
-    if ax <= std::f64::consts::FRAC_PI_4 {
-        return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
-    }
-    // Not below 1e5: large, infinite or NaN.
-    if ax.partial_cmp(&1e5) != Some(std::cmp::Ordering::Less) {
-        return x.sin_cos();
-    }
-    // x = n π/2 + (y0 + y1), |y0 + y1| ≲ π/4 (musl's __rem_pio2, medium case; the
-    // constants as musl gives them, by their bits: π/2 in three parts and tails).
-    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
-    let pio2_1 = f64::from_bits(0x3FF9_21FB_5440_0000);
-    let pio2_1t = f64::from_bits(0x3DD0_B461_1A62_6331);
-    let pio2_2 = f64::from_bits(0x3DD0_B461_1A60_0000);
-    let pio2_2t = f64::from_bits(0x3BA3_198A_2E03_7073);
-    let pio2_3 = f64::from_bits(0x3BA3_198A_2E00_0000);
-    let pio2_3t = f64::from_bits(0x397B_839A_2520_49C1);
-    let exponent = |v: f64| ((v.to_bits() >> 52) & 0x7ff) as i64;
-    // Round to the nearest integer, ties to even (musl's `toint` trick: no libm call
-    // on baseline x86-64).
-    const TOINT: f64 = 1.5 / f64::EPSILON;
-    let n = (x * INV_PIO2 + TOINT) - TOINT;
-    let mut r = x - n * pio2_1;
-    let mut w = n * pio2_1t;
-    let mut y0 = r - w;
-    let ex = exponent(x);
-    if ex - exponent(y0) > 16 {
-        // Cancellation: a second part of π/2 (good to 118 bits).
-        let t = r;
-        w = n * pio2_2;
-        r = t - w;
-        w = n * pio2_2t - ((t - r) - w);
-        y0 = r - w;
-        if ex - exponent(y0) > 49 {
-            // And a third (151 bits, every case).
-            let t = r;
-            w = n * pio2_3;
-            r = t - w;
-            w = n * pio2_3t - ((t - r) - w);
-            y0 = r - w;
-        }
-    }
-    let y1 = (r - y0) - w;
-    let (s, c) = (kernel_sin(y0, y1), kernel_cos(y0, y1));
-    match (n as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
-}
-
-/// `sin(x + y)` for `|x + y| ≤ π/4`, `y` the tail of `x` (msun's `__kernel_sin`).
-#[inline(always)]
-fn kernel_sin(x: f64, y: f64) -> f64 {
-    let s1 = f64::from_bits(0xBFC5_5555_5555_5549);
-    let s2 = f64::from_bits(0x3F81_1111_1110_F8A6);
-    let s3 = f64::from_bits(0xBF2A_01A0_19C1_61D5);
-    let s4 = f64::from_bits(0x3EC7_1DE3_57B1_FE7D);
-    let s5 = f64::from_bits(0xBE5A_E5E6_8A2B_9CEB);
-    let s6 = f64::from_bits(0x3DE5_D93A_5ACF_D57C);
-    let z = x * x;
-    let w = z * z;
-    let r = s2 + z * (s3 + z * s4) + z * w * (s5 + z * s6);
-    let v = z * x;
-    x - ((z * (0.5 * y - v * r) - y) - v * s1)
-}
-
-/// `cos(x + y)` for `|x + y| ≤ π/4`, `y` the tail of `x` (msun's `__kernel_cos`).
-#[inline(always)]
-fn kernel_cos(x: f64, y: f64) -> f64 {
-    let c1 = f64::from_bits(0x3FA5_5555_5555_554C);
-    let c2 = f64::from_bits(0xBF56_C16C_16C1_5177);
-    let c3 = f64::from_bits(0x3EFA_01A0_19CB_1590);
-    let c4 = f64::from_bits(0xBE92_7E4F_809C_52AD);
-    let c5 = f64::from_bits(0x3E21_EE9E_BDB4_B1C4);
-    let c6 = f64::from_bits(0xBDA8_FAE9_BE88_38D4);
-    let z = x * x;
-    let w = z * z;
-    let r = z * (c1 + z * (c2 + z * c3)) + w * w * (c4 + z * (c5 + z * c6));
-    let hz = 0.5 * z;
-    let w = 1.0 - hz;
-    w + (((1.0 - w) - hz) + (z * r - x * y))
-}
-
 /// The exponential `e^{ξ̂θ}` of a twist (5.8), (5.12), for `w` a unit vector (R, H
 /// joints: rotation `θ` about the axis with translation `(w·v)θ` along it) or `w = 0`
 /// (P joints: translation `vθ`). Rodrigues' formula for the rotation and
@@ -212,7 +110,7 @@ pub fn exp_twist(xi: &Twist, theta: f64) -> Pose {
     let w = w / wn;
     let v = v / wn;
     let theta = theta * wn;
-    let (s, c) = sin_cos(theta);
+    let (s, c) = crate::trig::sin_cos(theta);
     let k = skew(&w);
     let r = Matrix3::identity() + k * s + k * k * (1.0 - c);
     let p = (Matrix3::identity() - r) * w.cross(&v) + w * (w.dot(&v) * theta);
@@ -291,49 +189,6 @@ mod tests {
         assert!((adjoint(&g) * xi - transform_twist(&g, &xi)).norm() < 1e-12);
         assert!((adjoint_inverse(&g) * xi - transform_twist_inverse(&g, &xi)).norm() < 1e-12);
         assert!((adjoint(&g) * adjoint_inverse(&g) - Matrix6::identity()).norm() < 1e-12);
-    }
-
-    /// The msun kernels against the platform's `sin_cos` within 1.5 ulp of 1 (the
-    /// argument is an angle; below π/4 also relative to the value), over the joint
-    /// range, far turns, the edges of every reduction quadrant, near multiples of
-    /// π/2 (where the reduction cancels) and the fallback range.
-    #[test]
-    fn sin_cos_matches_the_platform() {
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut xs: Vec<f64> = Vec::new();
-        for scale in [1e-9, 0.5, 0.785, 4.0, 40.0, 4e3, 9e4, 2e5] {
-            xs.extend((0..20_000).map(|_| (2.0 * next() - 1.0) * scale));
-        }
-        for k in -200..=200 {
-            let m = k as f64 * std::f64::consts::FRAC_PI_2;
-            for d in [0.0, 1e-12, -1e-12, 1e-300, 0.785, -0.785] {
-                xs.push(m + d);
-            }
-            xs.push(f64::from_bits(m.to_bits() + 1));
-        }
-        for &x in &xs {
-            let (s, c) = sin_cos(x);
-            let (s0, c0) = x.sin_cos();
-            let tol_s = 1.5 * f64::EPSILON * if x.abs() <= 0.785 { s0.abs() } else { 1.0 };
-            assert!(
-                (s - s0).abs() <= tol_s.max(f64::MIN_POSITIVE),
-                "sin {x:e}: {s:e} against {s0:e}"
-            );
-            assert!(
-                (c - c0).abs() <= 1.5 * f64::EPSILON,
-                "cos {x:e}: {c:e} against {c0:e}"
-            );
-        }
-        for x in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
-            let (s, c) = sin_cos(x);
-            assert!(s.is_nan() && c.is_nan());
-        }
     }
 
     #[test]
