@@ -4,7 +4,7 @@
 
 use super::curve::{check_friction, PlanarCurve};
 use super::two_finger::{classify, fc_functions, friction_cosine, TwoFingerGrasp};
-use super::{tol, PlanarError};
+use super::{tolerance, PlanarError};
 use nalgebra::Vector2;
 use serde::Serialize;
 
@@ -206,11 +206,11 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
     }
     fn off_diagonal(&self, q: [f64; 2]) -> bool {
         super::curve::norm(self.curve.point(q[0]) / 2.0 - self.curve.point(q[1]) / 2.0)
-            > tol::OFF_DIAGONAL / 2.0 * self.curve.size()
+            > tolerance::OFF_DIAGONAL / 2.0 * self.curve.size()
     }
     fn converged(&self, q: [f64; 2]) -> bool {
         let g = self.g(q);
-        (g[0] * g[0] + g[1] * g[1]).sqrt() <= tol::GRADIENT * self.rel2()
+        (g[0] * g[0] + g[1] * g[1]).sqrt() <= tolerance::GRADIENT * self.rel2()
     }
 
     /// Damped Newton on `∇E = 0` (merit `‖∇E‖²`): finds critical points of every kind.
@@ -218,7 +218,7 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
         for _ in 0..self.max_iter {
             let g = self.g(q);
             let phi = g[0] * g[0] + g[1] * g[1];
-            if phi.sqrt() <= tol::GRADIENT * self.rel2() {
+            if phi.sqrt() <= tolerance::GRADIENT * self.rel2() {
                 return self.off_diagonal(q).then_some(q);
             }
             let h = self.h(q);
@@ -262,7 +262,7 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
         for _ in 0..self.max_iter {
             let g = self.g(q);
             let gn = (g[0] * g[0] + g[1] * g[1]).sqrt();
-            if gn <= tol::GRADIENT * self.rel2() {
+            if gn <= tolerance::GRADIENT * self.rel2() {
                 return Some(q);
             }
             let h = self.h(q);
@@ -319,7 +319,7 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
         }
     }
     fn same(&self, a: [f64; 2], b: [f64; 2]) -> bool {
-        let eps = tol::SAME_CRITICAL_POINT * (self.hi - self.lo).max(1.0);
+        let eps = tolerance::SAME_CRITICAL_POINT * (self.hi - self.lo).max(1.0);
         let d = |x: f64, y: f64| {
             let r = (x - y).abs();
             if self.closed {
@@ -338,7 +338,7 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
         let (tr, det) = (h[0][0] + h[1][1], h[0][0] * h[1][1] - h[0][1] * h[1][0]);
         let disc = ((tr / 2.0).powi(2) - det).max(0.0).sqrt();
         let (l1, l2) = (tr / 2.0 - disc, tr / 2.0 + disc);
-        let t = tol::HESSIAN * self.rel2();
+        let t = tolerance::HESSIAN * self.rel2();
         let kind = if l2 < -t {
             CriticalKind::Maximum
         } else if l1 > t {
@@ -358,7 +358,7 @@ impl<C: PlanarCurve + ?Sized> Search<'_, C> {
             energy: self.e(q),
             kind,
             grasp,
-            antipodal: grasp.is_force_closure() && residual < tol::ANTIPODAL_NORMALS,
+            antipodal: grasp.is_force_closure() && residual < tolerance::ANTIPODAL_NORMALS,
             normal_residual: residual,
             gradient_norm: (g[0] * g[0] + g[1] * g[1]).sqrt() * self.unit,
             found_by,
@@ -414,7 +414,7 @@ pub fn critical_points<C: PlanarCurve + ?Sized>(
         });
     }
     let size = curve.size();
-    let limit = tol::ENERGY_SIZE_LIMIT;
+    let limit = tolerance::ENERGY_SIZE_LIMIT;
     if !(1.0 / limit..=limit).contains(&size) || !(size * size * opts.kappa).is_normal() {
         return Err(PlanarError::InvalidOption {
             what: "object size",

@@ -1,7 +1,7 @@
 //! Uniform cubic B-spline boundaries (7.3.1.4, eq. 7.23), closed and open: the
 //! planar object boundary over the crate's one evaluator [`crate::bspline::UniformCubic`].
 
-use super::{curve::PlanarCurve, tol, PlanarError};
+use super::{curve::PlanarCurve, tolerance, PlanarError};
 use crate::bspline::{BsplineError, UniformCubic};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -153,7 +153,7 @@ impl BSpline {
 
     /// Rejects a spline whose tangent vanishes anywhere (a cusp or repeated points).
     fn check_regular(&self) -> Result<(), PlanarError> {
-        let eps = tol::ZERO_TANGENT * self.size;
+        let eps = tolerance::ZERO_TANGENT * self.size;
         for (i, [a, b, c, _]) in self.spline.coefficients().iter().enumerate() {
             // p'(t) = 3a t² + 2b t + c; look at the ends, the roots of each
             // component, and a dense sample.

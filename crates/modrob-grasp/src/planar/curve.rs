@@ -1,6 +1,6 @@
 //! Boundary curves of planar objects (7.1)–(7.2) and contact spaces (Defs. 7.1, 7.2).
 
-use super::{tol, PlanarError};
+use super::{tolerance, PlanarError};
 use nalgebra::Vector2;
 use std::f64::consts::TAU;
 
@@ -87,7 +87,7 @@ pub trait PlanarCurve: Sync {
             return Err(PlanarError::NonFiniteContact { index, u });
         }
         let (lo, hi) = self.domain();
-        let slack = tol::DOMAIN * (hi - lo).abs().max(1.0);
+        let slack = tolerance::DOMAIN * (hi - lo).abs().max(1.0);
         if u < lo - slack || u > hi + slack {
             return Err(PlanarError::ContactOutOfDomain { index, u, lo, hi });
         }
@@ -323,7 +323,7 @@ pub(crate) fn check_grasp<C: PlanarCurve + ?Sized>(
         let d = curve.derivative(u);
         let ok = p.iter().all(|x| x.is_finite())
             && d.iter().all(|x| x.is_finite())
-            && norm(d) > tol::ZERO_TANGENT * curve.size();
+            && norm(d) > tolerance::ZERO_TANGENT * curve.size();
         if !ok {
             return Err(PlanarError::DegenerateContact {
                 index: i + 1,
@@ -331,7 +331,7 @@ pub(crate) fn check_grasp<C: PlanarCurve + ?Sized>(
             });
         }
     }
-    let eps = tol::COINCIDENT * curve.size();
+    let eps = tolerance::COINCIDENT * curve.size();
     for i in 0..w.len() {
         for j in i + 1..w.len() {
             // Halves: the difference of two points of a huge curve stays finite.

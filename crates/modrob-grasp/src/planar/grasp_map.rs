@@ -1,7 +1,7 @@
 //! The grasp map (7.10)–(7.13) and the qualitative n-finger test (7.29)–(7.31).
 
 use super::curve::{check_friction, check_grasp, unit, PlanarCurve};
-use super::{tol, PlanarError};
+use super::{tolerance, PlanarError};
 use nalgebra::{Matrix3xX, Vector2, Vector3};
 
 /// The two edge wrenches `[w_{2i−1}(u_i), w_{2i}(u_i)]` of one contact (7.13).
@@ -28,7 +28,7 @@ pub fn edge_wrenches<C: PlanarCurve + ?Sized>(curve: &C, u: f64, mu: f64) -> Edg
 
 /// The unit edge wrenches that every force-closure decision uses: the edges
 /// `c_f n⁻(u) ± s_f t(u)` of the friction sector (`c_f = cos tan⁻¹ μ`,
-/// `s_f = sin tan⁻¹ μ`, μ capped at [`tol::FRICTION_SATURATION`]), their moments
+/// `s_f = sin tan⁻¹ μ`, μ capped at [`tolerance::FRICTION_SATURATION`]), their moments
 /// about the curve's [`centre`](PlanarCurve::centre) in units of its
 /// [`size`](PlanarCurve::size), each wrench scaled to unit length.
 ///
@@ -56,9 +56,9 @@ pub(crate) fn unit_edge_wrenches<C: PlanarCurve + ?Sized>(
 }
 
 /// `(cos tan⁻¹ μ, sin tan⁻¹ μ)` for the decisions of the grasp-map test, with μ
-/// capped at [`tol::FRICTION_SATURATION`].
+/// capped at [`tolerance::FRICTION_SATURATION`].
 fn friction_edge(mu: f64) -> (f64, f64) {
-    let mu = mu.min(tol::FRICTION_SATURATION);
+    let mu = mu.min(tolerance::FRICTION_SATURATION);
     let c = super::two_finger::friction_cosine(mu);
     (c, mu * c)
 }
@@ -84,7 +84,7 @@ fn balanced_unit_columns(cols: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
 }
 
 /// Eq. (7.29): `SameSignQ[x₁, …, x_n]` — true iff every `x_i ≥ 0` or every `x_i ≤ 0`
-/// (exact comparisons; the test below applies [`tol::TRIPLE_PRODUCT`] first).
+/// (exact comparisons; the test below applies [`tolerance::TRIPLE_PRODUCT`] first).
 pub fn same_sign_q(xs: &[f64]) -> bool {
     xs.iter().all(|&x| x >= 0.0) || xs.iter().all(|&x| x <= 0.0)
 }
@@ -139,10 +139,10 @@ impl GraspMap {
     ///
     /// The test runs on normalised columns: for a map of a curve, the unit edge
     /// wrenches with moments about the curve's centre in units of its size (and μ
-    /// capped at [`tol::FRICTION_SATURATION`]); for [`from_columns`](Self::from_columns),
+    /// capped at [`tolerance::FRICTION_SATURATION`]); for [`from_columns`](Self::from_columns),
     /// the columns with the moment row scaled to the force rows' magnitude, each
     /// scaled to unit length. Neither changes the verdict of exact arithmetic.
-    /// Triple products within [`tol::TRIPLE_PRODUCT`] of zero count as zero. A pair
+    /// Triple products within [`tolerance::TRIPLE_PRODUCT`] of zero count as zero. A pair
     /// with (nearly) parallel wrenches spans no plane; it returns `None` and is
     /// skipped by [`force_closure`](Self::force_closure) (if W spans R³, some
     /// supporting plane through two *independent* columns exists whenever any does).
@@ -160,10 +160,10 @@ impl GraspMap {
 fn face_unit(cols: &[Vector3<f64>], i: usize, j: usize) -> Option<bool> {
     let n = cols[i].cross(&cols[j]);
     let nn = n.norm();
-    if nn <= tol::PARALLEL {
+    if nn <= tolerance::PARALLEL {
         return None;
     }
-    let eps = tol::TRIPLE_PRODUCT * nn;
+    let eps = tolerance::TRIPLE_PRODUCT * nn;
     let (mut pos, mut neg) = (false, false);
     for (k, w) in cols.iter().enumerate() {
         if k == i || k == j {

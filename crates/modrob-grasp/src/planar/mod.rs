@@ -26,7 +26,7 @@
 //!   [`PlanarCurve::orientation`].
 //! - Contacts are 0-based in the API and 1-based in every printout (CLI, pictures,
 //!   thesis pages), as the thesis numbers fingers.
-//! - Every floating-point tolerance lives in [`tol`].
+//! - Every floating-point tolerance lives in [`tolerance`].
 //!
 //! ```
 //! use modrob_grasp::planar::{Ellipse, force_closure};
@@ -47,7 +47,7 @@ pub mod plot;
 pub mod regions;
 pub mod spec;
 pub mod surfaces;
-pub mod tol;
+pub mod tolerance;
 pub mod two_finger;
 
 pub use antipodal::{

@@ -301,7 +301,7 @@ impl ModeSlice {
         let pairs = pair_table(&ws);
         // Halves and a scaled norm: no overflow or underflow at any size.
         let p3 = curve.point(u3) / 2.0;
-        let eps = super::tol::COINCIDENT * curve.size() / 2.0;
+        let eps = super::tolerance::COINCIDENT * curve.size() / 2.0;
         let near3: Vec<bool> = params
             .iter()
             .map(|&u| super::curve::norm(curve.point(u) / 2.0 - p3) <= eps)
