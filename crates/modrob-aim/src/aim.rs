@@ -236,6 +236,28 @@ impl Aim {
         )
     }
 
+    /// The hashed AIM (5.28) of Example 5.9's quadruped, as printed: five prisms
+    /// `L` (the base is link 2), four `R` joints.
+    pub const EXAMPLE_5_9_HASHED: [[usize; 4]; 5] = [
+        [8, 0, 0, 0],
+        [20, 8, 4, 24],
+        [0, 20, 0, 0],
+        [0, 0, 8, 0],
+        [0, 0, 0, 4],
+    ];
+
+    /// Example 5.9's quadruped, decoded from [`Aim::EXAMPLE_5_9_HASHED`]. (5.28) was
+    /// hashed with the printed rule `h = p·N_e + j·N_v + l` (erratum 2), not (4.9);
+    /// with the numbering (4.13) (`L = 0`, `R = 0`, `N_e = 4`) that is `h = 4p`, so
+    /// every entry is divided by 4 (each is a multiple of 4, as the rule requires).
+    pub fn example_5_9() -> Self {
+        let rows: Vec<Vec<usize>> = Self::EXAMPLE_5_9_HASHED
+            .iter()
+            .map(|r| r.iter().map(|&h| h / 4).collect())
+            .collect();
+        Aim::homogeneous(&rows, "L", "R").expect("(5.28) decodes to a tree of five links")
+    }
+
     /// The number of links `m` (rows).
     pub fn link_count(&self) -> usize {
         self.links.len()
@@ -603,6 +625,20 @@ mod tests {
             names(&["C", "C", "R"]),
         )
         .unwrap()
+    }
+
+    #[test]
+    fn example_5_9_decodes_by_the_printed_rule() {
+        assert!(Aim::EXAMPLE_5_9_HASHED
+            .iter()
+            .flatten()
+            .all(|&h| h % 4 == 0));
+        let quad = Aim::example_5_9();
+        assert_eq!((quad.link_count(), quad.joint_count()), (5, 4));
+        assert_eq!(
+            quad.to_text().lines().nth(1).map(str::trim),
+            Some("5 2 1 6 L")
+        );
     }
 
     #[test]

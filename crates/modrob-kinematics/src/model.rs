@@ -10,7 +10,7 @@
 use crate::error::KinematicsError;
 use crate::ports::{self, Line, Motion};
 use crate::se3::{angular, exp_twist, linear, twist, Pose, Twist};
-use modrob_aim::{Aim, Catalog, JointKind};
+use modrob_aim::{Aim, Catalog, JointKind, TypeName};
 use nalgebra::{Matrix6xX, Rotation3, Translation3, Vector3};
 
 /// One dyad (5.1.2): joint `e_k` from predecessor link `v_i` to successor link `v_j`,
@@ -24,7 +24,7 @@ pub struct Dyad {
     /// 0-based successor link `j`.
     pub successor: usize,
     /// The joint type's name.
-    pub joint_type: String,
+    pub joint_type: TypeName,
     /// The joint type's kind.
     pub kind: JointKind,
     /// The connecting line `L_ij` of the predecessor's port, in frame `i` (Def. 5.1).
@@ -285,7 +285,7 @@ impl Model {
                 joint: dv.joint,
                 predecessor: dv.predecessor.link,
                 successor: dv.successor.link,
-                joint_type: jt.name.clone(),
+                joint_type: dv.joint_type.clone(),
                 kind: jt.kind,
                 line,
                 successor_line: ports::connecting_line(pj),

@@ -173,27 +173,8 @@ fn examples_5_3_and_5_4() {
 /// Example 5.9: the quadruped of (5.28), base v2, four legs at ∓π/4.
 #[test]
 fn example_5_9_quadruped() {
-    // (5.28) was hashed with the printed rule h = p·N_e + j·N_v + l (erratum 2) and
-    // the numbering (4.13): L = 0, R = 0, N_e = 4, so h = 4p.
-    let hashed: [[usize; 4]; 5] = [
-        [8, 0, 0, 0],
-        [20, 8, 4, 24],
-        [0, 20, 0, 0],
-        [0, 0, 8, 0],
-        [0, 0, 0, 4],
-    ];
-    let rows: Vec<Vec<usize>> = hashed
-        .iter()
-        .map(|r| {
-            r.iter()
-                .map(|&h| {
-                    assert_eq!(h % 4, 0);
-                    h / 4
-                })
-                .collect()
-        })
-        .collect();
-    let aim = Aim::homogeneous(&rows, "L", "R").unwrap();
+    // (5.28) decoded by the printed rule (erratum 2): h = 4p
+    let aim = Aim::example_5_9();
     let m = Model::new(&aim, &Catalog::thesis(), 1).unwrap();
     assert_eq!(m.end_links(), vec![0, 2, 3, 4]);
     let mut d = Data::new(&m);

@@ -627,18 +627,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
     let _ = writeln!(s, "## Example 5.6: T₂₃(0) of (5.23)\n\nDyad vector (6, L, 1, L, R): L₂₃ = {}, L₃₂ = {}, L_z = {} (printed (0, 0, 1, 0, j + w, 0) = (0, 0, 1, 0, 2, 0)), ξ₂₃ = {} (printed (0, l/2, 0, −1, 0, 0)).\n\nDerived T₂₃(0) (printed: identity rotation, translation (−j − w, 0, −l) = (−2, 0, −3)):\n\n{}", fmt_line(&dy.line.coordinates()), fmt_line(&dy.successor_line.coordinates()), fmt_line(&ports::z_axis_line(&dy.initial).coordinates()), v(&dy.twists[0]), matrix(&homogeneous_rows(&dy.initial)));
 
     // Example 5.9.
-    let hashed: [[usize; 4]; 5] = [
-        [8, 0, 0, 0],
-        [20, 8, 4, 24],
-        [0, 20, 0, 0],
-        [0, 0, 8, 0],
-        [0, 0, 0, 4],
-    ];
-    let rows: Vec<Vec<usize>> = hashed
-        .iter()
-        .map(|r| r.iter().map(|&h| h / 4).collect())
-        .collect();
-    let quad = Aim::homogeneous(&rows, "L", "R").map_err(|e| e.to_string())?;
+    let quad = Aim::example_5_9();
     let qm = Model::new(&quad, &c, 1).map_err(|e| e.to_string())?;
     let mut qd = Data::new(&qm);
     let qq = [-PI / 4.0, -PI / 4.0, PI / 4.0, PI / 4.0];
