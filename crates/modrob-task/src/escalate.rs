@@ -5,7 +5,7 @@
 
 use crate::acef::Acef;
 use crate::error::TaskError;
-use crate::search::{Observer, Scored, Search};
+use crate::search::{Observer, Scored, Search, SearchOutcome};
 use crate::space::{Problem, Structure};
 
 /// One round of the escalation.
@@ -102,5 +102,35 @@ pub fn escalate_observed<'c>(
             return Ok(Escalation { steps, solved });
         }
         s = add_module(&s)?;
+    }
+}
+
+/// The answer of a search and, when it found no configuration with Ψ > 0, of the
+/// escalation that followed it ([`Tally::of`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tally {
+    /// The best configuration: the escalation's last round's when that round found
+    /// Ψ > 0, else the search's own best.
+    pub best: Option<Scored>,
+    /// ACEF evaluations of the search and of every escalation round after the
+    /// first (which repeats the search at the starting DOF).
+    pub evaluations: u64,
+}
+
+impl Tally {
+    /// Tallies `outcome` (the search at the starting DOF) and the `escalation` run
+    /// after it, if any.
+    pub fn of(outcome: &SearchOutcome, escalation: Option<&Escalation>) -> Tally {
+        match escalation.and_then(|e| e.steps.last()) {
+            Some(step) if step.best.as_ref().is_some_and(|b| b.fitness > 0.0) => Tally {
+                best: step.best.clone(),
+                evaluations: outcome.evaluations
+                    + escalation.map_or(0, |e| e.steps.iter().skip(1).map(|s| s.evaluations).sum()),
+            },
+            _ => Tally {
+                best: outcome.best.clone(),
+                evaluations: outcome.evaluations,
+            },
+        }
     }
 }

@@ -16,6 +16,7 @@ use std::collections::HashMap;
 mod exhaustive;
 mod ga;
 mod nsga2;
+mod ranked;
 mod sa;
 
 pub use exhaustive::{exhaustive_all, exhaustive_all_observed, Exhaustive};
