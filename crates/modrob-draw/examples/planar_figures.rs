@@ -1,12 +1,14 @@
 //! Renders the planar pictures of thesis Chapter 7 for one object.
 //!
-//! `cargo run -p modrob-grasp --example planar_figures -- OBJECT MU OUT_DIR`
+//! `cargo run -p modrob-draw --example planar_figures -- OBJECT MU OUT_DIR`
 //! with OBJECT as on the command line (`disk:1`, `ellipse:4,2.5`,
 //! `bspline:fixtures/objects/bean8.toml`). Writes `c2.png`, `slice0.png` and
 //! `antipodal.png`, and prints the critical points of the grasping energy.
 
-use modrob_grasp::planar::plot::Figure;
-use modrob_grasp::planar::{critical_points, AntipodalOptions, Object, PlanarCurve};
+use modrob_draw::grasp;
+use modrob_grasp::planar::{
+    critical_points, AntipodalOptions, ModeSlice, Object, PlanarCurve, RegionGrid2,
+};
 use std::path::PathBuf;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -18,22 +20,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mu: f64 = mu.parse()?;
     let out = PathBuf::from(out);
     std::fs::create_dir_all(&out)?;
-    Figure::c2_regions(
+    let grid = RegionGrid2::compute(&object, mu, 240)?;
+    grasp::c2_regions(
         &object,
         mu,
-        240,
+        &grid,
         &format!("FC-regions of C2, {spec}, mu = {mu}"),
+        (700, 700),
     )?
-    .write(&out.join("c2.png"), (700, 700))?;
+    .write(&out.join("c2.png"))?;
     let u3 = object.domain().0;
-    Figure::c3_slice(
+    let slice = ModeSlice::compute(&object, mu, u3, 240)?;
+    grasp::c3_slice(
         &object,
-        mu,
-        u3,
-        240,
+        &slice,
         &format!("C3 slice u3 = {u3}, mu = {mu}"),
-    )?
-    .write(&out.join("slice0.png"), (700, 700))?;
+        (700, 700),
+    )
+    .write(&out.join("slice0.png"))?;
     let report = critical_points(&object, mu, &AntipodalOptions::default())?;
     for c in &report.critical_points {
         println!(
@@ -45,11 +49,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "global max: {:?}; tunnelling path: {:?}; searches: {}",
         report.global_max, report.tunnelling_path, report.local_searches
     );
-    Figure::antipodal(
+    grasp::antipodal(
         &object,
         &report,
         &format!("antipodal grasps, {spec}, mu = {mu}"),
+        (700, 700),
     )
-    .write(&out.join("antipodal.png"), (700, 700))?;
+    .write(&out.join("antipodal.png"))?;
     Ok(())
 }

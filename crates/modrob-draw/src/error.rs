@@ -24,6 +24,18 @@ pub enum DrawError {
         /// Height asked for.
         height: u32,
     },
+    /// A picture file whose name says no format modrob writes.
+    #[error("{path}: give a picture file name ending in .svg or .png")]
+    Format {
+        /// The path.
+        path: String,
+    },
+    /// The grasp data of a picture cannot be computed.
+    #[error(transparent)]
+    Grasp(#[from] modrob_grasp::planar::PlanarError),
+    /// A rule of a gallery card cannot be checked.
+    #[error(transparent)]
+    Task(#[from] modrob_task::TaskError),
     /// The PNG encoder failed.
     #[error("cannot encode the PNG: {0}")]
     Encode(String),

@@ -26,6 +26,12 @@
 
 use crate::error::DrawError;
 use crate::picture::escape;
+use crate::robot::{draw_posed, DrawOptions};
+use modrob_aim::hashed::{HashedAim, TypeNumbering};
+use modrob_aim::rules::BUILTIN_RULES;
+use modrob_aim::{Aim, Catalog};
+use modrob_kinematics::{forward_kinematics, Data, Model};
+use modrob_task::preference::Preference;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -72,6 +78,100 @@ pub struct Gallery {
     pub cards: Vec<Card>,
     /// The initial sort: a score name, largest first; `None` for card order.
     pub sort: Option<String>,
+}
+
+/// The farthest any link's origin is from the base's in the posture of `data`.
+fn reach(model: &Model, data: &Data) -> f64 {
+    (0..model.link_count())
+        .filter_map(|i| data.origin(i))
+        .map(|o| o.norm())
+        .fold(0.0, f64::max)
+}
+
+/// Makes the cards of configurations over one catalog: each drawn at its zero
+/// posture (iso view, 300 × 240, labels and joint legend), with its AIM, hashed
+/// AIM, the verdict of every built-in rule and its scores.
+///
+/// ```
+/// use modrob_aim::{Aim, Catalog};
+/// use modrob_draw::gallery::CardMaker;
+/// let catalog = Catalog::thesis();
+/// let maker = CardMaker::new(&catalog, &["different-ends".to_string()]).unwrap();
+/// let aim = Aim::parse("1 0 0 FB\n1 2 0 L\n0 1 2 L\n0 0 1 L\nR R R 0").unwrap();
+/// let card = maker.card(&aim, "configuration 1".into(), &[("Ψ", 0.5)]).unwrap();
+/// assert_eq!(card.scores[0], ("Ψ".to_string(), 0.5));
+/// assert!(card.verdicts.iter().any(|v| v.rule == "different-ends" && v.applied));
+/// ```
+pub struct CardMaker<'c> {
+    catalog: &'c Catalog,
+    numbering: TypeNumbering,
+    rules: Vec<(String, Preference, bool)>,
+    options: DrawOptions,
+}
+
+impl<'c> CardMaker<'c> {
+    /// Cards for configurations over `catalog`; `applied` are the rules the
+    /// configurations were filtered by (every built-in rule gets a verdict).
+    pub fn new(catalog: &'c Catalog, applied: &[String]) -> Result<Self, DrawError> {
+        let rules = BUILTIN_RULES
+            .iter()
+            .map(|r| {
+                Preference::builtin(&[*r])
+                    .map(|p| (r.to_string(), p, applied.iter().any(|a| a.trim() == *r)))
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(CardMaker {
+            catalog,
+            numbering: TypeNumbering::from_catalog(catalog),
+            rules,
+            options: DrawOptions {
+                width: 300,
+                height: 240,
+                labels: true,
+                legend: true,
+                margin: 8.0,
+                ..DrawOptions::default()
+            },
+        })
+    }
+
+    /// The card of `aim` (base link 1), titled `title`, with `scores` before its
+    /// reach (the farthest link origin from the base's at the zero posture).
+    pub fn card(
+        &self,
+        aim: &Aim,
+        title: String,
+        scores: &[(&str, f64)],
+    ) -> Result<Card, DrawError> {
+        let model = Model::new(aim, self.catalog, 0)?;
+        let mut data = Data::new(&model);
+        forward_kinematics(&model, &mut data, &vec![0.0; model.dof()])?;
+        let drawing = draw_posed(aim, self.catalog, &model, &data, &self.options)?.to_svg();
+        let hashed = HashedAim::from_aim(aim, &self.numbering)
+            .map(|h| h.to_string())
+            .unwrap_or_default();
+        let verdicts = self
+            .rules
+            .iter()
+            .map(|(name, p, applied)| {
+                Ok(Verdict {
+                    rule: name.clone(),
+                    passed: p.structural_preference(self.catalog, aim)? == 1,
+                    applied: *applied,
+                })
+            })
+            .collect::<Result<_, DrawError>>()?;
+        let mut s: Vec<(String, f64)> = scores.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+        s.push(("reach".into(), (reach(&model, &data) * 1e4).round() / 1e4));
+        Ok(Card {
+            title,
+            drawing,
+            aim: aim.to_text(),
+            hashed,
+            verdicts,
+            scores: s,
+        })
+    }
 }
 
 /// Fails with [`DrawError::TooMany`] when `count` exceeds `limit`, saying `hint`.

@@ -123,7 +123,7 @@ pub fn draw_graph(aim: &Aim, root: usize, options: &GraphOptions) -> Result<Pict
             near.1 + 0.6 * (far.1 - near.1),
         );
         let label = format!("e{} {name}", j + 1);
-        let lw = crate::raster::text_width(&label, 11.0) + 6.0;
+        let lw = crate::font::text_width(&label, 11.0) + 6.0;
         g.push(Item::Polygon {
             points: vec![
                 (mid.0 - lw / 2.0, mid.1 - 8.0),
@@ -141,6 +141,7 @@ pub fn draw_graph(aim: &Aim, root: usize, options: &GraphOptions) -> Result<Pict
             size: 11.0,
             fill: INK,
             anchor: Anchor::Middle,
+            vertical: false,
         }));
         if !options.hide_ports {
             for (end, (p, q)) in pair.iter().zip([(a, b), (b, a)]) {
@@ -159,6 +160,7 @@ pub fn draw_graph(aim: &Aim, root: usize, options: &GraphOptions) -> Result<Pict
                     size: 9.0,
                     fill: INK,
                     anchor: Anchor::Middle,
+                    vertical: false,
                 }));
             }
         }
@@ -205,6 +207,7 @@ pub fn draw_graph(aim: &Aim, root: usize, options: &GraphOptions) -> Result<Pict
                     size: 10.0,
                     fill: ink,
                     anchor: Anchor::Middle,
+                    vertical: false,
                 }),
                 Item::Text(Text {
                     at: (p.0, p.1 + 7.0),
@@ -212,6 +215,7 @@ pub fn draw_graph(aim: &Aim, root: usize, options: &GraphOptions) -> Result<Pict
                     size: 10.0,
                     fill: ink,
                     anchor: Anchor::Middle,
+                    vertical: false,
                 }),
             ],
         });

@@ -1,7 +1,9 @@
 //! # modrob-draw
 //!
-//! Pictures of modular robots (Chen 1994): what a designer looks at instead of
-//! reading assembly incidence matrices.
+//! Every picture of modrob (Chen 1994): what a designer looks at instead of
+//! reading assembly incidence matrices, force-closure tests or fitness tables.
+//! Each is a [`Picture`], written by one SVG writer or rasterised to PNG by
+//! tiny-skia, all text in one bundled font ([`font`]).
 //!
 //! - [`robot`]: [`draw_robot`] draws an assembled robot in a posture, as the
 //!   thesis' Figs. 4.10, 4.12–4.15, 5.12 and 5.13: every link module as its solid
@@ -12,12 +14,18 @@
 //!   painter's algorithm over convex parts. Poses come from modrob-kinematics.
 //! - [`graph`]: [`graph::draw_graph`] draws a kinematic graph (Section 3.5, Figs. 3.5,
 //!   3.6, 4.9).
-//! - [`picture`]: the flat [`Picture`] both produce, written as SVG
-//!   ([`Picture::to_svg`]) or PNG ([`Picture::to_png`], rasterised by tiny-skia with
-//!   an embedded 8×8 bitmap font: no system font or graphics library).
+//! - [`chart`]: charts (title, labelled axes with round ticks, legend) on which
+//!   [`grasp`] draws the force-closure regions of C₂, the contact-mode maps of C₃
+//!   and the antipodal grasps of an object (Figs. 7.5, 7.6, 7.10, 7.12), from the
+//!   data modrob-grasp computes, and [`search`] the fitness per generation of a GA
+//!   (Fig. 6.10).
+//! - [`picture`]: the flat [`Picture`] all of them produce, written as SVG
+//!   ([`Picture::to_svg`]) or PNG ([`Picture::to_png`], rasterised by tiny-skia,
+//!   text from the bundled DejaVu Sans Mono's outlines: no system font or graphics
+//!   library), or to a file whose extension names the format ([`Picture::write`]).
 //! - [`gallery`]: static, self-contained HTML pages with one card per
-//!   configuration (drawing, AIM, hashed AIM, rule verdicts, scores), sortable and
-//!   filterable by a small inline script.
+//!   configuration (drawing, AIM, hashed AIM, rule verdicts, scores; made by
+//!   [`gallery::CardMaker`]), sortable and filterable by a small inline script.
 //! - [`view`]: the iso, front and top views, in the thesis' world frame.
 //!
 //! Output is deterministic byte for byte: coordinates are rounded to a tenth of a
@@ -34,18 +42,22 @@
 //! assert!(picture.to_png().unwrap().starts_with(b"\x89PNG"));
 //! ```
 
+pub mod chart;
 pub mod colour;
 pub mod error;
+pub mod font;
 pub mod gallery;
 pub mod graph;
+pub mod grasp;
 pub mod picture;
 mod raster;
 pub mod robot;
+pub mod search;
 pub mod solid;
 pub mod tolerance;
 pub mod view;
 
 pub use error::DrawError;
-pub use picture::{Item, Picture};
+pub use picture::{Format, Item, Picture};
 pub use robot::{draw_posed, draw_robot, DrawOptions};
 pub use view::View;

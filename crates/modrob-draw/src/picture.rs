@@ -1,10 +1,15 @@
-//! A flat picture: polygons, lines, circles and text in pixel coordinates (y down),
-//! in painting order, grouped by the robot part they draw. [`Picture::to_svg`] and
-//! [`Picture::to_png`] write it; both are deterministic byte for byte.
+//! The one scene every picture of modrob is: polygons, lines, polylines, circles
+//! and text in pixel coordinates (y down), in painting order, grouped by the part
+//! they draw. Robots, graphs, charts and grasp pictures all build a [`Picture`];
+//! nothing else reaches a file. [`Picture::to_svg`] (one writer) and
+//! [`Picture::to_png`] (tiny-skia) write it, text in the one bundled font
+//! ([`crate::font`]); both are deterministic byte for byte. [`Picture::write`]
+//! chooses the format by the file's extension ([`Format::of`]).
 
 use crate::colour::{Rgb, INK, PAPER};
 use crate::error::DrawError;
 use std::fmt::Write as _;
+use std::path::Path;
 
 /// How text is placed relative to its anchor point.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -13,6 +18,8 @@ pub enum Anchor {
     Start,
     /// The anchor is the middle of the text.
     Middle,
+    /// The anchor is the end of the text.
+    End,
 }
 
 /// A line of text; its anchor is on the baseline's vertical middle of the glyphs.
@@ -28,6 +35,29 @@ pub struct Text {
     pub fill: Rgb,
     /// Where the anchor is.
     pub anchor: Anchor,
+    /// Read from bottom to top (turned a quarter turn anticlockwise about the
+    /// anchor), as the title of a y axis.
+    pub vertical: bool,
+}
+
+impl Text {
+    /// Horizontal text in `fill`, `size` pixels high, anchored at `at`.
+    pub fn new(
+        at: (f64, f64),
+        text: impl Into<String>,
+        size: f64,
+        fill: Rgb,
+        anchor: Anchor,
+    ) -> Self {
+        Text {
+            at,
+            text: text.into(),
+            size,
+            fill,
+            anchor,
+            vertical: false,
+        }
+    }
 }
 
 /// One thing drawn.
@@ -54,6 +84,17 @@ pub enum Item {
         stroke: Rgb,
         /// Width in pixels.
         width: f64,
+    },
+    /// An open polyline (a curve, a chart's series).
+    Polyline {
+        /// Points in pixels.
+        points: Vec<(f64, f64)>,
+        /// Colour.
+        stroke: Rgb,
+        /// Width in pixels.
+        width: f64,
+        /// Dashed (6 on, 4 off) instead of solid.
+        dashed: bool,
     },
     /// A filled circle with an outline.
     Circle {
@@ -90,6 +131,46 @@ pub struct Picture {
     pub height: u32,
     /// Items in painting order (later items cover earlier ones).
     pub items: Vec<Item>,
+}
+
+/// Where the baseline is below a text's anchor, in ems (the anchor is the
+/// vertical middle of the glyphs).
+pub(crate) const BASELINE: f64 = 0.35;
+
+/// A picture file's format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// `.svg`: the SVG document of [`Picture::to_svg`].
+    Svg,
+    /// `.png`: the image of [`Picture::to_png`].
+    Png,
+}
+
+impl Format {
+    /// The format named by `path`'s extension (`.svg` or `.png`, any case), or an
+    /// error naming the path.
+    pub fn of(path: &Path) -> Result<Format, DrawError> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("svg") => Ok(Format::Svg),
+            Some("png") => Ok(Format::Png),
+            _ => Err(DrawError::Format {
+                path: path.display().to_string(),
+            }),
+        }
+    }
+
+    /// `svg` or `png`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Svg => "svg",
+            Format::Png => "png",
+        }
+    }
 }
 
 /// A number as the SVG prints it: at most one decimal, no `-0`, no trailing `.0`.
@@ -150,6 +231,29 @@ fn svg_item(out: &mut String, item: &Item, depth: usize) {
                 num(*width)
             );
         }
+        Item::Polyline {
+            points,
+            stroke,
+            width,
+            dashed,
+        } => {
+            let pts: Vec<String> = points
+                .iter()
+                .map(|(x, y)| format!("{},{}", num(*x), num(*y)))
+                .collect();
+            let dash = if *dashed {
+                " stroke-dasharray=\"6 4\""
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                out,
+                "{pad}<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"{}\"{dash}/>",
+                pts.join(" "),
+                stroke.hex(),
+                num(*width)
+            );
+        }
         Item::Circle {
             centre,
             radius,
@@ -172,13 +276,19 @@ fn svg_item(out: &mut String, item: &Item, depth: usize) {
             let a = match t.anchor {
                 Anchor::Start => "",
                 Anchor::Middle => " text-anchor=\"middle\"",
+                Anchor::End => " text-anchor=\"end\"",
+            };
+            let turn = if t.vertical {
+                format!(" transform=\"rotate(-90 {} {})\"", num(t.at.0), num(t.at.1))
+            } else {
+                String::new()
             };
             // The anchor is the glyphs' vertical middle; SVG's y is the baseline.
             let _ = writeln!(
                 out,
-                "{pad}<text x=\"{}\" y=\"{}\" font-size=\"{}\" fill=\"{}\"{a}>{}</text>",
+                "{pad}<text x=\"{}\" y=\"{}\" font-size=\"{}\" fill=\"{}\"{a}{turn}>{}</text>",
                 num(t.at.0),
-                num(t.at.1 + t.size * 0.35),
+                num(t.at.1 + t.size * BASELINE),
                 num(t.size),
                 t.fill.hex(),
                 escape(&t.text)
@@ -202,14 +312,16 @@ fn svg_item(out: &mut String, item: &Item, depth: usize) {
 }
 
 impl Picture {
-    /// The picture as a standalone SVG document (white background, sans-serif text).
+    /// The picture as a standalone SVG document (white background, text in the
+    /// bundled font's family, [`crate::font::FAMILY`]).
     pub fn to_svg(&self) -> String {
         let mut out = String::new();
         let _ = writeln!(
             out,
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" stroke-linejoin=\"round\">",
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"{f}\" stroke-linejoin=\"round\">",
             w = self.width,
-            h = self.height
+            h = self.height,
+            f = crate::font::FAMILY
         );
         let _ = writeln!(
             out,
@@ -241,22 +353,32 @@ impl Picture {
     }
 
     /// The picture as a PNG image, rasterised with anti-aliasing by tiny-skia; text
-    /// in the public-domain 8×8 bitmap font of the `font8x8` crate (no system font).
-    /// Characters the font lacks are drawn as `?`.
+    /// from the outlines of the bundled font (no system font). Characters the font
+    /// lacks are drawn as `?`.
     pub fn to_png(&self) -> Result<Vec<u8>, DrawError> {
         crate::raster::png(self)
+    }
+
+    /// The picture in `format`, as the bytes of a file.
+    pub fn encode(&self, format: Format) -> Result<Vec<u8>, DrawError> {
+        match format {
+            Format::Svg => Ok(self.to_svg().into_bytes()),
+            Format::Png => self.to_png(),
+        }
+    }
+
+    /// Writes the picture to `path` in the format its extension names
+    /// ([`Format::of`]); returns the format.
+    pub fn write(&self, path: &Path) -> Result<Format, DrawError> {
+        let format = Format::of(path)?;
+        std::fs::write(path, self.encode(format)?).map_err(|e| DrawError::io(path, &e))?;
+        Ok(format)
     }
 
     /// Draws `text` of height `size` with `INK` at `at`, centred: a helper for
     /// captions.
     pub fn caption(at: (f64, f64), text: &str, size: f64) -> Item {
-        Item::Text(Text {
-            at,
-            text: text.to_string(),
-            size,
-            fill: INK,
-            anchor: Anchor::Middle,
-        })
+        Item::Text(Text::new(at, text, size, INK, Anchor::Middle))
     }
 }
 
@@ -277,6 +399,7 @@ impl Item {
                 m(from);
                 m(to);
             }
+            Item::Polyline { points, .. } => points.iter_mut().for_each(m),
             Item::Circle { centre, .. } => m(centre),
             Item::Text(t) => m(&mut t.at),
             Item::Group { items, .. } => {

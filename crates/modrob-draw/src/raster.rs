@@ -1,12 +1,12 @@
 //! PNG output: a [`Picture`] rasterised by tiny-skia (anti-aliased paths), text
-//! in the public-domain 8×8 bitmap font of `font8x8`, so no system font or
-//! graphics library is needed.
+//! filled from the outlines of the bundled font ([`crate::font`]), so no system
+//! font or graphics library is needed.
 
 use crate::colour::{Rgb, PAPER};
 use crate::error::DrawError;
-use crate::picture::{Anchor, Item, Picture, Text};
-use font8x8::UnicodeFonts;
-use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
+use crate::font;
+use crate::picture::{Anchor, Item, Picture, Text, BASELINE};
+use tiny_skia::{FillRule, Paint, PathBuilder, Pixmap, Stroke, Transform};
 
 fn paint(c: Rgb) -> Paint<'static> {
     let mut p = Paint::default();
@@ -24,17 +24,81 @@ fn stroke(width: f64) -> Stroke {
     }
 }
 
-/// The glyph rows of `c` (bit 0 is the leftmost pixel), `?` for a missing glyph.
-fn glyph(c: char) -> [u8; 8] {
-    font8x8::BASIC_FONTS
-        .get(c)
-        .or_else(|| font8x8::BASIC_FONTS.get('?'))
-        .unwrap_or([0xff; 8])
+/// Glyph outlines in font units, turned into tiny-skia path commands at a pen
+/// position and scale (font y up, picture y down).
+struct Outline<'p> {
+    path: &'p mut PathBuilder,
+    x: f32,
+    y: f32,
+    scale: f32,
 }
 
-/// The width in pixels of `text` drawn `size` pixels high (8×8 cells, 7/8 advance).
-pub fn text_width(text: &str, size: f64) -> f64 {
-    text.chars().count() as f64 * size * 0.875
+impl ttf_parser::OutlineBuilder for Outline<'_> {
+    fn move_to(&mut self, x: f32, y: f32) {
+        self.path
+            .move_to(self.x + x * self.scale, self.y - y * self.scale);
+    }
+    fn line_to(&mut self, x: f32, y: f32) {
+        self.path
+            .line_to(self.x + x * self.scale, self.y - y * self.scale);
+    }
+    fn quad_to(&mut self, x1: f32, y1: f32, x: f32, y: f32) {
+        self.path.quad_to(
+            self.x + x1 * self.scale,
+            self.y - y1 * self.scale,
+            self.x + x * self.scale,
+            self.y - y * self.scale,
+        );
+    }
+    fn curve_to(&mut self, x1: f32, y1: f32, x2: f32, y2: f32, x: f32, y: f32) {
+        self.path.cubic_to(
+            self.x + x1 * self.scale,
+            self.y - y1 * self.scale,
+            self.x + x2 * self.scale,
+            self.y - y2 * self.scale,
+            self.x + x * self.scale,
+            self.y - y * self.scale,
+        );
+    }
+    fn close(&mut self) {
+        self.path.close();
+    }
+}
+
+/// Fills the glyphs of `t` from the font's outlines, laid out as the SVG lays
+/// them out: one advance per character, the baseline [`BASELINE`] ems below the
+/// anchor, turned about the anchor when vertical.
+fn draw_text(pixmap: &mut Pixmap, face: &ttf_parser::Face<'_>, t: &Text) {
+    let width = font::text_width(&t.text, t.size);
+    let x0 = match t.anchor {
+        Anchor::Start => t.at.0,
+        Anchor::Middle => t.at.0 - width / 2.0,
+        Anchor::End => t.at.0 - width,
+    };
+    let baseline = t.at.1 + t.size * BASELINE;
+    let scale = (t.size / f64::from(face.units_per_em())) as f32;
+    let missing = face.glyph_index('?');
+    let mut pb = PathBuilder::new();
+    for (k, c) in t.text.chars().enumerate() {
+        let Some(g) = face.glyph_index(c).or(missing) else {
+            continue;
+        };
+        let mut outline = Outline {
+            path: &mut pb,
+            x: (x0 + k as f64 * font::ADVANCE * t.size) as f32,
+            y: baseline as f32,
+            scale,
+        };
+        face.outline_glyph(g, &mut outline);
+    }
+    let turn = if t.vertical {
+        Transform::from_rotate_at(-90.0, t.at.0 as f32, t.at.1 as f32)
+    } else {
+        Transform::identity()
+    };
+    if let Some(path) = pb.finish() {
+        pixmap.fill_path(&path, &paint(t.fill), FillRule::Winding, turn, None);
+    }
 }
 
 /// Fills `path` with `fill`, then outlines it with `outline` when `width > 0`.
@@ -63,7 +127,7 @@ fn fill_and_stroke(
     }
 }
 
-fn draw(pixmap: &mut Pixmap, item: &Item) {
+fn draw(pixmap: &mut Pixmap, face: &ttf_parser::Face<'_>, item: &Item) {
     match item {
         Item::Polygon {
             points,
@@ -103,6 +167,29 @@ fn draw(pixmap: &mut Pixmap, item: &Item) {
                 );
             }
         }
+        Item::Polyline {
+            points,
+            stroke: s,
+            width,
+            dashed,
+        } => {
+            let mut pb = PathBuilder::new();
+            for (k, (x, y)) in points.iter().enumerate() {
+                if k == 0 {
+                    pb.move_to(*x as f32, *y as f32);
+                } else {
+                    pb.line_to(*x as f32, *y as f32);
+                }
+            }
+            if let Some(path) = pb.finish() {
+                let mut st = stroke(*width);
+                if *dashed {
+                    st.dash = tiny_skia::StrokeDash::new(vec![6.0, 4.0], 0.0);
+                    st.line_cap = tiny_skia::LineCap::Butt;
+                }
+                pixmap.stroke_path(&path, &paint(*s), &st, Transform::identity(), None);
+            }
+        }
         Item::Circle {
             centre,
             radius,
@@ -116,45 +203,10 @@ fn draw(pixmap: &mut Pixmap, item: &Item) {
                 fill_and_stroke(pixmap, &path, *fill, *s, *stroke_width);
             }
         }
-        Item::Text(Text {
-            at,
-            text,
-            size,
-            fill,
-            anchor,
-        }) => {
-            // Whole pixels per font pixel keep the bitmap glyphs crisp.
-            let cell = (size / 8.0).round().max(1.0);
-            let w = text_width(text, cell * 8.0);
-            let x0 = match anchor {
-                Anchor::Start => at.0,
-                Anchor::Middle => at.0 - w / 2.0,
-            }
-            .round();
-            let y0 = (at.1 - cell * 4.0).round();
-            let p = paint(*fill);
-            for (k, c) in text.chars().enumerate() {
-                let rows = glyph(c);
-                let gx = x0 + k as f64 * cell * 7.0;
-                for (r, bits) in rows.iter().enumerate() {
-                    for col in 0..8 {
-                        if bits >> col & 1 == 1 {
-                            if let Some(rect) = Rect::from_xywh(
-                                (gx + col as f64 * cell) as f32,
-                                (y0 + r as f64 * cell) as f32,
-                                cell as f32,
-                                cell as f32,
-                            ) {
-                                pixmap.fill_rect(rect, &p, Transform::identity(), None);
-                            }
-                        }
-                    }
-                }
-            }
-        }
+        Item::Text(t) => draw_text(pixmap, face, t),
         Item::Group { items, .. } => {
             for i in items {
-                draw(pixmap, i);
+                draw(pixmap, face, i);
             }
         }
     }
@@ -167,8 +219,9 @@ pub fn png(picture: &Picture) -> Result<Vec<u8>, DrawError> {
         height: picture.height,
     })?;
     pixmap.fill(tiny_skia::Color::from_rgba8(PAPER.0, PAPER.1, PAPER.2, 255));
+    let face = font::face()?;
     for i in &picture.items {
-        draw(&mut pixmap, i);
+        draw(&mut pixmap, &face, i);
     }
     pixmap
         .encode_png()

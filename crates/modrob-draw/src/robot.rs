@@ -363,6 +363,7 @@ fn paint(parts: &[Part], o: &DrawOptions) -> Picture {
             size,
             fill,
             anchor: Anchor::Middle,
+            vertical: false,
         })
     };
     let mut items = Vec::new();
@@ -395,7 +396,7 @@ fn paint(parts: &[Part], o: &DrawOptions) -> Picture {
             // On a white tag, painted over everything: a label stays readable
             // when its part is hidden.
             let at = to_px(&p.solid.centroid());
-            let w = crate::raster::text_width(&p.label, label_size) / 2.0 + 3.0;
+            let w = crate::font::text_width(&p.label, label_size) / 2.0 + 3.0;
             let h = label_size / 2.0 + 2.0;
             labels.push(Item::Polygon {
                 points: vec![
@@ -455,8 +456,9 @@ fn paint(parts: &[Part], o: &DrawOptions) -> Picture {
                 size: 10.0,
                 fill: INK,
                 anchor: Anchor::Start,
+                vertical: false,
             }));
-            lx += 22.0 + crate::raster::text_width(name, 10.0);
+            lx += 22.0 + crate::font::text_width(name, 10.0);
         }
         items.push(Item::Group {
             class: "legend".into(),

@@ -1,6 +1,7 @@
 //! Flags and helpers every subcommand shares.
 
 use modrob_aim::Catalog;
+use modrob_draw::{Format, Picture};
 use num_bigint::BigUint;
 use std::path::{Path, PathBuf};
 
@@ -98,4 +99,16 @@ macro_rules! out {
     ($($arg:tt)*) => {
         $crate::common::emit(&format!($($arg)*))
     };
+}
+
+/// The picture format `path`'s extension names (`.svg` or `.png`): checked before
+/// any work is done, so that a wrong name fails at once.
+pub fn picture_format(path: &Path) -> Result<Format, String> {
+    Format::of(path).map_err(|e| e.to_string())
+}
+
+/// Writes `picture` to `path` in the format its extension names: the one way every
+/// command writes a picture.
+pub fn write_picture(picture: &Picture, path: &Path) -> Result<Format, String> {
+    picture.write(path).map_err(|e| e.to_string())
 }

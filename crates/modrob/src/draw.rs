@@ -3,11 +3,11 @@
 //! 5.12, 5.13), or with `--graph` its kinematic graph (Figs. 3.5, 3.6, 4.9), through
 //! modrob-draw.
 
-use crate::common::print_json;
+use crate::common::{picture_format, print_json, write_picture};
 use crate::kin::{read_aim, RobotArgs};
 use modrob_draw::graph::{draw_graph, GraphOptions};
-use modrob_draw::{draw_robot, DrawOptions, Picture, View};
-use std::path::{Path, PathBuf};
+use modrob_draw::{draw_robot, DrawOptions, View};
+use std::path::PathBuf;
 
 /// Arguments of `modrob draw`.
 #[derive(clap::Args, Debug)]
@@ -41,44 +41,9 @@ pub struct Args {
     pub height: u32,
 }
 
-/// The output format named by a file's extension.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Format {
-    /// `.svg`
-    Svg,
-    /// `.png`
-    Png,
-}
-
-/// The format of `path` from its extension, or an error naming the path.
-pub fn format_of(path: &Path) -> Result<Format, String> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("svg") => Ok(Format::Svg),
-        Some("png") => Ok(Format::Png),
-        _ => Err(format!(
-            "{}: give an output file ending in .svg or .png",
-            path.display()
-        )),
-    }
-}
-
-/// Writes `picture` to `path` in `format`.
-pub fn write_picture(picture: &Picture, path: &Path, format: Format) -> Result<(), String> {
-    let bytes = match format {
-        Format::Svg => picture.to_svg().into_bytes(),
-        Format::Png => picture.to_png().map_err(|e| e.to_string())?,
-    };
-    std::fs::write(path, bytes).map_err(|e| format!("cannot write {}: {e}", path.display()))
-}
-
 /// Runs `modrob draw`.
 pub fn run(args: &Args) -> Result<(), String> {
-    let format = format_of(&args.output)?;
+    let format = picture_format(&args.output)?;
     let view = View::parse(&args.view)
         .ok_or_else(|| format!("unknown view `{}`; expected iso, front or top", args.view))?;
     let (catalog, aim, base) = read_aim(&args.robot)?;
@@ -111,11 +76,11 @@ pub fn run(args: &Args) -> Result<(), String> {
         };
         draw_robot(&aim, &catalog, base, &q, &options).map_err(|e| e.to_string())?
     };
-    write_picture(&picture, &args.output, format)?;
+    write_picture(&picture, &args.output)?;
     if args.robot.common.json {
         print_json(&serde_json::json!({
             "output": args.output.display().to_string(),
-            "format": if format == Format::Svg { "svg" } else { "png" },
+            "format": format.name(),
             "width": picture.width,
             "height": picture.height,
             "kind": if args.graph { "graph" } else { "robot" },

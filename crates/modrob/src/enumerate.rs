@@ -243,11 +243,15 @@ fn write_gallery(
     }
     hint += &format!(", or raise --gallery-max (now {})", args.gallery_max);
     modrob_draw::gallery::check_limit(count, args.gallery_max, &hint).map_err(|e| e.to_string())?;
-    let maker = crate::gallery::CardMaker::new(catalog, &args.rule)?;
+    let maker = crate::gallery::card_maker(catalog, &args.rule)?;
     let cards = e
         .aims()
         .enumerate()
-        .map(|(k, aim)| maker.card(&aim, format!("configuration {}", k + 1), &[]))
+        .map(|(k, aim)| {
+            maker
+                .card(&aim, format!("configuration {}", k + 1), &[])
+                .map_err(|e| e.to_string())
+        })
         .collect::<Result<Vec<_>, _>>()?;
     let mut description = format!(
         "RobotEnumerate (thesis 4.3): {} distinct configurations of LINK = {{{}}}, JOINT = {{{}}}",

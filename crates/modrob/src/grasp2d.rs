@@ -1,12 +1,16 @@
 //! `modrob grasp planar | antipodal | regions`: planar grasps (thesis 7.1–7.4).
 
-use modrob_grasp::planar::plot::Figure;
+use crate::common::{emit, picture_format, print_json, write_picture};
+use modrob_draw::grasp;
 use modrob_grasp::planar::{
     critical_points, fc_grasp_id, AntipodalOptions, ModeSlice, Object, PlanarCurve, RegionGrid2,
 };
 use serde_json::json;
 use std::fmt::Write as _;
 use std::path::PathBuf;
+
+/// The size of every planar grasp picture, in pixels.
+const SIZE: (u32, u32) = (800, 800);
 
 /// The object and friction flags every planar subcommand takes.
 #[derive(clap::Args, Debug, Clone)]
@@ -78,23 +82,9 @@ pub struct RegionsArgs {
     pub output: PathBuf,
 }
 
-/// Writes `text` to stdout; a closed pipe (`modrob … | head`) is not an error.
-fn emit(text: &str) -> Result<(), String> {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(format!("cannot write to stdout: {e}"))
-        }
-        _ => Ok(()),
-    }
-}
-
-fn print_json(v: &serde_json::Value) -> Result<(), String> {
-    emit(&format!(
-        "{}\n",
-        serde_json::to_string_pretty(v).map_err(|e| e.to_string())?
-    ))
+/// Prints a report built as lines that each end in a newline.
+fn emit_lines(text: &str) -> Result<(), String> {
+    emit(text.strip_suffix('\n').unwrap_or(text))
 }
 
 /// `modrob grasp planar`: ForceClosure (7.31) and FCGRASPID (7.4.3.2), fingers 1-based.
@@ -123,7 +113,7 @@ pub fn run_planar(args: &PlanarArgs) -> Result<(), String> {
             );
         }
     }
-    emit(&o)
+    emit_lines(&o)
 }
 
 /// `modrob grasp antipodal`: critical points of the grasping energy (Prop. 7.6, 7.22).
@@ -135,20 +125,15 @@ pub fn run_antipodal(args: &AntipodalArgs) -> Result<(), String> {
         ..AntipodalOptions::default()
     };
     if let Some(path) = &args.output {
-        Figure::check_path(path).map_err(|e| e.to_string())?;
+        picture_format(path)?;
     }
     let report = critical_points(&object, args.object.mu, &opts).map_err(|e| e.to_string())?;
     if let Some(path) = &args.output {
-        Figure::antipodal(
-            &object,
-            &report,
-            &format!(
-                "antipodal grasps, {}, mu = {}",
-                args.object.object, args.object.mu
-            ),
-        )
-        .write(path, (800, 800))
-        .map_err(|e| e.to_string())?;
+        let title = format!(
+            "antipodal grasps, {}, mu = {}",
+            args.object.object, args.object.mu
+        );
+        write_picture(&grasp::antipodal(&object, &report, &title, SIZE), path)?;
     }
     if args.object.json {
         return print_json(&serde_json::to_value(&report).map_err(|e| e.to_string())?);
@@ -186,12 +171,12 @@ pub fn run_antipodal(args: &AntipodalArgs) -> Result<(), String> {
         report.local_searches,
         report.tunnelling_path.len()
     );
-    emit(&o)
+    emit_lines(&o)
 }
 
 /// `modrob grasp regions`: pictures of the FC-regions of C₂ or a slice of C₃.
 pub fn run_regions(args: &RegionsArgs) -> Result<(), String> {
-    Figure::check_path(&args.output).map_err(|e| e.to_string())?;
+    picture_format(&args.output)?;
     let object = args.object.load()?;
     let mu = args.object.mu;
     let spec = &args.object.object;
@@ -200,35 +185,25 @@ pub fn run_regions(args: &RegionsArgs) -> Result<(), String> {
         if args.slice.is_some() {
             return Err("--slice applies to --fingers 3 only".into());
         }
-        let fig = Figure::c2_regions(
-            &object,
-            mu,
-            args.grid,
-            &format!("FC-regions of C2: {spec}, mu = {mu}"),
-        )
-        .map_err(e)?;
-        fig.write(&args.output, (800, 800)).map_err(e)?;
-        let (s, x) = RegionGrid2::compute(&object, mu, args.grid)
-            .map_err(e)?
-            .shares();
+        let grid = RegionGrid2::compute(&object, mu, args.grid).map_err(e)?;
+        let title = format!("FC-regions of C2: {spec}, mu = {mu}");
+        let picture =
+            grasp::c2_regions(&object, mu, &grid, &title, SIZE).map_err(|e| e.to_string())?;
+        write_picture(&picture, &args.output)?;
+        let (s, x) = grid.shares();
         json!({ "picture": args.output, "squeezing_share": s, "expanding_share": x })
     } else {
         let u3 = args.slice.unwrap_or(object.domain().0);
         object
             .check_contact(3, u3)
             .map_err(|e| format!("--slice {u3}: {e}"))?;
-        let fig = Figure::c3_slice(
-            &object,
-            mu,
-            u3,
-            args.grid,
-            &format!("C3 slice u3 = {u3}: {spec}, mu = {mu}"),
-        )
-        .map_err(e)?;
-        fig.write(&args.output, (800, 800)).map_err(e)?;
-        let shares = ModeSlice::compute(&object, mu, u3, args.grid)
-            .map_err(e)?
-            .shares();
+        let slice = ModeSlice::compute(&object, mu, u3, args.grid).map_err(e)?;
+        let title = format!("C3 slice u3 = {u3}: {spec}, mu = {mu}");
+        write_picture(
+            &grasp::c3_slice(&object, &slice, &title, SIZE),
+            &args.output,
+        )?;
+        let shares = slice.shares();
         json!({ "picture": args.output, "slice": u3, "shares": shares })
     };
     if args.object.json {
@@ -240,5 +215,5 @@ pub fn run_regions(args: &RegionsArgs) -> Result<(), String> {
             let _ = writeln!(o, "  {k}: {v}");
         }
     }
-    emit(&o)
+    emit_lines(&o)
 }

@@ -3,9 +3,10 @@
 //! solves Example 6.6: Table 6.2's points, a 3-DOF fixed-base serial R robot of
 //! prisms, `no-collinear` + `different-ends`, manipulability.
 
-use crate::common::{emit, print_json, CommonArgs};
-use modrob_task::escalate::escalate_observed;
-use modrob_task::search::{GenerationStats, Observer, Quiet, SearchOutcome};
+use crate::common::{emit, picture_format, print_json, write_picture, CommonArgs};
+use modrob_draw::search::fitness_curve;
+use modrob_task::escalate::{escalate_observed, Tally};
+use modrob_task::search::{Observer, Quiet, SearchOutcome};
 use modrob_task::space::Problem;
 use serde_json::json;
 use std::io::IsTerminal;
@@ -23,8 +24,9 @@ pub struct Args {
     /// Seed of the GA, SA or NSGA-II.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Write the average and maximum fitness per generation (as Fig. 6.10) to this SVG file.
-    #[arg(long, value_name = "FILE.svg")]
+    /// Write the average and maximum fitness per generation (as Fig. 6.10) to this
+    /// picture: FILE.svg or FILE.png.
+    #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
     /// Draw a progress bar on stderr even when stderr is not a terminal (it is drawn
     /// on a terminal anyway, unless --json).
@@ -44,12 +46,7 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<(), String> {
     let catalog = args.common.load_catalog()?;
     if let Some(p) = &args.plot {
-        if !p.extension().is_some_and(|x| x == "svg") {
-            return Err(format!(
-                "--plot {}: the fitness plot is written as SVG; name the file *.svg",
-                p.display()
-            ));
-        }
+        picture_format(p).map_err(|e| format!("--plot {e}"))?;
     }
     let (mut file, name) = crate::evaluate::load_task(args.task.as_ref())?;
     file.with_search(args.search.as_deref(), args.seed)
@@ -89,11 +86,8 @@ pub fn run(args: &Args) -> Result<(), String> {
         bar.finish();
     }
     if let Some(path) = &args.plot {
-        std::fs::write(
-            path,
-            svg(&outcome.history, &format!("{} on {name}", outcome.search)),
-        )
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let title = format!("{} on {name}", outcome.search);
+        write_picture(&fitness_curve(&outcome.history, &title), path)?;
     }
     if let Some(dir) = &args.gallery {
         crate::gallery::optimize_gallery(
@@ -105,17 +99,8 @@ pub fn run(args: &Args) -> Result<(), String> {
             args.gallery_top,
         )?;
     }
-    let (best, evaluations, search) = match escalation.as_ref().and_then(|e| e.steps.last()) {
-        Some(step) if step.best.as_ref().is_some_and(|b| b.fitness > 0.0) => (
-            step.best.clone(),
-            outcome.evaluations
-                + escalation
-                    .as_ref()
-                    .map_or(0, |e| e.steps.iter().skip(1).map(|s| s.evaluations).sum()),
-            outcome.search,
-        ),
-        _ => (outcome.best.clone(), outcome.evaluations, outcome.search),
-    };
+    let Tally { best, evaluations } = Tally::of(&outcome, escalation.as_ref());
+    let search = outcome.search;
     let check = &file.check;
     let undecided = problem.acef().undecided_evaluations();
     let base = file.structure.inventory.base.clone().unwrap_or_default();
@@ -212,66 +197,4 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-/// The average and maximum fitness per generation as an SVG line chart (Fig. 6.10).
-pub fn svg(history: &[GenerationStats], title: &str) -> String {
-    let (w, h, m) = (640.0, 400.0, 60.0);
-    let gmax = history.last().map_or(1, |s| s.generation.max(1)) as f64;
-    let ymax = history.iter().map(|s| s.maximum).fold(0.0, f64::max);
-    let ymax = if ymax > 0.0 { ymax * 1.1 } else { 1.0 };
-    let x = |g: usize| m + (w - 2.0 * m) * g as f64 / gmax;
-    let y = |v: f64| h - m - (h - 2.0 * m) * v / ymax;
-    let line = |f: &dyn Fn(&GenerationStats) -> f64| -> String {
-        history
-            .iter()
-            .map(|s| format!("{:.1},{:.1}", x(s.generation), y(f(s))))
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    let esc = |s: &str| {
-        s.replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;")
-    };
-    let mut out = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" font-size=\"12\">\n\
-         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
-         <text x=\"{}\" y=\"24\" text-anchor=\"middle\" font-size=\"14\">Average and maximum fitness per generation: {}</text>\n\
-         <line x1=\"{m}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/>\n<line x1=\"{m}\" y1=\"{m}\" x2=\"{m}\" y2=\"{}\" stroke=\"black\"/>\n",
-        w / 2.0, esc(title), h - m, w - m, h - m, h - m
-    );
-    for k in 0..=4 {
-        let v = ymax * f64::from(k) / 4.0;
-        out += &format!(
-            "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{v:.2}</text>\n",
-            m - 6.0,
-            y(v) + 4.0
-        );
-    }
-    let step = (gmax as usize).div_ceil(10).max(1);
-    for s in history.iter().filter(|s| s.generation % step == 0) {
-        out += &format!(
-            "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n",
-            x(s.generation),
-            h - m + 16.0,
-            s.generation
-        );
-    }
-    out += &format!(
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">generation</text>\n",
-        w / 2.0,
-        h - 16.0
-    );
-    out += &format!("<text x=\"16\" y=\"{}\" transform=\"rotate(-90 16 {})\" text-anchor=\"middle\">fitness Ψ</text>\n", h / 2.0, h / 2.0);
-    out += &format!(
-        "<polyline fill=\"none\" stroke=\"#c0392b\" stroke-width=\"2\" points=\"{}\"/>\n",
-        line(&|s| s.maximum)
-    );
-    out += &format!("<polyline fill=\"none\" stroke=\"#2471a3\" stroke-width=\"2\" stroke-dasharray=\"6 4\" points=\"{}\"/>\n", line(&|s| s.average));
-    out += &format!(
-        "<text x=\"{}\" y=\"{}\" fill=\"#c0392b\">maximum</text>\n<text x=\"{}\" y=\"{}\" fill=\"#2471a3\">average</text>\n</svg>\n",
-        w - m - 80.0, m + 14.0, w - m - 80.0, m + 30.0
-    );
-    out
 }

@@ -83,7 +83,7 @@ fn evaluate_reproduces_table_6_1() {
     assert_eq!(v["points"].as_array().map(Vec::len), Some(6));
 }
 
-/// An IK that does not converge is not a success; a plot must be SVG.
+/// An IK that does not converge is not a success; a plot must be SVG or PNG.
 #[test]
 fn failures_are_not_success() {
     let aim = format!(
@@ -95,8 +95,8 @@ fn failures_are_not_success() {
         !ok && out.contains("did not converge") && err.contains("did not reach"),
         "{out} {err}"
     );
-    let (ok, _, err) = modrob(&["optimize", "--plot", "p.png"]);
-    assert!(!ok && err.contains("SVG"), "{err}");
+    let (ok, _, err) = modrob(&["optimize", "--plot", "p.jpg"]);
+    assert!(!ok && err.contains(".svg or .png"), "{err}");
     let (ok, _, err) = modrob(&["fk", "--aim", &aim, "--angles", "0,0,0", "--end", "5"]);
     assert!(!ok && err.contains("--end"), "{err}");
 }
@@ -118,7 +118,20 @@ fn every_search_and_the_plot() {
     assert!(
         picture.starts_with("<svg") && picture.contains("polyline") && picture.contains("maximum")
     );
-    let (_, again, _) = modrob(&["optimize", "--search", "ga", "--seed", "4", "--json"]);
+    let png = dir.join("fig6_10.png");
+    let (_, again, _) = modrob(&[
+        "optimize",
+        "--search",
+        "ga",
+        "--seed",
+        "4",
+        "--json",
+        "--plot",
+        &png.to_string_lossy(),
+    ]);
+    assert!(std::fs::read(&png)
+        .expect("PNG written")
+        .starts_with(b"\x89PNG"));
     let w: serde_json::Value = serde_json::from_str(&again).expect("JSON");
     assert_eq!(w["best"], v["best"], "same seed, same answer");
     for s in ["sa", "nsga2", "exhaustive"] {

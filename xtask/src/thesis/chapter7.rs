@@ -2,11 +2,11 @@
 //! 7.14, the friction trend of Fig. 7.13 and the count (7.47), with pictures.
 
 use super::Page;
-use modrob_grasp::planar::plot::Figure;
+use modrob_draw::{grasp, Picture};
 use modrob_grasp::planar::{
     critical_points, fc_surface_count, fc_surfaces, force_closure, two_finger_grasp,
     AntipodalOptions, AntipodalReport, BSpline, CriticalKind, Disk, Ellipse, GraspMap, ModeGrid3,
-    RegionGrid2,
+    ModeSlice, PlanarCurve, RegionGrid2,
 };
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -131,14 +131,37 @@ fn e(err: impl std::fmt::Display) -> String {
     err.to_string()
 }
 
+/// The FC-regions of C_2 of `curve` on an `n × n` grid, drawn by modrob-draw.
+fn c2_picture<C: PlanarCurve + ?Sized>(
+    curve: &C,
+    mu: f64,
+    n: usize,
+    title: &str,
+) -> Result<Picture, String> {
+    let grid = RegionGrid2::compute(curve, mu, n).map_err(e)?;
+    grasp::c2_regions(curve, mu, &grid, title, SVG).map_err(e)
+}
+
+/// The `u₃` slice of C_3 of `curve` on an `n × n` grid, drawn by modrob-draw.
+fn slice_picture<C: PlanarCurve + ?Sized>(
+    curve: &C,
+    mu: f64,
+    u3: f64,
+    n: usize,
+    title: &str,
+) -> Result<Picture, String> {
+    let slice = ModeSlice::compute(curve, mu, u3, n).map_err(e)?;
+    Ok(grasp::c3_slice(curve, &slice, title, SVG))
+}
+
 /// The Chapter 7 pages: `chapter7.md` and its pictures under `chapter7/`.
 pub fn pages() -> Result<Vec<Page>, String> {
     let mut md = String::new();
     let mut pics = Vec::new();
-    let mut svg = |name: &str, fig: Figure| -> Result<String, String> {
+    let mut svg = |name: &str, fig: Picture| -> Result<String, String> {
         pics.push(Page {
             name: format!("chapter7/{name}"),
-            content: fig.to_svg(SVG).map_err(e)?,
+            content: fig.to_svg(),
         });
         Ok(format!("chapter7/{name}"))
     };
@@ -196,7 +219,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
     let (sq, ex) = grid.shares();
     let f710 = svg(
         "fig7_10_ellipse_c2.svg",
-        Figure::c2_regions(
+        c2_picture(
             &ellipse,
             0.3,
             PICTURE_GRID,
@@ -306,7 +329,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
         );
         let f = svg(
             &name,
-            Figure::c3_slice(
+            slice_picture(
                 &disk,
                 0.3,
                 u3,
@@ -346,7 +369,7 @@ pub fn pages() -> Result<Vec<Page>, String> {
     }
     let f713 = svg(
         "fig7_13_disk_slice_0_mu0.6.svg",
-        Figure::c3_slice(
+        slice_picture(
             &disk,
             0.6,
             0.0,
@@ -400,11 +423,16 @@ pub fn pages() -> Result<Vec<Page>, String> {
     }
     let f75 = svg(
         "fig7_5_bean8_antipodal.svg",
-        Figure::antipodal(&bean, &report, "Fig. 7.5: bean8 with its antipodal grasps"),
+        grasp::antipodal(
+            &bean,
+            &report,
+            "Fig. 7.5: bean8 with its antipodal grasps",
+            SVG,
+        ),
     )?;
     let f76 = svg(
         "fig7_6_bean8_c2.svg",
-        Figure::c2_regions(
+        c2_picture(
             &bean,
             0.3,
             PICTURE_GRID,
@@ -444,15 +472,16 @@ pub fn pages() -> Result<Vec<Page>, String> {
     extrema_table(w, &report);
     let fa = svg(
         "fig7_5_horseshoe8_antipodal.svg",
-        Figure::antipodal(
+        grasp::antipodal(
             &shoe,
             &report,
             "horseshoe8: critical points of E (grey: not antipodal)",
+            SVG,
         ),
     )?;
     let fb = svg(
         "fig7_6_horseshoe8_c2.svg",
-        Figure::c2_regions(
+        c2_picture(
             &shoe,
             0.3,
             PICTURE_GRID,

@@ -128,7 +128,4 @@ pub enum PlanarError {
         /// What is wrong.
         reason: String,
     },
-    /// A picture could not be drawn or written.
-    #[error("picture: {0}")]
-    Plot(String),
 }

@@ -14,7 +14,9 @@
 //!   (7.4.4) over grids of C_3;
 //! - [`antipodal`]: the grasping energy (7.17) and antipodal grasps (Def. 7.5,
 //!   Prop. 7.6) found by multistart constrained optimisation (7.22) with tunnelling;
-//! - [`plot`]: pictures of all of the above (SVG and PNG, bundled font).
+//!
+//! Pictures of all of the above are drawn by `modrob-draw` (its `grasp` module)
+//! from the data computed here ([`RegionGrid2`], [`ModeSlice`], [`AntipodalReport`]).
 //!
 //! # Conventions
 //!
@@ -43,7 +45,6 @@ pub mod curve;
 mod error;
 pub mod grasp_map;
 pub mod modes;
-pub mod plot;
 pub mod regions;
 pub mod spec;
 pub mod surfaces;
