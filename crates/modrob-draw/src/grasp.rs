@@ -168,8 +168,9 @@ fn critical_colour(kind: CriticalKind, antipodal: bool) -> Rgb {
 
 /// Fig. 7.5: the object `curve` with the critical points of `report` as lines
 /// between their contacts (▲ the global maximum, labelled `max`; × other maxima;
-/// ● minima; ■ saddles; grey: not antipodal; antipodal ones numbered by their
-/// 1-based index in the report), `size` pixels, one unit as long on both axes.
+/// ● minima; ■ saddles and degenerate points; light grey: not antipodal;
+/// antipodal ones numbered by their 1-based index in the report; a legend of the
+/// kinds drawn), `size` pixels, one unit as long on both axes.
 pub fn antipodal<C: PlanarCurve + ?Sized>(
     curve: &C,
     report: &AntipodalReport,
@@ -208,24 +209,28 @@ pub fn antipodal<C: PlanarCurve + ?Sized>(
             (cy - half, cy + half),
         )
     };
-    let legend = vec![
+    // The legend names the kinds drawn, in this order.
+    let legend = [
+        (CriticalKind::Maximum, true, "maxima (▲ global)"),
+        (CriticalKind::Minimum, true, "minima"),
+        (CriticalKind::Saddle, true, "saddles"),
+        (CriticalKind::Degenerate, true, "degenerate"),
+        (CriticalKind::Maximum, false, "not antipodal"),
+    ]
+    .iter()
+    .filter(|(kind, antipodal, _)| {
+        report
+            .critical_points
+            .iter()
+            .any(|c| c.antipodal == *antipodal && (!antipodal || c.kind == *kind))
+    })
+    .map(|(kind, antipodal, name)| {
         (
-            "maxima (▲ global)".to_string(),
-            Swatch::line(critical_colour(CriticalKind::Maximum, true)),
-        ),
-        (
-            "minima".to_string(),
-            Swatch::line(critical_colour(CriticalKind::Minimum, true)),
-        ),
-        (
-            "saddles".to_string(),
-            Swatch::line(critical_colour(CriticalKind::Saddle, true)),
-        ),
-        (
-            "not antipodal".to_string(),
-            Swatch::line(critical_colour(CriticalKind::Maximum, false)),
-        ),
-    ];
+            name.to_string(),
+            Swatch::line(critical_colour(*kind, *antipodal)),
+        )
+    })
+    .collect();
     let mut chart = Chart::new(size.0, size.1, axes, legend);
     let points = outline.iter().map(|&(x, y)| chart.at(x, y)).collect();
     chart.polyline(points, INK, 2.0, false);
