@@ -56,6 +56,11 @@ struct Joint {
     /// Bounds on the end link's origin over all values of this joint and those
     /// after it, in cylindrical coordinates about this joint's axis.
     cyl: AxisBox,
+    /// The centre of the circle the successor's origin runs over about the axis
+    /// (predecessor frame).
+    centre: Vector3<f64>,
+    /// Its radius.
+    radius: f64,
 }
 
 /// Bounds on a set of points symmetric about an axis (the positions the end link's
@@ -78,6 +83,7 @@ pub struct ReachBound {
     inner: Vec<f64>,
     budget: usize,
     give_up: f64,
+    arcs: ArcTable,
 }
 
 /// Arc evaluations [`ReachBound::proves_unreachable`] may spend on one point before
@@ -88,11 +94,64 @@ pub const REACH_BUDGET: usize = 4096;
 /// length units).
 pub const GIVE_UP: f64 = 0.05;
 
-/// Arcs smaller than this half-width (radians) are not split further.
-const MIN_HALF_WIDTH: f64 = std::f64::consts::PI / 4096.0;
-
 /// Arcs the circle of a joint is first cut into.
 const FIRST_ARCS: usize = 4;
+
+/// How often an arc is halved at most: arcs of depth `k` have half-width
+/// `π / (FIRST_ARCS·2^k)`, and those of this depth (`π/4096`) are not split.
+const MAX_DEPTH: usize = 10;
+
+/// The most arcs the depth-first search of one joint holds at once: the first arcs
+/// and, per halving, one more.
+const MAX_OPEN_ARCS: usize = FIRST_ARCS + MAX_DEPTH + 1;
+
+/// An arc of a joint's circle in the search: its midpoint's angle by its cosine and
+/// sine, and its depth.
+#[derive(Clone, Copy, Debug, Default)]
+struct Arc {
+    cos: f64,
+    sin: f64,
+    depth: usize,
+}
+
+/// What the search needs of arcs of every depth, computed once: the chord factor
+/// `2 sin(h/2)` of the half-width `h`, and `cos h`, `sin h` (an arc's halves have
+/// their midpoints half its half-width to either side of its own: the rotation by
+/// the half-width of their depth).
+/// Midpoints are then rotated, not evaluated by sine and cosine; the rounding this
+/// adds (a few ulps over [`MAX_DEPTH`] rotations) is far below
+/// [`tolerance::REACH_MARGIN`].
+#[derive(Clone, Debug)]
+struct ArcTable {
+    chord: [f64; MAX_DEPTH + 1],
+    cos: [f64; MAX_DEPTH + 1],
+    sin: [f64; MAX_DEPTH + 1],
+    /// The first arcs' midpoints `(2k + 1)·π / FIRST_ARCS`, as (cos, sin).
+    first: [(f64, f64); FIRST_ARCS],
+}
+
+impl ArcTable {
+    fn new() -> Self {
+        let mut t = ArcTable {
+            chord: [0.0; MAX_DEPTH + 1],
+            cos: [0.0; MAX_DEPTH + 1],
+            sin: [0.0; MAX_DEPTH + 1],
+            first: [(0.0, 0.0); FIRST_ARCS],
+        };
+        let h0 = std::f64::consts::PI / FIRST_ARCS as f64;
+        let mut h = h0;
+        for k in 0..=MAX_DEPTH {
+            t.chord[k] = 2.0 * (h / 2.0).sin();
+            (t.sin[k], t.cos[k]) = h.sin_cos();
+            h /= 2.0;
+        }
+        for (k, f) in t.first.iter_mut().enumerate() {
+            let (s, c) = ((2 * k + 1) as f64 * h0).sin_cos();
+            *f = (c, s);
+        }
+        t
+    }
+}
 
 /// The distance from `x` to the interval `[lo, hi]` (0 inside).
 fn outside(x: f64, (lo, hi): (f64, f64)) -> f64 {
@@ -186,6 +245,8 @@ impl ReachBound {
                     a: (0.0, 0.0),
                     r: (0.0, 0.0),
                 },
+                centre: Vector3::zeros(),
+                radius: 0.0,
             })
             .collect();
         // Consecutive coaxial joints turn the chain as one joint does:
@@ -211,7 +272,10 @@ impl ReachBound {
         let n = joints.len();
         for i in (0..n).rev() {
             let cyl = axis_box(&joints[i], joints.get(i + 1));
-            joints[i].cyl = cyl;
+            let j = &mut joints[i];
+            j.cyl = cyl;
+            j.centre = j.q0 + j.w * (j.t0 - j.q0).dot(&j.w);
+            j.radius = (j.t0 - j.centre).norm();
         }
         let (mut outer, mut inner) = (vec![0.0; n + 1], vec![0.0; n + 1]);
         for i in (0..n).rev() {
@@ -232,6 +296,7 @@ impl ReachBound {
             inner,
             budget: REACH_BUDGET,
             give_up: GIVE_UP,
+            arcs: ArcTable::new(),
         })
     }
 
@@ -284,39 +349,44 @@ impl ReachBound {
         let d = y - j.q0;
         let a = d.dot(&j.w);
         let rho = (d - j.w * a).norm();
-        outside(a, j.cyl.a).hypot(outside(rho, j.cyl.r))
+        let (x, y) = (outside(a, j.cyl.a), outside(rho, j.cyl.r));
+        (x * x + y * y).sqrt()
     }
 
-    /// `L_i(y) > t`, proved within `budget` arc evaluations.
-    fn prove(&self, i: usize, y: &Vector3<f64>, t: f64, give_up: f64, budget: &mut usize) -> bool {
+    /// `L_i(y) > t` by the shells and, for a joint, its [`AxisBox`].
+    fn cheap_tests_prove(&self, i: usize, y: &Vector3<f64>, t: f64) -> bool {
         let r = y.norm();
         if r - self.outer[i] > t || self.inner[i] - r > t {
             return true;
         }
-        let Some(j) = self.joints.get(i) else {
-            // Frame n (a chain with no joint): r is the distance itself.
-            return r > t;
-        };
-        if self.box_distance(i, y) > t {
-            return true;
-        }
+        i < self.joints.len() && self.box_distance(i, y) > t
+    }
+
+    /// `L_i(y) > t`, proved within `budget` arc evaluations.
+    fn prove(&self, i: usize, y: &Vector3<f64>, t: f64, give_up: f64, budget: &mut usize) -> bool {
         if i + 1 == self.joints.len() {
             // The last joint: the end link's origin runs over a circle about its
-            // axis, and the distance from y to a circle is exact. y is the target
-            // seen at the sampled values of the joints before, so a near circle
-            // means those values nearly reach it: give up.
-            let d = j.t0 - j.q0;
-            let centre = j.q0 + j.w * d.dot(&j.w);
-            let radius = (j.t0 - centre).norm();
-            let e = y - centre;
+            // axis, and the distance from y to a circle is exact (so the shells and
+            // the box, lower bounds of it, are not needed). y is the target seen at
+            // the sampled values of the joints before, so a near circle means those
+            // values nearly reach it: give up, unless the cheap tests prove it.
+            let j = &self.joints[i];
+            let e = y - j.centre;
             let a = e.dot(&j.w);
             let rho = (e - j.w * a).norm();
-            let dist = (a * a + (rho - radius).powi(2)).sqrt();
-            if dist <= give_up {
+            let dist = (a * a + (rho - j.radius).powi(2)).sqrt();
+            if dist <= give_up && !self.cheap_tests_prove(i, y, t) {
                 *budget = 0;
             }
             return dist > t;
         }
+        if self.cheap_tests_prove(i, y, t) {
+            return true;
+        }
+        let Some(j) = self.joints.get(i) else {
+            // Frame n (a chain with no joint): |y| is the distance itself.
+            return y.norm() > t;
+        };
         // y = q0 + a·w + u with u ⊥ w; rotated by φ about the axis it is
         // q0 + a·w + u cos φ + (w × u) sin φ; in the successor frame
         // z(φ) = R0ᵀ(q0 + a·w − t0) + R0ᵀu cos φ + R0ᵀ(w × u) sin φ.
@@ -333,25 +403,44 @@ impl ReachBound {
             return self.prove(i + 1, &centre, t + rho, give_up, budget);
         }
         let (cu, cv) = (j.r0t * u, j.r0t * j.w.cross(&u));
-        let h0 = std::f64::consts::PI / FIRST_ARCS as f64;
-        let mut arcs: Vec<(f64, f64)> = (0..FIRST_ARCS)
-            .map(|k| ((2 * k + 1) as f64 * h0, h0))
-            .collect();
-        while let Some((phi, h)) = arcs.pop() {
+        let table = &self.arcs;
+        // Depth first, the stack in a fixed array: the first arcs in order (the last
+        // searched first), each arc that proves nothing replaced by its halves, the
+        // upper one on top.
+        let mut open = [Arc::default(); MAX_OPEN_ARCS];
+        let mut len = 0;
+        for &(cos, sin) in &table.first {
+            open[len] = Arc { cos, sin, depth: 0 };
+            len += 1;
+        }
+        while len > 0 {
+            len -= 1;
+            let arc = open[len];
             if *budget == 0 {
                 return false;
             }
             *budget -= 1;
-            let z = centre + cu * phi.cos() + cv * phi.sin();
-            let chord = 2.0 * rho * (h / 2.0).sin();
+            let z = centre + cu * arc.cos + cv * arc.sin;
+            let chord = rho * table.chord[arc.depth];
             if self.prove(i + 1, &z, t + chord, give_up, budget) {
                 continue;
             }
-            if h <= MIN_HALF_WIDTH {
+            if arc.depth == MAX_DEPTH {
                 return false;
             }
-            arcs.push((phi - h / 2.0, h / 2.0));
-            arcs.push((phi + h / 2.0, h / 2.0));
+            let k = arc.depth + 1;
+            let (c, s) = (table.cos[k], table.sin[k]);
+            open[len] = Arc {
+                cos: arc.cos * c + arc.sin * s,
+                sin: arc.sin * c - arc.cos * s,
+                depth: k,
+            };
+            open[len + 1] = Arc {
+                cos: arc.cos * c - arc.sin * s,
+                sin: arc.sin * c + arc.cos * s,
+                depth: k,
+            };
+            len += 2;
         }
         true
     }
