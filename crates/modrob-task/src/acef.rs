@@ -506,12 +506,24 @@ impl<'c> Acef<'c> {
             if !all && unreachable(&found) {
                 break;
             }
+            if pass == 1 && !all {
+                self.escalate_for_psi(
+                    &model,
+                    &mut data,
+                    end,
+                    &targets,
+                    bound.as_ref(),
+                    &mut found,
+                )?;
+                break;
+            }
             let (from, to) = if pass == 0 { (0, 1) } else { (1, rounds) };
             for (i, t) in targets.iter().enumerate() {
                 if !matches!(found[i], Found::Open) {
                     continue;
                 }
-                found[i] = self.decide(&model, &mut data, end, t, bound.as_ref(), from..to)?;
+                found[i] =
+                    self.decide(&model, &mut data, end, t, bound.as_ref(), from..to, true)?;
                 if !all && matches!(found[i], Found::Unreachable) {
                     break 'passes;
                 }
@@ -580,11 +592,52 @@ impl<'c> Acef<'c> {
         Ok(e)
     }
 
+    /// The escalating rounds (1 and on) at the points the first round left open, as
+    /// Ψ needs them: the same NIK and reach-bound calls as [`Acef::decide`] makes at
+    /// each point, in another order. Ψ is 0 unless every point is reached, and it is
+    /// reported undecided only when no point is proved out of reach, so (1) the
+    /// bound of every escalating round at every open point, the cheaper rounds
+    /// first, until one proves its point out of reach; then (2) the NIK's rounds at
+    /// each open point in task order, until one stays open (Ψ = 0, undecided). The
+    /// bound never proves a point the NIK reaches, and both are deterministic, so
+    /// every point reached is reached from the same start as in [`Acef::decide`],
+    /// and Ψ and the undecided count are those of the detailed evaluation; a point
+    /// left unvisited after an open one stays open.
+    fn escalate_for_psi(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        end: usize,
+        targets: &[IkTarget],
+        bound: Option<&ReachBound>,
+        found: &mut [Found],
+    ) -> Result<(), TaskError> {
+        let rounds = self.check.rounds();
+        let open: Vec<usize> = (0..found.len())
+            .filter(|&i| matches!(found[i], Found::Open))
+            .collect();
+        for round in 1..rounds {
+            for &i in &open {
+                if self.round_bound_proves(bound, &targets[i], round) {
+                    found[i] = Found::Unreachable;
+                    return Ok(());
+                }
+            }
+        }
+        for &i in &open {
+            found[i] = self.decide(model, data, end, &targets[i], bound, 1..rounds, false)?;
+            if matches!(found[i], Found::Open) {
+                return Ok(());
+            }
+        }
+        Ok(())
+    }
+
     /// The workspace check's rounds `rounds` at one target (6.4.1, [`CheckMode`]):
-    /// in each round the NIK from the round's seeded starts until one converges,
-    /// then, where none did, the reach bound with the round's budget; after the first
-    /// failed start of round 0 the bound with a small budget first (most such points
-    /// are out of reach).
+    /// in each round the NIK from the round's seeded starts until one converges
+    /// ([`Acef::nik_round`]), then, where none did and `with_bounds`, the reach bound
+    /// with the round's budget ([`Acef::round_bound_proves`]).
+    #[allow(clippy::too_many_arguments)]
     fn decide(
         &self,
         model: &Model,
@@ -593,45 +646,85 @@ impl<'c> Acef<'c> {
         target: &IkTarget,
         bound: Option<&ReachBound>,
         rounds: std::ops::Range<u32>,
+        with_bounds: bool,
     ) -> Result<Found, TaskError> {
-        let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
-        let position = target_position(target);
-        let proves = |budget: usize, give_up: f64| {
-            bound
-                .is_some_and(|b| b.proves_unreachable_within(&position, threshold, budget, give_up))
-        };
-        let mut q = vec![0.0; model.dof()];
         for round in rounds {
-            let (iterations, starts, seed) = self.check.round(round);
-            let once = self.once(iterations, seed);
-            let mut from = Starts::new(model, None, seed);
-            for k in 0..starts {
-                from.next_into(&mut q);
-                let s = solve_ik(model, data, end, target, Some(&q), &once)?;
-                if s.converged {
-                    return Ok(Found::Reached {
-                        round,
-                        start: k,
-                        first: s.angles,
-                    });
-                }
-                if round == 0
-                    && k == 0
-                    && starts > 1
-                    && proves(tolerance::PRUNE_BUDGET, crate::reach::GIVE_UP)
-                {
-                    return Ok(Found::Unreachable);
-                }
+            if let Some(f) = self.nik_round(model, data, end, target, bound, round)? {
+                return Ok(f);
             }
-            let f = 4usize.pow(round);
-            if proves(
-                crate::reach::REACH_BUDGET * f,
-                crate::reach::GIVE_UP / 10f64.powi(round as i32),
-            ) {
+            if with_bounds && self.round_bound_proves(bound, target, round) {
                 return Ok(Found::Unreachable);
             }
         }
         Ok(Found::Open)
+    }
+
+    /// Round `round` of the NIK at one target: the round's seeded starts until one
+    /// converges (`Some(Found::Reached)`); in round 0, after the first failed start,
+    /// the reach bound with the small budget [`tolerance::PRUNE_BUDGET`] first (most
+    /// such points are out of reach: `Some(Found::Unreachable)`). `None` when no start
+    /// converged.
+    fn nik_round(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        end: usize,
+        target: &IkTarget,
+        bound: Option<&ReachBound>,
+        round: u32,
+    ) -> Result<Option<Found>, TaskError> {
+        let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
+        let (iterations, starts, seed) = self.check.round(round);
+        let once = self.once(iterations, seed);
+        let mut from = Starts::new(model, None, seed);
+        let mut q = vec![0.0; model.dof()];
+        for k in 0..starts {
+            from.next_into(&mut q);
+            let s = solve_ik(model, data, end, target, Some(&q), &once)?;
+            if s.converged {
+                return Ok(Some(Found::Reached {
+                    round,
+                    start: k,
+                    first: s.angles,
+                }));
+            }
+            if round == 0
+                && k == 0
+                && starts > 1
+                && bound.is_some_and(|b| {
+                    b.proves_unreachable_within(
+                        &target_position(target),
+                        threshold,
+                        tolerance::PRUNE_BUDGET,
+                        crate::reach::GIVE_UP,
+                    )
+                })
+            {
+                return Ok(Some(Found::Unreachable));
+            }
+        }
+        Ok(None)
+    }
+
+    /// Whether the reach bound with round `round`'s budget (`4^round` times
+    /// [`crate::reach::REACH_BUDGET`], give-up distance `10^−round` times
+    /// [`crate::reach::GIVE_UP`]) proves the target out of reach.
+    fn round_bound_proves(
+        &self,
+        bound: Option<&ReachBound>,
+        target: &IkTarget,
+        round: u32,
+    ) -> bool {
+        let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
+        let f = 4usize.pow(round);
+        bound.is_some_and(|b| {
+            b.proves_unreachable_within(
+                &target_position(target),
+                threshold,
+                crate::reach::REACH_BUDGET * f,
+                crate::reach::GIVE_UP / 10f64.powi(round as i32),
+            )
+        })
     }
 
     /// The NIK of one start: `iterations` at most, no restart.
