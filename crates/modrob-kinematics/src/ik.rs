@@ -49,6 +49,7 @@
 
 use crate::error::KinematicsError;
 use crate::jacobian::{end_link_column, fill_end_link_jacobian};
+use crate::ldl::{add_outer, Ldl6};
 use crate::model::{end_link_kinematics_unchecked, forward_kinematics, Data, Model};
 use crate::se3::{rotation_log, Pose};
 use crate::tolerance;
@@ -220,142 +221,6 @@ pub struct IkSolution {
     pub iterations: usize,
     /// Starts used (1 = the initial posture sufficed).
     pub starts: usize,
-}
-
-/// The factorisation `A + σI = L D Lᵀ` (`L` unit lower triangular, `D` diagonal;
-/// the square-root-free Cholesky factorisation) of the upper-left `k × k` block of a
-/// symmetric 6 × 6 matrix, in fixed arrays: the normal matrices of (5.60) are at most
-/// 6 × 6, and a factorisation and two triangular solves this size, unrolled for each
-/// `k`, with one division per pivot and no square root, cost far less than a general
-/// one. Only `l[i][j]`, `j < i < k`, and `d[..k]` are meaningful.
-#[derive(Clone, Copy, Debug)]
-struct Ldl6 {
-    l: [[f64; 6]; 6],
-    /// The pivots `D_jj`.
-    d: [f64; 6],
-    /// Their reciprocals.
-    inv: [f64; 6],
-    k: usize,
-}
-
-impl Ldl6 {
-    const EMPTY: Ldl6 = Ldl6 {
-        l: [[0.0; 6]; 6],
-        d: [0.0; 6],
-        inv: [0.0; 6],
-        k: 0,
-    };
-
-    /// Factors `A + σI` from the lower triangle of `a` (`a[i][j]`, `j ≤ i < k`) in
-    /// place; false (and `self` unusable) when a pivot is not positive (`A + σI` not
-    /// positive definite, to rounding) or not finite, or `k > 6`.
-    fn factor(&mut self, a: &[[f64; 6]; 6], k: usize, sigma: f64) -> bool {
-        self.k = k;
-        match k {
-            0 => true,
-            1 => self.factor_k::<1>(a, sigma),
-            2 => self.factor_k::<2>(a, sigma),
-            3 => self.factor_k::<3>(a, sigma),
-            4 => self.factor_k::<4>(a, sigma),
-            5 => self.factor_k::<5>(a, sigma),
-            6 => self.factor_k::<6>(a, sigma),
-            _ => false,
-        }
-    }
-
-    // The loops below run to `K` with a test in the body rather than to the outer
-    // index, so that every loop has a constant trip count and unrolls completely.
-    #[inline(always)]
-    fn factor_k<const K: usize>(&mut self, a: &[[f64; 6]; 6], sigma: f64) -> bool {
-        let (l, d, inv) = (&mut self.l, &mut self.d, &mut self.inv);
-        for j in 0..K {
-            // Row j of L times D.
-            let mut v = [0.0; K];
-            let mut p = a[j][j] + sigma;
-            for c in 0..K {
-                if c < j {
-                    v[c] = l[j][c] * d[c];
-                    p -= l[j][c] * v[c];
-                }
-            }
-            if !(p > 0.0 && p < f64::INFINITY) {
-                return false;
-            }
-            d[j] = p;
-            inv[j] = 1.0 / p;
-            for i in 0..K {
-                if i > j {
-                    let mut s = a[i][j];
-                    for c in 0..K {
-                        if c < j {
-                            s -= l[i][c] * v[c];
-                        }
-                    }
-                    l[i][j] = s * inv[j];
-                }
-            }
-        }
-        true
-    }
-
-    /// `sqrt(det(A + σI)) = sqrt(Π D_jj)`.
-    fn sqrt_det(&self) -> f64 {
-        self.d[..self.k.min(6)].iter().product::<f64>().sqrt()
-    }
-
-    /// `y` with `(A + σI) y = b` in its first `k` rows (rows `k..` are `b`'s: the
-    /// block is the identity padded to 6 × 6).
-    fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
-        match self.k {
-            1 => self.solve_k::<1>(b),
-            2 => self.solve_k::<2>(b),
-            3 => self.solve_k::<3>(b),
-            4 => self.solve_k::<4>(b),
-            5 => self.solve_k::<5>(b),
-            6 => self.solve_k::<6>(b),
-            _ => *b,
-        }
-    }
-
-    #[inline(always)]
-    fn solve_k<const K: usize>(&self, b: &Vector6<f64>) -> Vector6<f64> {
-        let l = &self.l;
-        let mut y = *b;
-        for i in 0..K {
-            let mut s = y[i];
-            for c in 0..K {
-                if c < i {
-                    s -= l[i][c] * y[c];
-                }
-            }
-            y[i] = s;
-        }
-        for i in 0..K {
-            y[i] *= self.inv[i];
-        }
-        for i in (0..K).rev() {
-            let mut s = y[i];
-            for r in 0..K {
-                if r > i {
-                    s -= l[r][i] * y[r];
-                }
-            }
-            y[i] = s;
-        }
-        y
-    }
-}
-
-/// `a += x xᵀ` on the lower triangle of the upper-left `M × M` block.
-#[inline(always)]
-fn add_outer<const M: usize>(a: &mut [[f64; 6]; 6], x: &Vector6<f64>) {
-    for i in 0..M {
-        for j in 0..M {
-            if j <= i {
-                a[i][j] += x[i] * x[j];
-            }
-        }
-    }
 }
 
 /// The normal matrix of one Jacobian for (5.60) and what is read off it once per
@@ -730,6 +595,40 @@ pub fn solve_ik(
     initial: Option<&[f64]>,
     options: &IkOptions,
 ) -> Result<IkSolution, KinematicsError> {
+    let s = solve(model, data, end, target, initial, options.restarts, options)?;
+    // The iteration evaluated the end link only; leave the whole tree's forward
+    // kinematics at the answer in `data`.
+    let _ = forward_kinematics(model, data, &s.angles);
+    Ok(s)
+}
+
+/// One start of the NIK, for callers that solve from each start on their own (the
+/// ACEF's workspace check steps through [`Starts`]): [`solve_ik`] from `start` with
+/// no restart (`options.restarts` is not read), the same answer bit for bit, but
+/// without its last forward kinematics of the whole tree at the answer — `data` is
+/// left with the end link's path at the last iterate, which a caller that evaluates
+/// the answer itself (a Jacobian, a TEC) does not need.
+pub fn solve_ik_from(
+    model: &Model,
+    data: &mut Data,
+    end: usize,
+    target: &IkTarget,
+    start: &[f64],
+    options: &IkOptions,
+) -> Result<IkSolution, KinematicsError> {
+    solve(model, data, end, target, Some(start), 0, options)
+}
+
+/// [`solve_ik`] with `restarts` restarts and without its last forward kinematics.
+fn solve(
+    model: &Model,
+    data: &mut Data,
+    end: usize,
+    target: &IkTarget,
+    initial: Option<&[f64]>,
+    restarts: usize,
+    options: &IkOptions,
+) -> Result<IkSolution, KinematicsError> {
     model.check_link(end)?;
     if end == model.base() {
         return Err(KinematicsError::BaseLink { link: end + 1 });
@@ -743,7 +642,7 @@ pub fn solve_ik(
     let mut best = f64::INFINITY;
     let mut iterations = 0;
     let mut starts = 0;
-    for _ in 0..=options.restarts {
+    for _ in 0..=restarts {
         from.next_into(&mut data.q);
         starts += 1;
         let (r, it) = newton(model, data, end, target, options);
@@ -758,9 +657,6 @@ pub fn solve_ik(
     }
     let mut angles = data.q_best.clone();
     wrap_rotations(model, &mut angles);
-    // The iteration evaluated the end link only; leave the whole tree's forward
-    // kinematics at the answer in `data`.
-    let _ = forward_kinematics(model, data, &angles);
     Ok(IkSolution {
         converged: best < options.tolerance,
         residual: best,
@@ -904,63 +800,30 @@ pub fn solve_ik_many(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Matrix6;
+    use modrob_aim::{Aim, Catalog};
 
-    /// The `L D Lᵀ` factor solves and gives the determinant as nalgebra's Cholesky
-    /// factor does, for every block size, with and without a shift, and refuses a
-    /// singular or indefinite block.
+    /// One start without the last forward kinematics is `solve_ik` with no restart,
+    /// bit for bit, whether the start converges or not.
     #[test]
-    fn ldl_agrees_with_cholesky() {
-        let mut state = 7u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    fn one_start_is_solve_ik_without_restarts() {
+        let aim = Aim::parse("1 0 0 0 FB\n1 10 0 0 L\n0 1 8 0 L\n0 0 1 10 L\n0 0 0 9 L\nR R R R 0")
+            .unwrap();
+        let model = Model::new(&aim, &Catalog::thesis(), 0).unwrap();
+        let mut data = Data::new(&model);
+        let options = IkOptions {
+            restarts: 0,
+            max_iterations: 30,
+            ..IkOptions::default()
         };
-        for k in 1..=6 {
-            for sigma in [0.0, 0.3] {
-                let j = nalgebra::DMatrix::from_fn(k, k + 2, |_, _| next());
-                let a = &j * j.transpose();
-                let mut rows = [[0.0; 6]; 6];
-                for r in 0..k {
-                    for c in 0..k {
-                        rows[r][c] = a[(r, c)];
-                    }
-                }
-                let mut f = Ldl6::EMPTY;
-                assert!(f.factor(&rows, k, sigma));
-                let shifted = &a + nalgebra::DMatrix::identity(k, k) * sigma;
-                let ch = shifted.clone().cholesky().unwrap();
-                let b = Vector6::from_fn(|_, _| next());
-                let y = f.solve(&b);
-                let y0 = ch.solve(&nalgebra::DVector::from_fn(k, |r, _| b[r]));
-                for r in 0..k {
-                    assert!((y[r] - y0[r]).abs() < 1e-9 * (1.0 + y0[r].abs()), "k = {k}");
-                }
-                for r in k..6 {
-                    assert_eq!(y[r], b[r]);
-                }
-                let det = shifted.determinant().sqrt();
-                assert!((f.sqrt_det() - det).abs() < 1e-12 * (1.0 + det), "k = {k}");
-            }
+        for (target, start) in [
+            (Vector3::new(3.0, 0.5, 1.5), [0.1, -0.2, 0.3, 0.4]),
+            (Vector3::new(2.0, 2.0, 1.5), [1.0, 2.0, -1.0, 0.5]),
+            (Vector3::new(90.0, 0.0, 0.0), [0.0; 4]),
+        ] {
+            let t = IkTarget::Position(target);
+            let a = solve_ik(&model, &mut data, 4, &t, Some(&start), &options).unwrap();
+            let b = solve_ik_from(&model, &mut data, 4, &t, &start, &options).unwrap();
+            assert_eq!(a, b);
         }
-        let mut singular = [[0.0; 6]; 6];
-        singular[0][0] = 1.0;
-        singular[1][0] = 1.0;
-        singular[1][1] = 1.0;
-        let mut f = Ldl6::EMPTY;
-        assert!(!f.factor(&singular, 2, 0.0));
-        assert!(f.factor(&singular, 2, 1e-3));
-        let mut nan = Matrix6::<f64>::identity();
-        nan[(2, 2)] = f64::NAN;
-        let mut rows = [[0.0; 6]; 6];
-        for r in 0..6 {
-            for c in 0..6 {
-                rows[r][c] = nan[(r, c)];
-            }
-        }
-        assert!(!f.factor(&rows, 6, 0.0));
-        assert!(!f.factor(&rows, 7, 0.0));
     }
 }

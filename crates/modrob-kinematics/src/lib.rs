@@ -15,7 +15,9 @@
 //! - [`jacobian`]: spatial (5.25)–(5.27), body (5.62) and end-link (5.69)–(5.71)
 //!   Jacobians of any link of a tree.
 //! - [`ik`]: Newton–Raphson IK with the singularity-robust inverse (5.60), position or
-//!   full pose, seeded restarts, several end links at once.
+//!   full pose, seeded restarts, several end links at once; its at most 6 × 6 normal
+//!   matrices are factored by a small `L D Lᵀ` kernel of its own (private module
+//!   `ldl`).
 //! - [`equivalence`]: kinematic equivalence of AIMs (Def. 5.12) with the `(d, α)`
 //!   pre-test (5.40)–(5.43) and end-link symmetric rotations (5.34), its extension
 //!   to branching trees, and a partition of any list of AIMs into kinematic
@@ -46,6 +48,7 @@ pub mod equivalence;
 pub mod error;
 pub mod ik;
 pub mod jacobian;
+mod ldl;
 pub mod model;
 pub mod ports;
 pub mod se3;
@@ -56,7 +59,7 @@ pub use equivalence::{
     kinematic_classes, kinematically_equivalent, tree_equivalent, Equivalence, TreeEquivalence,
 };
 pub use error::KinematicsError;
-pub use ik::{solve_ik, solve_ik_many, IkOptions, IkSolution, IkTarget, Starts};
+pub use ik::{solve_ik, solve_ik_from, solve_ik_many, IkOptions, IkSolution, IkTarget, Starts};
 pub use jacobian::{body_jacobian, end_link_jacobian, end_link_jacobian_6, spatial_jacobian};
 pub use model::{dyad_transform, end_link_kinematics, forward_kinematics, Data, Dyad, Model};
 pub use se3::{Pose, Twist};

@@ -16,10 +16,14 @@ pub const PARALLEL: f64 = 1e-9;
 /// Default IK stopping tolerance (5.3): `|x_d − x_k| < ε` on the residual norm.
 pub const IK_TOLERANCE: f64 = 1e-6;
 
-/// Default IK iteration cap per start (5.58)–(5.59).
+/// Default IK iteration cap per start (5.58)–(5.59), for one IK call. The ACEF's
+/// workspace check, which runs the NIK at every task point of every configuration,
+/// caps it lower (`modrob_task::tolerance::CHECK_IK_ITERATIONS`, with fewer restarts)
+/// and escalates where a point stays open.
 pub const IK_MAX_ITERATIONS: usize = 100;
 
-/// Default number of seeded random restarts after the first start.
+/// Default number of seeded random restarts after the first start, for one IK call
+/// (the ACEF's check uses fewer: `modrob_task::tolerance::CHECK_IK_RESTARTS`).
 pub const IK_RESTARTS: usize = 20;
 
 /// Largest damping λ of the singularity-robust inverse (5.60), used at a singularity.

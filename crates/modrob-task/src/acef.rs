@@ -18,7 +18,7 @@ use crate::task::{measures, total_performance, Criterion, JacobianMeasures, Task
 use crate::tolerance;
 use modrob_aim::{Aim, Catalog};
 use modrob_kinematics::{
-    end_link_jacobian_6, solve_ik, Data, IkOptions, IkTarget, Model, Pose, Starts,
+    end_link_jacobian_6, solve_ik_from, Data, IkOptions, IkTarget, Model, Pose, Starts,
 };
 use nalgebra::{DMatrix, Point3, Vector3};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -178,9 +178,9 @@ pub struct WorkspaceCheck {
 impl Default for WorkspaceCheck {
     fn default() -> Self {
         WorkspaceCheck {
-            max_iterations: tolerance::IK_MAX_ITERATIONS,
+            max_iterations: tolerance::CHECK_IK_ITERATIONS,
             tolerance: tolerance::IK_TOLERANCE,
-            restarts: tolerance::IK_RESTARTS,
+            restarts: tolerance::CHECK_IK_RESTARTS,
             seed: 0,
             damping: (
                 modrob_kinematics::tolerance::IK_LAMBDA_MAX,
@@ -680,7 +680,7 @@ impl<'c> Acef<'c> {
         let mut q = vec![0.0; model.dof()];
         for k in 0..starts {
             from.next_into(&mut q);
-            let s = solve_ik(model, data, end, target, Some(&q), &once)?;
+            let s = solve_ik_from(model, data, end, target, &q, &once)?;
             if s.converged {
                 return Ok(Some(Found::Reached {
                     round,
@@ -791,7 +791,7 @@ impl<'c> Acef<'c> {
             }
             for _ in start + 1..starts {
                 from.next_into(&mut q);
-                let s = solve_ik(model, data, end, target, Some(&q), &once)?;
+                let s = solve_ik_from(model, data, end, target, &q, &once)?;
                 if s.converged {
                     solutions.push(s.angles);
                 }
@@ -961,7 +961,7 @@ impl<'c> Acef<'c> {
                 for c in 0..n {
                     probe[c] = q[c] + step * g[c] / norm;
                 }
-                let s = solve_ik(model, data, end, target, Some(&probe), &pull)?;
+                let s = solve_ik_from(model, data, end, target, &probe, &pull)?;
                 if s.converged {
                     let f2 = tec(data, &s.angles)?;
                     if f2 > f {

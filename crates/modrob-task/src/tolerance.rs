@@ -7,14 +7,22 @@
 /// which use up the cap at every start, so the cap is kept small. (On Table 6.3 at
 /// 4 DOF, 30 iterations with 8 restarts find the same optimum as 100; 4 restarts
 /// miss it.)
-pub const IK_MAX_ITERATIONS: usize = 30;
+///
+/// Why not the kinematics' default (`modrob_kinematics::tolerance::IK_MAX_ITERATIONS`,
+/// 100, with [`CHECK_IK_RESTARTS`] against its 20 restarts): that one serves a single
+/// IK call, where finding a solution matters more than its cost; the check runs the
+/// NIK at every task point of every configuration a search evaluates (about 10⁵
+/// times for the 5-DOF space of Table 4.3), the thesis' capped NIK with a small cap,
+/// and escalates the two by [`DECIDE_ROUNDS`] where a point stays open.
+pub const CHECK_IK_ITERATIONS: usize = 30;
 
 /// Workspace check (6.4.1): the preset tolerance ε on `|x_d − x_k|` (in catalog
 /// length units) within which a task point counts as reached.
 pub const IK_TOLERANCE: f64 = 1e-6;
 
-/// Workspace check (6.4.1): seeded random restarts after the zero posture.
-pub const IK_RESTARTS: usize = 8;
+/// Workspace check (6.4.1): seeded random restarts after the zero posture (see
+/// [`CHECK_IK_ITERATIONS`] for why fewer than the kinematics' default).
+pub const CHECK_IK_RESTARTS: usize = 8;
 
 /// The reach bound (`crate::reach`) rules out a task point only when it proves
 /// every reachable position farther than the NIK's tolerance plus this margin (in
@@ -36,7 +44,7 @@ pub const PRUNE_FIRST_BUDGET: usize = 0;
 
 /// Pruning of Ψ: the budget of the reach bound at a task point where the NIK's first
 /// start has failed (most such points are out of reach, and the NIK's restarts there
-/// cost `IK_RESTARTS × IK_MAX_ITERATIONS` iterations).
+/// cost `CHECK_IK_RESTARTS × CHECK_IK_ITERATIONS` iterations).
 pub const PRUNE_BUDGET: usize = 64;
 
 /// Singular values at or below this (relative to the largest) make a Jacobian
