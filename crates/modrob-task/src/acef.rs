@@ -593,16 +593,16 @@ impl<'c> Acef<'c> {
     }
 
     /// The escalating rounds (1 and on) at the points the first round left open, as
-    /// Ψ needs them: the same NIK and reach-bound calls as [`Acef::decide`] makes at
-    /// each point, in another order. Ψ is 0 unless every point is reached, and it is
-    /// reported undecided only when no point is proved out of reach, so (1) the
-    /// bound of every escalating round at every open point, the cheaper rounds
-    /// first, until one proves its point out of reach; then (2) the NIK's rounds at
-    /// each open point in task order, until one stays open (Ψ = 0, undecided). The
-    /// bound never proves a point the NIK reaches, and both are deterministic, so
-    /// every point reached is reached from the same start as in [`Acef::decide`],
-    /// and Ψ and the undecided count are those of the detailed evaluation; a point
-    /// left unvisited after an open one stays open.
+    /// Ψ needs them. Ψ is 0 unless every point is reached, and it is reported
+    /// undecided only when no point is proved out of reach, so (1) the reach bound
+    /// with the last round's budget at every open point, until one proves its point
+    /// out of reach (it proves whatever an earlier round's bound proves: the same
+    /// depth-first search with a larger budget, giving up only nearer); then (2) the
+    /// NIK's rounds at each open point in task order, until one stays open (Ψ = 0,
+    /// undecided). These are the NIK calls of [`Acef::decide`], in the same order,
+    /// and the bound never proves a point the NIK reaches, so every point reached is
+    /// reached from the same start, and Ψ and the undecided count are those of the
+    /// detailed evaluation; a point left unvisited after an open one stays open.
     fn escalate_for_psi(
         &self,
         model: &Model,
@@ -616,9 +616,9 @@ impl<'c> Acef<'c> {
         let open: Vec<usize> = (0..found.len())
             .filter(|&i| matches!(found[i], Found::Open))
             .collect();
-        for round in 1..rounds {
+        if rounds > 1 {
             for &i in &open {
-                if self.round_bound_proves(bound, &targets[i], round) {
+                if self.round_bound_proves(bound, &targets[i], rounds - 1) {
                     found[i] = Found::Unreachable;
                     return Ok(());
                 }
