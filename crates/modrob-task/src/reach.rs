@@ -529,6 +529,30 @@ mod tests {
         assert!(b.proves_unreachable(&p, 1e-6));
     }
 
+    /// The arc midpoints the search rotates down to the finest depth stay within a
+    /// few ulps of the sine and cosine of their angles (the rounding that
+    /// [`tolerance::REACH_MARGIN`] covers).
+    #[test]
+    fn rotated_midpoints_are_the_angles_midpoints() {
+        let t = ArcTable::new();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let h0 = std::f64::consts::PI / FIRST_ARCS as f64;
+        for (k, &(c0, s0)) in t.first.iter().enumerate() {
+            for _ in 0..100 {
+                let (mut c, mut s, mut phi, mut h) = (c0, s0, (2 * k + 1) as f64 * h0, h0);
+                for d in 1..=MAX_DEPTH {
+                    h /= 2.0;
+                    let up = rng.gen_bool(0.5);
+                    let (cd, sd) = (t.cos[d], if up { t.sin[d] } else { -t.sin[d] });
+                    (c, s) = (c * cd - s * sd, s * cd + c * sd);
+                    phi += if up { h } else { -h };
+                    assert!((c - phi.cos()).abs() < 1e-14 && (s - phi.sin()).abs() < 1e-14);
+                }
+                assert!((t.chord[MAX_DEPTH] - 2.0 * (h / 2.0).sin()).abs() < 1e-18);
+            }
+        }
+    }
+
     #[test]
     fn prismatic_chains_have_no_bound() {
         let (m, end) = model("1 0 0 FB\n1 6 0 L\n0 1 8 L\n0 0 4 L\nR P R 0");
