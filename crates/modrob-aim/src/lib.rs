@@ -17,7 +17,6 @@
 //! - [`text`]: the thesis' printout of an eAIM as a text form, read and printed.
 //! - [`hashed`]: the hashed AIM (Def. 4.15, eq. 4.9), the EV-list (Def. 5.7) and
 //!   dyad vectors (5.14).
-//! - [`graph`]: the kinematic graph (3.5) as a petgraph graph.
 //! - [`name`]: [`TypeName`], the shared name of a link or joint type in an AIM.
 //! - [`canon`]: canonical forms and equivalence of tree-structured AIMs
 //!   (Defs. 4.10, 4.12).
@@ -39,7 +38,6 @@ pub mod canon;
 pub mod catalog;
 pub mod enumerate;
 pub mod error;
-pub mod graph;
 pub mod hashed;
 pub mod name;
 pub mod patterns;

@@ -278,13 +278,6 @@ proptest! {
     }
 
     #[test]
-    fn graph_round_trip(seed in any::<u64>(), m in 1usize..=20) {
-        let mut rng = Rng(seed);
-        let a = random_tree(&mut rng, m, &MIXED);
-        prop_assert_eq!(Aim::from_kinematic_graph(&a.kinematic_graph()).unwrap(), a);
-    }
-
-    #[test]
     fn parser_never_panics_on_strings(s in "\\PC*") {
         let c = Catalog::thesis();
         if let Ok(a) = Aim::parse(&s) {
