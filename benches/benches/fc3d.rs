@@ -10,12 +10,13 @@
 //! one test and exits: a fixed workload for
 //! `valgrind --tool=callgrind`, whose instruction counts do not depend on the load.
 
-use criterion::{black_box, Criterion};
+use criterion::Criterion;
 use modrob_grasp::spatial::{
     Contact, ContactModel, ForceClosureTest, Grasp, LpSolver, Options, WrenchScaling,
 };
 use nalgebra::Vector3;
 use std::fmt::Write as _;
+use std::hint::black_box;
 use std::time::Instant;
 
 /// xorshift64*: a small deterministic generator, so every run sees the same grasps.

@@ -204,7 +204,7 @@ pub fn tree_count(n: usize, rooted: bool) -> BigUint {
     for i in 1..n {
         pairs += &a[i] * &a[n - i];
     }
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         pairs -= &a[n / 2];
     }
     &a[n] - pairs / BigUint::from(2u32)
@@ -232,11 +232,11 @@ fn shapes(topology: &Topology, n: usize, fixed: bool) -> Result<Vec<Vec<usize>>,
             if fixed && n >= 3 {
                 // the base a leaf of the star, then the base its centre
                 let mut l = vec![0, 1];
-                l.extend(std::iter::repeat(2).take(n - 2));
+                l.extend(std::iter::repeat_n(2, n - 2));
                 v.push(l);
             }
             let mut l = vec![0];
-            l.extend(std::iter::repeat(1).take(n - 1));
+            l.extend(std::iter::repeat_n(1, n - 1));
             if !v.contains(&l) {
                 v.push(l);
             }

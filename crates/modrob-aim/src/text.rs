@@ -218,7 +218,7 @@ impl Aim {
                 }
                 let pad = widths[j] - c.chars().count();
                 if j < n {
-                    line.extend(std::iter::repeat(' ').take(pad));
+                    line.extend(std::iter::repeat_n(' ', pad));
                     line.push_str(c);
                 } else {
                     line.push_str(c);

@@ -280,7 +280,7 @@ mod tests {
             hashed: "3 0\n".into(),
             verdicts: vec![Verdict {
                 rule: "no-collinear".into(),
-                passed: k % 2 == 0,
+                passed: k.is_multiple_of(2),
                 applied: false,
             }],
             scores: vec![("Ψ".into(), k as f64 / 10.0)],

@@ -2,10 +2,13 @@
 
 use crate::Perm;
 use num_bigint::{BigInt, BigUint};
-use num_rational::BigRational;
 use num_traits::Zero;
 use std::collections::BTreeMap;
 use std::fmt;
+
+/// An exact rational: the coefficients of a cycle index and the values it is
+/// evaluated at (`num_rational::Ratio` over this crate's `num_bigint::BigInt`).
+pub type BigRational = num_rational::Ratio<BigInt>;
 
 /// One term `c · x_1^{b_1} x_2^{b_2} … x_n^{b_n}` of a cycle index: `count` elements
 /// share the cycle type `{b_1, …, b_n}`.
@@ -80,7 +83,7 @@ impl CycleIndex {
             let lengths = t
                 .iter()
                 .enumerate()
-                .flat_map(|(k, &b)| std::iter::repeat(k + 1).take(b));
+                .flat_map(|(k, &b)| std::iter::repeat_n(k + 1, b));
             total += crate::burnside::constant_on_cycles(lengths, content) * BigUint::from(c);
         }
         if content.iter().sum::<usize>() != self.degree {

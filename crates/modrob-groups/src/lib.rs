@@ -49,7 +49,7 @@ mod perm;
 mod polya;
 
 pub use burnside::{burnside_count, weighted_cycle_colourings, WeightedCycle};
-pub use cycle_index::{CycleIndex, CycleIndexTerm};
+pub use cycle_index::{BigRational, CycleIndex, CycleIndexTerm};
 pub use error::GroupError;
 pub use group::PermGroup;
 pub use orbits::{

@@ -388,7 +388,7 @@ pub fn check_equivalence(
     samples: usize,
     seed: u64,
 ) -> Result<f64, KinematicsError> {
-    use rand::{Rng, SeedableRng};
+    use rand::SeedableRng;
     let (ca, cb) = (serial_chain(a, catalog)?, serial_chain(b, catalog)?);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let (mut da, mut db) = (Data::new(a), Data::new(b));
@@ -401,7 +401,7 @@ pub fn check_equivalence(
         let mut qa = vec![0.0; a.dof()];
         let mut qb = vec![0.0; b.dof()];
         for (i, (&va, &vb)) in ca.variables.iter().zip(&cb.variables).enumerate() {
-            let t = rng.gen_range(-PI..PI);
+            let t = crate::sample::half_open(&mut rng, -PI, PI);
             qa[va] = t;
             qb[vb] = eq.signs[i] * t + eq.offsets[i];
         }
@@ -814,12 +814,14 @@ pub fn check_tree_equivalence(
     samples: usize,
     seed: u64,
 ) -> Result<f64, KinematicsError> {
-    use rand::{Rng, SeedableRng};
+    use rand::SeedableRng;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let (mut da, mut db) = (Data::new(a), Data::new(b));
     let mut worst: f64 = 0.0;
     for _ in 0..samples {
-        let qa: Vec<f64> = (0..a.dof()).map(|_| rng.gen_range(-PI..PI)).collect();
+        let qa: Vec<f64> = (0..a.dof())
+            .map(|_| crate::sample::half_open(&mut rng, -PI, PI))
+            .collect();
         let mut qb = vec![0.0; b.dof()];
         for (i, &v) in eq.variables.iter().enumerate() {
             let slot = qb.get_mut(v).ok_or(KinematicsError::WrongDof {

@@ -50,10 +50,11 @@
 use crate::error::KinematicsError;
 use crate::jacobian::{end_link_column, fill_end_link_jacobian};
 use crate::model::{end_link_kinematics_unchecked, forward_kinematics, Data, Model};
+use crate::sample;
 use crate::se3::{rotation_log, Pose};
 use crate::tolerance;
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 /// What the end link should reach.
@@ -190,7 +191,7 @@ impl<'m, 'q> Starts<'m, 'q> {
                     )
                 });
                 for (c, &(lo, hi)) in ranges.iter().enumerate() {
-                    q[c] = rng.gen_range(lo..=hi);
+                    q[c] = sample::closed(rng, lo, hi);
                 }
             }
         }

@@ -48,6 +48,7 @@ pub mod ik;
 pub mod jacobian;
 pub mod model;
 pub mod ports;
+pub mod sample;
 pub mod se3;
 pub mod tolerance;
 pub mod urdf;

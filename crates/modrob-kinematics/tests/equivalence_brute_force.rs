@@ -23,10 +23,11 @@
 mod common;
 use common::example_4_18;
 use modrob_aim::Catalog;
+use modrob_kinematics::sample;
 use modrob_kinematics::se3::{rotation_log, Pose};
 use modrob_kinematics::*;
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector3, Vector6};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use std::f64::consts::PI;
 
 fn wrap(x: f64) -> f64 {
@@ -207,7 +208,11 @@ fn example_4_18_has_exactly_two_equivalent_pairs_by_brute_force() {
         .collect();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
     let postures: Vec<Vec<f64>> = (0..12)
-        .map(|_| (0..3).map(|_| rng.gen_range(-PI..PI)).collect())
+        .map(|_| {
+            (0..3)
+                .map(|_| sample::half_open(&mut rng, -PI, PI))
+                .collect()
+        })
         .collect();
     let mut parent: Vec<usize> = (0..aims.len()).collect();
     fn find(p: &mut [usize], mut x: usize) -> usize {

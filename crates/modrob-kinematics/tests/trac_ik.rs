@@ -5,9 +5,10 @@
 //! example `kin_trac_ik` in `benches/`.
 
 use modrob_aim::{Aim, Catalog};
+use modrob_kinematics::sample;
 use modrob_kinematics::se3::rotation_log;
 use modrob_kinematics::*;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 
 #[test]
 fn trac_ik_protocol_300_poses() {
@@ -23,7 +24,7 @@ fn trac_ik_protocol_300_poses() {
     for i in 0..300u64 {
         let q: Vec<f64> = ranges
             .iter()
-            .map(|&(lo, hi)| rng.gen_range(lo..=hi))
+            .map(|&(lo, hi)| sample::closed(&mut rng, lo, hi))
             .collect();
         forward_kinematics(&m, &mut d, &q).unwrap();
         let goal = d.poses[6];

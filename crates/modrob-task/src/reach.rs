@@ -377,7 +377,9 @@ mod tests {
         let mut data = Data::new(m);
         (0..300)
             .map(|_| {
-                let q: Vec<f64> = (0..m.dof()).map(|_| rng.gen_range(-3.2..3.2)).collect();
+                let q: Vec<f64> = (0..m.dof())
+                    .map(|_| modrob_kinematics::sample::half_open(rng, -3.2, 3.2))
+                    .collect();
                 forward_kinematics(m, &mut data, &q).unwrap();
                 let p = data.origin(end).unwrap();
                 (q, p)

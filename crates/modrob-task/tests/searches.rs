@@ -513,7 +513,7 @@ fn the_best_branch_optimum_does_not_move_with_the_ik() {
 #[test]
 fn the_decided_check_agrees_with_dense_sampling() {
     use modrob_kinematics::{forward_kinematics, solve_ik, Data, IkOptions, IkTarget, Model};
-    use rand::{Rng, SeedableRng};
+    use rand::SeedableRng;
     let c = Catalog::thesis();
     let tables = [
         TaskSpec::positions(&modrob_task::task::TABLE_6_1).unwrap(),
@@ -556,7 +556,13 @@ fn the_decided_check_agrees_with_dense_sampling() {
                     ]
                 } else {
                     (0..dof)
-                        .map(|_| rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI))
+                        .map(|_| {
+                            modrob_kinematics::sample::half_open(
+                                &mut rng,
+                                -std::f64::consts::PI,
+                                std::f64::consts::PI,
+                            )
+                        })
                         .collect()
                 };
                 forward_kinematics(&model, &mut data, &q).unwrap();

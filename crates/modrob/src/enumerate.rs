@@ -215,7 +215,7 @@ pub fn run(args: &Args) -> Result<(), String> {
             crate::out!("{}", aim.to_text().trim_end())?;
         }
         listed += 1;
-        if progress && listed % 10_000 == 0 {
+        if progress && listed.is_multiple_of(10_000) {
             eprint!("\rlisted {listed} / {total}");
         }
     }

@@ -44,7 +44,7 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<(), String> {
     let catalog = args.common.load_catalog()?;
     if let Some(p) = &args.plot {
-        if !p.extension().is_some_and(|x| x == "svg") {
+        if p.extension().is_none_or(|x| x != "svg") {
             return Err(format!(
                 "--plot {}: the fitness plot is written as SVG; name the file *.svg",
                 p.display()

@@ -93,7 +93,7 @@ impl Bar {
             return;
         };
         let now = Instant::now();
-        let due = last.0.map_or(true, |t| now.duration_since(t) >= REDRAW);
+        let due = last.0.is_none_or(|t| now.duration_since(t) >= REDRAW);
         if !due && done < total {
             return;
         }
@@ -122,7 +122,7 @@ impl Observer for Bar {
             return;
         };
         let now = Instant::now();
-        let due = last.0.map_or(true, |t| now.duration_since(t) >= REDRAW);
+        let due = last.0.is_none_or(|t| now.duration_since(t) >= REDRAW);
         if !due && p.done < p.total {
             return;
         }

@@ -303,7 +303,7 @@ fn newton_critical(
             .iter()
             .all(|&k| !free.0[k] || (q[k] > POLE * um && q[k] < (1.0 - POLE) * um))
     };
-    let step = |k: usize| if k % 2 == 0 { um } else { vm } * NEWTON_DIFFERENCE;
+    let step = |k: usize| if k.is_multiple_of(2) { um } else { vm } * NEWTON_DIFFERENCE;
     let mut f = grad(q);
     let mut phi = f.norm_squared();
     let mut lambda = 1e-6;

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 use modrob_aim::{Aim, Catalog, End};
+use modrob_kinematics::sample;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -12,31 +13,36 @@ use rand_chacha::ChaCha8Rng;
 pub fn random_tree(seed: u64, max_links: usize, joints: &[&str], serial: bool) -> Aim {
     let c = Catalog::thesis();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let m = rng.gen_range(2..=max_links);
+    let m = 2 + sample::below(&mut rng, max_links - 1);
     let kinds = ["L", "B"];
-    let mut links: Vec<String> = vec![if rng.gen_bool(0.5) {
+    // A fair coin, as `rand` 0.8 drew `gen_bool(0.5)`: the top bit of a 64-bit word.
+    let mut links: Vec<String> = vec![if rng.next_u64() < 1 << 63 {
         "FB".into()
     } else {
-        kinds[rng.gen_range(0..2)].into()
+        kinds[sample::below(&mut rng, 2)].into()
     }];
     let mut free: Vec<Vec<usize>> = vec![(0..c.link(&links[0]).unwrap().port_count()).collect()];
     let mut ends = Vec::new();
     let mut jt = Vec::new();
     for i in 1..m {
-        let t = kinds[rng.gen_range(0..2)].to_string();
+        let t = kinds[sample::below(&mut rng, 2)].to_string();
         free.push((0..c.link(&t).unwrap().port_count()).collect());
         links.push(t);
-        let p = if serial { i - 1 } else { rng.gen_range(0..i) };
-        let ka = rng.gen_range(0..free[p].len());
+        let p = if serial {
+            i - 1
+        } else {
+            sample::below(&mut rng, i)
+        };
+        let ka = sample::below(&mut rng, free[p].len());
         let pa = free[p].remove(ka);
-        let kb = rng.gen_range(0..free[i].len());
+        let kb = sample::below(&mut rng, free[i].len());
         let pb = free[i].remove(kb);
-        let j = joints[rng.gen_range(0..joints.len())];
+        let j = joints[sample::below(&mut rng, joints.len())];
         if j == "Rl" {
             // A limited revolute joint is always attached in a keyed orientation (4.1.3).
             ends.push([
-                End::keyed(p, pa, rng.gen_range(0..4)),
-                End::keyed(i, pb, rng.gen_range(0..4)),
+                End::keyed(p, pa, sample::below(&mut rng, 4)),
+                End::keyed(i, pb, sample::below(&mut rng, 4)),
             ]);
         } else {
             ends.push([End::new(p, pa), End::new(i, pb)]);
@@ -51,7 +57,9 @@ pub fn random_tree(seed: u64, max_links: usize, joints: &[&str], serial: bool) -
 /// Seeded joint values in `[-π, π]`.
 pub fn random_angles(seed: u64, n: usize) -> Vec<f64> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9);
-    (0..n).map(|_| rng.gen_range(-3.0..3.0)).collect()
+    (0..n)
+        .map(|_| sample::half_open(&mut rng, -3.0, 3.0))
+        .collect()
 }
 
 /// Example 4.18's 98 distinct configurations, in RobotEnumerate's order: a fixed base
@@ -76,7 +84,7 @@ pub fn turn_links(aim: &Aim, c: &Catalog, rng: &mut impl Rng) -> Aim {
     let mut turned = aim.clone();
     for link in 1..aim.link_count() {
         let g = c.link(&aim.link_types()[link]).unwrap().rotation_group();
-        let r = &g.rotations()[rng.gen_range(0..g.order())];
+        let r = &g.rotations()[sample::below(rng, g.order())];
         turned.rotate_link(link, r).unwrap();
     }
     turned

@@ -12,6 +12,7 @@ use super::{
 use crate::error::TaskError;
 use crate::space::Problem;
 use crate::tolerance;
+use modrob_kinematics::sample;
 use rand::Rng;
 
 /// GA parameters (Examples 6.6–6.8).
@@ -73,9 +74,9 @@ pub(crate) fn roulette(rng: &mut impl Rng, fitness: &[f64], n: usize) -> Vec<usi
     (0..n)
         .map(|_| {
             if total <= 0.0 {
-                return rng.gen_range(0..fitness.len());
+                return sample::below(rng, fitness.len());
             }
-            let mut x = rng.gen::<f64>() * total;
+            let mut x = sample::unit(rng) * total;
             for (i, &f) in fitness.iter().enumerate() {
                 if x < f {
                     return i;
@@ -91,8 +92,8 @@ pub(crate) fn roulette(rng: &mut impl Rng, fitness: &[f64], n: usize) -> Vec<usi
 /// with probability `pm` (6.5.2), in place.
 pub(crate) fn mate(rng: &mut impl Rng, a: &mut [bool], b: &mut [bool], p: f64, pm: f64) {
     let len = a.len();
-    if len > 1 && rng.gen::<f64>() < p {
-        let cut = rng.gen_range(1..len);
+    if len > 1 && sample::unit(rng) < p {
+        let cut = 1 + sample::below(rng, len - 1);
         a[cut..].swap_with_slice(&mut b[cut..]);
     }
     mutate(rng, a, pm);
@@ -101,14 +102,14 @@ pub(crate) fn mate(rng: &mut impl Rng, a: &mut [bool], b: &mut [bool], p: f64, p
 
 pub(crate) fn mutate(rng: &mut impl Rng, s: &mut [bool], pm: f64) {
     for bit in s.iter_mut() {
-        if rng.gen::<f64>() < pm {
+        if sample::unit(rng) < pm {
             *bit = !*bit;
         }
     }
 }
 
 pub(crate) fn random_string(rng: &mut impl Rng, len: usize) -> Vec<bool> {
-    (0..len).map(|_| rng.gen::<bool>()).collect()
+    (0..len).map(|_| sample::bit(rng)).collect()
 }
 
 impl Search for Ga {

@@ -19,7 +19,7 @@ use super::{
 use crate::error::TaskError;
 use crate::space::{Configuration, Problem};
 use crate::task::Criterion;
-use rand::Rng;
+use modrob_kinematics::sample;
 
 /// One objective of NSGA-II (maximised).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -259,7 +259,7 @@ impl Search for Nsga2 {
             while offspring.len() < p.population {
                 let n = pop.len();
                 let pick = |rng: &mut rand_chacha::ChaCha8Rng| {
-                    better(rng.gen_range(0..n), rng.gen_range(0..n))
+                    better(sample::below(rng, n), sample::below(rng, n))
                 };
                 let (i, j) = (pick(&mut rng), pick(&mut rng));
                 let (mut a, mut b) = (pop[i].clone(), pop[j].clone());

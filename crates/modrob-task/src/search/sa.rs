@@ -12,6 +12,7 @@ use super::{
 };
 use crate::error::TaskError;
 use crate::space::{Configuration, Problem};
+use modrob_kinematics::sample;
 use rand::Rng;
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -72,14 +73,14 @@ pub struct Sa(pub SaParams);
 fn random_configuration(problem: &Problem, rng: &mut impl Rng) -> Configuration {
     let trees = problem.trees();
     loop {
-        let k = rng.gen_range(0..trees.len());
+        let k = sample::below(rng, trees.len());
         let counts = &trees[k].pattern_counts;
         if counts.contains(&0) {
             continue;
         }
         return Configuration {
             tree: k,
-            patterns: counts.iter().map(|&n| rng.gen_range(0..n)).collect(),
+            patterns: counts.iter().map(|&n| sample::below(rng, n)).collect(),
         };
     }
 }
@@ -87,13 +88,13 @@ fn random_configuration(problem: &Problem, rng: &mut impl Rng) -> Configuration 
 fn neighbour(problem: &Problem, rng: &mut impl Rng, c: &Configuration) -> Configuration {
     let counts = &problem.trees()[c.tree].pattern_counts;
     let movable: Vec<usize> = (0..counts.len()).filter(|&v| counts[v] > 1).collect();
-    let jump = problem.trees().len() > 1 && rng.gen_range(0..=movable.len()) == 0;
+    let jump = problem.trees().len() > 1 && sample::below(rng, movable.len() + 1) == 0;
     if jump || movable.is_empty() {
         return random_configuration(problem, rng);
     }
-    let v = movable[rng.gen_range(0..movable.len())];
+    let v = movable[sample::below(rng, movable.len())];
     let mut next = c.clone();
-    let shift = rng.gen_range(1..counts[v]);
+    let shift = 1 + sample::below(rng, counts[v] - 1);
     next.patterns[v] = (c.patterns[v] + shift) % counts[v];
     next
 }
@@ -127,7 +128,7 @@ fn run_chain(problem: &Problem, p: &SaParams, chain: usize) -> Result<Chain, Tas
         let cand = neighbour(problem, &mut rng, &current);
         let g = fitness(&cand)?;
         let scale = if best.1 > 0.0 { best.1 } else { 1.0 };
-        let accept = g >= f || rng.gen::<f64>() < ((g - f) / (t * scale)).exp();
+        let accept = g >= f || sample::unit(&mut rng) < ((g - f) / (t * scale)).exp();
         if accept {
             current = cand;
             f = g;
