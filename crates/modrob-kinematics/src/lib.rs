@@ -51,6 +51,7 @@ pub mod jacobian;
 mod ldl;
 pub mod model;
 pub mod ports;
+pub mod sample;
 pub mod se3;
 pub mod tolerance;
 pub mod trig;

@@ -466,7 +466,9 @@ mod tests {
         let mut data = Data::new(m);
         (0..300)
             .map(|_| {
-                let q: Vec<f64> = (0..m.dof()).map(|_| rng.gen_range(-3.2..3.2)).collect();
+                let q: Vec<f64> = (0..m.dof())
+                    .map(|_| modrob_kinematics::sample::half_open(rng, -3.2, 3.2))
+                    .collect();
                 forward_kinematics(m, &mut data, &q).unwrap();
                 let p = data.origin(end).unwrap();
                 (q, p)
@@ -542,7 +544,7 @@ mod tests {
                 let (mut c, mut s, mut phi, mut h) = (c0, s0, (2 * k + 1) as f64 * h0, h0);
                 for d in 1..=MAX_DEPTH {
                     h /= 2.0;
-                    let up = rng.gen_bool(0.5);
+                    let up = modrob_kinematics::sample::bit(&mut rng);
                     let (cd, sd) = (t.cos[d], if up { t.sin[d] } else { -t.sin[d] });
                     (c, s) = (c * cd - s * sd, s * cd + c * sd);
                     phi += if up { h } else { -h };
