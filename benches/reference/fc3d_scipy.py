@@ -7,6 +7,7 @@ the verdict z_max < 1 with modrob's, and the per-call times. Run by fc3d_scipy.s
 """
 
 import json
+import os
 import statistics
 import sys
 import time
@@ -77,6 +78,14 @@ def main(path, repeats):
     print(f"scipy: {repeats} calls per grasp")
     print(f"per-grasp median, median over grasps: modrob {ms * 1e6:.1f} us (whole test), scipy linprog(highs) {ss * 1e3:.3f} ms (LP only), ratio {ss / ms:.0f}x")
     print(f"per-grasp minimum, median over grasps: modrob {mf * 1e6:.1f} us, scipy {sf * 1e3:.3f} ms, ratio {sf / mf:.0f}x")
+    if os.environ.get("BENCH_JSON"):
+        # The figures for `cargo xtask bench --side-by-side` (seconds per call).
+        import scipy
+        with open(os.environ["BENCH_JSON"], "w") as f:
+            json.dump({"grasps": n, "verdicts_identical": agree, "max_dz": max(zdiff),
+                       "scipy_version": scipy.__version__, "scipy_repeats": repeats,
+                       "modrob_median_s": ms, "modrob_min_s": mf,
+                       "scipy_median_s": ss, "scipy_min_s": sf}, f)
 
 
 if __name__ == "__main__":

@@ -10,13 +10,18 @@
 # scipy: SCIPY_REPEATS (default 5) calls of linprog per grasp. Both report, over
 # the 1,000 grasps, the median of the per-grasp median and of the per-grasp minimum
 # (the minimum is the figure least disturbed by other load). Creates a scratch venv
-# in benches/reference/.venv (git-ignored); never needed by CI.
+# in benches/reference/.venv (git-ignored); never needed by CI. Runs from a fresh
+# target directory. With BENCH_JSON=FILE, fc3d_scipy.py also writes the figures there
+# as JSON (read by `cargo xtask bench --side-by-side`).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 venv="$here/.venv"
+# The venv is shared with kin_pinocchio.sh, which may have made it without scipy.
 if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
+fi
+if ! "$venv/bin/python" -c 'import numpy, scipy' 2>/dev/null; then
     "$venv/bin/pip" install --quiet numpy scipy
 fi
 out="$(mktemp -d)/fc3d_side_by_side.json"

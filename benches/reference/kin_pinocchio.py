@@ -18,6 +18,7 @@ usage: python kin_pinocchio.py ARM.urdf MODROB_BIN ARM.aim MODROB_JSON [PINOCCHI
 
 import json
 import math
+import os
 import subprocess
 import sys
 import time
@@ -133,6 +134,16 @@ def main():
         ref["fk_ns"] / m["fk"], ref["fk_jacobians_ns"] / m["fk_spatial_jacobian"]))
     print("modrob vs k: FK %.2fx, FK + Jacobian %.2fx (J^E vs J^E: %.2fx)" % (
         k["fk"] / m["fk"], k["fk_jacobian"] / m["fk_spatial_jacobian"], k["fk_jacobian"] / m["fk_end_link_jacobian"]))
+    if os.environ.get("BENCH_JSON"):
+        # The figures for `cargo xtask bench --side-by-side` (ns per call, wall).
+        with open(os.environ["BENCH_JSON"], "w") as f:
+            json.dump({
+                "pinocchio_version": pin.__version__,
+                "modrob": {"fk": m["fk"], "fk_jacobian": m["fk_spatial_jacobian"], "cpu_fraction": mod["cpu_fraction"]},
+                "k": {"fk": k["fk"], "fk_jacobian": k["fk_jacobian"]},
+                "pinocchio_cpp": {"fk": cpp["fk_ns"], "fk_jacobian": cpp["fk_jacobians_ns"], "cpu_fraction": cpp["cpu_fraction"]} if cpp else None,
+                "pinocchio_python": {"fk": py_fk, "fk_jacobian": py_jac, "cpu_fraction": py_cpu},
+            }, f)
 
 
 if __name__ == "__main__":

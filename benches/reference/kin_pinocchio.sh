@@ -11,13 +11,18 @@
 # Creates a scratch venv in benches/reference/.venv (git-ignored); never needed by CI.
 # Prints `uptime` before and after: the figures mean little on a loaded machine.
 #
+# Runs from any target directory, a fresh one included (CARGO_TARGET_DIR or cargo's
+# own choice, read from `cargo metadata`). With BENCH_JSON=FILE, kin_pinocchio.py also
+# writes the figures there as JSON (read by `cargo xtask bench --side-by-side`).
+#
 # usage: bash benches/reference/kin_pinocchio.sh [CALLS]
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 calls="${1:-200000}"
 venv="$here/.venv"
-target="${CARGO_TARGET_DIR:-$root/target}"
+target="$(cd "$root" && cargo metadata --format-version 1 --no-deps | sed -n 's/.*"target_directory":"\([^"]*\)".*/\1/p')"
+[ -n "$target" ] || { echo "kin_pinocchio.sh: cannot read the target directory from cargo metadata" >&2; exit 1; }
 out="$here/out"
 mkdir -p "$out"
 if [ ! -x "$venv/bin/python" ]; then
@@ -28,7 +33,9 @@ if ! "$venv/bin/python" -c 'import pinocchio' 2>/dev/null; then
 fi
 echo "== $(date -u '+%Y-%m-%d %H:%M UTC'), load: $(uptime)"
 echo "== building modrob (release)"
-(cd "$root" && cargo build -q --release -p modrob -p modrob-benches --example kin_side_by_side)
+# Two builds: with `--example`, cargo builds only the example, not the modrob binary.
+(cd "$root" && cargo build -q --release -p modrob --bin modrob)
+(cd "$root" && cargo build -q --release -p modrob-benches --example kin_side_by_side)
 echo "== modrob and k (examples/kin_side_by_side, $calls calls per round)"
 "$target/release/examples/kin_side_by_side" "$calls" | tee "$out/kin_modrob.json"
 echo "== URDF: modrob urdf --aim fixtures/aims/arm-6r.aim -o $out/arm-6r.urdf"

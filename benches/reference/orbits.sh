@@ -19,6 +19,9 @@
 #   ORBITS_GAP_VARIANTS='"forall_permuted","forall_sublist"' bash benches/reference/orbits.sh
 #   restricts the GAP variants (a comma-separated list of GAP strings; default: all).
 #
+# With BENCH_JSON=FILE the figures are also written there as JSON (read by
+# `cargo xtask bench --side-by-side`, which runs the headline variant only).
+#
 # Installs GAP with apt-get if `gap` is not on PATH (needs root). Never needed by CI;
 # nothing here is a workspace dependency. Deterministic: fixed group, fixed colourings,
 # fixed order; only the times vary.
@@ -113,5 +116,16 @@ echo "$gap_out" | awk -v m="$modrob_best" -v mc="$modrob_cpu" -v want="$expected
     printf "%-16s %8s %9.2f %9.2f %12.0f %12.0f %12s\n", v["variant"], v["orbits"], w, c, w / m, c / m, cc
   }
   END { if (bad) { print "orbits.sh: a GAP orbit count is wrong"; exit 1 } }'
+if [ -n "${BENCH_JSON:-}" ]; then
+  # The figures for `cargo xtask bench --side-by-side`: seconds, wall and user CPU.
+  {
+    printf '{"gap_version": "%s", "modrob_wall_s": %s, "modrob_cpu_s": "%s", "variants": [' "$gap_version" "$modrob_best" "$modrob_cpu"
+    echo "$gap_out" | awk 'BEGIN { sep = "" } /^gap variant=/ {
+      for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
+      printf "%s{\"variant\": \"%s\", \"orbits\": %s, \"wall_s\": %.4f, \"cpu_s\": %.4f}", sep, v["variant"], v["orbits"], v["wall_ns"] / 1e9, v["cpu_ms"] / 1e3
+      sep = ", " }'
+    echo ']}'
+  } > "$BENCH_JSON"
+fi
 echo "(ratios: GAP wall or CPU time / modrob best wall time ${modrob_best}s, or / modrob CPU per run ${modrob_cpu}s;"
 echo " GAP cpu_s is Runtime(), its user CPU time; on a loaded machine the CPU columns are the steadier ones)"

@@ -7,6 +7,9 @@
 # valgrind is present: unlike seconds, that count does not depend on what else the
 # machine is doing.
 #
+# With BENCH_JSON=FILE the timings are also written there as JSON (read by
+# `cargo xtask bench --side-by-side`). Set TREES_CALLGRIND=0 to skip the count.
+#
 # Usage: bash benches/reference/trees.sh [N_MIN] [N_MAX]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -16,8 +19,11 @@ if ! command -v gentreeg >/dev/null 2>&1 && ! [ -x /usr/bin/nauty-gentreeg ]; th
   apt-get update -qq && apt-get install -y -qq nauty >/dev/null
 fi
 gentreeg=$(command -v gentreeg || echo /usr/bin/nauty-gentreeg)
-target=${CARGO_TARGET_DIR:-target}
+# Any target directory, a fresh one included: the one cargo itself uses.
+target="$(cargo metadata --format-version 1 --no-deps | sed -n 's/.*"target_directory":"\([^"]*\)".*/\1/p')"
+[ -n "$target" ] || { echo "trees.sh: cannot read the target directory from cargo metadata" >&2; exit 1; }
 cargo build --release -q -p modrob-benches --example free_trees
+rows=""
 echo "n  trees  modrob_s  gentreeg_s  ratio(gentreeg/modrob)"
 for n in $(seq "$lo" "$hi"); do
   m=$("$target"/release/examples/free_trees "$n")
@@ -33,8 +39,11 @@ for n in $(seq "$lo" "$hi"); do
   done
   if [ "$gc" != "$mc" ]; then echo "count mismatch at n=$n: modrob $mc, gentreeg $gc" >&2; exit 1; fi
   printf '%s  %s  %s  %.4f  %.2f\n' "$n" "$mc" "$mt" "$best" "$(echo "$best / $mt" | bc -l)"
+  rows="$rows${rows:+, }{\"n\": $n, \"trees\": $mc, \"modrob_s\": $mt, \"gentreeg_s\": $(printf '%.4f' "$best")}"
 done
-if command -v valgrind >/dev/null 2>&1; then
+# The figures for `cargo xtask bench --side-by-side`.
+if [ -n "${BENCH_JSON:-}" ]; then echo "{\"rows\": [$rows]}" > "$BENCH_JSON"; fi
+if [ "${TREES_CALLGRIND:-1}" != 0 ] && command -v valgrind >/dev/null 2>&1; then
   count_ins() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null | sed -nE 's/.*Collected : ([0-9]+).*/\1/p'; }
   mi=$(count_ins "$target"/release/examples/free_trees "$lo" 1)
   gi=$(count_ins "$gentreeg" -u "$lo")
