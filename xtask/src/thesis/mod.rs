@@ -34,25 +34,6 @@ pub struct Page {
     pub content: String,
 }
 
-/// A generated file outside `docs/thesis/`: a fixture with one source of truth in code.
-pub struct Fixture {
-    /// Path relative to the workspace root.
-    pub path: &'static str,
-    /// Full content.
-    pub content: String,
-}
-
-/// Every generated fixture.
-fn all_fixtures() -> Vec<Fixture> {
-    vec![Fixture {
-        path: "fixtures/catalogs/thesis.toml",
-        content: format!(
-            "# The built-in thesis catalog (modrob_aim::Catalog::thesis), written by `cargo xtask thesis`; do not edit.\n{}",
-            modrob_aim::Catalog::thesis().to_toml()
-        ),
-    }]
-}
-
 /// Every page, in a fixed order.
 fn all_pages() -> Result<Vec<Page>, String> {
     let mut pages = Vec::new();
@@ -78,12 +59,10 @@ pub fn run(root: &Path, check: bool) -> ExitCode {
     };
     let dir = root.join("docs").join("thesis");
     let mut stale = Vec::new();
-    let mut files: Vec<(std::path::PathBuf, &String)> = pages
+    let files: Vec<(std::path::PathBuf, &String)> = pages
         .iter()
         .map(|p| (dir.join(&p.name), &p.content))
         .collect();
-    let fixtures = all_fixtures();
-    files.extend(fixtures.iter().map(|f| (root.join(f.path), &f.content)));
     for (path, content) in files {
         if check {
             match std::fs::read_to_string(&path) {
