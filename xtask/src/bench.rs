@@ -1,0 +1,842 @@
+//! `cargo xtask bench`: runs the criterion benches of `modrob-benches` (and, with
+//! `--side-by-side`, the reference scripts under `benches/reference/`) and writes the
+//! tables of `docs/benchmarks.md` from what it measured.
+//!
+//! Each area of `docs/benchmarks.md` has one generated table between the markers
+//! `<!-- xtask bench: AREA -->` and `<!-- xtask bench: end -->`. A row is one piece of
+//! work, keyed by the id in backticks at the end of its first cell (a criterion id, or
+//! `script/figure` for a side-by-side row); a run replaces the rows it measured and
+//! keeps the others, so `cargo xtask bench task` refreshes the task rows only.
+//! Everything outside the markers (the method text) is written by hand.
+//!
+//! `--quick` runs a subset with short criterion measurement times and prints the drift
+//! of every figure against the committed table without writing anything.
+
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::time::SystemTime;
+
+/// The usage line of `cargo xtask bench`.
+pub const USAGE: &str = "usage: cargo xtask bench [--quick] [--side-by-side] [AREA...]
+  AREA: orbits enumerate canon kinematics task fc2d fc3d (default: all)
+  --quick         short criterion runs of a subset; report drift against docs/benchmarks.md, write nothing
+  --side-by-side  also run the reference scripts of benches/reference/ (installs GAP, nauty, a Python venv)";
+
+/// One area of `docs/benchmarks.md`: a criterion bench target and its reference script.
+struct Area {
+    /// The marker name and the `cargo bench --bench` target.
+    name: &'static str,
+    /// The criterion filter of `--quick` (a regex; `None`: the whole bench).
+    quick_filter: Option<&'static str>,
+    /// The reference script under `benches/reference/`, if the area has one.
+    script: Option<&'static str>,
+}
+
+const AREAS: &[Area] = &[
+    Area {
+        name: "orbits",
+        quick_filter: None,
+        script: Some("orbits.sh"),
+    },
+    Area {
+        name: "enumerate",
+        quick_filter: Some("count|star|trees"),
+        script: Some("trees.sh"),
+    },
+    Area {
+        name: "canon",
+        quick_filter: None,
+        script: None,
+    },
+    Area {
+        name: "kinematics",
+        quick_filter: None,
+        script: Some("kin_pinocchio.sh"),
+    },
+    Area {
+        name: "task",
+        quick_filter: Some("thesis_cap|example_6_6"),
+        script: None,
+    },
+    Area {
+        name: "fc2d",
+        quick_filter: Some("_x64/(3|8)$"),
+        script: None,
+    },
+    Area {
+        name: "fc3d",
+        quick_filter: None,
+        script: Some("fc3d_scipy.sh"),
+    },
+];
+
+/// What a criterion id measures, and which id in the same bench is its reference.
+struct Known {
+    id: &'static str,
+    work: &'static str,
+    /// `(criterion id of the reference, its name)`.
+    reference: Option<(&'static str, &'static str)>,
+}
+
+const KNOWN: &[Known] = &[
+    Known { id: "orbit_engine/prism_all_patterns_5_colours", work: "all 1,224,375 orbit representatives of the 5^10 colourings of the prism's ports (order-8 group), one core", reference: None },
+    Known { id: "orbit_engine/prism_content_6_3_1", work: "the 106 representatives of content (6, 3, 1) (Example 4.3's kind)", reference: None },
+    Known { id: "orbit_engine/prism_inventory_5_colours", work: "Pólya's pattern inventory of the prism, 5 colours (big integers)", reference: None },
+    Known { id: "robot_enumerate/table_4_3_n10_stream_tuples", work: "Table 4.3, n = 10: stream all 80,707,214 pattern tuples, 1 thread", reference: None },
+    Known { id: "robot_enumerate/table_4_3_n10_stream_tuples_rayon", work: "the same, `par_for_each_tuple` (rayon, 2 threads)", reference: None },
+    Known { id: "robot_enumerate/table_4_3_n10_count", work: "Table 4.3, n = 10: count by the product formula", reference: None },
+    Known { id: "robot_enumerate/star_5_prisms_list_aims", work: "free-flying star of 5 prisms, 4 R joints: list every distinct AIM", reference: None },
+    Known { id: "robot_enumerate/star_5_prisms_setup", work: "the same: set-up (trees, specialisation, pattern tables, H(G̃) actions)", reference: None },
+    Known { id: "robot_enumerate/free_trees_n18", work: "free trees, n = 18 (123,867), via the iterator", reference: None },
+    Known { id: "robot_enumerate/rooted_trees_n16", work: "rooted trees, n = 16 (235,381), via the iterator", reference: None },
+    Known { id: "canonical_form/random_tree/10", work: "canonical form, random tree AIM of 10 prisms", reference: None },
+    Known { id: "canonical_form/random_tree/50", work: "canonical form, random tree AIM of 50 prisms", reference: None },
+    Known { id: "canonical_form/random_tree/200", work: "canonical form, random tree AIM of 200 prisms", reference: None },
+    Known { id: "canonical_form/prism_chain/10", work: "canonical form, chain of 10 prisms", reference: None },
+    Known { id: "canonical_form/prism_chain/50", work: "canonical form, chain of 50 prisms", reference: None },
+    Known { id: "canonical_form/prism_chain/200", work: "canonical form, chain of 200 prisms", reference: None },
+    Known { id: "kinematics/fk_6dof", work: "FK of the 6-DOF arm `arm-6r.aim`", reference: Some(("kinematics/k/fk_6dof", "`k` 0.32 `update_transforms`")) },
+    Known { id: "kinematics/fk_spatial_jacobian_6dof", work: "FK + spatial Jacobian (5.26)", reference: Some(("kinematics/k/fk_jacobian_6dof", "`k` 0.32 `k::jacobian` (J^E)")) },
+    Known { id: "kinematics/fk_end_link_jacobian_6dof", work: "FK + end-link Jacobian J^E (5.69)", reference: Some(("kinematics/k/fk_jacobian_6dof", "`k` 0.32 `k::jacobian` (J^E)")) },
+    Known { id: "kinematics/ik_position_6dof", work: "IK, a position, from the mid-range posture (tolerance 1e-5)", reference: None },
+    Known { id: "kinematics/ik_pose_6dof", work: "IK, a full pose, from the mid-range posture (tolerance 1e-5)", reference: None },
+    Known { id: "task_optimal/exhaustive_acef_4802_5dof_table_6_2_thesis_cap_first", work: "exhaustive ACEF, 4802 5-DOF configurations × Table 6.2, `thesis-cap`, first branch", reference: None },
+    Known { id: "task_optimal/exhaustive_acef_4802_5dof_table_6_2_decided_best", work: "the same, `decided`, best branch (the default)", reference: None },
+    Known { id: "task_optimal/exhaustive_example_6_6", work: "Example 6.6 exhaustive (72 configurations, decided, best)", reference: None },
+    Known { id: "task_optimal/ga_example_6_6_seed_1", work: "Example 6.6, one GA run with the thesis' settings (seed 1)", reference: None },
+    Known { id: "fc3d/dense_4x100", work: "3-D force closure, whole test, dense simplex (4 contacts × 100 wrenches)", reference: Some(("fc3d/clarabel_lp_4x100", "the same LP by clarabel")) },
+    Known { id: "fc3d/exact_cones_4", work: "3-D force closure, exact cones (4 contacts), modrob's SOCP", reference: None },
+    Known { id: "planar_c3_grid/disk_mu0.3_180^3", work: "contact modes of all 180³ grasps of C_3, disk of Example 7.14 (rayon)", reference: None },
+];
+
+/// Criterion ids that are only references of other rows, never rows themselves.
+fn is_reference_only(id: &str) -> bool {
+    KNOWN
+        .iter()
+        .any(|k| k.reference.is_some_and(|(r, _)| r == id))
+}
+
+fn describe(id: &str) -> String {
+    if let Some(k) = KNOWN.iter().find(|k| k.id == id) {
+        return k.work.to_string();
+    }
+    // Parametrised planar benches: the parameter is the number of fingers.
+    if let Some(n) = id.strip_prefix("planar_force_closure/force_closure_7_31_x64/") {
+        return format!("the n-finger test (7.31), 64 grasps of the ellipse, n = {n}");
+    }
+    if let Some(n) = id.strip_prefix("planar_force_closure/fcgraspid_x64/") {
+        return format!("FCGRASPID on the same 64 grasps, n = {n}");
+    }
+    id.to_string()
+}
+
+/// One row of a generated table.
+#[derive(Clone, Debug, PartialEq)]
+struct Row {
+    /// The id in backticks at the end of the work cell.
+    key: String,
+    /// The eight cells: work, modrob, reference tool, ratio, command, date, CPU, load.
+    cells: [String; 8],
+}
+
+const HEADER: &str = "| work | modrob | reference tool | ratio | command | date | CPU | load |\n|---|---|---|---|---|---|---|---|\n";
+
+/// What the machine is doing: the date, the CPU and the 1-minute load average.
+struct Machine {
+    cpu: String,
+}
+
+impl Machine {
+    fn new() -> Machine {
+        let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+        let model = info
+            .lines()
+            .find_map(|l| l.strip_prefix("model name"))
+            .and_then(|l| l.split_once(':'))
+            .map(|(_, m)| m.trim().to_string())
+            .unwrap_or_else(|| "unknown CPU".to_string());
+        let n = std::thread::available_parallelism().map_or(0, |n| n.get());
+        Machine {
+            cpu: format!("{model}, {n} cores"),
+        }
+    }
+
+    fn load() -> String {
+        std::fs::read_to_string("/proc/loadavg")
+            .ok()
+            .and_then(|s| s.split_whitespace().next().map(str::to_string))
+            .unwrap_or_else(|| "?".to_string())
+    }
+}
+
+/// The current UTC time as `YYYY-MM-DD HH:MM UTC` (no dependency: civil from days).
+fn now_utc() -> String {
+    let secs = SystemTime::now()
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs()) as i64;
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // Howard Hinnant's days-to-civil algorithm.
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02} {:02}:{:02} UTC",
+        rem / 3600,
+        (rem % 3600) / 60
+    )
+}
+
+/// A duration in nanoseconds for people: three significant figures and a unit.
+fn fmt_ns(ns: f64) -> String {
+    let (v, unit) = if ns < 1e3 {
+        (ns, "ns")
+    } else if ns < 1e6 {
+        (ns / 1e3, "µs")
+    } else if ns < 1e9 {
+        (ns / 1e6, "ms")
+    } else {
+        (ns / 1e9, "s")
+    };
+    if v >= 100.0 {
+        format!("{v:.0} {unit}")
+    } else if v >= 10.0 {
+        format!("{v:.1} {unit}")
+    } else {
+        format!("{v:.2} {unit}")
+    }
+}
+
+/// Reads back the first duration of a cell written by [`fmt_ns`] (`19.9 µs [...]`).
+fn parse_ns(cell: &str) -> Option<f64> {
+    let cell = cell.trim().trim_start_matches("**");
+    let mut it = cell.split_whitespace();
+    let v: f64 = it.next()?.replace(',', "").parse().ok()?;
+    let unit = it.next()?.trim_end_matches("**");
+    let scale = match unit {
+        "ns" => 1.0,
+        "µs" | "us" => 1e3,
+        "ms" => 1e6,
+        "s" => 1e9,
+        _ => return None,
+    };
+    Some(v * scale)
+}
+
+fn fmt_ratio(r: f64) -> String {
+    if r >= 100.0 {
+        format!("{r:.0}×")
+    } else {
+        format!("{r:.2}×")
+    }
+}
+
+/// The options of one `cargo xtask bench` call.
+#[derive(Debug, Default)]
+struct Options {
+    quick: bool,
+    side_by_side: bool,
+    areas: Vec<&'static Area>,
+}
+
+fn parse_args(args: &[String]) -> Result<Options, String> {
+    let mut o = Options::default();
+    for a in args {
+        match a.as_str() {
+            "--quick" => o.quick = true,
+            "--side-by-side" => o.side_by_side = true,
+            s if s.starts_with('-') => return Err(format!("unknown flag `{s}`")),
+            s => match AREAS.iter().find(|x| x.name == s) {
+                Some(area) => o.areas.push(area),
+                None => return Err(format!("unknown area `{s}`")),
+            },
+        }
+    }
+    if o.areas.is_empty() {
+        o.areas = AREAS.iter().collect();
+    }
+    Ok(o)
+}
+
+impl std::fmt::Debug for Area {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name)
+    }
+}
+
+/// Runs `cargo xtask bench ARGS`.
+pub fn run(root: &Path, args: &[String]) -> ExitCode {
+    let opts = match parse_args(args) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("xtask bench: {e}\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    match run_opts(root, &opts) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask bench: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run_opts(root: &Path, opts: &Options) -> Result<(), String> {
+    let doc_path = root.join("docs").join("benchmarks.md");
+    let doc = std::fs::read_to_string(&doc_path)
+        .map_err(|e| format!("cannot read {}: {e}", doc_path.display()))?;
+    // Fail on a malformed page before spending minutes measuring.
+    for area in &opts.areas {
+        table_span(&doc, area.name)?;
+    }
+    let machine = Machine::new();
+    let criterion_dir = criterion_dir(root)?;
+    let mut measured: BTreeMap<&'static str, Vec<Row>> = BTreeMap::new();
+    for area in &opts.areas {
+        let rows = run_criterion(root, &criterion_dir, area, opts.quick, &machine)?;
+        measured.entry(area.name).or_default().extend(rows);
+        if opts.side_by_side {
+            if let Some(script) = area.script {
+                let rows = run_script(root, script, opts.quick, &machine)?;
+                measured.entry(area.name).or_default().extend(rows);
+            }
+        }
+    }
+    if opts.quick {
+        report_drift(&doc, &measured)
+    } else {
+        let mut doc = doc;
+        for (area, rows) in &measured {
+            doc = merge_table(&doc, area, rows)?;
+        }
+        std::fs::write(&doc_path, doc)
+            .map_err(|e| format!("cannot write {}: {e}", doc_path.display()))?;
+        println!("wrote {}", doc_path.display());
+        Ok(())
+    }
+}
+
+/// Where criterion writes its results: `$CRITERION_HOME` or `<target>/criterion`.
+fn criterion_dir(root: &Path) -> Result<PathBuf, String> {
+    if let Some(home) = std::env::var_os("CRITERION_HOME") {
+        return Ok(PathBuf::from(home));
+    }
+    let out = Command::new(cargo())
+        .args(["metadata", "--format-version", "1", "--no-deps"])
+        .current_dir(root)
+        .output()
+        .map_err(|e| format!("cannot run cargo metadata: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "cargo metadata failed: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    let v: Value = serde_json::from_slice(&out.stdout)
+        .map_err(|e| format!("cargo metadata printed no JSON: {e}"))?;
+    let target = v["target_directory"]
+        .as_str()
+        .ok_or("cargo metadata names no target_directory")?;
+    Ok(Path::new(target).join("criterion"))
+}
+
+fn cargo() -> String {
+    std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_string())
+}
+
+/// Runs one criterion bench and turns the estimates it wrote into rows.
+fn run_criterion(
+    root: &Path,
+    criterion_dir: &Path,
+    area: &Area,
+    quick: bool,
+    machine: &Machine,
+) -> Result<Vec<Row>, String> {
+    let mut args: Vec<String> = ["bench", "-p", "modrob-benches", "--bench", area.name, "--"]
+        .map(String::from)
+        .to_vec();
+    let mut command = format!("`cargo bench -p modrob-benches --bench {}`", area.name);
+    if quick {
+        args.extend(["--warm-up-time", "0.5", "--measurement-time", "1"].map(String::from));
+        if let Some(f) = area.quick_filter {
+            args.push(f.to_string());
+        }
+        command = format!("`cargo xtask bench --quick {}`", area.name);
+    }
+    println!("== {}: cargo {}", area.name, args.join(" "));
+    let start = SystemTime::now();
+    let (date, load0) = (now_utc(), Machine::load());
+    let status = Command::new(cargo())
+        .args(&args)
+        .current_dir(root)
+        .status()
+        .map_err(|e| format!("cannot run cargo bench: {e}"))?;
+    if !status.success() {
+        return Err(format!("`cargo {}` failed ({status})", args.join(" ")));
+    }
+    let load = format!("{load0}–{}", Machine::load());
+    let estimates = read_estimates(criterion_dir, start)?;
+    let own: Vec<(&String, &Estimate)> = estimates
+        .iter()
+        .filter(|(_, e)| e.bench == area.name)
+        .collect();
+    if own.is_empty() {
+        return Err(format!(
+            "no criterion results of bench `{}` written in this run under {} \
+             (did the bench print any? is CRITERION_HOME or the target directory elsewhere?)",
+            area.name,
+            criterion_dir.display()
+        ));
+    }
+    let mut rows = Vec::new();
+    for (id, e) in &own {
+        if is_reference_only(id) {
+            continue;
+        }
+        let (reference, ratio) = match KNOWN
+            .iter()
+            .find(|k| k.id == id.as_str())
+            .and_then(|k| k.reference)
+        {
+            Some((rid, name)) => match estimates.get(rid) {
+                Some(r) => (
+                    format!("{name}: {}", fmt_ns(r.median)),
+                    fmt_ratio(r.median / e.median),
+                ),
+                None => (format!("{name}: not run"), "—".to_string()),
+            },
+            None => ("—".to_string(), "—".to_string()),
+        };
+        rows.push(Row {
+            key: (*id).clone(),
+            cells: [
+                format!("{} `{id}`", describe(id)),
+                format!(
+                    "{} [{}, {}]",
+                    fmt_ns(e.median),
+                    fmt_ns(e.low),
+                    fmt_ns(e.high)
+                ),
+                reference,
+                ratio,
+                command.clone(),
+                date.clone(),
+                machine.cpu.clone(),
+                load.clone(),
+            ],
+        });
+    }
+    Ok(rows)
+}
+
+/// The bench target whose criterion group is `group` (for ids that name no bench).
+fn bench_of(group: &str) -> Option<&'static str> {
+    // `c.bench_function("kinematics/fk_6dof")` makes the group `kinematics/fk_6dof`.
+    Some(match group.split('/').next().unwrap_or(group) {
+        "orbit_engine" => "orbits",
+        "robot_enumerate" => "enumerate",
+        "canonical_form" => "canon",
+        "kinematics" => "kinematics",
+        "task_optimal" => "task",
+        "planar_force_closure" | "planar_c3_grid" => "fc2d",
+        "fc3d" => "fc3d",
+        _ => return None,
+    })
+}
+
+/// One criterion result: the median's point estimate and 95 % interval, in ns.
+struct Estimate {
+    bench: &'static str,
+    median: f64,
+    low: f64,
+    high: f64,
+}
+
+/// Every `new/estimates.json` under `dir` written since `since`, by full id.
+fn read_estimates(dir: &Path, since: SystemTime) -> Result<BTreeMap<String, Estimate>, String> {
+    let mut out = BTreeMap::new();
+    if !dir.is_dir() {
+        return Err(format!(
+            "no criterion results: {} does not exist",
+            dir.display()
+        ));
+    }
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let entries =
+            std::fs::read_dir(&d).map_err(|e| format!("cannot list {}: {e}", d.display()))?;
+        for entry in entries.flatten() {
+            let p = entry.path();
+            if p.is_dir() {
+                if p.file_name().is_some_and(|n| n == "new") {
+                    if let Some((id, e)) = read_one(&p, since)? {
+                        out.insert(id, e);
+                    }
+                } else if p.file_name().map_or(true, |n| n != "report") {
+                    stack.push(p);
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn read_one(new: &Path, since: SystemTime) -> Result<Option<(String, Estimate)>, String> {
+    let (bj, ej) = (new.join("benchmark.json"), new.join("estimates.json"));
+    let fresh = std::fs::metadata(&ej)
+        .and_then(|m| m.modified())
+        .is_ok_and(|t| t >= since);
+    if !fresh {
+        return Ok(None);
+    }
+    let read = |p: &Path| -> Result<Value, String> {
+        let s =
+            std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+        serde_json::from_str(&s)
+            .map_err(|e| format!("{} is not criterion's JSON: {e}", p.display()))
+    };
+    let (b, e) = (read(&bj)?, read(&ej)?);
+    let id = b["full_id"]
+        .as_str()
+        .ok_or_else(|| format!("{} has no full_id", bj.display()))?
+        .to_string();
+    let group = b["group_id"].as_str().unwrap_or("").to_string();
+    let m = &e["median"];
+    let num = |v: &Value, what: &str| {
+        v.as_f64()
+            .ok_or_else(|| format!("{} has no {what}", ej.display()))
+    };
+    let bench = bench_of(&group).unwrap_or("");
+    Ok(Some((
+        id,
+        Estimate {
+            bench,
+            median: num(&m["point_estimate"], "median.point_estimate")?,
+            low: num(&m["confidence_interval"]["lower_bound"], "median interval")?,
+            high: num(&m["confidence_interval"]["upper_bound"], "median interval")?,
+        },
+    )))
+}
+
+/// Runs one reference script with `BENCH_JSON` and turns its figures into rows.
+fn run_script(
+    root: &Path,
+    script: &str,
+    quick: bool,
+    machine: &Machine,
+) -> Result<Vec<Row>, String> {
+    let path = root.join("benches").join("reference").join(script);
+    let json =
+        std::env::temp_dir().join(format!("modrob-bench-{}-{script}.json", std::process::id()));
+    let _ = std::fs::remove_file(&json);
+    let mut cmd = Command::new("bash");
+    cmd.arg(&path).current_dir(root).env("BENCH_JSON", &json);
+    let shown = match (script, quick) {
+        ("orbits.sh", _) => {
+            cmd.env("ORBITS_GAP_VARIANTS", "\"forall_permuted\"");
+            "`ORBITS_GAP_VARIANTS='\"forall_permuted\"' bash benches/reference/orbits.sh`"
+                .to_string()
+        }
+        ("trees.sh", true) => {
+            cmd.args(["18", "20"]).env("TREES_CALLGRIND", "0");
+            "`bash benches/reference/trees.sh 18 20`".to_string()
+        }
+        ("trees.sh", false) => {
+            cmd.args(["18", "22"]);
+            "`bash benches/reference/trees.sh 18 22`".to_string()
+        }
+        ("kin_pinocchio.sh", true) => {
+            cmd.arg("50000");
+            "`bash benches/reference/kin_pinocchio.sh 50000`".to_string()
+        }
+        ("fc3d_scipy.sh", true) => {
+            cmd.env("SCIPY_REPEATS", "2");
+            "`SCIPY_REPEATS=2 bash benches/reference/fc3d_scipy.sh`".to_string()
+        }
+        _ => format!("`bash benches/reference/{script}`"),
+    };
+    println!("== side by side: {shown}");
+    let (date, load0) = (now_utc(), Machine::load());
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot run {}: {e}", path.display()))?;
+    if !status.success() {
+        return Err(format!("{} failed ({status})", path.display()));
+    }
+    let load = format!("{load0}–{}", Machine::load());
+    let text = std::fs::read_to_string(&json)
+        .map_err(|e| format!("{script} wrote no figures to {}: {e}", json.display()))?;
+    let _ = std::fs::remove_file(&json);
+    let v: Value = serde_json::from_str(&text)
+        .map_err(|e| format!("{script} wrote figures that are not JSON: {e}"))?;
+    let f = |v: &Value, what: &str| -> Result<f64, String> {
+        v.as_f64()
+            .ok_or_else(|| format!("{script}: no number `{what}` in its figures"))
+    };
+    let row = |key: String, work: String, modrob_ns: f64, reference: String, ref_ns: f64| Row {
+        key: key.clone(),
+        cells: [
+            format!("{work} `{key}`"),
+            fmt_ns(modrob_ns),
+            format!("{reference}: {}", fmt_ns(ref_ns)),
+            fmt_ratio(ref_ns / modrob_ns),
+            shown.clone(),
+            date.clone(),
+            machine.cpu.clone(),
+            load.clone(),
+        ],
+    };
+    let mut rows = Vec::new();
+    match script {
+        "fc3d_scipy.sh" => {
+            let n = f(&v["grasps"], "grasps")?;
+            let agree = f(&v["verdicts_identical"], "verdicts_identical")?;
+            let scipy = format!(
+                "scipy {} `linprog(highs)`, LP only",
+                v["scipy_version"].as_str().unwrap_or("?")
+            );
+            let tail = format!(
+                "{n:.0} random grasps, verdicts identical {agree:.0}/{n:.0}, max |Δz| {:.1e}",
+                f(&v["max_dz"], "max_dz")?
+            );
+            rows.push(row(
+                "fc3d_scipy/median".into(),
+                format!("3-D force closure, whole dense test; median over {tail} of the per-grasp median"),
+                f(&v["modrob_median_s"], "modrob_median_s")? * 1e9,
+                scipy.clone(),
+                f(&v["scipy_median_s"], "scipy_median_s")? * 1e9,
+            ));
+            rows.push(row(
+                "fc3d_scipy/minimum".into(),
+                "the same, per-grasp minimum".into(),
+                f(&v["modrob_min_s"], "modrob_min_s")? * 1e9,
+                scipy,
+                f(&v["scipy_min_s"], "scipy_min_s")? * 1e9,
+            ));
+        }
+        "orbits.sh" => {
+            let gap = format!("GAP {}", v["gap_version"].as_str().unwrap_or("?"));
+            let modrob = f(&v["modrob_wall_s"], "modrob_wall_s")? * 1e9;
+            for var in v["variants"].as_array().into_iter().flatten() {
+                let name = var["variant"].as_str().unwrap_or("?");
+                rows.push(row(
+                    format!("orbits/{name}"),
+                    format!(
+                        "all {} orbit representatives of 5^10 prism colourings, wall (modrob best of 5)",
+                        var["orbits"]
+                    ),
+                    modrob,
+                    format!("{gap} `{name}`"),
+                    f(&var["wall_s"], "wall_s")? * 1e9,
+                ));
+            }
+        }
+        "trees.sh" => {
+            for r in v["rows"].as_array().into_iter().flatten() {
+                let n = f(&r["n"], "n")?;
+                rows.push(row(
+                    format!("trees/n{n:.0}"),
+                    format!("free trees, n = {n:.0} ({} trees), best of 3", r["trees"]),
+                    f(&r["modrob_s"], "modrob_s")? * 1e9,
+                    "nauty `gentreeg -u` (process)".into(),
+                    f(&r["gentreeg_s"], "gentreeg_s")? * 1e9,
+                ));
+            }
+        }
+        "kin_pinocchio.sh" => {
+            let pv = v["pinocchio_version"].as_str().unwrap_or("?");
+            let m = &v["modrob"];
+            for (what, field) in [("FK", "fk"), ("FK + spatial Jacobian", "fk_jacobian")] {
+                let mo = f(&m[field], field)?;
+                if v["pinocchio_cpp"].is_object() {
+                    rows.push(row(
+                        format!("kin_pinocchio/cpp_{field}"),
+                        format!("{what} of `arm-6r.aim`, median of 7 rounds"),
+                        mo,
+                        format!("Pinocchio {pv} C++"),
+                        f(&v["pinocchio_cpp"][field], field)?,
+                    ));
+                }
+                rows.push(row(
+                    format!("kin_pinocchio/python_{field}"),
+                    format!("{what}, same run"),
+                    mo,
+                    format!("Pinocchio {pv} from Python"),
+                    f(&v["pinocchio_python"][field], field)?,
+                ));
+                rows.push(row(
+                    format!("kin_pinocchio/k_{field}"),
+                    format!("{what}, same run"),
+                    mo,
+                    "`k` 0.32".into(),
+                    f(&v["k"][field], field)?,
+                ));
+            }
+        }
+        other => return Err(format!("no reader for the figures of {other}")),
+    }
+    Ok(rows)
+}
+
+/// The byte range of the table of `area` (between its two markers) in `doc`.
+fn table_span(doc: &str, area: &str) -> Result<(usize, usize), String> {
+    let open = format!("<!-- xtask bench: {area} -->\n");
+    let start = doc.find(&open).ok_or_else(|| {
+        format!("docs/benchmarks.md has no marker `<!-- xtask bench: {area} -->`")
+    })? + open.len();
+    let end = doc[start..]
+        .find("<!-- xtask bench: end -->")
+        .ok_or_else(|| format!("docs/benchmarks.md: the table `{area}` has no end marker"))?
+        + start;
+    Ok((start, end))
+}
+
+/// The rows of the committed table of `area`.
+fn parse_table(doc: &str, area: &str) -> Result<Vec<Row>, String> {
+    let (s, e) = table_span(doc, area)?;
+    let mut rows = Vec::new();
+    for line in doc[s..e].lines().skip(2) {
+        let cells: Vec<String> = line
+            .trim()
+            .trim_matches('|')
+            .split('|')
+            .map(|c| c.trim().to_string())
+            .collect();
+        let Ok(cells) = <[String; 8]>::try_from(cells) else {
+            return Err(format!(
+                "docs/benchmarks.md, table `{area}`: a row without eight cells: {line}"
+            ));
+        };
+        let key = cells[0]
+            .rsplit('`')
+            .nth(1)
+            .ok_or_else(|| {
+                format!("docs/benchmarks.md, table `{area}`: a row without an id: {line}")
+            })?
+            .to_string();
+        rows.push(Row { key, cells });
+    }
+    Ok(rows)
+}
+
+/// `doc` with the rows of `area` replaced by `new` where their keys match.
+fn merge_table(doc: &str, area: &str, new: &[Row]) -> Result<String, String> {
+    let mut rows = parse_table(doc, area)?;
+    for n in new {
+        match rows.iter_mut().find(|r| r.key == n.key) {
+            Some(r) => *r = n.clone(),
+            None => rows.push(n.clone()),
+        }
+    }
+    let mut table = HEADER.to_string();
+    for r in &rows {
+        let _ = writeln!(table, "| {} |", r.cells.join(" | "));
+    }
+    let (s, e) = table_span(doc, area)?;
+    Ok(format!("{}{table}{}", &doc[..s], &doc[e..]))
+}
+
+/// Prints each measured figure beside the committed one.
+fn report_drift(doc: &str, measured: &BTreeMap<&'static str, Vec<Row>>) -> Result<(), String> {
+    println!(
+        "\n{:<72} {:>12} {:>12} {:>8}",
+        "id", "committed", "now", "drift"
+    );
+    let mut large = 0;
+    for (area, rows) in measured {
+        let committed = parse_table(doc, area)?;
+        for r in rows {
+            let now = parse_ns(&r.cells[1]);
+            let old = committed
+                .iter()
+                .find(|c| c.key == r.key)
+                .and_then(|c| parse_ns(&c.cells[1]));
+            match (old, now) {
+                (Some(o), Some(n)) => {
+                    let d = (n / o - 1.0) * 100.0;
+                    let mark = if d.abs() > 20.0 {
+                        large += 1;
+                        " !"
+                    } else {
+                        ""
+                    };
+                    println!(
+                        "{:<72} {:>12} {:>12} {:>+7.1}%{mark}",
+                        r.key,
+                        fmt_ns(o),
+                        fmt_ns(n),
+                        d
+                    );
+                }
+                (None, Some(n)) => println!("{:<72} {:>12} {:>12}", r.key, "(none)", fmt_ns(n)),
+                _ => println!("{:<72} (no figure)", r.key),
+            }
+        }
+    }
+    println!(
+        "\n{large} figure(s) moved by more than 20 % (quick runs are short: read them as a smoke test, \
+         and the load average beside the committed figure); nothing written"
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_round_trip() {
+        for ns in [316.0, 19_850.0, 694e6, 8.7e9] {
+            let back = parse_ns(&fmt_ns(ns)).unwrap();
+            assert!((back / ns - 1.0).abs() < 0.01, "{ns} -> {back}");
+        }
+    }
+
+    #[test]
+    fn flags_and_areas_are_checked() {
+        assert!(parse_args(&["--fast".into()])
+            .unwrap_err()
+            .contains("--fast"));
+        assert!(parse_args(&["nope".into()]).unwrap_err().contains("nope"));
+        let o = parse_args(&["--quick".into(), "task".into()]).unwrap();
+        assert!(o.quick && o.areas.len() == 1);
+    }
+
+    #[test]
+    fn tables_merge_by_key() {
+        let doc = format!("x\n<!-- xtask bench: task -->\n{HEADER}<!-- xtask bench: end -->\ny\n");
+        let row = |k: &str, t: &str| Row {
+            key: k.into(),
+            cells: [
+                format!("w `{k}`"),
+                t.into(),
+                "—".into(),
+                "—".into(),
+                "c".into(),
+                "d".into(),
+                "cpu".into(),
+                "1.0–2.0".into(),
+            ],
+        };
+        let doc = merge_table(&doc, "task", &[row("a", "1 ms"), row("b", "2 ms")]).unwrap();
+        let doc = merge_table(&doc, "task", &[row("a", "3 ms")]).unwrap();
+        let rows = parse_table(&doc, "task").unwrap();
+        assert_eq!(rows, vec![row("a", "3 ms"), row("b", "2 ms")]);
+        assert!(doc.starts_with("x\n") && doc.ends_with("y\n"));
+        assert!(table_span(&doc, "fc2d").is_err());
+    }
+
+    #[test]
+    fn dates_are_civil() {
+        assert_eq!(now_utc().len(), "2026-12-17 10:05 UTC".len());
+    }
+}
