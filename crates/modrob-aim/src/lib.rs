@@ -1,4 +1,6 @@
-//! # modrob-aim
+#![doc = include_str!("../README.md")]
+//!
+//! ## Overview
 //!
 //! The modular robot as an algebraic object (Chen 1994, Chapters 2–4).
 //!

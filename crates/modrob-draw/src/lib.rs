@@ -1,4 +1,6 @@
-//! # modrob-draw
+#![doc = include_str!("../README.md")]
+//!
+//! ## Overview
 //!
 //! Pictures of modular robots (Chen 1994): what a designer looks at instead of
 //! reading assembly incidence matrices.

@@ -1,4 +1,6 @@
-//! # modrob-grasp
+#![doc = include_str!("../README.md")]
+//!
+//! ## Overview
 //!
 //! Grasp planning for multifingered hands built from modules (Chen 1994, Chapter 7)
 //! and the 3-D frictional force-closure test by ray shooting (Zheng & Qian 2005).

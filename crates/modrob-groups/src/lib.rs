@@ -1,4 +1,6 @@
-//! # modrob-groups
+#![doc = include_str!("../README.md")]
+//!
+//! ## Overview
 //!
 //! Finite permutation groups and their actions on colourings, with nothing of
 //! robots in it. This is the combinatorial core of modrob (Chen 1994, Chapter 3

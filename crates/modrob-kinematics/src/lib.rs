@@ -1,4 +1,6 @@
-//! # modrob-kinematics
+#![doc = include_str!("../README.md")]
+//!
+//! ## Overview
 //!
 //! The modular robot as a mechanism (Chen 1994, Chapter 5): a product-of-exponentials
 //! model built automatically from any tree-structured AIM.

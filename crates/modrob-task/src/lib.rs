@@ -1,4 +1,6 @@
-//! # modrob-task
+#![doc = include_str!("../README.md")]
+//!
+//! ## Overview
 //!
 //! Task-optimal assembly configurations of modular robots (Chen 1994, Chapter 6,
 //! and the future work of Chapter 8).
