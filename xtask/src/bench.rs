@@ -176,7 +176,12 @@ impl Machine {
 fn now_utc() -> String {
     let secs = SystemTime::now()
         .duration_since(SystemTime::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs()) as i64;
+        .map_or(0, |d| d.as_secs());
+    civil(i64::try_from(secs).unwrap_or(0))
+}
+
+/// Seconds since 1970 as `YYYY-MM-DD HH:MM UTC`.
+fn civil(secs: i64) -> String {
     let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
     // Howard Hinnant's days-to-civil algorithm.
     let z = days + 719_468;
@@ -300,20 +305,27 @@ fn run_opts(root: &Path, opts: &Options) -> Result<(), String> {
     }
     let machine = Machine::new();
     let criterion_dir = criterion_dir(root)?;
+    // A failing bench or script does not throw away what the others measured: its
+    // rows stay as committed, the rest are written, and the run fails at the end.
     let mut measured: BTreeMap<&'static str, Vec<Row>> = BTreeMap::new();
+    let mut failures = Vec::new();
     for area in &opts.areas {
-        let rows = run_criterion(root, &criterion_dir, area, opts.quick, &machine)?;
-        measured.entry(area.name).or_default().extend(rows);
+        match run_criterion(root, &criterion_dir, area, opts.quick, &machine) {
+            Ok(rows) => measured.entry(area.name).or_default().extend(rows),
+            Err(e) => failures.push(e),
+        }
         if opts.side_by_side {
             if let Some(script) = area.script {
-                let rows = run_script(root, script, opts.quick, &machine)?;
-                measured.entry(area.name).or_default().extend(rows);
+                match run_script(root, script, opts.quick, &machine) {
+                    Ok(rows) => measured.entry(area.name).or_default().extend(rows),
+                    Err(e) => failures.push(e),
+                }
             }
         }
     }
     if opts.quick {
-        report_drift(&doc, &measured)
-    } else {
+        report_drift(&doc, &measured)?;
+    } else if !measured.is_empty() {
         let mut doc = doc;
         for (area, rows) in &measured {
             doc = merge_table(&doc, area, rows)?;
@@ -321,7 +333,11 @@ fn run_opts(root: &Path, opts: &Options) -> Result<(), String> {
         std::fs::write(&doc_path, doc)
             .map_err(|e| format!("cannot write {}: {e}", doc_path.display()))?;
         println!("wrote {}", doc_path.display());
+    }
+    if failures.is_empty() {
         Ok(())
+    } else {
+        Err(failures.join("\nxtask bench: "))
     }
 }
 
@@ -481,7 +497,7 @@ fn read_estimates(dir: &Path, since: SystemTime) -> Result<BTreeMap<String, Esti
                     if let Some((id, e)) = read_one(&p, since)? {
                         out.insert(id, e);
                     }
-                } else if p.file_name().map_or(true, |n| n != "report") {
+                } else if p.file_name() != Some(std::ffi::OsStr::new("report")) {
                     stack.push(p);
                 }
             }
@@ -837,6 +853,9 @@ mod tests {
 
     #[test]
     fn dates_are_civil() {
+        assert_eq!(civil(0), "1970-01-01 00:00 UTC");
+        assert_eq!(civil(951_782_400), "2000-02-29 00:00 UTC");
+        assert_eq!(civil(1_797_500_000), "2026-12-17 09:33 UTC");
         assert_eq!(now_utc().len(), "2026-12-17 10:05 UTC".len());
     }
 }
