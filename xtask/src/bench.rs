@@ -20,9 +20,11 @@ use std::process::{Command, ExitCode};
 use std::time::SystemTime;
 
 /// The usage line of `cargo xtask bench`.
-pub const USAGE: &str = "usage: cargo xtask bench [--quick] [--side-by-side] [AREA...]
+pub const USAGE: &str = "usage: cargo xtask bench [--quick | --no-run] [--side-by-side] [AREA...]
   AREA: orbits enumerate canon kinematics task fc2d fc3d (default: all)
   --quick         short criterion runs of a subset; report drift against docs/benchmarks.md, write nothing
+  --no-run        run nothing: write the tables from the criterion results already under target/criterion
+                  (from an earlier `cargo bench`; date from the files, load not recorded)
   --side-by-side  also run the reference scripts of benches/reference/ (installs GAP, nauty, a Python venv)";
 
 /// One area of `docs/benchmarks.md`: a criterion bench target and its reference script.
@@ -248,6 +250,7 @@ fn fmt_ratio(r: f64) -> String {
 #[derive(Debug, Default)]
 struct Options {
     quick: bool,
+    no_run: bool,
     side_by_side: bool,
     areas: Vec<&'static Area>,
 }
@@ -257,6 +260,7 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
     for a in args {
         match a.as_str() {
             "--quick" => o.quick = true,
+            "--no-run" => o.no_run = true,
             "--side-by-side" => o.side_by_side = true,
             s if s.starts_with('-') => return Err(format!("unknown flag `{s}`")),
             s => match AREAS.iter().find(|x| x.name == s) {
@@ -267,6 +271,9 @@ fn parse_args(args: &[String]) -> Result<Options, String> {
     }
     if o.areas.is_empty() {
         o.areas = AREAS.iter().collect();
+    }
+    if o.no_run && (o.quick || o.side_by_side) {
+        return Err("`--no-run` reads existing criterion results; it takes neither `--quick` nor `--side-by-side`".into());
     }
     Ok(o)
 }
@@ -310,7 +317,7 @@ fn run_opts(root: &Path, opts: &Options) -> Result<(), String> {
     let mut measured: BTreeMap<&'static str, Vec<Row>> = BTreeMap::new();
     let mut failures = Vec::new();
     for area in &opts.areas {
-        match run_criterion(root, &criterion_dir, area, opts.quick, &machine) {
+        match run_criterion(root, &criterion_dir, area, opts, &machine) {
             Ok(rows) => measured.entry(area.name).or_default().extend(rows),
             Err(e) => failures.push(e),
         }
@@ -374,9 +381,10 @@ fn run_criterion(
     root: &Path,
     criterion_dir: &Path,
     area: &Area,
-    quick: bool,
+    opts: &Options,
     machine: &Machine,
 ) -> Result<Vec<Row>, String> {
+    let quick = opts.quick;
     let mut args: Vec<String> = ["bench", "-p", "modrob-benches", "--bench", area.name, "--"]
         .map(String::from)
         .to_vec();
@@ -388,23 +396,41 @@ fn run_criterion(
         }
         command = format!("`cargo xtask bench --quick {}`", area.name);
     }
-    println!("== {}: cargo {}", area.name, args.join(" "));
-    let start = SystemTime::now();
-    let (date, load0) = (now_utc(), Machine::load());
-    let status = Command::new(cargo())
-        .args(&args)
-        .current_dir(root)
-        .status()
-        .map_err(|e| format!("cannot run cargo bench: {e}"))?;
-    if !status.success() {
-        return Err(format!("`cargo {}` failed ({status})", args.join(" ")));
-    }
-    let load = format!("{load0}–{}", Machine::load());
+    let (start, mut date, load) = if opts.no_run {
+        (
+            SystemTime::UNIX_EPOCH,
+            String::new(),
+            "not recorded (`--no-run`)".to_string(),
+        )
+    } else {
+        println!("== {}: cargo {}", area.name, args.join(" "));
+        let start = SystemTime::now();
+        let (date, load0) = (now_utc(), Machine::load());
+        let status = Command::new(cargo())
+            .args(&args)
+            .current_dir(root)
+            .status()
+            .map_err(|e| format!("cannot run cargo bench: {e}"))?;
+        if !status.success() {
+            return Err(format!("`cargo {}` failed ({status})", args.join(" ")));
+        }
+        (start, date, format!("{load0}–{}", Machine::load()))
+    };
     let estimates = read_estimates(criterion_dir, start)?;
     let own: Vec<(&String, &Estimate)> = estimates
         .iter()
         .filter(|(_, e)| e.bench == area.name)
         .collect();
+    if opts.no_run {
+        // The time the earliest of these results was written.
+        let first = own.iter().map(|(_, e)| e.written).min();
+        date = first.map_or_else(now_utc, |t| {
+            let secs = t
+                .duration_since(SystemTime::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs());
+            civil(i64::try_from(secs).unwrap_or(0))
+        });
+    }
     if own.is_empty() {
         return Err(format!(
             "no criterion results of bench `{}` written in this run under {} \
@@ -472,6 +498,8 @@ fn bench_of(group: &str) -> Option<&'static str> {
 /// One criterion result: the median's point estimate and 95 % interval, in ns.
 struct Estimate {
     bench: &'static str,
+    /// When criterion wrote the estimate.
+    written: SystemTime,
     median: f64,
     low: f64,
     high: f64,
@@ -508,12 +536,10 @@ fn read_estimates(dir: &Path, since: SystemTime) -> Result<BTreeMap<String, Esti
 
 fn read_one(new: &Path, since: SystemTime) -> Result<Option<(String, Estimate)>, String> {
     let (bj, ej) = (new.join("benchmark.json"), new.join("estimates.json"));
-    let fresh = std::fs::metadata(&ej)
-        .and_then(|m| m.modified())
-        .is_ok_and(|t| t >= since);
-    if !fresh {
-        return Ok(None);
-    }
+    let written = match std::fs::metadata(&ej).and_then(|m| m.modified()) {
+        Ok(t) if t >= since => t,
+        _ => return Ok(None),
+    };
     let read = |p: &Path| -> Result<Value, String> {
         let s =
             std::fs::read_to_string(p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
@@ -536,6 +562,7 @@ fn read_one(new: &Path, since: SystemTime) -> Result<Option<(String, Estimate)>,
         id,
         Estimate {
             bench,
+            written,
             median: num(&m["point_estimate"], "median.point_estimate")?,
             low: num(&m["confidence_interval"]["lower_bound"], "median interval")?,
             high: num(&m["confidence_interval"]["upper_bound"], "median interval")?,
@@ -825,6 +852,7 @@ mod tests {
         assert!(parse_args(&["nope".into()]).unwrap_err().contains("nope"));
         let o = parse_args(&["--quick".into(), "task".into()]).unwrap();
         assert!(o.quick && o.areas.len() == 1);
+        assert!(parse_args(&["--no-run".into(), "--quick".into()]).is_err());
     }
 
     #[test]
