@@ -33,9 +33,10 @@ if ! "$venv/bin/python" -c 'import pinocchio' 2>/dev/null; then
 fi
 echo "== $(date -u '+%Y-%m-%d %H:%M UTC'), load: $(uptime)"
 echo "== building modrob (release)"
-# Two builds: with `--example`, cargo builds only the example, not the modrob binary.
-(cd "$root" && cargo build -q --release -p modrob --bin modrob)
-(cd "$root" && cargo build -q --release -p modrob-benches --example kin_side_by_side)
+# Both targets named: with `--example` alone cargo builds only the example, not the
+# modrob binary. One invocation, so both share one resolution of the dependencies'
+# features (two separate builds would compile the dependencies twice).
+(cd "$root" && cargo build -q --release -p modrob -p modrob-benches --bin modrob --example kin_side_by_side)
 echo "== modrob and k (examples/kin_side_by_side, $calls calls per round)"
 "$target/release/examples/kin_side_by_side" "$calls" | tee "$out/kin_modrob.json"
 echo "== URDF: modrob urdf --aim fixtures/aims/arm-6r.aim -o $out/arm-6r.urdf"

@@ -313,33 +313,35 @@ fn run_opts(root: &Path, opts: &Options) -> Result<(), String> {
     let machine = Machine::new();
     let criterion_dir = criterion_dir(root)?;
     // A failing bench or script does not throw away what the others measured: its
-    // rows stay as committed, the rest are written, and the run fails at the end.
+    // rows stay as committed, each area's table is written as soon as it is measured,
+    // and the run fails at the end.
     let mut measured: BTreeMap<&'static str, Vec<Row>> = BTreeMap::new();
     let mut failures = Vec::new();
+    let mut doc = doc;
     for area in &opts.areas {
+        let mut rows = Vec::new();
         match run_criterion(root, &criterion_dir, area, opts, &machine) {
-            Ok(rows) => measured.entry(area.name).or_default().extend(rows),
+            Ok(r) => rows.extend(r),
             Err(e) => failures.push(e),
         }
         if opts.side_by_side {
             if let Some(script) = area.script {
                 match run_script(root, script, opts.quick, &machine) {
-                    Ok(rows) => measured.entry(area.name).or_default().extend(rows),
+                    Ok(r) => rows.extend(r),
                     Err(e) => failures.push(e),
                 }
             }
         }
+        if !opts.quick && !rows.is_empty() {
+            doc = merge_table(&doc, area.name, &rows)?;
+            std::fs::write(&doc_path, &doc)
+                .map_err(|e| format!("cannot write {}: {e}", doc_path.display()))?;
+            println!("wrote the `{}` table of {}", area.name, doc_path.display());
+        }
+        measured.insert(area.name, rows);
     }
     if opts.quick {
         report_drift(&doc, &measured)?;
-    } else if !measured.is_empty() {
-        let mut doc = doc;
-        for (area, rows) in &measured {
-            doc = merge_table(&doc, area, rows)?;
-        }
-        std::fs::write(&doc_path, doc)
-            .map_err(|e| format!("cannot write {}: {e}", doc_path.display()))?;
-        println!("wrote {}", doc_path.display());
     }
     if failures.is_empty() {
         Ok(())
