@@ -4,10 +4,12 @@
 //! bound (`WorkspaceCheck::prune`): the times, how every task point was decided
 //! (reached, proved unreachable, undecided), and a check that every
 //! configuration's Ψ (Def. 6.5) is the same, bit for bit, with and without the
-//! bound.
+//! bound. With `OUT`, every configuration's Ψ is also written to that file as the
+//! bits of its `f64` (one a line, in the order of the space), so that two builds
+//! can be compared (`cmp old.txt new.txt`: the same Ψ, bit for bit).
 //!
-//! Run: `cargo run --release -p modrob-benches --example reach_bound [DOF] [first|best|worst] [decided|thesis-cap]`
-//! (default 5, best, decided).
+//! Run: `cargo run --release -p modrob-benches --example reach_bound [DOF] [first|best|worst] [decided|thesis-cap] [OUT]`
+//! (default 5, best, decided, no file).
 
 use modrob_aim::Catalog;
 use modrob_task::acef::{Acef, Branch, CheckMode, WorkspaceCheck};
@@ -16,6 +18,7 @@ use modrob_task::search::exhaustive_all;
 use modrob_task::space::{Problem, Structure};
 use modrob_task::task::{Criterion, TaskSpec};
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
 use std::time::Instant;
 
 fn main() -> Result<(), String> {
@@ -28,6 +31,7 @@ fn main() -> Result<(), String> {
         Branch::parse(args.get(1).map_or("best", String::as_str)).map_err(|e| e.to_string())?;
     let mode = CheckMode::parse(args.get(2).map_or("decided", String::as_str))
         .map_err(|e| e.to_string())?;
+    let out = args.get(3);
     let catalog = Catalog::thesis();
     let mut results = Vec::new();
     for (name, prune) in [("reach bound (default)", true), ("NIK alone", false)] {
@@ -67,6 +71,14 @@ fn main() -> Result<(), String> {
             all.iter().filter(|x| x.1 > 0.0).count(),
             problem.acef().undecided_evaluations(),
         );
+        if let (Some(out), true) = (out, prune) {
+            let mut text = String::new();
+            for (_, psi) in &all {
+                let _ = writeln!(text, "{:016x}", psi.to_bits());
+            }
+            std::fs::write(out, text).map_err(|e| format!("{out}: {e}"))?;
+            println!("Ψ bits in {out}");
+        }
         results.push(all);
     }
     let same = results[0].len() == results[1].len()
