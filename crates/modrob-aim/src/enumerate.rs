@@ -36,6 +36,8 @@ use rayon::prelude::*;
 use std::collections::{HashMap, HashSet};
 use std::sync::{Arc, OnceLock};
 
+pub use crate::formula::{serial_count, star_count, ShapeCount, MAX_FORMULA_STATES};
+
 /// Tree shapes to enumerate.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Topology {
@@ -163,19 +165,13 @@ fn canonical_cost(request: &PatternRequest) -> u64 {
     (g.order() as u64).saturating_mul(g.degree() as u64)
 }
 
-/// The most states [`serial_count`]'s transfer matrix may have: the remaining
-/// content (`Π (multiplicity + 1)` over the module types) times the last link and
-/// joint types. One state for a chain of one link type and one joint type; 40 links
-/// of 40 different types would have 2⁴⁰.
-pub const MAX_SERIAL_STATES: u64 = 2_000_000;
-
 /// The most placements of one link (symmetry ignored) tested one by one against the
 /// rules for the count with symmetry ignored (Remark 3); without rules it is a
 /// formula.
 pub const MAX_RULE_PLACEMENTS: u64 = 20_000_000;
 
 /// The hint of a refused enumeration.
-const NARROW: &str = "narrow it: --topology serial (counted by formula), --rule different-ends or no-collinear, or fewer modules";
+pub(crate) const NARROW: &str = "narrow it: --topology serial or star (counted by formula), --rule different-ends or no-collinear, or fewer modules";
 
 /// The number of free trees (`rooted = false`, OEIS A000055) or rooted trees
 /// (A000081) of `n` vertices, exactly: the rooted counts by the recurrence
@@ -214,7 +210,11 @@ pub fn tree_count(n: usize, rooted: bool) -> BigUint {
 /// The level sequences of the tree shapes of `topology` on `n` vertices, in the
 /// order [`FreeTrees`] (free) or [`RootedTrees`] (`fixed`, rooted at the base) lists
 /// them — built directly for paths and stars, which are one or two of the many.
-fn shapes(topology: &Topology, n: usize, fixed: bool) -> Result<Vec<Vec<usize>>, EnumerateError> {
+pub(crate) fn shapes(
+    topology: &Topology,
+    n: usize,
+    fixed: bool,
+) -> Result<Vec<Vec<usize>>, EnumerateError> {
     let path = |n: usize| -> Vec<usize> {
         if fixed {
             (0..n).collect()
@@ -350,7 +350,7 @@ impl Inventory {
 /// The inventory checked against the catalog (names non-empty and known and
 /// printable, the base a fixed link type, one joint fewer than links) and with the
 /// base taken out of LINK if listed there (LINK contains the base, 4.3.1).
-fn checked_inventory(
+pub(crate) fn checked_inventory(
     catalog: &Catalog,
     inventory: &Inventory,
 ) -> Result<Inventory, EnumerateError> {
@@ -412,282 +412,16 @@ fn checked_inventory(
     Ok(inventory.clone())
 }
 
-/// The counts of the serial robots of an inventory, see [`serial_count`].
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct SerialCount {
-    /// Distinct serial configurations (as [`Enumeration::count`] with
-    /// [`Topology::Serial`]).
-    pub distinct: BigUint,
-    /// Configurations with symmetry ignored (Remark 3), summed over the distinct
-    /// type assignments as [`EnumerationCount::brute_force`] is.
-    pub brute_force: BigUint,
-    /// The path's level sequence as the enumeration reports its shape.
-    pub levels: Vec<usize>,
-}
-
-/// Per (link type, incident joint types): distinct patterns (rules applied), placements
-/// allowed, and for two joints of one type the patterns fixed by exchanging them.
-type Weights = (BigUint, BigUint, Option<BigUint>);
-
-/// The number of distinct serial configurations of an inventory (RobotEnumerate,
-/// 4.3, restricted to paths) by a transfer matrix over the per-link pattern counts,
-/// without building a specialised tree or an AIM: exact, in memory that depends on
-/// the number of module types and their multiplicities, not on the length of the
-/// chain (one state for a chain of one link and one joint type).
-///
-/// A chain is a sequence `l_0 j_0 l_1 … j_{n−2} l_{n−1}` with the inventory's content;
-/// a sequence's configurations number `Π_v w(l_v; j_{v−1}, j_v)`, the distinct
-/// patterns of each link with its labelled joints (4.1, Step 5a). With a fixed base
-/// (`l_0`, trees rooted there) no automorphism remains and the count is the sum over
-/// sequences. A free chain's automorphism is the reversal η, so by Burnside's lemma
-/// over `{e, η}` the count is `(Σ_all Π w + Σ_palindromes |Fix η|)/2`; in a palindrome
-/// η swaps vertex `v` with `n−1−v` (all `w_v` patterns come back) and turns the middle
-/// link of an odd chain over its two joints of one type (those of its patterns that
-/// exchanging the joints maps to themselves).
-pub fn serial_count(
-    catalog: &Catalog,
-    inventory: &Inventory,
-    rules: &[Box<dyn PatternRule>],
-    keyed_prismatic: bool,
-) -> Result<SerialCount, EnumerateError> {
-    let inv = checked_inventory(catalog, inventory)?;
-    let mount = inv.mounting_port(catalog)?;
-    let fixed = inv.base.is_some();
-    let n = inv.links.len() + usize::from(fixed);
-    let levels = shapes(&Topology::Serial, n, fixed)?.remove(0);
-    // type numbering: link types, then joint types; the base is its own type
-    let mut link_names: Vec<&str> = Vec::new();
-    for l in &inv.links {
-        if !link_names.contains(&l.as_str()) {
-            link_names.push(l);
-        }
-    }
-    let mut joint_names: Vec<&str> = Vec::new();
-    for j in &inv.joints {
-        if !joint_names.contains(&j.as_str()) {
-            joint_names.push(j);
-        }
-    }
-    let (a, b) = (link_names.len(), joint_names.len());
-    let mut content = vec![0usize; a + b];
-    for l in &inv.links {
-        content[link_names.iter().position(|x| x == l).unwrap_or(0)] += 1;
-    }
-    for j in &inv.joints {
-        content[a + joint_names.iter().position(|x| x == j).unwrap_or(0)] += 1;
-    }
-    // the walk's states: remaining content × last link type × last joint type
-    let states = content.iter().fold(BigUint::from(a * (b + 1)), |acc, &c| {
-        acc * BigUint::from(c + 1)
-    });
-    if states > BigUint::from(MAX_SERIAL_STATES) {
-        return Err(EnumerateError::TooLarge {
-            what: format!(
-                "states of the serial transfer matrix ({a} link and {b} joint types, each with its multiplicity)"
-            ),
-            size: format!("up to {states}"),
-            limit: MAX_SERIAL_STATES,
-            name: "MAX_SERIAL_STATES",
-            hint: "fewer distinct module types".into(),
-        });
-    }
-    const BASE: usize = usize::MAX;
-    let mut cache: HashMap<(usize, Vec<usize>), Weights> = HashMap::new();
-    let mut weights = |link: usize, joints: &[usize]| -> Result<Weights, EnumerateError> {
-        if let Some(w) = cache.get(&(link, joints.to_vec())) {
-            return Ok(w.clone());
-        }
-        let w = if joints.is_empty() {
-            (BigUint::one(), BigUint::one(), None)
-        } else {
-            let lt = if link == BASE {
-                catalog.link(inv.base.as_deref().unwrap_or_default())?
-            } else {
-                catalog.link(link_names[link])?
-            };
-            let js: Vec<&JointType> = joints
-                .iter()
-                .map(|&j| catalog.joint(joint_names[j]))
-                .collect::<Result<_, _>>()?;
-            let lp = link_patterns(
-                lt,
-                js,
-                rules,
-                mount.filter(|_| link == BASE),
-                keyed_prismatic,
-            )?;
-            let swap_fixed = if joints.len() == 2 && joints[0] == joints[1] {
-                let mut fixed = 0u64;
-                for (i, p) in lp.patterns.iter().enumerate() {
-                    let moved = JointPattern {
-                        ports: vec![p.ports[1], p.ports[0]],
-                        orientations: vec![p.orientations[1], p.orientations[0]],
-                    };
-                    match lp.index.get(&lp.request.canonical(&moved)) {
-                        Some(&c) => fixed += u64::from(c == i),
-                        None => {
-                            return Err(EnumerateError::RuleNotInvariant(
-                                "a rule (under exchanging a link's two joints)".into(),
-                            ))
-                        }
-                    }
-                }
-                Some(BigUint::from(fixed))
-            } else {
-                None
-            };
-            (
-                BigUint::from(lp.patterns.len()),
-                lp.allowed.clone(),
-                swap_fixed,
-            )
-        };
-        cache.insert((link, joints.to_vec()), w.clone());
-        Ok(w)
-    };
-    // State of the walk along the chain: remaining content, the type of the last
-    // link placed and of the joint before it (NONE at the start). The value is
-    // (Σ Π w, Σ Π allowed) over the prefixes, the last link's factor still open.
-    const NONE: usize = usize::MAX;
-    type State = (Vec<usize>, usize, usize);
-    let mut ways: HashMap<State, (BigUint, BigUint)> = HashMap::new();
-    let one = (BigUint::one(), BigUint::one());
-    if fixed {
-        ways.insert((content.clone(), BASE, NONE), one.clone());
-    } else {
-        for l in 0..a {
-            let mut rem = content.clone();
-            rem[l] -= 1;
-            ways.insert((rem, l, NONE), one.clone());
-        }
-    }
-    /// The joints of a link entered by joint `j`, after `before` (NONE at a chain's end).
-    fn incident(before: usize, j: usize) -> Vec<usize> {
-        if before == NONE {
-            vec![j]
-        } else {
-            vec![before, j]
-        }
-    }
-    /// One step of a walk: every state extended by a joint and a link, `take` of
-    /// each type (1 along the chain, 2 for a palindrome's mirrored pairs), the
-    /// brute-force factor of the link closed to the power `take`.
-    fn extend(
-        ways: &HashMap<State, (BigUint, BigUint)>,
-        take: usize,
-        (a, b): (usize, usize),
-        weights: &mut impl FnMut(usize, &[usize]) -> Result<Weights, EnumerateError>,
-    ) -> Result<HashMap<State, (BigUint, BigUint)>, EnumerateError> {
-        let mut next: HashMap<State, (BigUint, BigUint)> = HashMap::new();
-        for ((rem, last, before), (w, al)) in ways {
-            for j in 0..b {
-                if rem[a + j] < take {
-                    continue;
-                }
-                let (wl, all, _) = weights(*last, &incident(*before, j))?;
-                let all = num_traits::pow(all, take);
-                for l in 0..a {
-                    if rem[l] < take {
-                        continue;
-                    }
-                    let mut r = rem.clone();
-                    r[a + j] -= take;
-                    r[l] -= take;
-                    let e = next
-                        .entry((r, l, j))
-                        .or_insert_with(|| (BigUint::zero(), BigUint::zero()));
-                    e.0 += w * &wl;
-                    e.1 += al * &all;
-                }
-            }
-        }
-        Ok(next)
-    }
-    for _ in 1..n {
-        ways = extend(&ways, 1, (a, b), &mut weights)?;
-    }
-    let mut total = (BigUint::zero(), BigUint::zero());
-    for ((_, last, before), (w, al)) in &ways {
-        let (wl, all, _) = weights(*last, &[*before])?;
-        total.0 += w * wl;
-        total.1 += al * all;
-    }
-    if fixed {
-        return Ok(SerialCount {
-            distinct: total.0,
-            brute_force: total.1,
-            levels,
-        });
-    }
-    // Palindromes, walked from an end to the middle: each paired link and joint
-    // takes two of its type. Values: (Σ |Fix η|, Σ Π allowed over the whole chain).
-    let m = n / 2;
-    let mut pal: HashMap<State, (BigUint, BigUint)> = HashMap::new();
-    for l in 0..a {
-        if content[l] >= 2 {
-            let mut rem = content.clone();
-            rem[l] -= 2;
-            pal.insert((rem, l, NONE), one.clone());
-        }
-    }
-    // place links 1..m−1 in pairs (and their joints 0..m−2)
-    for _ in 1..m {
-        pal = extend(&pal, 2, (a, b), &mut weights)?;
-    }
-    let mut fixed_sum = BigUint::zero();
-    let mut pal_brute = BigUint::zero();
-    for ((rem, last, before), (w, al)) in &pal {
-        for j in 0..b {
-            let joints = incident(*before, j);
-            if n % 2 == 0 {
-                // the middle joint, its own mirror, joins link m−1 to its mirror
-                if rem[a + j] != 1 || rem.iter().enumerate().any(|(t, &c)| t != a + j && c != 0) {
-                    continue;
-                }
-                let (wl, all, _) = weights(*last, &joints)?;
-                fixed_sum += w * &wl;
-                pal_brute += al * &all * &all;
-            } else {
-                // joints m−1 and m (one type) round the middle link m
-                if rem[a + j] != 2 {
-                    continue;
-                }
-                let (wl, all, _) = weights(*last, &joints)?;
-                for l in 0..a {
-                    if rem[l] != 1
-                        || rem
-                            .iter()
-                            .enumerate()
-                            .any(|(t, &c)| t != a + j && t != l && c != 0)
-                    {
-                        continue;
-                    }
-                    let (_, mid_all, mid_fixed) = weights(l, &[j, j])?;
-                    let mid_fixed = mid_fixed.unwrap_or_else(BigUint::zero);
-                    fixed_sum += w * &wl * mid_fixed;
-                    pal_brute += al * &all * &all * mid_all;
-                }
-            }
-        }
-    }
-    let two = BigUint::from(2u32);
-    Ok(SerialCount {
-        distinct: (total.0 + fixed_sum) / &two,
-        brute_force: (total.1 + pal_brute) / &two,
-        levels,
-    })
-}
-
 /// The distinct patterns of one link with its incident joints, and how to find the
 /// class of any pattern (the look-up table of Step 5a).
-struct LinkPatterns<'c> {
-    request: PatternRequest<'c>,
+pub(crate) struct LinkPatterns<'c> {
+    pub(crate) request: PatternRequest<'c>,
     /// A base with one joint: its one attachment, on this port (Example 4.18).
     single_attachment: Option<usize>,
     /// How many placements the rules allow, symmetry ignored (Remark 3).
-    allowed: BigUint,
-    patterns: Vec<JointPattern>,
-    index: HashMap<Vec<Colour>, usize>,
+    pub(crate) allowed: BigUint,
+    pub(crate) patterns: Vec<JointPattern>,
+    pub(crate) index: HashMap<Vec<Colour>, usize>,
 }
 
 /// How η ∈ H(G̃) acts on tuples of pattern indices: the source vertex of each
@@ -1445,7 +1179,7 @@ impl LinkPatterns<'_> {
     }
 }
 
-fn link_patterns<'c>(
+pub(crate) fn link_patterns<'c>(
     link: &'c LinkType,
     joints: Vec<&'c JointType>,
     rules: &[Box<dyn PatternRule>],

@@ -40,6 +40,7 @@ pub mod canon;
 pub mod catalog;
 pub mod enumerate;
 pub mod error;
+pub mod formula;
 pub mod hashed;
 pub mod name;
 pub mod patterns;

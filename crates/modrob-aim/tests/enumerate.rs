@@ -301,7 +301,7 @@ fn long_chains_by_formula() {
 }
 
 /// Many distinct module types make the transfer matrix's content states grow as
-/// `2^types`; past MAX_SERIAL_STATES the count is refused by name, not attempted.
+/// `2^types`; past MAX_FORMULA_STATES the count is refused by name, not attempted.
 #[test]
 fn serial_formula_refuses_too_many_types() {
     use modrob_aim::enumerate::{serial_count, EnumerateError};
@@ -314,7 +314,7 @@ fn serial_formula_refuses_too_many_types() {
     let links: Vec<&str> = names.iter().map(String::as_str).collect();
     let i = Inventory::new(&links, &["R"; 23], None);
     match serial_count(&c, &i, &[], false) {
-        Err(EnumerateError::TooLarge { name, .. }) => assert_eq!(name, "MAX_SERIAL_STATES"),
+        Err(EnumerateError::TooLarge { name, .. }) => assert_eq!(name, "MAX_FORMULA_STATES"),
         other => panic!("{other:?}"),
     }
     // one link and no joint is refused by both, by name
@@ -408,4 +408,77 @@ fn star_by_polya(c: &Catalog, k: usize) -> BigUint {
         total += &poly[k];
     }
     total / BigUint::from(group.order())
+}
+
+/// Pólya on the centre ([`star_count`]) equals RobotEnumerate's count, its count with
+/// symmetry ignored and its per-shape counts on every star of three or four
+/// vertices over prisms and cubes, with R, P and limited R joints (keyed
+/// orientations, ORIENT) and keyed or free P joints, free flying or on the fixed
+/// base (and on stars of five prisms with R and limited R joints); with rules it
+/// leaves the count to the enumeration.
+#[test]
+fn star_formula_equals_the_enumeration() {
+    use modrob_aim::enumerate::star_count;
+    let c = Catalog::thesis();
+    let mut checked = 0;
+    for n in 3..=5usize {
+        let (link_types, joint_types): (&[&str], &[&str]) = if n < 5 {
+            (&["L", "B"], &["R", "P", "Rl"])
+        } else {
+            (&["L"], &["R", "Rl"])
+        };
+        for base in [None, Some("FB")] {
+            let free = n - usize::from(base.is_some());
+            for links in multisets(link_types, free) {
+                for joints in multisets(joint_types, n - 1) {
+                    for keyed in [false, true] {
+                        if keyed && !joints.contains(&"P") {
+                            continue;
+                        }
+                        let i = Inventory::new(&links, &joints, base);
+                        let what = format!("{links:?} {joints:?} {base:?} keyed-p {keyed}");
+                        let e =
+                            Enumeration::counting(&c, &i, &Topology::Star, &[], keyed, &|_, _| {})
+                                .unwrap();
+                        let count = e.count();
+                        let formula = star_count(&c, &i, &[], keyed).unwrap().unwrap();
+                        assert_eq!(formula.distinct, count.distinct, "{what}");
+                        assert_eq!(formula.brute_force, count.brute_force, "{what}");
+                        assert_eq!(formula.by_tree, count.by_tree, "{what}");
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 90, "{checked}");
+    let i = Inventory::new(&["L"; 4], &["R"; 3], None);
+    assert_eq!(
+        star_count(&c, &i, &rules(&["different-ends"]), false).unwrap(),
+        None
+    );
+    let two = Inventory::new(&["L"; 2], &["R"], None);
+    assert_eq!(star_count(&c, &two, &[], false).unwrap(), None);
+}
+
+/// Stars too big to list `S_k` for: ten prisms round a prism (every port of the
+/// centre taken; `S₁₀` has 3 628 800 elements, refused by the group-listing limit)
+/// by the formula equal the independent Pólya count on the centre alone, and a
+/// star of eleven leaves on a ten-port prism has no configuration.
+#[test]
+fn big_stars_by_formula() {
+    use modrob_aim::enumerate::star_count;
+    let c = Catalog::thesis();
+    for k in [8usize, 9, 10] {
+        let links = vec!["L"; k + 1];
+        let joints = vec!["R"; k];
+        let i = Inventory::new(&links, &joints, None);
+        let f = star_count(&c, &i, &[], false).unwrap().unwrap();
+        assert_eq!(f.distinct, star_by_polya(&c, k), "star of {k}");
+    }
+    let i = Inventory::new(&["L"; 12], &["R"; 11], None);
+    assert_eq!(
+        star_count(&c, &i, &[], false).unwrap().unwrap().distinct,
+        BigUint::from(0u32)
+    );
 }

@@ -2,7 +2,7 @@
 //! assembly configuration of an inventory (RobotEnumerate, thesis 4.3).
 
 use crate::common::{big_json, print_json, CommonArgs};
-use modrob_aim::enumerate::{serial_count, Enumeration, Inventory, Topology};
+use modrob_aim::enumerate::{serial_count, star_count, Enumeration, Inventory, Topology};
 use modrob_aim::rules::{builtin_rule, PatternRule, BUILTIN_RULES};
 use modrob_aim::trees::Tree;
 use num_bigint::BigUint;
@@ -104,20 +104,29 @@ pub fn run(args: &Args) -> Result<(), String> {
         },
     };
     let topology = Topology::parse(&args.topology).map_err(|e| e.to_string())?;
-    if topology == Topology::Serial
-        && !args.list
-        && args.gallery.is_none()
-        && !args.kinematic_classes
-        && inventory.links.len() + usize::from(inventory.base.is_some()) >= 2
-    {
-        // counted by the transfer matrix: no specialised tree is built
-        let c =
-            serial_count(&catalog, &inventory, &rules, args.keyed_p).map_err(|e| e.to_string())?;
-        let shape = shape_name(&c.levels, args.base.is_some());
+    let listing = args.list || args.gallery.is_some() || args.kinematic_classes;
+    // serial chains by the transfer matrix, stars by Pólya on the centre: no
+    // specialised tree, no automorphism group listed
+    let n = inventory.links.len() + usize::from(inventory.base.is_some());
+    let formula = match topology {
+        Topology::Serial if !listing && n >= 2 => Some(
+            serial_count(&catalog, &inventory, &rules, args.keyed_p).map_err(|e| e.to_string())?,
+        ),
+        Topology::Star if !listing => {
+            star_count(&catalog, &inventory, &rules, args.keyed_p).map_err(|e| e.to_string())?
+        }
+        _ => None,
+    };
+    if let Some(c) = formula {
         if args.common.json {
+            let by: Vec<_> = c
+                .by_tree
+                .iter()
+                .map(|(levels, n)| json!({"topology": shape_name(levels, args.base.is_some()), "levels": levels, "distinct": big_json(n)}))
+                .collect();
             return print_json(&json!({
                 "distinct": big_json(&c.distinct),
-                "by_topology": [{"topology": shape, "levels": c.levels, "distinct": big_json(&c.distinct)}],
+                "by_topology": by,
                 "brute_force": big_json(&c.brute_force),
             }));
         }
@@ -126,7 +135,9 @@ pub fn run(args: &Args) -> Result<(), String> {
             c.distinct,
             c.brute_force
         )?;
-        crate::out!("  {:<24} {}", shape, c.distinct)?;
+        for (levels, n) in &c.by_tree {
+            crate::out!("  {:<24} {n}", shape_name(levels, args.base.is_some()))?;
+        }
         return Ok(());
     }
     // a bar while the trees are prepared (Steps 1–5a), when someone is watching
@@ -139,7 +150,6 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
     };
     // a count alone needs Step 5c's tables for one element per conjugacy class only
-    let listing = args.list || args.gallery.is_some() || args.kinematic_classes;
     let prepare = if listing {
         Enumeration::with_progress
     } else {
@@ -208,7 +218,8 @@ pub fn run(args: &Args) -> Result<(), String> {
         ));
     }
     let total = u64::try_from(&count.distinct).unwrap_or(u64::MAX);
-    let progress = std::io::stderr().is_terminal() && total > 10_000;
+    let bar = (std::io::stderr().is_terminal() && total > 10_000)
+        .then(|| crate::progress::Bar::new("enumerate: listing"));
     let mut listed = 0u64;
     for aim in e.aims() {
         if args.common.json {
@@ -221,12 +232,12 @@ pub fn run(args: &Args) -> Result<(), String> {
             crate::out!("{}", aim.to_text().trim_end())?;
         }
         listed += 1;
-        if progress && listed.is_multiple_of(10_000) {
-            eprint!("\rlisted {listed} / {total}");
+        if let Some(b) = bar.as_ref().filter(|_| listed.is_multiple_of(1_000)) {
+            b.plain(listed, total, "configurations");
         }
     }
-    if progress {
-        eprintln!("\rlisted {listed} / {total}");
+    if let Some(b) = &bar {
+        b.finish();
     }
     Ok(())
 }
