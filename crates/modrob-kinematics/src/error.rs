@@ -48,6 +48,9 @@ pub enum KinematicsError {
         /// What is wrong.
         problem: String,
     },
+    /// An inverse kinematics of several end links given none.
+    #[error("no target given: the inverse kinematics needs at least one end link and its target")]
+    NoTargets,
     /// An operation that needs a link other than the base.
     #[error("link v{link} is the base: no joint moves it")]
     BaseLink {

@@ -44,17 +44,19 @@
 //! minimum-norm one); the correction is not applied.
 //!
 //! Robots with several end links (a multifinger hand, 5.3) are solved with
-//! [`solve_ik_many`]: the targets' Jacobians stacked, block-diagonal when the fingers
-//! share no joint.
+//! [`solve_ik_many`] by the same scheme (one [`newton`] over a [`Linearisation`]):
+//! the targets' errors and Jacobians stacked, block-diagonal when the fingers share
+//! no joint, factored in general buffers ([`crate::ldl::LdlDyn`]) instead of the
+//! fixed 6 × 6 ones of one end link.
 
 use crate::error::KinematicsError;
-use crate::jacobian::{end_link_column, fill_end_link_jacobian};
-use crate::ldl::{add_outer, Ldl6};
+use crate::jacobian::end_link_column;
+use crate::ldl::{add_outer, Ldl6, LdlDyn};
 use crate::model::{end_link_kinematics_unchecked, forward_kinematics, Data, Model};
 use crate::sample;
 use crate::se3::{rotation_log, Pose};
 use crate::tolerance;
-use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -242,23 +244,19 @@ struct Normal {
 }
 
 impl Normal {
+    /// No matrix yet.
+    const EMPTY: Normal = Normal {
+        a: [[0.0; 6]; 6],
+        k: 0,
+        scale: 1.0,
+        w: 0.0,
+        plain: Ldl6::EMPTY,
+        plain_ok: false,
+    };
+
     /// Writes the end-link Jacobian `J^E` (5.69) of `end` into the support columns of
     /// `data.jacobian` (from the twists of the last forward kinematics; the other
-    /// columns are left as they are, zero) and forms the normal matrix of `W J^E`.
-    fn new(data: &mut Data, end: usize, sup: &[usize], m: usize, weights: &Vector6<f64>) -> Self {
-        let mut normal = Normal {
-            a: [[0.0; 6]; 6],
-            k: 0,
-            scale: 1.0,
-            w: 0.0,
-            plain: Ldl6::EMPTY,
-            plain_ok: false,
-        };
-        normal.refresh(data, end, sup, m, weights);
-        normal
-    }
-
-    /// [`Normal::new`] in place, for the Jacobian at a new iterate.
+    /// columns are left as they are) and forms the normal matrix of `W J^E`.
     fn refresh(
         &mut self,
         data: &mut Data,
@@ -304,45 +302,470 @@ impl Normal {
     }
 }
 
+/// A normal matrix `A` of (5.60) that solves `(A + λI) y = b`: [`Normal`] for one
+/// end link, [`StackedNormal`] for several.
+trait NormalMatrix {
+    /// The vectors it solves for.
+    type Vector;
+    /// The manipulability `w = sqrt(det A)` (0 at a singularity).
+    fn manipulability(&self) -> f64;
+    /// `y` with `A y = b` from the factor of `A` read for the manipulability; false
+    /// when there is none (a singularity) or `y` is not finite.
+    fn solve_plain(&mut self, b: &Self::Vector, y: &mut Self::Vector) -> bool;
+    /// `y` with `(A + λI) y = b`; false when the factorisation fails or `y` is not
+    /// finite.
+    fn solve_damped(&mut self, lambda: f64, b: &Self::Vector, y: &mut Self::Vector) -> bool;
+}
+
+impl NormalMatrix for Normal {
+    type Vector = Vector6<f64>;
+    fn manipulability(&self) -> f64 {
+        self.w
+    }
+    fn solve_plain(&mut self, b: &Vector6<f64>, y: &mut Vector6<f64>) -> bool {
+        if !self.plain_ok {
+            return false;
+        }
+        *y = self.plain.solve(b);
+        y.iter().all(|x| x.is_finite())
+    }
+    fn solve_damped(&mut self, lambda: f64, b: &Vector6<f64>, y: &mut Vector6<f64>) -> bool {
+        let mut damped = Ldl6::EMPTY;
+        if !damped.factor(&self.a, self.k, lambda) {
+            return false;
+        }
+        *y = damped.solve(b);
+        y.iter().all(|x| x.is_finite())
+    }
+}
+
 /// Eq. (5.60) with λ from the manipulability: solves `(A + λI) y = b` for the
-/// normal matrix `A` (`J_W J_Wᵀ` or `J_WᵀJ_W`, see [`Normal`]) and returns `y`, with
+/// normal matrix `A` (`J_W J_Wᵀ` or `J_WᵀJ_W`, see [`Normal`]) into `y`, with
 /// `λ = μ λ_max (1 − w/w₀)²` below the threshold `w₀` (else 0), plus the
 /// Levenberg–Marquardt damping `extra`. The undamped case reuses the factor of `A`
 /// the manipulability was read from; a failed factorisation raises λ ×10 (at most
-/// four times).
-fn damped_solve(
-    normal: &Normal,
-    b: &Vector6<f64>,
+/// four times). False when every try failed.
+fn damped_solve<N: NormalMatrix>(
+    normal: &mut N,
+    b: &N::Vector,
+    y: &mut N::Vector,
     (mu, extra): (f64, f64),
     options: &IkOptions,
-) -> Option<Vector6<f64>> {
+) -> bool {
     let w0 = options.manipulability_threshold;
+    let w = normal.manipulability();
     let mut lambda = extra
-        + if normal.w < w0 {
-            options.lambda_max * (1.0 - normal.w / w0).powi(2) * mu
+        + if w < w0 {
+            options.lambda_max * (1.0 - w / w0).powi(2) * mu
         } else {
             0.0
         };
     if lambda == 0.0 {
-        if normal.plain_ok {
-            let y = normal.plain.solve(b);
-            if y.iter().all(|x| x.is_finite()) {
-                return Some(y);
-            }
+        if normal.solve_plain(b, y) {
+            return true;
         }
         lambda = options.lambda_max;
     }
     for _ in 0..4 {
-        let mut damped = Ldl6::EMPTY;
-        if damped.factor(&normal.a, normal.k, lambda) {
-            let y = damped.solve(b);
-            if y.iter().all(|x| x.is_finite()) {
-                return Some(y);
-            }
+        if normal.solve_damped(lambda, b, y) {
+            return true;
         }
         lambda *= 10.0;
     }
-    None
+    false
+}
+
+/// What the Newton scheme of [`newton`] iterates on: the error of one end link's
+/// target ([`OneEnd`]) or the stacked errors of several ([`Stacked`]), their
+/// weighted Jacobian and its normal matrix. One scheme, two sizes of linear algebra.
+trait Linearisation {
+    /// The error (5.58) at `data.q` (at `data.q_trial` when `trial`) after the
+    /// forward kinematics there: `(|e|, |W e|²)`, the weighted error kept as the
+    /// current one (or as the trial's); `None` when the joint values are not finite.
+    fn evaluate(&mut self, model: &Model, data: &mut Data, trial: bool) -> Option<(f64, f64)>;
+    /// Makes the trial's weighted error the current one (its step was taken).
+    fn accept_trial(&mut self);
+    /// The weighted Jacobian and its normal matrix at the current iterate, from the
+    /// forward kinematics in `data`; `first` on a new start.
+    fn linearise(&mut self, data: &mut Data, first: bool);
+    /// The mean diagonal of the normal matrix (the scale of the damping).
+    fn scale(&self) -> f64;
+    /// The step (5.60) for the current weighted error into `data.step` (zero
+    /// outside the support); its squared norm, `None` when (5.60) cannot be solved.
+    fn step(&mut self, data: &mut Data, damping: (f64, f64), options: &IkOptions) -> Option<f64>;
+    /// `F − |W e − W J (s·dq)|²` for the step in `data.step` scaled by `s`: the
+    /// decrease of `F = |W e|²` the linear model predicts.
+    fn predicted(&mut self, data: &Data, s: f64, f: f64) -> f64;
+}
+
+/// The NIK of one end link: its target, the rows' weights, the support and the
+/// normal matrix of [`Normal`].
+struct OneEnd<'a> {
+    end: usize,
+    target: &'a IkTarget,
+    sup: &'a [usize],
+    m: usize,
+    weights: Vector6<f64>,
+    normal: Normal,
+    ew: Vector6<f64>,
+    ew_trial: Vector6<f64>,
+}
+
+impl<'a> OneEnd<'a> {
+    fn new(model: &'a Model, end: usize, target: &'a IkTarget) -> Self {
+        // W: the rows of the target (the orientation rows of a position target are
+        // not part of its Jacobian, (5.71)).
+        let wr = match target {
+            IkTarget::Position(_) => 0.0,
+            IkTarget::Pose(_) => tolerance::IK_ORIENTATION_WEIGHT,
+        };
+        OneEnd {
+            end,
+            target,
+            sup: model.support(end),
+            m: target.rows(),
+            weights: Vector6::new(1.0, 1.0, 1.0, wr, wr, wr),
+            normal: Normal::EMPTY,
+            ew: Vector6::zeros(),
+            ew_trial: Vector6::zeros(),
+        }
+    }
+}
+
+impl Linearisation for OneEnd<'_> {
+    fn evaluate(&mut self, model: &Model, data: &mut Data, trial: bool) -> Option<(f64, f64)> {
+        let e = error_at(model, data, trial, self.end, self.target)?;
+        let r = e.norm();
+        let ew = e.component_mul(&self.weights);
+        let f = ew.norm_squared();
+        if trial {
+            self.ew_trial = ew;
+        } else {
+            self.ew = ew;
+        }
+        Some((r, f))
+    }
+
+    fn accept_trial(&mut self) {
+        self.ew = self.ew_trial;
+    }
+
+    fn linearise(&mut self, data: &mut Data, first: bool) {
+        if first {
+            data.jacobian.fill(0.0);
+        }
+        self.normal
+            .refresh(data, self.end, self.sup, self.m, &self.weights);
+    }
+
+    fn scale(&self) -> f64 {
+        self.normal.scale
+    }
+
+    fn step(&mut self, data: &mut Data, damping: (f64, f64), options: &IkOptions) -> Option<f64> {
+        let mut norm2 = 0.0;
+        data.step.fill(0.0);
+        let j = &data.jacobian;
+        if self.normal.k == self.m {
+            // (5.60) with the m × m matrix: dq = J_Wᵀ (J_W J_Wᵀ + λI)⁻¹ W e.
+            let mut y = Vector6::zeros();
+            if !damped_solve(&mut self.normal, &self.ew, &mut y, damping, options) {
+                return None;
+            }
+            // Rows m.. of y are 0 (zero error rows of a position target).
+            let wy = y.component_mul(&self.weights);
+            for &c in self.sup {
+                let s = j.fixed_view::<6, 1>(0, c).dot(&wy);
+                data.step[c] = s;
+                norm2 += s * s;
+            }
+        } else {
+            // Fewer joints than task rows: the same operator in joint space,
+            // dq = (J_WᵀJ_W + λI)⁻¹ J_Wᵀ W e, with the n × n matrix (n < m ≤ 6).
+            let mut g = Vector6::zeros();
+            let wew = self.ew.component_mul(&self.weights);
+            for (x, &c) in self.sup.iter().enumerate() {
+                g[x] = j.fixed_view::<6, 1>(0, c).dot(&wew);
+            }
+            let mut dq = Vector6::zeros();
+            if !damped_solve(&mut self.normal, &g, &mut dq, damping, options) {
+                return None;
+            }
+            for (x, &c) in self.sup.iter().enumerate() {
+                data.step[c] = dq[x];
+                norm2 += dq[x] * dq[x];
+            }
+        }
+        Some(norm2)
+    }
+
+    fn predicted(&mut self, data: &Data, s: f64, f: f64) -> f64 {
+        let j = &data.jacobian;
+        let mut jdq = Vector6::zeros();
+        for &c in self.sup {
+            jdq += j.fixed_view::<6, 1>(0, c) * (s * data.step[c]);
+        }
+        // Rows the target does not have are 0 in both (their weights are 0).
+        let rest = self.ew - jdq.component_mul(&self.weights);
+        f - rest.norm_squared()
+    }
+}
+
+/// The normal matrix of the stacked weighted Jacobian `J_W` (`R` rows, `u` joint
+/// columns) of several end links: `J_W J_Wᵀ` (`R × R`) when `u ≥ R`, else
+/// `J_WᵀJ_W` (`u × u`), row-major, with its factor, as [`Normal`] is for one.
+#[derive(Default)]
+struct StackedNormal {
+    a: Vec<f64>,
+    k: usize,
+    scale: f64,
+    w: f64,
+    plain: LdlDyn,
+    plain_ok: bool,
+    damped: LdlDyn,
+}
+
+impl NormalMatrix for StackedNormal {
+    type Vector = Vec<f64>;
+    fn manipulability(&self) -> f64 {
+        self.w
+    }
+    fn solve_plain(&mut self, b: &Vec<f64>, y: &mut Vec<f64>) -> bool {
+        if !self.plain_ok {
+            return false;
+        }
+        self.plain.solve(b, y);
+        y[..self.k].iter().all(|x| x.is_finite())
+    }
+    fn solve_damped(&mut self, lambda: f64, b: &Vec<f64>, y: &mut Vec<f64>) -> bool {
+        if !self.damped.factor(&self.a, self.k, lambda) {
+            return false;
+        }
+        self.damped.solve(b, y);
+        y[..self.k].iter().all(|x| x.is_finite())
+    }
+}
+
+/// The NIK of several end links at once (a multifinger hand, 5.3): the targets'
+/// errors stacked, their Jacobians stacked (the rows of a finger are zero in the
+/// columns of joints it does not depend on: block diagonal when the fingers share
+/// no joint, as the thesis forms the hand Jacobian). Every buffer is allocated
+/// once, in [`Stacked::new`].
+struct Stacked<'a> {
+    targets: &'a [(usize, IkTarget)],
+    /// The first row of each target.
+    offsets: Vec<usize>,
+    /// All rows.
+    rows: usize,
+    /// The joints any target depends on, increasing (the Jacobian's columns).
+    cols: Vec<usize>,
+    /// Per target, its support as positions in `cols`.
+    local: Vec<Vec<usize>>,
+    /// Row weights `W` (orientation rows of pose targets weighted as in [`OneEnd`]).
+    weights: Vec<f64>,
+    ew: Vec<f64>,
+    ew_trial: Vec<f64>,
+    /// `J_W`, column-major `rows × cols.len()`.
+    jw: Vec<f64>,
+    normal: StackedNormal,
+    /// Scratch: right-hand side and solution of (5.60), the model's `J_W dq`.
+    b: Vec<f64>,
+    y: Vec<f64>,
+    jdq: Vec<f64>,
+}
+
+impl<'a> Stacked<'a> {
+    fn new(model: &Model, targets: &'a [(usize, IkTarget)]) -> Self {
+        let mut offsets = Vec::with_capacity(targets.len());
+        let mut rows = 0;
+        let mut weights = Vec::new();
+        let mut cols: Vec<usize> = Vec::new();
+        for (end, t) in targets {
+            offsets.push(rows);
+            rows += t.rows();
+            let wr = match t {
+                IkTarget::Position(_) => 0.0,
+                IkTarget::Pose(_) => tolerance::IK_ORIENTATION_WEIGHT,
+            };
+            weights.extend(&[1.0, 1.0, 1.0, wr, wr, wr][..t.rows()]);
+            cols.extend(model.support(*end));
+        }
+        cols.sort_unstable();
+        cols.dedup();
+        let local = targets
+            .iter()
+            .map(|(end, _)| {
+                model
+                    .support(*end)
+                    .iter()
+                    .map(|c| cols.binary_search(c).unwrap_or(0))
+                    .collect()
+            })
+            .collect();
+        let u = cols.len();
+        let k = rows.min(u);
+        Stacked {
+            targets,
+            offsets,
+            rows,
+            local,
+            weights,
+            ew: vec![0.0; rows],
+            ew_trial: vec![0.0; rows],
+            jw: vec![0.0; rows * u],
+            normal: StackedNormal {
+                a: vec![0.0; k * k],
+                scale: 1.0,
+                ..StackedNormal::default()
+            },
+            b: vec![0.0; k],
+            y: vec![0.0; k],
+            jdq: vec![0.0; rows],
+            cols,
+        }
+    }
+}
+
+impl Linearisation for Stacked<'_> {
+    fn evaluate(&mut self, model: &Model, data: &mut Data, trial: bool) -> Option<(f64, f64)> {
+        let q = if trial {
+            std::mem::take(&mut data.q_trial)
+        } else {
+            std::mem::take(&mut data.q)
+        };
+        let ok = forward_kinematics(model, data, &q).is_ok();
+        if trial {
+            data.q_trial = q;
+        } else {
+            data.q = q;
+        }
+        if !ok {
+            return None;
+        }
+        let ew = if trial {
+            &mut self.ew_trial
+        } else {
+            &mut self.ew
+        };
+        let (mut r2, mut f) = (0.0, 0.0);
+        for ((end, t), &off) in self.targets.iter().zip(&self.offsets) {
+            let e = t.error(&data.poses[*end]);
+            for i in 0..t.rows() {
+                r2 += e[i] * e[i];
+                ew[off + i] = e[i] * self.weights[off + i];
+                f += ew[off + i] * ew[off + i];
+            }
+        }
+        Some((r2.sqrt(), f))
+    }
+
+    fn accept_trial(&mut self) {
+        std::mem::swap(&mut self.ew, &mut self.ew_trial);
+    }
+
+    fn linearise(&mut self, data: &mut Data, _first: bool) {
+        let rows = self.rows;
+        self.jw.fill(0.0);
+        for (((end, t), &off), local) in self.targets.iter().zip(&self.offsets).zip(&self.local) {
+            let p = data.poses[*end].translation.vector;
+            let sup = data_support(&self.cols, local);
+            for (x, c) in sup {
+                let col = end_link_column(data, c, &p);
+                for i in 0..t.rows() {
+                    self.jw[x * rows + off + i] = col[i] * self.weights[off + i];
+                }
+            }
+        }
+        let u = self.cols.len();
+        let n = &mut self.normal;
+        n.a.fill(0.0);
+        let jw = &self.jw;
+        n.k = if u >= rows {
+            for x in 0..u {
+                let col = &jw[x * rows..(x + 1) * rows];
+                for i in 0..rows {
+                    for j in 0..=i {
+                        n.a[i * rows + j] += col[i] * col[j];
+                    }
+                }
+            }
+            rows
+        } else {
+            for x in 0..u {
+                for y in 0..=x {
+                    let (cx, cy) = (&jw[x * rows..(x + 1) * rows], &jw[y * rows..(y + 1) * rows]);
+                    n.a[x * u + y] = cx.iter().zip(cy).map(|(a, b)| a * b).sum();
+                }
+            }
+            u
+        };
+        let k = n.k;
+        n.scale = ((0..k).map(|i| n.a[i * k + i]).sum::<f64>() / k.max(1) as f64).max(1e-12);
+        n.plain_ok = n.plain.factor(&n.a, k, 0.0);
+        n.w = if n.plain_ok { n.plain.sqrt_det() } else { 0.0 };
+    }
+
+    fn scale(&self) -> f64 {
+        self.normal.scale
+    }
+
+    fn step(&mut self, data: &mut Data, damping: (f64, f64), options: &IkOptions) -> Option<f64> {
+        let (rows, u) = (self.rows, self.cols.len());
+        data.step.fill(0.0);
+        let mut norm2 = 0.0;
+        if self.normal.k == rows {
+            // dq = J_Wᵀ (J_W J_Wᵀ + λI)⁻¹ W e
+            self.b.copy_from_slice(&self.ew);
+            if !damped_solve(&mut self.normal, &self.b, &mut self.y, damping, options) {
+                return None;
+            }
+            for (x, &c) in self.cols.iter().enumerate() {
+                let col = &self.jw[x * rows..(x + 1) * rows];
+                let s: f64 = col.iter().zip(&self.y).map(|(a, b)| a * b).sum();
+                data.step[c] = s;
+                norm2 += s * s;
+            }
+        } else {
+            // dq = (J_WᵀJ_W + λI)⁻¹ J_Wᵀ W e
+            for x in 0..u {
+                let col = &self.jw[x * rows..(x + 1) * rows];
+                self.b[x] = col.iter().zip(&self.ew).map(|(a, b)| a * b).sum();
+            }
+            if !damped_solve(&mut self.normal, &self.b, &mut self.y, damping, options) {
+                return None;
+            }
+            for (x, &c) in self.cols.iter().enumerate() {
+                data.step[c] = self.y[x];
+                norm2 += self.y[x] * self.y[x];
+            }
+        }
+        Some(norm2)
+    }
+
+    fn predicted(&mut self, data: &Data, s: f64, f: f64) -> f64 {
+        let rows = self.rows;
+        self.jdq.fill(0.0);
+        for (x, &c) in self.cols.iter().enumerate() {
+            let d = s * data.step[c];
+            for (i, v) in self.jw[x * rows..(x + 1) * rows].iter().enumerate() {
+                self.jdq[i] += v * d;
+            }
+        }
+        f - self
+            .ew
+            .iter()
+            .zip(&self.jdq)
+            .map(|(e, j)| (e - j) * (e - j))
+            .sum::<f64>()
+    }
+}
+
+/// The (position in `cols`, joint) pairs of one target's support.
+fn data_support<'s>(
+    cols: &'s [usize],
+    local: &'s [usize],
+) -> impl Iterator<Item = (usize, usize)> + 's {
+    local.iter().map(move |&x| (x, cols[x]))
 }
 
 /// The error `x_d − x_k` (5.58) of `target` for `end` at `data.q` (or at
@@ -377,9 +800,10 @@ fn error_at(
 }
 
 /// Newton–Raphson from `data.q` (5.58), (5.59) with the singularity-robust inverse
-/// (5.60) and a Levenberg–Marquardt safeguard; leaves the last accepted iterate in
-/// `data.q` (and the end link's kinematics there in `data`) and returns (its
-/// residual, iterations).
+/// (5.60) and a Levenberg–Marquardt safeguard, on one end link's target or on the
+/// stacked targets of several ([`Linearisation`]); leaves the last accepted iterate
+/// in `data.q` (and the kinematics there in `data`) and returns (its residual,
+/// iterations).
 ///
 /// The step is (5.60) on the weighted system `W J dq = W (x_d − x_k)`, `W` weighting
 /// the orientation rows of a full-pose target by
@@ -405,34 +829,20 @@ fn error_at(
 /// below [`tolerance::IK_MIN_PREDICTED_DECREASE`] times `F` (a local minimum of the
 /// residual or a singular valley the linear model sees no way out of), or when the
 /// residual has not halved over `options.stall_window` iterations.
-fn newton(
+fn newton<S: Linearisation>(
     model: &Model,
     data: &mut Data,
-    end: usize,
-    target: &IkTarget,
+    sys: &mut S,
     options: &IkOptions,
 ) -> (f64, usize) {
-    let m = target.rows();
-    // W: the rows of the target (the orientation rows of a position target are not
-    // part of its Jacobian, (5.71)).
-    let wr = match target {
-        IkTarget::Position(_) => 0.0,
-        IkTarget::Pose(_) => tolerance::IK_ORIENTATION_WEIGHT,
-    };
-    let weights = Vector6::new(1.0, 1.0, 1.0, wr, wr, wr);
-    let sup = model.support(end);
-    let Some(e) = error_at(model, data, false, end, target) else {
+    let Some((mut r, mut f)) = sys.evaluate(model, data, false) else {
         return (f64::INFINITY, 0);
     };
-    let mut r = e.norm();
-    let mut ew = e.component_mul(&weights);
-    let mut f = ew.norm_squared();
-    data.jacobian.fill(0.0);
-    let mut normal = Normal::new(data, end, sup, m, &weights);
+    sys.linearise(data, true);
     let mut it = 0;
     // Levenberg–Marquardt damping added to (5.60)'s λ (absolute) and its growth
     // factor after a refusal.
-    let mut extra = tolerance::IK_DAMPING_START * normal.scale;
+    let mut extra = tolerance::IK_DAMPING_START * sys.scale();
     let mut nu = tolerance::IK_DAMPING_INCREASE;
     // Scale of (5.60)'s λ: lowered ×10 after every step that helps, so that damping
     // near a singular or rank-deficient solution does not slow the final
@@ -453,97 +863,62 @@ fn newton(
             r_mark = r;
         }
         it += 1;
-        let j = &data.jacobian;
         let damping = (
             mu,
-            if extra < 1e-12 * normal.scale {
+            if extra < 1e-12 * sys.scale() {
                 0.0
             } else {
                 extra
             },
         );
-        let mut norm2 = 0.0;
-        data.step.fill(0.0);
-        if normal.k == m {
-            // (5.60) with the m × m matrix: dq = J_Wᵀ (J_W J_Wᵀ + λI)⁻¹ W e.
-            let Some(y) = damped_solve(&normal, &ew, damping, options) else {
-                break;
-            };
-            // Rows m.. of y are 0 (zero error rows of a position target).
-            let wy = y.component_mul(&weights);
-            for &c in sup {
-                let s = j.fixed_view::<6, 1>(0, c).dot(&wy);
-                data.step[c] = s;
-                norm2 += s * s;
-            }
-        } else {
-            // Fewer joints than task rows: the same operator in joint space,
-            // dq = (J_WᵀJ_W + λI)⁻¹ J_Wᵀ W e, with the n × n matrix (n < m ≤ 6).
-            let mut g = Vector6::zeros();
-            let wew = ew.component_mul(&weights);
-            for (x, &c) in sup.iter().enumerate() {
-                g[x] = j.fixed_view::<6, 1>(0, c).dot(&wew);
-            }
-            let Some(dq) = damped_solve(&normal, &g, damping, options) else {
-                break;
-            };
-            for (x, &c) in sup.iter().enumerate() {
-                data.step[c] = dq[x];
-                norm2 += dq[x] * dq[x];
-            }
-        }
+        let Some(norm2) = sys.step(data, damping, options) else {
+            break;
+        };
         let norm = norm2.sqrt();
         let scale = if norm > options.max_step {
             options.max_step / norm
         } else {
             1.0
         };
-        // Predicted decrease of F: F − |W e − W J dq|².
-        let mut jdq = Vector6::zeros();
-        for &c in sup {
-            jdq += j.fixed_view::<6, 1>(0, c) * (scale * data.step[c]);
-        }
-        // Rows the target does not have are 0 in both (their weights are 0).
-        let rest = ew - jdq.component_mul(&weights);
-        let predicted = f - rest.norm_squared();
+        let predicted = sys.predicted(data, scale, f);
         if predicted.is_nan() || predicted <= tolerance::IK_MIN_PREDICTED_DECREASE * f {
             break;
         }
         for c in 0..data.q.len() {
             data.q_trial[c] = data.q[c] + scale * data.step[c];
         }
-        let Some(et) = error_at(model, data, true, end, target) else {
+        let Some((rt, ft)) = sys.evaluate(model, data, true) else {
             consistent = false;
             break;
         };
-        let rt = et.norm();
-        let etw = et.component_mul(&weights);
-        let ft = etw.norm_squared();
         let reference = recent.iter().fold(f, |a, &b| a.max(b));
         if ft < reference || rt < options.tolerance {
             std::mem::swap(&mut data.q, &mut data.q_trial);
             let rho = ((f - ft) / predicted).max(0.0);
-            (ew, r, f) = (etw, rt, ft);
+            sys.accept_trial();
+            (r, f) = (rt, ft);
             slot = (slot + 1) % recent.len();
             recent[slot] = f;
-            normal.refresh(data, end, sup, m, &weights);
+            sys.linearise(data, false);
             consistent = true;
             extra *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / tolerance::IK_DAMPING_DECREASE);
             nu = tolerance::IK_DAMPING_INCREASE;
             mu = (mu * 0.1).max(1e-8);
         } else {
             consistent = false;
-            extra = (extra * nu).max(tolerance::IK_DAMPING_START * normal.scale);
+            extra = (extra * nu).max(tolerance::IK_DAMPING_START * sys.scale());
             nu *= 2.0;
             mu = 1.0;
-            if extra > 1e6 * normal.scale {
+            if extra > 1e6 * sys.scale() {
                 break;
             }
         }
     }
     if !consistent {
         // Leave data consistent with data.q.
-        r = error_at(model, data, false, end, target).map_or(f64::INFINITY, |e| e.norm());
+        r = sys
+            .evaluate(model, data, false)
+            .map_or(f64::INFINITY, |(r, _)| r);
     }
     (r, it)
 }
@@ -596,7 +971,7 @@ pub fn solve_ik(
     initial: Option<&[f64]>,
     options: &IkOptions,
 ) -> Result<IkSolution, KinematicsError> {
-    let s = solve(model, data, end, target, initial, options.restarts, options)?;
+    let s = solve_one(model, data, end, target, initial, options.restarts, options)?;
     // The iteration evaluated the end link only; leave the whole tree's forward
     // kinematics at the answer in `data`.
     let _ = forward_kinematics(model, data, &s.angles);
@@ -617,11 +992,11 @@ pub fn solve_ik_from(
     start: &[f64],
     options: &IkOptions,
 ) -> Result<IkSolution, KinematicsError> {
-    solve(model, data, end, target, Some(start), 0, options)
+    solve_one(model, data, end, target, Some(start), 0, options)
 }
 
 /// [`solve_ik`] with `restarts` restarts and without its last forward kinematics.
-fn solve(
+fn solve_one(
     model: &Model,
     data: &mut Data,
     end: usize,
@@ -630,15 +1005,35 @@ fn solve(
     restarts: usize,
     options: &IkOptions,
 ) -> Result<IkSolution, KinematicsError> {
-    model.check_link(end)?;
-    if end == model.base() {
-        return Err(KinematicsError::BaseLink { link: end + 1 });
-    }
-    target.check()?;
+    check_target(model, end, target)?;
     if let Some(q0) = initial {
         model.check_variables(q0)?;
     }
     data.fit(model);
+    let mut sys = OneEnd::new(model, end, target);
+    Ok(solve(model, data, &mut sys, initial, restarts, options))
+}
+
+/// An end link that is a link of `model` and not its base, and a finite target.
+fn check_target(model: &Model, end: usize, target: &IkTarget) -> Result<(), KinematicsError> {
+    model.check_link(end)?;
+    if end == model.base() {
+        return Err(KinematicsError::BaseLink { link: end + 1 });
+    }
+    target.check()
+}
+
+/// The starts of 5.3 in turn ([`Starts`]: `initial`, then `restarts` seeded random
+/// postures), each iterated by [`newton`] on `sys`, until one meets the tolerance;
+/// the best answer, its rotations wrapped.
+fn solve<S: Linearisation>(
+    model: &Model,
+    data: &mut Data,
+    sys: &mut S,
+    initial: Option<&[f64]>,
+    restarts: usize,
+    options: &IkOptions,
+) -> IkSolution {
     let mut from = Starts::new(model, initial, options.seed);
     let mut best = f64::INFINITY;
     let mut iterations = 0;
@@ -646,7 +1041,7 @@ fn solve(
     for _ in 0..=restarts {
         from.next_into(&mut data.q);
         starts += 1;
-        let (r, it) = newton(model, data, end, target, options);
+        let (r, it) = newton(model, data, sys, options);
         iterations += it;
         if r < best {
             best = r;
@@ -658,24 +1053,27 @@ fn solve(
     }
     let mut angles = data.q_best.clone();
     wrap_rotations(model, &mut angles);
-    Ok(IkSolution {
+    IkSolution {
         converged: best < options.tolerance,
         residual: best,
         angles,
         iterations,
         starts,
-    })
+    }
 }
 
-/// The NIK of a robot with several end links at once (a multifinger hand, 5.3):
-/// the error vectors of all targets stacked, and their Jacobians stacked — block
-/// diagonal when the fingers share no joint, as the thesis forms the hand Jacobian.
-/// Newton–Raphson with the singularity-robust inverse (5.60) on the stacked system
-/// (λ from the manipulability of the stacked Jacobian), each step halved up to
-/// eight times until the residual falls — a plainer safeguard than the
-/// Levenberg–Marquardt one of [`solve_ik`] —, from `initial` and seeded restarts.
-/// Allocates the stacked Jacobian and error once per call, and the stacked normal
-/// matrix and the step at every iteration.
+/// The NIK of a robot with several end links at once (a multifinger hand, a legged
+/// robot; 5.3): the same scheme as [`solve_ik`] — Newton–Raphson with the
+/// singularity-robust inverse (5.60), the Levenberg–Marquardt safeguard and the
+/// same starts — on the targets' errors stacked and their Jacobians stacked (block
+/// diagonal when the fingers share no joint, as the thesis forms the hand
+/// Jacobian); λ from the manipulability of the stacked weighted Jacobian, the
+/// residual `|x_d − x_k|` over all targets. With one target it takes the same
+/// steps as [`solve_ik`] (to rounding: the stacked system is solved in general
+/// buffers, not the fixed 6 × 6 ones). Every buffer is allocated once per call;
+/// on return `data` holds the forward kinematics of the whole tree at the answer.
+/// Errors on an unknown or base end link, a non-finite target or initial posture,
+/// or no target.
 pub fn solve_ik_many(
     model: &Model,
     data: &mut Data,
@@ -683,119 +1081,20 @@ pub fn solve_ik_many(
     initial: Option<&[f64]>,
     options: &IkOptions,
 ) -> Result<IkSolution, KinematicsError> {
+    if targets.is_empty() {
+        return Err(KinematicsError::NoTargets);
+    }
     for (end, t) in targets {
-        model.check_link(*end)?;
-        if *end == model.base() {
-            return Err(KinematicsError::BaseLink { link: end + 1 });
-        }
-        t.check()?;
+        check_target(model, *end, t)?;
     }
     if let Some(q0) = initial {
         model.check_variables(q0)?;
     }
-    let n = model.dof();
-    let rows: usize = targets.iter().map(|(_, t)| t.rows()).sum();
-    let mut jac = DMatrix::<f64>::zeros(rows, n);
-    let mut err = DVector::<f64>::zeros(rows);
-    let eval = |data: &mut Data,
-                q: &[f64],
-                jac: Option<&mut DMatrix<f64>>,
-                err: &mut DVector<f64>|
-     -> f64 {
-        if forward_kinematics(model, data, q).is_err() {
-            return f64::INFINITY;
-        }
-        let mut row = 0;
-        let mut jac = jac;
-        for (end, t) in targets {
-            let e = t.error(&data.poses[*end]);
-            let m = t.rows();
-            for i in 0..m {
-                err[row + i] = e[i];
-            }
-            if let Some(j) = jac.as_deref_mut() {
-                fill_end_link_jacobian(model, data, *end);
-                for i in 0..m {
-                    for c in 0..n {
-                        j[(row + i, c)] = data.jacobian[(i, c)];
-                    }
-                }
-            }
-            row += m;
-        }
-        err.norm()
-    };
-    let mut from = Starts::new(model, initial, options.seed);
-    let mut q = vec![0.0; n];
-    let mut best = (f64::INFINITY, q.clone());
-    let (mut iterations, mut starts) = (0, 0);
-    for _ in 0..=options.restarts {
-        from.next_into(&mut q);
-        starts += 1;
-        let mut r = eval(data, &q, Some(&mut jac), &mut err);
-        for _ in 0..options.max_iterations {
-            if r < options.tolerance || !r.is_finite() {
-                break;
-            }
-            iterations += 1;
-            let a = &jac * jac.transpose();
-            let w = a.determinant().max(0.0).sqrt();
-            let w0 = options.manipulability_threshold;
-            let mut lambda = if w < w0 {
-                options.lambda_max * (1.0 - w / w0).powi(2)
-            } else {
-                0.0
-            };
-            let mut y = None;
-            for _ in 0..4 {
-                let b = &a + DMatrix::identity(rows, rows) * lambda;
-                if let Some(ch) = b.cholesky() {
-                    y = Some(ch.solve(&err));
-                    break;
-                }
-                lambda = if lambda == 0.0 {
-                    options.lambda_max
-                } else {
-                    lambda * 10.0
-                };
-            }
-            let Some(y) = y else { break };
-            let mut dq = jac.transpose() * y;
-            let norm = dq.norm();
-            if norm > options.max_step {
-                dq *= options.max_step / norm;
-            }
-            let mut accepted = false;
-            for _ in 0..8 {
-                let trial: Vec<f64> = q.iter().zip(dq.iter()).map(|(a, b)| a + b).collect();
-                let rt = eval(data, &trial, None, &mut err);
-                if rt < r {
-                    q = trial;
-                    r = eval(data, &q, Some(&mut jac), &mut err);
-                    accepted = true;
-                    break;
-                }
-                dq *= 0.5;
-            }
-            if !accepted {
-                break;
-            }
-        }
-        if r < best.0 {
-            best = (r, q.clone());
-        }
-        if best.0 < options.tolerance {
-            break;
-        }
-    }
-    let _ = forward_kinematics(model, data, &best.1);
-    Ok(IkSolution {
-        converged: best.0 < options.tolerance,
-        residual: best.0,
-        angles: best.1,
-        iterations,
-        starts,
-    })
+    data.fit(model);
+    let mut sys = Stacked::new(model, targets);
+    let s = solve(model, data, &mut sys, initial, options.restarts, options);
+    let _ = forward_kinematics(model, data, &s.angles);
+    Ok(s)
 }
 
 #[cfg(test)]

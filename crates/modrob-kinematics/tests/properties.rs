@@ -295,6 +295,100 @@ fn hand_ik_with_stacked_jacobians() {
     ];
     let s = solve_ik_many(&m, &mut d, &targets, None, &IkOptions::default()).unwrap();
     assert!(s.converged, "{}", s.residual);
+    // both fingertips where they were asked, at the answer left in `d`
+    for (end, t) in &targets {
+        let IkTarget::Position(p) = t else {
+            unreachable!()
+        };
+        assert!((d.origin(*end).unwrap() - p).norm() < 1e-6);
+    }
+    // no target is an error, not an answer
+    assert!(matches!(
+        solve_ik_many(&m, &mut d, &[], None, &IkOptions::default()),
+        Err(KinematicsError::NoTargets)
+    ));
+}
+
+/// One IK scheme (5.3): with a single target, `solve_ik_many` (the stacked system in
+/// general buffers) takes the steps of `solve_ik` (the fixed 6 × 6 path) and reaches
+/// the same posture, for position and full-pose targets of a 4R chain.
+#[test]
+fn stacked_ik_of_one_target_is_solve_ik() {
+    let c = Catalog::thesis();
+    let aim = modrob_aim::Aim::parse(
+        "1 0 0 0 FB\n1 10 0 0 L\n0 1 8 0 L\n0 0 1 10 L\n0 0 0 9 L\nR R R R 0",
+    )
+    .unwrap();
+    let m = Model::new(&aim, &c, 0).unwrap();
+    let mut d = Data::new(&m);
+    let options = IkOptions::default();
+    for seed in 0..10 {
+        let q = random_angles(seed, m.dof());
+        let g = pose_at(&m, &mut d, &q, 4);
+        for t in [IkTarget::Position(g.translation.vector), IkTarget::Pose(g)] {
+            let one = solve_ik(&m, &mut d, 4, &t, None, &options).unwrap();
+            let many = solve_ik_many(&m, &mut d, &[(4, t)], None, &options).unwrap();
+            assert_eq!(one.converged, many.converged);
+            assert_eq!(one.starts, many.starts);
+            if one.converged {
+                let gap = one
+                    .angles
+                    .iter()
+                    .zip(&many.angles)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(gap < 1e-6, "{gap}");
+            }
+        }
+    }
+}
+
+/// A hexapod of 18 R joints (a cube with a three-prism leg on each face): all six
+/// feet put back where forward kinematics at random postures put them, by one
+/// stacked solve from the zero posture and its restarts.
+#[test]
+fn hexapod_feet_by_one_stacked_solve() {
+    let c = Catalog::thesis();
+    // links: the body B, then per leg three prisms; joints: per leg B face → L1,
+    // L1 → L2, L2 → L3 (ports 1/6 and 1/8 of each prism, as Example 5.9's arm)
+    let (links, joints) = (19usize, 18usize);
+    let mut rows = vec![vec![0usize; joints]; links];
+    for leg in 0..6 {
+        let (l1, j1) = (1 + 3 * leg, 3 * leg);
+        rows[0][j1] = leg + 1;
+        rows[l1][j1] = 1;
+        rows[l1][j1 + 1] = 6;
+        rows[l1 + 1][j1 + 1] = 1;
+        rows[l1 + 1][j1 + 2] = 8;
+        rows[l1 + 2][j1 + 2] = 1;
+    }
+    let mut text = String::new();
+    for (i, r) in rows.iter().enumerate() {
+        let cells: Vec<String> = r.iter().map(usize::to_string).collect();
+        text += &format!("{} {}\n", cells.join(" "), if i == 0 { "B" } else { "L" });
+    }
+    text += &format!("{} 0", vec!["R"; joints].join(" "));
+    let aim = modrob_aim::Aim::parse(&text).unwrap();
+    let m = Model::new(&aim, &c, 0).unwrap();
+    assert_eq!((m.dof(), m.end_links().len()), (18, 6));
+    let mut d = Data::new(&m);
+    for seed in 0..3 {
+        let q: Vec<f64> = random_angles(seed, 18).iter().map(|x| 0.5 * x).collect();
+        forward_kinematics(&m, &mut d, &q).unwrap();
+        let targets: Vec<(usize, IkTarget)> = m
+            .end_links()
+            .into_iter()
+            .map(|e| (e, IkTarget::Position(d.origin(e).unwrap())))
+            .collect();
+        let s = solve_ik_many(&m, &mut d, &targets, None, &IkOptions::default()).unwrap();
+        assert!(s.converged, "{}", s.residual);
+        for (end, t) in &targets {
+            let IkTarget::Position(p) = t else {
+                unreachable!()
+            };
+            assert!((d.origin(*end).unwrap() - p).norm() < 1e-6);
+        }
+    }
 }
 
 /// Turning a prism by a quarter turn about a helical joint's axis changes the
