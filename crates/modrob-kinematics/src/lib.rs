@@ -51,6 +51,7 @@ pub mod error;
 pub mod ik;
 pub mod jacobian;
 mod ldl;
+pub mod mjcf;
 pub mod model;
 pub mod ports;
 pub mod sample;
@@ -65,6 +66,7 @@ pub use equivalence::{
 pub use error::KinematicsError;
 pub use ik::{solve_ik, solve_ik_from, solve_ik_many, IkOptions, IkSolution, IkTarget, Starts};
 pub use jacobian::{body_jacobian, end_link_jacobian, end_link_jacobian_6, spatial_jacobian};
+pub use mjcf::{mjcf_bodies, to_mjcf, MjcfBody, MjcfJoint};
 pub use model::{dyad_transform, end_link_kinematics, forward_kinematics, Data, Dyad, Model};
 pub use se3::{Pose, Twist};
 pub use urdf::{to_urdf, urdf_joint_name, urdf_robot};

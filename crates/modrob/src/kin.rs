@@ -1,4 +1,4 @@
-//! `modrob fk`, `modrob jacobian`, `modrob ik`, `modrob urdf`: the kinematics of an
+//! `modrob fk`, `modrob jacobian`, `modrob ik`, `modrob urdf`, `modrob mjcf`: the kinematics of an
 //! AIM file (thesis Chapter 5) through modrob-kinematics. Links are numbered from 1
 //! as in the thesis; the base link's frame is the world frame.
 
@@ -6,7 +6,7 @@ use crate::common::{emit, print_json, CommonArgs};
 use modrob_aim::{Aim, Catalog};
 use modrob_kinematics::{
     end_link_jacobian, forward_kinematics, se3::homogeneous_rows, solve_ik, spatial_jacobian,
-    to_urdf, Data, IkOptions, IkTarget, Model,
+    to_mjcf, to_urdf, Data, IkOptions, IkTarget, Model,
 };
 use std::path::PathBuf;
 
@@ -52,7 +52,7 @@ pub struct IkArgs {
     pub seed: u64,
 }
 
-/// `modrob urdf`.
+/// `modrob urdf` and `modrob mjcf`.
 #[derive(clap::Args, Debug)]
 pub struct UrdfArgs {
     #[command(flatten)]
@@ -223,6 +223,23 @@ pub fn run_ik(args: &IkArgs) -> Result<(), String> {
 
 /// `modrob urdf --aim FILE [-o robot.urdf]`.
 pub fn run_urdf(args: &UrdfArgs) -> Result<(), String> {
+    export(args, |model, catalog, name| {
+        to_urdf(model, catalog, name).map_err(|e| e.to_string())
+    })
+}
+
+/// `modrob mjcf --aim FILE [-o robot.xml]`: the MuJoCo MJCF of the robot.
+pub fn run_mjcf(args: &UrdfArgs) -> Result<(), String> {
+    export(args, |model, catalog, name| {
+        Ok(to_mjcf(model, catalog, name))
+    })
+}
+
+/// A robot file written by `write` (named after the AIM file) to `-o` or stdout.
+fn export(
+    args: &UrdfArgs,
+    write: impl Fn(&Model, &Catalog, &str) -> Result<String, String>,
+) -> Result<(), String> {
     let (catalog, model) = load(&args.robot)?;
     let name = args
         .robot
@@ -230,7 +247,7 @@ pub fn run_urdf(args: &UrdfArgs) -> Result<(), String> {
         .file_stem()
         .and_then(|s| s.to_str())
         .unwrap_or("robot");
-    let text = to_urdf(&model, &catalog, name).map_err(|e| e.to_string())?;
+    let text = write(&model, &catalog, name)?;
     match &args.output {
         Some(p) => std::fs::write(p, text).map_err(|e| format!("{}: {e}", p.display())),
         None => emit(text.trim_end()),

@@ -49,6 +49,8 @@ enum Command {
     Ik(kin::IkArgs),
     /// URDF export of an AIM.
     Urdf(kin::UrdfArgs),
+    /// MuJoCo MJCF export of an AIM (the URDF's frames, axes, limits and boxes).
+    Mjcf(kin::UrdfArgs),
     /// A drawing of an AIM's robot in a posture (SVG or PNG), or with --graph its kinematic graph.
     Draw(draw::Args),
     /// A task-optimal assembly configuration (thesis Ch. 6); Example 6.6 with no arguments.
@@ -69,6 +71,7 @@ fn main() -> ExitCode {
         Command::Jacobian(args) => kin::run_jacobian(&args),
         Command::Ik(args) => kin::run_ik(&args),
         Command::Urdf(args) => kin::run_urdf(&args),
+        Command::Mjcf(args) => kin::run_mjcf(&args),
         Command::Draw(args) => draw::run(&args),
         Command::Optimize(args) => optimize::run(&args),
         Command::Evaluate(args) => evaluate::run(&args),
