@@ -12,7 +12,7 @@ use crate::catalog::{Catalog, JointType};
 use crate::enumerate::{
     checked_inventory, link_patterns, shapes, EnumerateError, Inventory, Topology,
 };
-use crate::patterns::{JointPattern, Labelling, PatternRequest};
+use crate::patterns::{port_cycles, JointPattern, Labelling, PatternRequest};
 use crate::rules::PatternRule;
 use num_bigint::BigUint;
 use num_traits::{One, Zero};
@@ -40,6 +40,44 @@ pub struct ShapeCount {
     /// Per tree shape (level sequence, as the enumeration reports it) that has
     /// configurations: its distinct count.
     pub by_tree: Vec<(Vec<usize>, BigUint)>,
+}
+
+/// The distinct link and joint types of an inventory, in order of first
+/// appearance, and how many of each it holds.
+struct Types<'i> {
+    links: Vec<&'i str>,
+    joints: Vec<&'i str>,
+    /// Per link type.
+    link_counts: Vec<usize>,
+    /// Per joint type.
+    joint_counts: Vec<usize>,
+}
+
+impl<'i> Types<'i> {
+    fn of(inv: &'i Inventory) -> Self {
+        fn distinct(names: &[String]) -> (Vec<&str>, Vec<usize>) {
+            let mut types: Vec<&str> = Vec::new();
+            let mut counts = Vec::new();
+            for n in names {
+                match types.iter().position(|t| t == n) {
+                    Some(i) => counts[i] += 1,
+                    None => {
+                        types.push(n);
+                        counts.push(1);
+                    }
+                }
+            }
+            (types, counts)
+        }
+        let (links, link_counts) = distinct(&inv.links);
+        let (joints, joint_counts) = distinct(&inv.joints);
+        Types {
+            links,
+            joints,
+            link_counts,
+            joint_counts,
+        }
+    }
 }
 
 /// Per (link type, incident joint types): distinct patterns (rules applied), placements
@@ -73,26 +111,15 @@ pub fn serial_count(
     let n = inv.links.len() + usize::from(fixed);
     let levels = shapes(&Topology::Serial, n, fixed)?.remove(0);
     // type numbering: link types, then joint types; the base is its own type
-    let mut link_names: Vec<&str> = Vec::new();
-    for l in &inv.links {
-        if !link_names.contains(&l.as_str()) {
-            link_names.push(l);
-        }
-    }
-    let mut joint_names: Vec<&str> = Vec::new();
-    for j in &inv.joints {
-        if !joint_names.contains(&j.as_str()) {
-            joint_names.push(j);
-        }
-    }
+    let types = Types::of(&inv);
+    let (link_names, joint_names) = (&types.links, &types.joints);
     let (a, b) = (link_names.len(), joint_names.len());
-    let mut content = vec![0usize; a + b];
-    for l in &inv.links {
-        content[link_names.iter().position(|x| x == l).unwrap_or(0)] += 1;
-    }
-    for j in &inv.joints {
-        content[a + joint_names.iter().position(|x| x == j).unwrap_or(0)] += 1;
-    }
+    let content: Vec<usize> = types
+        .link_counts
+        .iter()
+        .chain(&types.joint_counts)
+        .copied()
+        .collect();
     // the walk's states: remaining content × last link type × last joint type
     let states = content.iter().fold(BigUint::from(a * (b + 1)), |acc, &c| {
         acc * BigUint::from(c + 1)
@@ -341,18 +368,8 @@ pub fn star_count(
     }
     let mount = inv.mounting_port(catalog)?;
     // types: link types, then the base (one more leaf type); then joint types
-    let mut link_names: Vec<&str> = Vec::new();
-    for l in &inv.links {
-        if !link_names.contains(&l.as_str()) {
-            link_names.push(l);
-        }
-    }
-    let mut joint_names: Vec<&str> = Vec::new();
-    for j in &inv.joints {
-        if !joint_names.contains(&j.as_str()) {
-            joint_names.push(j);
-        }
-    }
+    let types = Types::of(&inv);
+    let (link_names, joint_names) = (&types.links, &types.joints);
     let (a, b) = (link_names.len(), joint_names.len());
     let base = a; // the base's leaf type, when there is a base
     let leaf_types = a + usize::from(fixed);
@@ -365,14 +382,9 @@ pub fn star_count(
         .iter()
         .map(|j| catalog.joint(j))
         .collect::<Result<_, _>>()?;
-    let mut link_content = vec![0usize; leaf_types];
-    for l in &inv.links {
-        link_content[link_names.iter().position(|x| x == l).unwrap_or(0)] += 1;
-    }
-    let mut joint_content = vec![0usize; b];
-    for j in &inv.joints {
-        joint_content[joint_names.iter().position(|x| x == j).unwrap_or(0)] += 1;
-    }
+    let mut link_content = types.link_counts.clone();
+    link_content.resize(leaf_types, 0);
+    let joint_content = types.joint_counts.clone();
     // per (joint type, leaf type): distinct patterns m and placements of the leaf
     let mut leaf = vec![vec![(0u64, BigUint::zero()); leaf_types]; b];
     for (j, jt) in joint_types.iter().enumerate() {
@@ -505,34 +517,11 @@ impl Star<'_, '_> {
         let k = if orient { centre.orientations } else { 1 };
         let n = centre.port_count();
         let mut fixed_sum = BigUint::zero();
-        let mut seen = vec![false; n];
         for g in group.elements() {
-            seen.fill(false);
             let mut ways: HashMap<Vec<usize>, BigUint> = HashMap::new();
             ways.insert(start.clone(), BigUint::one());
-            for p in 0..n {
-                if seen[p] {
-                    continue;
-                }
-                let mut len = 0;
-                let mut q = p;
-                loop {
-                    seen[q] = true;
-                    len += 1;
-                    q = g.image(q * k) / k;
-                    if q == p {
-                        break;
-                    }
-                }
-                let orientations = (0..k)
-                    .filter(|&s| {
-                        let mut x = p * k + s;
-                        for _ in 0..len {
-                            x = g.image(x);
-                        }
-                        x == p * k + s
-                    })
-                    .count() as u64;
+            for (len, orientations) in port_cycles(g, n, k) {
+                let orientations = orientations as u64;
                 let mut next: HashMap<Vec<usize>, BigUint> = HashMap::with_capacity(ways.len());
                 for (rem, w) in &ways {
                     *next.entry(rem.clone()).or_insert_with(BigUint::zero) += w;

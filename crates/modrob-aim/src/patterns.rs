@@ -79,6 +79,41 @@ pub struct PatternRequest<'c> {
     keyed_prismatic: bool,
 }
 
+/// The cycles of a rotation on a link's `n` ports, `g` acting on the `n·k` keyed
+/// orientations (port `p`'s at `p·k .. p·k + k`; `k = 1`: `g` acts on the ports),
+/// each as (its length `ℓ`, the orientations `g^ℓ` fixes at its first port) — what a
+/// pattern fixed by `g` may put on the cycle (4.1.3).
+pub(crate) fn port_cycles(g: &modrob_groups::Perm, n: usize, k: usize) -> Vec<(usize, usize)> {
+    let mut seen = vec![false; n];
+    let mut cycles = Vec::new();
+    for p in 0..n {
+        if seen[p] {
+            continue;
+        }
+        let mut len = 0;
+        let mut q = p;
+        loop {
+            seen[q] = true;
+            len += 1;
+            q = g.image(q * k) / k;
+            if q == p {
+                break;
+            }
+        }
+        let fixed = (0..k)
+            .filter(|&s| {
+                let mut x = p * k + s;
+                for _ in 0..len {
+                    x = g.image(x);
+                }
+                x == p * k + s
+            })
+            .count();
+        cycles.push((len, fixed));
+    }
+    cycles
+}
+
 impl<'c> PatternRequest<'c> {
     /// The patterns of `joints` (in the order given) on `link`. Limited revolute joints
     /// take keyed orientations (4.1.3) on links that have them; see
@@ -228,38 +263,14 @@ impl<'c> PatternRequest<'c> {
             .collect();
         let group = self.link.rotation_group().orientation_group();
         let mut total = BigUint::zero();
-        let mut seen = vec![false; n];
         for g in group.elements() {
-            seen.fill(false);
-            let mut cycles = Vec::new();
-            for p in 0..n {
-                if seen[p] {
-                    continue;
-                }
-                let mut len = 0;
-                let mut q = p;
-                loop {
-                    seen[q] = true;
-                    len += 1;
-                    q = g.image(q * k) / k;
-                    if q == p {
-                        break;
-                    }
-                }
-                let fixed = (0..k)
-                    .filter(|&s| {
-                        let mut x = p * k + s;
-                        for _ in 0..len {
-                            x = g.image(x);
-                        }
-                        x == p * k + s
-                    })
-                    .count();
-                cycles.push(WeightedCycle {
+            let cycles: Vec<WeightedCycle> = port_cycles(g, n, k)
+                .into_iter()
+                .map(|(len, fixed)| WeightedCycle {
                     len,
                     weights: vec![fixed as u64, 1, 1],
-                });
-            }
+                })
+                .collect();
             total += weighted_cycle_colourings(&cycles, &content, &kind);
         }
         total / BigUint::from(group.order())

@@ -22,19 +22,10 @@
 use crate::model::Model;
 use crate::ports::Motion;
 use crate::se3::Pose;
-use crate::urdf::urdf_joint_name;
+use crate::urdf::{clean, urdf_joint_name};
 use modrob_aim::{Catalog, JointKind};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::fmt::Write as _;
-
-/// Rounds values within 1e-15 of zero to zero, so that files do not carry `1e-17`.
-fn clean(x: f64) -> f64 {
-    if x.abs() < 1e-15 {
-        0.0
-    } else {
-        x
-    }
-}
 
 /// `x y z` of a vector, shortest round-trip decimals.
 fn triple(v: &Vector3<f64>) -> String {

@@ -29,8 +29,9 @@ use crate::se3::Pose;
 use modrob_aim::{Catalog, JointKind};
 use nalgebra::{Rotation3, Translation3, Vector3};
 
-/// Rounds values within 1e-15 of zero to zero, so that files do not carry `1e-17`.
-fn clean(x: f64) -> f64 {
+/// Rounds values within 1e-15 of zero to zero, so that files do not carry `1e-17`
+/// (the URDF and the MJCF export).
+pub(crate) fn clean(x: f64) -> f64 {
     if x.abs() < 1e-15 {
         0.0
     } else {
