@@ -750,6 +750,19 @@ pub struct SpecialisedTree {
     pub pattern_counts: Vec<usize>,
 }
 
+/// One block of an enumeration's space, see [`Enumeration::blocks`]: the tuples of
+/// specialised tree `tree` whose entry `position` (the first with more than one
+/// pattern, or the tuple's length when there is none) is `value`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct TupleBlock {
+    /// Index of the specialised tree.
+    pub tree: usize,
+    /// The tuple entry that is fixed (entries before it have one pattern each).
+    pub position: usize,
+    /// Its value.
+    pub value: usize,
+}
+
 /// The counts of one enumeration.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct EnumerationCount {
@@ -1297,6 +1310,68 @@ impl<'c> Enumeration<'c> {
                     .sum::<u64>()
             })
             .sum()
+    }
+
+    /// The space cut into blocks, for sharding it over workers or machines
+    /// (`modrob-dist`): a block holds the tuples of one specialised tree whose first
+    /// entry with more than one pattern (Step 5a) takes one value, the split that
+    /// [`Enumeration::par_for_each_tuple`] makes. Visiting the blocks in the order
+    /// returned with [`Enumeration::for_each_tuple_in_block`] visits every tuple in
+    /// the order of [`Enumeration::for_each_tuple`], so a block's index is a
+    /// deterministic rank for ranges of the space. A specialised tree with one tuple
+    /// is one block; a tree with a link of no pattern has none.
+    pub fn blocks(&self) -> Vec<TupleBlock> {
+        let mut out = Vec::new();
+        for (k, s) in self.specialised.iter().enumerate() {
+            let sizes = s.sizes();
+            if sizes.contains(&0) {
+                continue;
+            }
+            match (0..sizes.len()).find(|&i| sizes[i] > 1) {
+                Some(d) => out.extend((0..sizes[d]).map(|value| TupleBlock {
+                    tree: k,
+                    position: d,
+                    value,
+                })),
+                None => out.push(TupleBlock {
+                    tree: k,
+                    position: sizes.len(),
+                    value: 0,
+                }),
+            }
+        }
+        out
+    }
+
+    /// Visits the distinct configurations of `block` (one of [`Enumeration::blocks`])
+    /// as [`Enumeration::for_each_tuple`] does, in the same order; returns how many.
+    /// A block that is not one of this enumeration's visits nothing.
+    pub fn for_each_tuple_in_block(
+        &self,
+        block: &TupleBlock,
+        mut visit: impl FnMut(usize, &[usize]),
+    ) -> u64 {
+        let Some(s) = self.specialised.get(block.tree) else {
+            return 0;
+        };
+        let sizes = s.sizes();
+        let n = sizes.len();
+        let valid = !sizes.contains(&0)
+            && (0..block.position.min(n)).all(|i| sizes[i] == 1)
+            && if block.position < n {
+                sizes[block.position] > 1 && block.value < sizes[block.position]
+            } else {
+                block.position == n && block.value == 0
+            };
+        if !valid {
+            return 0;
+        }
+        let mut t = vec![0usize; n];
+        if block.position < n {
+            t[block.position] = block.value;
+        }
+        let from = (block.position + 1).min(n);
+        s.visit_least(&mut t, &sizes, from, &mut |t| visit(block.tree, t))
     }
 
     /// The AIM of specialised tree `k` with per-link pattern indices `tuple`: rows are

@@ -5,6 +5,7 @@
 
 mod aim;
 mod common;
+mod dist;
 mod draw;
 mod enumerate;
 mod evaluate;

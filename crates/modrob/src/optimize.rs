@@ -39,6 +39,8 @@ pub struct Args {
     #[arg(long, default_value_t = 24)]
     pub gallery_top: usize,
     #[command(flatten)]
+    pub dist: crate::dist::DistArgs,
+    #[command(flatten)]
     pub common: CommonArgs,
 }
 
@@ -62,24 +64,63 @@ pub fn run(args: &Args) -> Result<(), String> {
     )
     .map_err(|e| e.to_string())?;
     let space = problem.size();
-    let outcome: SearchOutcome = strategy
-        .run_observed(&problem, observer)
-        .map_err(|e| e.to_string())?;
-    let solved = outcome.best.as_ref().is_some_and(|b| b.fitness > 0.0);
     let dof: usize = file.structure.inventory.joints.len();
-    let escalation = match file.max_dof {
-        Some(max) if !solved && max > dof => Some(
-            escalate_observed(
-                || file.acef(&catalog),
-                &file.structure,
-                max,
-                strategy.as_ref(),
-                observer,
-                |d| bar.set_label(format!("{} on {name}, {d} DOF", file.search.name())),
-            )
-            .map_err(|e| e.to_string())?,
-        ),
-        _ => None,
+    let (outcome, undecided, escalation) = if args.dist.sharded() {
+        if args.gallery.is_some() {
+            return Err("--gallery is not available with --workers, --processes or --resume: it evaluates the whole space again on one process".into());
+        }
+        if file.search.name() != "exhaustive" {
+            return Err(format!(
+                "--workers, --processes and --resume shard the exhaustive search; this task's search is {} (give --search exhaustive)",
+                file.search.name()
+            ));
+        }
+        let bar = std::sync::Arc::new(crate::progress::Bar::new(format!("exhaustive on {name}")));
+        let observer: std::sync::Arc<dyn Observer + Send + Sync> = if show {
+            bar.clone()
+        } else {
+            std::sync::Arc::new(Quiet)
+        };
+        let sharded = crate::dist::exhaustive(args, observer)?;
+        if show {
+            bar.finish();
+        }
+        let Some(sharded) = sharded else {
+            // Another process prints the result.
+            return Ok(());
+        };
+        let solved = sharded
+            .outcome
+            .best
+            .as_ref()
+            .is_some_and(|b| b.fitness > 0.0);
+        if let Some(max) = file.max_dof.filter(|&m| !solved && m > dof) {
+            return Err(format!(
+                "no configuration reaches every task point at {dof} DOF, and DOF escalation to max_dof = {max} (6.3.1) is not sharded; run it without --workers/--processes, or set max_dof = {dof}"
+            ));
+        }
+        (sharded.outcome, sharded.undecided, None)
+    } else {
+        let outcome: SearchOutcome = strategy
+            .run_observed(&problem, observer)
+            .map_err(|e| e.to_string())?;
+        let solved = outcome.best.as_ref().is_some_and(|b| b.fitness > 0.0);
+        let escalation = match file.max_dof {
+            Some(max) if !solved && max > dof => Some(
+                escalate_observed(
+                    || file.acef(&catalog),
+                    &file.structure,
+                    max,
+                    strategy.as_ref(),
+                    observer,
+                    |d| bar.set_label(format!("{} on {name}, {d} DOF", file.search.name())),
+                )
+                .map_err(|e| e.to_string())?,
+            ),
+            _ => None,
+        };
+        let undecided = problem.acef().undecided_evaluations();
+        (outcome, undecided, escalation)
     };
     let seconds = start.elapsed().as_secs_f64();
     if show {
@@ -102,7 +143,6 @@ pub fn run(args: &Args) -> Result<(), String> {
     let Tally { best, evaluations } = Tally::of(&outcome, escalation.as_ref());
     let search = outcome.search;
     let check = &file.check;
-    let undecided = problem.acef().undecided_evaluations();
     let base = file.structure.inventory.base.clone().unwrap_or_default();
     let base_port = file
         .structure

@@ -21,13 +21,11 @@ pub fn exhaustive_all(problem: &Problem) -> Result<Vec<(Configuration, f64)>, Ta
 /// (each batch is evaluated in parallel).
 const BATCH: usize = 256;
 
-/// [`exhaustive_all`], reporting progress to `observer` after every batch of
-/// configurations. The values and their order do not depend on the observer or on
-/// the thread count.
-pub fn exhaustive_all_observed(
-    problem: &Problem,
-    observer: &dyn Observer,
-) -> Result<Vec<(Configuration, f64)>, TaskError> {
+/// The number of configurations an exhaustive search of `problem` evaluates
+/// (RobotEnumerate's count, Section 4.3), refused past
+/// [`MAX_EXHAUSTIVE_CONFIGURATIONS`]: the size check every exhaustive search makes
+/// before it starts, one process or many (`modrob-dist`).
+pub fn exhaustive_size(problem: &Problem) -> Result<u64, TaskError> {
     let size = problem.size();
     if size > MAX_EXHAUSTIVE_CONFIGURATIONS.into() {
         return Err(TaskError::TooLarge {
@@ -41,8 +39,18 @@ pub fn exhaustive_all_observed(
             hint: "search the space with search = \"ga\", \"sa\" or \"nsga2\", or make it smaller (fewer joints, a lower max_dof, prune = true)",
         });
     }
+    u64::try_from(&size).map_err(|_| TaskError::Structure(format!("{size} configurations")))
+}
+
+/// [`exhaustive_all`], reporting progress to `observer` after every batch of
+/// configurations. The values and their order do not depend on the observer or on
+/// the thread count.
+pub fn exhaustive_all_observed(
+    problem: &Problem,
+    observer: &dyn Observer,
+) -> Result<Vec<(Configuration, f64)>, TaskError> {
+    let total = exhaustive_size(problem)?;
     let configs = problem.configurations();
-    let total = configs.len() as u64;
     let mut out = Vec::with_capacity(configs.len());
     let mut best = 0.0f64;
     for chunk in configs.chunks(BATCH) {
@@ -77,19 +85,32 @@ impl Search for Exhaustive {
         observer: &dyn Observer,
     ) -> Result<SearchOutcome, TaskError> {
         let all = exhaustive_all_observed(problem, observer)?;
-        let values: Vec<f64> = all.iter().map(|x| x.1).collect();
-        let best: Option<Scored> = match pick_best(all.iter().map(|(c, v)| (c, *v))) {
-            Some((c, v)) => Some(scored(problem, c, v)?),
-            None => None,
-        };
-        Ok(SearchOutcome {
-            search: "exhaustive",
-            final_best: best.clone(),
-            best,
-            evaluations: all.len() as u64,
-            history: vec![stats(0, &values)],
-            population: Vec::new(),
-            front: Vec::new(),
-        })
+        exhaustive_outcome(problem, &all)
     }
+}
+
+/// The outcome of an exhaustive search from Ψ of every configuration of `problem` in
+/// RobotEnumerate's order (as [`exhaustive_all`] returns them): the configuration of
+/// largest Ψ (the least among equals, within [`crate::tolerance::FITNESS_EQUAL`]),
+/// the count and the one history entry (mean and largest Ψ). [`Exhaustive`] and a
+/// search sharded over many workers (`modrob-dist`), which gathers the same values
+/// in the same order, both finish here, so their outcomes are equal bit for bit.
+pub fn exhaustive_outcome(
+    problem: &Problem,
+    all: &[(Configuration, f64)],
+) -> Result<SearchOutcome, TaskError> {
+    let values: Vec<f64> = all.iter().map(|x| x.1).collect();
+    let best: Option<Scored> = match pick_best(all.iter().map(|(c, v)| (c, *v))) {
+        Some((c, v)) => Some(scored(problem, c, v)?),
+        None => None,
+    };
+    Ok(SearchOutcome {
+        search: "exhaustive",
+        final_best: best.clone(),
+        best,
+        evaluations: all.len() as u64,
+        history: vec![stats(0, &values)],
+        population: Vec::new(),
+        front: Vec::new(),
+    })
 }

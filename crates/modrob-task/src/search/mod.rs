@@ -19,7 +19,9 @@ mod nsga2;
 mod ranked;
 mod sa;
 
-pub use exhaustive::{exhaustive_all, exhaustive_all_observed, Exhaustive};
+pub use exhaustive::{
+    exhaustive_all, exhaustive_all_observed, exhaustive_outcome, exhaustive_size, Exhaustive,
+};
 pub use ga::{Ga, GaParams};
 pub use nsga2::{dominates as nsga2_dominates, Nsga2, Nsga2Params, Objective};
 pub use sa::{Sa, SaParams};

@@ -1,0 +1,27 @@
+#![doc = include_str!("../README.md")]
+//!
+//! ## Modules
+//!
+//! - [`cluster`]: where the workers are (threads, processes and timely's hosts
+//!   file), opening the connections and running a timely computation on them.
+//! - [`shard`]: the one dataflow of every sharded run — ranges of ranks to workers,
+//!   results exchanged to worker 0 in rank order, the resume file.
+//! - [`exhaustive`]: the exhaustive ACEF search (thesis 6.5) by configuration rank.
+//! - [`mod@enumerate`]: RobotEnumerate (thesis 4.3) counted and listed with a
+//!   predicate, by block.
+//! - [`resume`]: the resume file's format.
+//! - [`tolerance`]: limits and time-outs.
+
+pub mod cluster;
+pub mod enumerate;
+pub mod error;
+pub mod exhaustive;
+pub mod resume;
+pub mod shard;
+pub mod tolerance;
+
+pub use cluster::{execute, fingerprint, parse_hosts, quiet_timely_panics, Cluster};
+pub use enumerate::{enumerate, Listed, Tally};
+pub use error::DistError;
+pub use exhaustive::{exhaustive, Evaluated, Sharded};
+pub use shard::{Plan, Share};

@@ -1,0 +1,33 @@
+//! The limits and time-outs of modrob-dist, named in one place.
+
+use std::time::Duration;
+
+/// How long a process waits for every other process of a run to connect (and to
+/// answer the handshake) before it gives up with an error naming the missing ones.
+pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(60);
+
+/// The pause between two attempts to connect to a process that is not listening yet.
+pub const CONNECT_RETRY: Duration = Duration::from_millis(100);
+
+/// The longest a worker parks waiting for messages before it looks at its
+/// connections again: a process that died is noticed within about this time once
+/// the worker has finished its share (while it evaluates, it looks after every
+/// configuration).
+pub const PARK: Duration = Duration::from_millis(50);
+
+/// The most worker threads per process.
+pub const MAX_WORKERS: usize = 1024;
+
+/// The most processes of one run.
+pub const MAX_PROCESSES: usize = 4096;
+
+/// Configurations (or enumeration blocks) per range when none is given: each range
+/// is one message to process 0 and one line of the resume file, and a run that
+/// stops loses at most the ranges in progress.
+pub const DEFAULT_RANGE: u64 = 64;
+
+/// The largest range.
+pub const MAX_RANGE: u64 = 1 << 20;
+
+/// The longest line of a hosts file or of a resume file that is read.
+pub const MAX_LINE: usize = 1 << 24;
