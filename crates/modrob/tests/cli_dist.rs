@@ -1,0 +1,312 @@
+//! `modrob optimize --search exhaustive` sharded (issue 17): one process, four
+//! worker threads and two processes on localhost print the same result on the 4802
+//! configurations of Table 4.3's 5-DOF space (the run's own time apart); a process
+//! that is killed makes its partner stop with an error within seconds; a run killed
+//! half way and started again with its resume file prints the one-process result.
+
+mod common;
+use common::modrob;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn fixture(name: &str) -> String {
+    format!("{}/../../fixtures/tasks/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A scratch directory of this test.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("modrob-cli-dist-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).expect("scratch directory");
+    d
+}
+
+/// A hosts file of `n` free localhost ports (bound, read and released).
+fn hosts(dir: &Path, n: usize) -> String {
+    let listeners: Vec<std::net::TcpListener> = (0..n)
+        .map(|_| std::net::TcpListener::bind("127.0.0.1:0").expect("a free port"))
+        .collect();
+    let text: String = listeners
+        .iter()
+        .map(|l| format!("{}\n", l.local_addr().expect("address")))
+        .collect();
+    let path = dir.join("hosts.txt");
+    std::fs::write(&path, text).expect("hosts file");
+    path.display().to_string()
+}
+
+fn spawn(args: &[&str]) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_modrob"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("runs")
+}
+
+/// Waits for `child` at most `limit`; (success, stdout, stderr, time), or kills it
+/// and fails the test.
+fn wait(mut child: Child, limit: Duration, what: &str) -> (bool, String, String, Duration) {
+    let start = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().expect("waits") {
+            let mut out = String::new();
+            let mut err = String::new();
+            child
+                .stdout
+                .take()
+                .expect("stdout")
+                .read_to_string(&mut out)
+                .expect("reads");
+            child
+                .stderr
+                .take()
+                .expect("stderr")
+                .read_to_string(&mut err)
+                .expect("reads");
+            return (status.success(), out, err, start.elapsed());
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            panic!("{what} still running after {} s: a hang", limit.as_secs());
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// The output without the run's own time (`search: …; 1.234 s`).
+fn untimed(out: &str) -> String {
+    out.lines()
+        .map(|l| match (l.starts_with("search: "), l.rfind("; ")) {
+            (true, Some(i)) if l.ends_with(" s") => &l[..i],
+            _ => l,
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The JSON output without its `seconds`.
+fn untimed_json(out: &str) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(out).expect("JSON");
+    v.as_object_mut().expect("an object").remove("seconds");
+    v
+}
+
+/// Runs process 0 and 1 of a two-process run with `args`; their outputs.
+fn two_processes(args: &[&str], hosts: &str) -> [(bool, String, String, Duration); 2] {
+    let mut a1 = args.to_vec();
+    a1.extend(["--processes", "2", "--process", "1", "--hosts", hosts]);
+    let p1 = spawn(&a1);
+    let mut a0 = args.to_vec();
+    a0.extend([
+        "--processes",
+        "2",
+        "--process",
+        "0",
+        "--hosts",
+        hosts,
+        "--progress",
+    ]);
+    let p0 = spawn(&a0);
+    let r0 = wait(p0, Duration::from_secs(300), "process 0");
+    let r1 = wait(p1, Duration::from_secs(30), "process 1");
+    [r0, r1]
+}
+
+#[test]
+fn one_process_four_workers_and_two_processes_print_the_same() {
+    let task = fixture("table-4.3-5dof.toml");
+    let dir = scratch("same");
+    let hosts = hosts(&dir, 2);
+    let base = ["optimize", "--task", task.as_str()];
+    let (ok, one, err) = modrob(&base);
+    assert!(ok, "{err}");
+    assert!(one.contains("4802 ACEF evaluations"), "{one}");
+
+    let mut four = base.to_vec();
+    four.extend(["--workers", "4"]);
+    let (ok, out, err) = modrob(&four);
+    assert!(ok, "{err}");
+    assert_eq!(untimed(&out), untimed(&one));
+
+    let [(ok0, out0, err0, _), (ok1, out1, err1, _)] = two_processes(&base, &hosts);
+    assert!(ok0 && ok1, "{err0}\n{err1}");
+    assert_eq!(untimed(&out0), untimed(&one));
+    assert_eq!(out1, "", "only process 0 prints the result");
+    // Process 0's progress counts every worker's configurations.
+    assert!(err0.contains("4802/4802 configurations"), "{err0}");
+
+    let mut json = base.to_vec();
+    json.push("--json");
+    let (ok, one_json, err) = modrob(&json);
+    assert!(ok, "{err}");
+    let [(ok0, out0, err0, _), (ok1, _, err1, _)] = two_processes(&json, &hosts);
+    assert!(ok0 && ok1, "{err0}\n{err1}");
+    assert_eq!(untimed_json(&out0), untimed_json(&one_json));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The slow form of the 5-DOF space: the default decided workspace check.
+fn slow_task(dir: &Path, dof: usize) -> String {
+    let text = std::fs::read_to_string(fixture("table-4.3-5dof.toml")).expect("fixture");
+    let l = vec!["\"L\""; dof].join(", ");
+    let r = vec!["\"R\""; dof].join(", ");
+    let text = text
+        .replace("mode = \"thesis-cap\"", "mode = \"decided\"")
+        .replace("branch = \"first\"", "branch = \"best\"")
+        .replace(r#"["L", "L", "L", "L", "L"]"#, &format!("[{l}]"))
+        .replace(r#"["R", "R", "R", "R", "R"]"#, &format!("[{r}]"))
+        .replace("dof = 5", &format!("dof = {dof}"))
+        .replace("max_dof = 5", &format!("max_dof = {dof}"));
+    let path = dir.join(format!("slow-{dof}.toml"));
+    std::fs::write(&path, text).expect("task file");
+    path.display().to_string()
+}
+
+#[test]
+fn a_killed_process_stops_its_partner_within_seconds() {
+    let dir = scratch("kill");
+    let task = slow_task(&dir, 5);
+    for victim in ["1", "0"] {
+        let hosts = hosts(&dir, 2);
+        let other = if victim == "1" { "0" } else { "1" };
+        let args = |me: &'static str| {
+            vec![
+                "optimize".to_string(),
+                "--task".into(),
+                task.clone(),
+                "--processes".into(),
+                "2".into(),
+                "--process".into(),
+                me.into(),
+                "--hosts".into(),
+                hosts.clone(),
+                "--range".into(),
+                "8".into(),
+            ]
+        };
+        let a: Vec<String> = args(victim);
+        let b: Vec<String> = args(other);
+        let mut killed = spawn(&a.iter().map(String::as_str).collect::<Vec<_>>());
+        let partner = spawn(&b.iter().map(String::as_str).collect::<Vec<_>>());
+        // Well into the search (it takes tens of seconds here), then gone.
+        std::thread::sleep(Duration::from_secs(3));
+        assert!(
+            killed.try_wait().expect("waits").is_none(),
+            "process {victim} ended early"
+        );
+        killed.kill().expect("kills");
+        let _ = killed.wait();
+        let stopped = Instant::now();
+        let (ok, out, err, _) = wait(partner, Duration::from_secs(20), "the partner");
+        assert!(
+            stopped.elapsed() < Duration::from_secs(10),
+            "{:?}",
+            stopped.elapsed()
+        );
+        assert!(!ok, "process {other} succeeded without its partner: {out}");
+        assert!(
+            err.contains(&format!(
+                "process {other}: the run stopped because another process stopped"
+            )),
+            "{err}"
+        );
+        assert!(
+            !err.contains("panicked"),
+            "one clear error, not timely's panics: {err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_run_killed_half_way_resumes_from_its_file() {
+    let dir = scratch("resume");
+    let task = slow_task(&dir, 4);
+    let (ok, one, err) = modrob(&["optimize", "--task", &task]);
+    assert!(ok, "{err}");
+    let resume = dir.join("run.resume").display().to_string();
+    let hosts = hosts(&dir, 2);
+    let common = [
+        "optimize",
+        "--task",
+        task.as_str(),
+        "--range",
+        "4",
+        "--resume",
+        resume.as_str(),
+    ];
+    let mut a0 = common.to_vec();
+    a0.extend(["--processes", "2", "--process", "0", "--hosts", &hosts]);
+    let mut a1 = common.to_vec();
+    a1.extend(["--processes", "2", "--process", "1", "--hosts", &hosts]);
+    let mut p0 = spawn(&a0);
+    let p1 = spawn(&a1);
+    // Kill process 0 as soon as it has written its first completed range.
+    let start = Instant::now();
+    while std::fs::read_to_string(&resume).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no range completed"
+        );
+        assert!(
+            p0.try_wait().expect("waits").is_none(),
+            "process 0 ended before a range"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    p0.kill().expect("kills");
+    let _ = p0.wait();
+    let (ok1, _, err1, _) = wait(p1, Duration::from_secs(20), "process 1");
+    assert!(!ok1, "process 1 went on without process 0");
+    assert!(err1.contains("another process stopped"), "{err1}");
+    let written = std::fs::read_to_string(&resume).expect("process 0 wrote its resume file");
+    let ranges = written.lines().count() - 1;
+    assert!(ranges < 686 / 4, "the run was cut short ({ranges} ranges)");
+    // Started again, the run evaluates the rest and prints the one-process result,
+    // from two processes or from one.
+    let [(ok0, out0, err0, _), (ok1, _, err1, _)] = two_processes(&common, &hosts);
+    assert!(ok0 && ok1, "{err0}\n{err1}");
+    assert_eq!(
+        untimed(&out0),
+        untimed(&one),
+        "{ranges} ranges were resumed"
+    );
+    let mut alone = common.to_vec();
+    alone.extend(["--workers", "2"]);
+    let (ok, out, err) = modrob(&alone);
+    assert!(ok, "{err}");
+    assert_eq!(untimed(&out), untimed(&one));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_sharding_flags_are_refused_by_name() {
+    let dir = scratch("bad");
+    let task = fixture("table-4.3-5dof.toml");
+    let bad_hosts = dir.join("bad-hosts.txt");
+    std::fs::write(&bad_hosts, "localhost:2101\nlocalhost\n").expect("file");
+    let bh = bad_hosts.display().to_string();
+    for (args, words) in [
+        (vec!["--workers", "0"], "--workers = 0"),
+        (
+            vec!["--processes", "2", "--process", "0", "--hosts", bh.as_str()],
+            "line 2",
+        ),
+        (
+            vec!["--search", "ga", "--workers", "2"],
+            "shard the exhaustive search",
+        ),
+        (vec!["--workers", "2", "--gallery", "x"], "--gallery"),
+        (vec!["--workers", "2", "--range", "0"], "--range = 0"),
+    ] {
+        let mut all = vec!["optimize", "--task", task.as_str()];
+        all.extend(args.iter().copied());
+        let (ok, _, err) = modrob(&all);
+        assert!(!ok, "{args:?} succeeded");
+        assert!(err.contains(words), "{args:?}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
