@@ -19,7 +19,7 @@ use crate::tolerance::{MAX_RANGE, PARK};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::ops::Range;
 use std::path::PathBuf;
 use std::rc::Rc;
@@ -136,7 +136,7 @@ pub fn run<J: Job>(
         }));
         let mut completed_in: InputHandleVec<u64, u64> = InputHandleVec::new();
         let mut results_in: InputHandleVec<u64, RangeResult<J::Item>> = InputHandleVec::new();
-        let skip: Rc<RefCell<Vec<u64>>> = Rc::new(RefCell::new(Vec::new()));
+        let skip: Rc<RefCell<BTreeSet<u64>>> = Rc::new(RefCell::new(BTreeSet::new()));
         let skip_probe = ProbeHandle::new();
         let results_probe = ProbeHandle::new();
         {
@@ -147,7 +147,9 @@ pub fn run<J: Job>(
                 scope
                     .input_from(&mut completed_in)
                     .broadcast()
-                    .inspect(move |r: &u64| skip.borrow_mut().push(*r))
+                    .inspect(move |r: &u64| {
+                        skip.borrow_mut().insert(*r);
+                    })
                     .probe_with(&skip_probe);
                 scope
                     .input_from(&mut results_in)
