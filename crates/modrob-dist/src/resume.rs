@@ -242,11 +242,9 @@ impl<I: Serialize + DeserializeOwned> ResumeState<I> {
     /// Parses the file for a space of `units` units, writes it again with only its
     /// valid lines (through a temporary file and a rename) and opens it for
     /// appending; returns the log and the completed ranges.
-    pub(crate) fn start(self, units: u64) -> Result<(ResumeLog, Completed<I>), String> {
+    pub(crate) fn start(self, units: u64) -> Result<(ResumeLog, Completed<I>), DistError> {
         let resumed: Resumed<I> = match &self.text {
-            Some(t) => {
-                parse(t, &self.run, self.range, units, &self.path).map_err(|e| e.to_string())?
-            }
+            Some(t) => parse(t, &self.run, self.range, units, &self.path)?,
             None => Resumed {
                 ranges: BTreeMap::new(),
                 dropped_partial_line: false,
@@ -254,15 +252,18 @@ impl<I: Serialize + DeserializeOwned> ResumeState<I> {
         };
         let mut text = header(&self.run, self.range);
         for (r, items) in &resumed.ranges {
-            text += &range_line(*r, items)?;
+            text += &range_line(*r, items).map_err(|message| DistError::Io {
+                file: self.path.clone(),
+                message,
+            })?;
         }
         let tmp = self.path.with_extension("resume-tmp");
-        std::fs::write(&tmp, text).map_err(|e| io(&tmp, e).to_string())?;
-        std::fs::rename(&tmp, &self.path).map_err(|e| io(&self.path, e).to_string())?;
+        std::fs::write(&tmp, text).map_err(|e| io(&tmp, e))?;
+        std::fs::rename(&tmp, &self.path).map_err(|e| io(&self.path, e))?;
         let file = OpenOptions::new()
             .append(true)
             .open(&self.path)
-            .map_err(|e| io(&self.path, e).to_string())?;
+            .map_err(|e| io(&self.path, e))?;
         Ok((
             ResumeLog {
                 path: self.path,

@@ -14,7 +14,7 @@
 
 use crate::cluster::{execute, Cluster};
 use crate::error::DistError;
-use crate::resume::{ResumeLog, ResumeState};
+use crate::resume::{Completed, ResumeLog, ResumeState};
 use crate::tolerance::{MAX_RANGE, PARK};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -108,10 +108,12 @@ pub fn run<J: Job>(
         });
     }
     let description = job.describe();
-    // Process 0 reads its resume file before any worker starts, so that a bad file
-    // is refused before the other processes are kept waiting.
-    let resume: Option<ResumeState<J::Item>> = match (&plan.resume, cluster.process) {
-        (Some(path), 0) => Some(ResumeState::open(path, &description, plan.range)?),
+    // The state is opened once here first, so that a task that cannot be set up, or
+    // a resume file that does not fit the space, is refused on this process before
+    // it connects to the others.
+    let units = job.units(&job.open().map_err(DistError::Work)?);
+    let resume: Option<(ResumeLog, Completed<J::Item>)> = match (&plan.resume, cluster.process) {
+        (Some(path), 0) => Some(ResumeState::open(path, &description, plan.range)?.start(units)?),
         _ => None,
     };
     let resume = Arc::new(std::sync::Mutex::new(resume));
@@ -121,7 +123,7 @@ pub fn run<J: Job>(
         let index = worker.index();
         let peers = worker.peers();
         // Worker 0 takes the resume file's completed ranges (there is one worker 0).
-        let resumed: Option<ResumeState<J::Item>> = if index == 0 {
+        let resumed: Option<(ResumeLog, Completed<J::Item>)> = if index == 0 {
             resume.lock().map_err(|e| e.to_string())?.take()
         } else {
             None
@@ -178,8 +180,7 @@ pub fn run<J: Job>(
         let ranges = units.div_ceil(range);
         let span = |r: u64| r * range..((r + 1) * range).min(units);
         collector.borrow_mut().total = units;
-        if let (Some(resumed), Ok(_)) = (resumed, &opened) {
-            let (log, done) = resumed.start(units)?;
+        if let Some((log, done)) = resumed {
             let mut c = collector.borrow_mut();
             let mut all = Vec::new();
             for (r, items) in done {
