@@ -12,7 +12,7 @@
 //! dropped; anything else that does not parse is refused with its line number.
 
 use crate::error::DistError;
-use crate::tolerance::MAX_LINE;
+use crate::tolerance::{MAX_LINE, MAX_RESUME_BYTES};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -221,6 +221,18 @@ fn io(path: &Path, e: std::io::Error) -> DistError {
 impl<I: Serialize + DeserializeOwned> ResumeState<I> {
     /// Reads `path` if it exists (a missing file is a fresh start).
     pub(crate) fn open(path: &Path, run: &str, range: u64) -> Result<Self, DistError> {
+        if let Ok(meta) = std::fs::metadata(path) {
+            if meta.len() > MAX_RESUME_BYTES {
+                return Err(DistError::Resume {
+                    file: path.to_path_buf(),
+                    line: 0,
+                    message: format!(
+                        "{} bytes, more than the {MAX_RESUME_BYTES} a resume file may have (MAX_RESUME_BYTES)",
+                        meta.len()
+                    ),
+                });
+            }
+        }
         let text = match std::fs::read(path) {
             Ok(bytes) => Some(String::from_utf8(bytes).map_err(|_| DistError::Resume {
                 file: path.to_path_buf(),

@@ -31,3 +31,7 @@ pub const MAX_RANGE: u64 = 1 << 20;
 
 /// The longest line of a hosts file or of a resume file that is read.
 pub const MAX_LINE: usize = 1 << 24;
+
+/// The largest resume file that is read: about 45 bytes per configuration, so the
+/// file of a search at `MAX_EXHAUSTIVE_CONFIGURATIONS` (10⁶) is about 45 MiB.
+pub const MAX_RESUME_BYTES: u64 = 512 << 20;
