@@ -32,6 +32,9 @@
 //! ```
 
 use crate::error::{CatalogError, Location};
+use crate::module::{
+    Body, Connector, Inertia, JointLimits, Mating, Module, ModuleHeader, ModuleJoint, Pose,
+};
 use crate::symmetry::RotationGroup;
 use crate::tolerance;
 use modrob_groups::Perm;
@@ -225,6 +228,10 @@ pub struct Port {
     pub normal: Vector3<f64>,
     /// Reference tangent: the zero direction for keyed orientations and joint angles.
     pub key: Option<Vector3<f64>>,
+    /// What the port mates with (gender, type, size): the thesis' ports are all
+    /// alike (hermaphroditic, untyped); a real module's connectors are not, and a
+    /// symmetric rotation maps each port onto one of its own class.
+    pub mating: Mating,
 }
 
 /// How a link type's rotation group is obtained.
@@ -356,6 +363,84 @@ impl LinkType {
             m.zip_map(&p.position, |a, b| a.max(b.abs()))
         })
     }
+
+    /// The link as an instance of the one module model: one body (named after the
+    /// type, without mass) whose connectors are the ports `1`, `2`, … — the port's
+    /// normal as the connector's `z`, its key as `x`, mating at the link's keyed
+    /// orientations (or at any turn when keyless). Its
+    /// [`Module::rotation_group`](crate::module::Module::rotation_group) is this
+    /// link's [`LinkType::rotation_group`] for a derived group.
+    pub fn module(&self) -> Module {
+        Module {
+            header: ModuleHeader {
+                id: self.name.clone(),
+                name: self.name.clone(),
+                ..Default::default()
+            },
+            bodies: vec![Body {
+                id: self.name.clone(),
+                inertia: Inertia::zero(),
+                visual: Vec::new(),
+                collision: Vec::new(),
+                connectors: self
+                    .ports
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| Connector::from_port(&(i + 1).to_string(), p, self.orientations))
+                    .collect(),
+            }],
+            joints: Vec::new(),
+        }
+    }
+}
+
+impl JointType {
+    /// The joint as an instance of the one module model: two bodies, `proximal` and
+    /// `distal`, one joint of this kind about `z` between them, and one connector on
+    /// each, facing away along `−z` and `+z`; at position 0 the connectors are the
+    /// joint's [`JointType::length`] apart (JointLength, Section 2.3).
+    pub fn module(&self) -> Module {
+        let flip = crate::module::mating_flip();
+        let body = |id: &str, connector: Connector| Body {
+            id: id.into(),
+            inertia: Inertia::zero(),
+            visual: Vec::new(),
+            collision: Vec::new(),
+            connectors: vec![connector],
+        };
+        let connector = |id: &str, pose: Pose| Connector {
+            id: id.into(),
+            pose,
+            mating: Mating::default(),
+            turns: 0,
+        };
+        Module {
+            header: ModuleHeader {
+                id: self.name.clone(),
+                name: self.name.clone(),
+                ..Default::default()
+            },
+            bodies: vec![
+                body("proximal", connector("proximal", flip)),
+                body("distal", connector("distal", Pose::identity())),
+            ],
+            joints: vec![ModuleJoint {
+                id: self.name.clone(),
+                kind: self.kind,
+                parent: 0,
+                child: 1,
+                pose_parent: Pose::identity(),
+                pose_child: Pose::translation(0.0, 0.0, self.length),
+                limits: JointLimits::none(),
+                gear_ratio: 1.0,
+                motor_inertia: 0.0,
+                friction_coulomb: 0.0,
+                friction_viscous: 0.0,
+                passive: false,
+                pitch: self.pitch,
+            }],
+        }
+    }
 }
 
 fn validate_ports(
@@ -435,6 +520,7 @@ fn validate_ports(
             position: p.position,
             normal,
             key,
+            mating: p.mating,
         });
     }
     Ok(out)
@@ -514,6 +600,28 @@ struct RawPort {
     position: [f64; 3],
     normal: [f64; 3],
     key: Option<[f64; 3]>,
+}
+
+/// The text of the file at `path`: at most [`MAX_CATALOG_BYTES`], UTF-8 checked (the
+/// readers of this crate, TOML catalogs and JSON module databases, share it).
+pub fn read_capped(path: &std::path::Path) -> Result<String, String> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_CATALOG_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > MAX_CATALOG_BYTES {
+        return Err(format!(
+            "larger than the input limit of {} MiB (MAX_CATALOG_BYTES)",
+            MAX_CATALOG_BYTES >> 20
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        format!(
+            "not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        )
+    })
 }
 
 /// Line numbers of byte offsets, by binary search over the line starts: one pass
@@ -667,6 +775,7 @@ impl Catalog {
                         position: Vector3::from(p.position),
                         normal: Vector3::from(p.normal),
                         key: p.key.map(Vector3::from),
+                        mating: Mating::default(),
                     }
                 })
                 .collect();
@@ -745,27 +854,10 @@ impl Catalog {
     /// Reads a catalog file, refusing files over [`MAX_CATALOG_BYTES`] without
     /// reading past the cap.
     pub fn from_file(path: &std::path::Path) -> Result<Self, CatalogError> {
-        use std::io::Read;
         let file = path.display().to_string();
-        let io = |message: String| CatalogError::Io {
+        let src = read_capped(path).map_err(|message| CatalogError::Io {
             file: file.clone(),
             message,
-        };
-        let mut bytes = Vec::new();
-        std::fs::File::open(path)
-            .and_then(|f| f.take(MAX_CATALOG_BYTES + 1).read_to_end(&mut bytes))
-            .map_err(|e| io(e.to_string()))?;
-        if bytes.len() as u64 > MAX_CATALOG_BYTES {
-            return Err(io(format!(
-                "larger than the input limit of {} MiB (MAX_CATALOG_BYTES)",
-                MAX_CATALOG_BYTES >> 20
-            )));
-        }
-        let src = String::from_utf8(bytes).map_err(|e| {
-            io(format!(
-                "not UTF-8 text (invalid byte at offset {})",
-                e.utf8_error().valid_up_to()
-            ))
         })?;
         Self::from_toml_str(&src, &file)
     }
@@ -807,6 +899,7 @@ impl Catalog {
             position,
             normal,
             key: Some(key),
+            mating: Mating::default(),
         };
         let (w, s, len) = (
             d.link_width / 2.0,

@@ -19,6 +19,10 @@
 //! - [`text`]: the thesis' printout of an eAIM as a text form, read and printed.
 //! - [`hashed`]: the hashed AIM (Def. 4.15, eq. 4.9), the EV-list (Def. 5.7) and
 //!   dyad vectors (5.14).
+//! - [`module`]: the one module model — bodies, joints between bodies, connectors
+//!   with their mating rule — of which the thesis' link and joint types are
+//!   instances ([`LinkType::module`], [`JointType::module`]).
+//! - [`cobra`]: the CoBRA/Timor module database and assembly JSON, read and written.
 //! - [`name`]: [`TypeName`], the shared name of a link or joint type in an AIM.
 //! - [`canon`]: canonical forms and equivalence of tree-structured AIMs
 //!   (Defs. 4.10, 4.12).
@@ -38,9 +42,11 @@
 pub mod aim;
 pub mod canon;
 pub mod catalog;
+pub mod cobra;
 pub mod enumerate;
 pub mod error;
 pub mod hashed;
+pub mod module;
 pub mod name;
 pub mod patterns;
 pub mod rules;
@@ -54,4 +60,5 @@ pub use name::TypeName;
 
 pub use catalog::{Catalog, Dimensions, JointKind, JointType, LinkType, Port, SymmetrySource};
 pub use error::{AimError, CatalogError, Location, PatternError};
+pub use module::{Body, Connector, Gender, Mating, Module, ModuleDb, ModuleJoint};
 pub use symmetry::{RotationGroup, SymmetricRotation};

@@ -2,7 +2,9 @@
 //!
 //! A symmetric rotation (Def. 3.9) is a proper rotation about the module's centre
 //! that maps the set of ports — position, outward normal and, where given, the key
-//! (with its `k` keyed orientations) — onto itself. Each one permutes the port
+//! (with its `k` keyed orientations) — onto itself, each port onto one of its own
+//! mating class (gender, type, size: all alike for the thesis' modules, not for a
+//! real module's connectors, [`crate::module::Mating`]). Each one permutes the port
 //! numbers; `π(i) = j` means "port i moves to where port j was" (eq. 3.8). The
 //! permutations form the group `S` on PORT, isomorphic to the rotation group `R`
 //! (Thm. 3.10), and also act on the `n·k` keyed orientations (ORIENT, 4.1.3).
@@ -271,7 +273,9 @@ fn induced(
     for (i, p) in ports.iter().enumerate() {
         let (rp, rn) = (r * p.position, r * p.normal);
         let j = ports.iter().position(|q| {
-            (q.position - rp).norm() < eps && (q.normal - rn).norm() < tolerance::PARALLEL
+            q.mating == p.mating
+                && (q.position - rp).norm() < eps
+                && (q.normal - rn).norm() < tolerance::PARALLEL
         })?;
         // shift t: R key_i = key set of j at index t
         let t = match (p.key, keys[j].is_empty()) {

@@ -39,6 +39,7 @@ fn link_from(sites: &[Vector3<f64>], rotation: &Rotation3<f64>) -> LinkType {
                 position: q,
                 normal: q.normalize(),
                 key: None,
+                mating: Default::default(),
             }
         })
         .collect();

@@ -25,6 +25,8 @@
 //!   to branching trees, and a partition of any list of AIMs into kinematic
 //!   equivalence classes.
 //! - [`urdf`]: URDF export of any tree through `urdf-rs`.
+//! - [`assembly`]: kinematics of assemblies of real modules (CoBRA/Timor module
+//!   databases): every body's pose, the TCP, its spatial Jacobian.
 //!
 //! Conventions (architecture choice 3): twists are `(v, w)` (5.7); links and joints
 //! are 0-based in this API and 1-based in messages; joint variables follow the AIM's
@@ -46,6 +48,7 @@
 //! assert_eq!(js.shape(), (6, 3));
 //! ```
 
+pub mod assembly;
 pub mod equivalence;
 pub mod error;
 pub mod ik;

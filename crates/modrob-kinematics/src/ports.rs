@@ -227,6 +227,7 @@ mod tests {
             position: Vector3::zeros(),
             normal: Vector3::z(),
             key: None,
+            mating: Default::default(),
         };
         assert!((port_key(&keyless, None, 1) - Vector3::x()).norm() < 1e-15);
     }
