@@ -1255,10 +1255,12 @@ impl Assembly {
                     .collect();
                 match free.as_slice() {
                     [one] => one.clone(),
-                    _ => return Err(bat.err(format!(
+                    _ => {
+                        return Err(bat.err(format!(
                         "no base connection given and {} free connectors of type `base`; name one",
                         free.len()
-                    ))),
+                    )))
+                    }
                 }
             }
         };

@@ -22,6 +22,8 @@
 //! - [`module`]: the one module model — bodies, joints between bodies, connectors
 //!   with their mating rule — of which the thesis' link and joint types are
 //!   instances ([`LinkType::module`], [`JointType::module`]).
+//! - [`liu`]: Liu's serial assembly rules over a module database (Timor's
+//!   `Science2019`), counted, listed and counted up to identical hardware.
 //! - [`cobra`]: the CoBRA/Timor module database and assembly JSON, read and written.
 //! - [`name`]: [`TypeName`], the shared name of a link or joint type in an AIM.
 //! - [`canon`]: canonical forms and equivalence of tree-structured AIMs
@@ -46,6 +48,7 @@ pub mod cobra;
 pub mod enumerate;
 pub mod error;
 pub mod hashed;
+pub mod liu;
 pub mod module;
 pub mod name;
 pub mod patterns;

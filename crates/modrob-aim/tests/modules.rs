@@ -272,3 +272,47 @@ proptest! {
         }
     }
 }
+
+/// `len(Science2019(db, …))` for the settings recorded in
+/// `fixtures/modules/timor-reference.json` by `bash benches/reference/timor_modules.sh`
+/// (Timor-python 1.1.1), and the listing's length equal to the count.
+#[test]
+fn liu_counts_equal_timors() {
+    use modrob_aim::liu::LiuRules;
+    let text = std::fs::read_to_string(Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/modules/timor-reference.json"
+    )))
+    .unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let cases = doc["liu"].as_array().unwrap();
+    assert!(cases.len() >= 10);
+    for case in cases {
+        let d = db(case["db"].as_str().unwrap());
+        let a = &case["args"];
+        let get =
+            |k: &str, default: usize| a.get(k).map_or(default, |v| v.as_u64().unwrap() as usize);
+        let rules = LiuRules {
+            min_dof: get("min_dof", 0),
+            max_dof: get("max_dof", 6),
+            min_links_between_joints: get("min_links_between_joints", 0),
+            max_links_between_joints: get("max_links_between_joints", 3),
+            max_links_before_first_joint: get("max_links_before_first_joint", 0),
+            max_links_after_last_joint: get("max_links_after_last_joint", 0),
+        };
+        let space = rules.space(&d).unwrap();
+        let want = case["count"].as_u64().unwrap() as u128;
+        assert_eq!(space.count().unwrap(), want, "{case}");
+        if want <= 20_000 {
+            let mut listed = 0u128;
+            let mut seen = std::collections::HashSet::new();
+            space.for_each(|chain| {
+                listed += 1;
+                assert!(seen.insert(chain.to_vec()), "listed twice: {chain:?}");
+                true
+            });
+            assert_eq!(listed, want, "{case}");
+        }
+        assert!(rules.distinct(&d).unwrap() <= want);
+    }
+}

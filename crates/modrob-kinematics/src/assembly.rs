@@ -312,3 +312,321 @@ fn motion(kind: JointKind, x: f64) -> Pose {
         }
     }
 }
+
+/// The answer of [`AssemblyModel::solve_position_ik`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct AssemblyIk {
+    /// Joint values, within the joints' limits.
+    pub angles: Vec<f64>,
+    /// Whether the TCP reached the target within [`crate::tolerance::IK_TOLERANCE`].
+    pub converged: bool,
+    /// The remaining distance to the target.
+    pub residual: f64,
+    /// Iterations over all starts.
+    pub iterations: usize,
+    /// Starts tried.
+    pub starts: usize,
+}
+
+impl AssemblyModel {
+    /// Moves the TCP's origin to `target` (world frame): damped least squares on the
+    /// position rows of the spatial Jacobian (the singularity-robust inverse of
+    /// (5.60) in its non-square form), every step projected into the joints' position
+    /// limits, from the zero posture (clamped into the limits) and then from
+    /// `restarts` seeded random postures within the limits (angles without limits
+    /// drawn in `[−π, π]`).
+    pub fn solve_position_ik(
+        &self,
+        target: &nalgebra::Vector3<f64>,
+        seed: u64,
+        restarts: usize,
+        max_iterations: usize,
+    ) -> Result<AssemblyIk, String> {
+        use rand::SeedableRng;
+        let n = self.dof();
+        let clamp = |q: &mut [f64]| {
+            for (x, &(_, _, lo, hi)) in q.iter_mut().zip(&self.variables) {
+                *x = x.clamp(lo, hi);
+            }
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut best: Option<AssemblyIk> = None;
+        let mut iterations = 0;
+        for start in 0..=restarts {
+            let mut q: Vec<f64> = if start == 0 {
+                vec![0.0; n]
+            } else {
+                self.variables
+                    .iter()
+                    .map(|&(_, _, lo, hi)| {
+                        crate::sample::closed(
+                            &mut rng,
+                            lo.max(-std::f64::consts::PI),
+                            hi.min(std::f64::consts::PI),
+                        )
+                    })
+                    .collect()
+            };
+            clamp(&mut q);
+            let mut residual = f64::INFINITY;
+            for _ in 0..max_iterations {
+                iterations += 1;
+                let poses = self.forward(&q)?;
+                let p = poses[self.tcp].translation.vector;
+                let e = target - p;
+                residual = e.norm();
+                if residual < crate::tolerance::IK_TOLERANCE {
+                    break;
+                }
+                let js = self.spatial_jacobian(&q)?;
+                // velocity of the TCP origin: v + w × p
+                let mut jp = DMatrix::zeros(3, n);
+                for c in 0..n {
+                    let v = nalgebra::Vector3::new(js[(0, c)], js[(1, c)], js[(2, c)]);
+                    let w = nalgebra::Vector3::new(js[(3, c)], js[(4, c)], js[(5, c)]);
+                    let col = v + w.cross(&p);
+                    for r in 0..3 {
+                        jp[(r, c)] = col[r];
+                    }
+                }
+                let lambda = crate::tolerance::IK_DAMPING_START;
+                let a = &jp * jp.transpose() + DMatrix::identity(3, 3) * (lambda * lambda);
+                let Some(y) = a
+                    .lu()
+                    .solve(&DMatrix::from_column_slice(3, 1, e.as_slice()))
+                else {
+                    break;
+                };
+                let dq = jp.transpose() * y;
+                for (x, d) in q.iter_mut().zip(dq.iter()) {
+                    *x += d;
+                }
+                clamp(&mut q);
+            }
+            let answer = AssemblyIk {
+                angles: q,
+                converged: residual < crate::tolerance::IK_TOLERANCE,
+                residual,
+                iterations,
+                starts: start + 1,
+            };
+            let better = best.as_ref().is_none_or(|b| answer.residual < b.residual);
+            if better {
+                best = Some(answer);
+            }
+            if best.as_ref().is_some_and(|b| b.converged) {
+                break;
+            }
+        }
+        let mut best = best.ok_or("no start")?;
+        best.iterations = iterations;
+        best.starts = best.starts.max(1);
+        Ok(best)
+    }
+}
+
+/// The URDF name of body `body` of module instance `m`: `m{m}.{module ID}.{body ID}`.
+pub fn urdf_body_name(db: &ModuleDb, model: &AssemblyModel, m: usize, body: usize) -> String {
+    let module = &db.modules[model.module_of(m)];
+    format!("m{m}.{}.{}", module.id(), module.bodies[body].id)
+}
+
+/// Infinite limits (the format's default) are written as this finite number, since
+/// URDF readers take no `inf`.
+pub const URDF_UNLIMITED: f64 = f64::MAX;
+
+fn urdf_geometry(g: &modrob_aim::module::Geometry) -> urdf_rs::Geometry {
+    use modrob_aim::module::Shape;
+    match &g.shape {
+        Shape::Box { size } => urdf_rs::Geometry::Box {
+            size: crate::urdf::vec3(size),
+        },
+        Shape::Cylinder { radius, length } => urdf_rs::Geometry::Cylinder {
+            radius: *radius,
+            length: *length,
+        },
+        Shape::Sphere { radius } => urdf_rs::Geometry::Sphere { radius: *radius },
+        Shape::Mesh { file, scale, .. } => urdf_rs::Geometry::Mesh {
+            filename: file.clone(),
+            scale: Some(crate::urdf::vec3(scale)),
+        },
+    }
+}
+
+/// The URDF text of an assembly: one link per body (`m{i}.{module}.{body}`, its body
+/// frame; mass, centre of mass and inertia; visual and collision geometry, meshes by
+/// the path the database writes, relative to the database file), a link `world`
+/// with a fixed joint to the base body at `basePose`, per module joint a revolute
+/// (or, without position limits, continuous) or prismatic joint about `z` onto a
+/// massless link of the joint frame and a fixed joint from it to the next body, and
+/// fixed joints for the rigid connections between bodies. Limits are the database's
+/// (infinite ones written as [`URDF_UNLIMITED`]).
+pub fn to_urdf(
+    db: &ModuleDb,
+    assembly: &Assembly,
+    model: &AssemblyModel,
+    name: &str,
+) -> Result<String, String> {
+    use crate::urdf::origin;
+    let finite = |x: f64| if x.is_finite() { x } else { URDF_UNLIMITED };
+    let mut links = vec![urdf_rs::Link {
+        name: "world".into(),
+        inertial: urdf_rs::Inertial::default(),
+        visual: Vec::new(),
+        collision: Vec::new(),
+    }];
+    let mut joints = Vec::new();
+    // the URDF link each node's frame is rigidly attached to, and the node's pose in it
+    let mut attached: Vec<(String, Pose)> = Vec::with_capacity(model.nodes.len());
+    let fixed = |name: String, parent: &str, child: &str, g: &Pose| urdf_rs::Joint {
+        name,
+        joint_type: urdf_rs::JointType::Fixed,
+        origin: origin(g),
+        parent: urdf_rs::LinkName {
+            link: parent.to_string(),
+        },
+        child: urdf_rs::LinkName {
+            link: child.to_string(),
+        },
+        axis: urdf_rs::Axis::default(),
+        limit: urdf_rs::JointLimit::default(),
+        calibration: None,
+        dynamics: None,
+        mimic: None,
+        safety_controller: None,
+    };
+    for n in &model.nodes {
+        let (link, pose) = match n.parent {
+            None => ("world".to_string(), model.root),
+            Some(p) => (attached[p].0.clone(), attached[p].1 * n.offset),
+        };
+        match n.kind {
+            NodeKind::Body { module, body } => {
+                let b = &db.modules[model.module_of(module)].bodies[body];
+                let body_name = urdf_body_name(db, model, module, body);
+                let inertia = &b.inertia.inertia;
+                links.push(urdf_rs::Link {
+                    name: body_name.clone(),
+                    inertial: urdf_rs::Inertial {
+                        origin: urdf_rs::Pose {
+                            xyz: crate::urdf::vec3(&b.inertia.com),
+                            rpy: urdf_rs::Vec3([0.0; 3]),
+                        },
+                        mass: urdf_rs::Mass {
+                            value: b.inertia.mass,
+                        },
+                        inertia: urdf_rs::Inertia {
+                            ixx: inertia[(0, 0)],
+                            ixy: inertia[(0, 1)],
+                            ixz: inertia[(0, 2)],
+                            iyy: inertia[(1, 1)],
+                            iyz: inertia[(1, 2)],
+                            izz: inertia[(2, 2)],
+                        },
+                    },
+                    visual: b
+                        .visual
+                        .iter()
+                        .map(|g| urdf_rs::Visual {
+                            name: None,
+                            origin: origin(&g.pose),
+                            geometry: urdf_geometry(g),
+                            material: None,
+                        })
+                        .collect(),
+                    collision: b
+                        .collision
+                        .iter()
+                        .map(|g| urdf_rs::Collision {
+                            name: None,
+                            origin: origin(&g.pose),
+                            geometry: urdf_geometry(g),
+                        })
+                        .collect(),
+                });
+                joints.push(fixed(
+                    format!("{body_name}.mount"),
+                    &link,
+                    &body_name,
+                    &pose,
+                ));
+                attached.push((body_name, Pose::identity()));
+            }
+            NodeKind::Joint {
+                module,
+                joint,
+                kind,
+                ..
+            } => {
+                let m = &db.modules[model.module_of(module)];
+                let j = &m.joints[joint];
+                let joint_name = format!("m{module}.{}.{}", m.id(), j.id);
+                let frame = format!("{joint_name}.frame");
+                links.push(urdf_rs::Link {
+                    name: frame.clone(),
+                    inertial: urdf_rs::Inertial::default(),
+                    visual: Vec::new(),
+                    collision: Vec::new(),
+                });
+                let joint_type = match kind {
+                    JointKind::Prismatic => urdf_rs::JointType::Prismatic,
+                    _ if !j.limits.lower.is_finite() && !j.limits.upper.is_finite() => {
+                        urdf_rs::JointType::Continuous
+                    }
+                    _ => urdf_rs::JointType::Revolute,
+                };
+                joints.push(urdf_rs::Joint {
+                    name: joint_name,
+                    joint_type,
+                    origin: origin(&pose),
+                    parent: urdf_rs::LinkName { link },
+                    child: urdf_rs::LinkName {
+                        link: frame.clone(),
+                    },
+                    axis: urdf_rs::Axis {
+                        xyz: urdf_rs::Vec3([0.0, 0.0, 1.0]),
+                    },
+                    limit: urdf_rs::JointLimit {
+                        lower: if j.limits.lower.is_finite() {
+                            j.limits.lower
+                        } else {
+                            -URDF_UNLIMITED
+                        },
+                        upper: finite(j.limits.upper),
+                        effort: finite(j.limits.torque),
+                        velocity: finite(j.limits.velocity),
+                        acceleration: finite(j.limits.acceleration),
+                        ..urdf_rs::JointLimit::default()
+                    },
+                    calibration: None,
+                    dynamics: Some(urdf_rs::Dynamics {
+                        damping: j.friction_viscous,
+                        friction: j.friction_coulomb,
+                    }),
+                    mimic: None,
+                    safety_controller: None,
+                });
+                attached.push((frame, Pose::identity()));
+            }
+            NodeKind::Connector { .. } => attached.push((link, pose)),
+        }
+    }
+    let robot = urdf_rs::Robot {
+        name: name.to_string(),
+        version: None,
+        links,
+        joints,
+        materials: Vec::new(),
+    };
+    let body = urdf_rs::write_to_string(&robot).map_err(|e| e.to_string())?;
+    let mut s = String::from("<?xml version=\"1.0\"?>\n");
+    s.push_str(&format!(
+        "<!-- Written by modrob-kinematics from a CoBRA assembly of module set `{}`; links are the modules' body frames, mesh paths relative to the module database. -->\n",
+        assembly.module_set
+    ));
+    s.push_str(&body);
+    if !s.ends_with('\n') {
+        s.push('\n');
+    }
+    Ok(s)
+}

@@ -38,12 +38,12 @@ fn clean(x: f64) -> f64 {
     }
 }
 
-fn vec3(v: &Vector3<f64>) -> urdf_rs::Vec3 {
+pub(crate) fn vec3(v: &Vector3<f64>) -> urdf_rs::Vec3 {
     urdf_rs::Vec3([clean(v.x), clean(v.y), clean(v.z)])
 }
 
 /// A URDF `<origin>` (translation, then fixed-axis roll–pitch–yaw) of a pose.
-fn origin(g: &Pose) -> urdf_rs::Pose {
+pub(crate) fn origin(g: &Pose) -> urdf_rs::Pose {
     let (r, p, y) = g.rotation.euler_angles();
     urdf_rs::Pose {
         xyz: vec3(&g.translation.vector),

@@ -1,6 +1,6 @@
 //! Flags and helpers every subcommand shares.
 
-use modrob_aim::Catalog;
+use modrob_aim::{Catalog, ModuleDb};
 use modrob_draw::{Format, Picture};
 use num_bigint::BigUint;
 use std::path::{Path, PathBuf};
@@ -23,9 +23,46 @@ impl CommonArgs {
             None => Ok(Catalog::thesis()),
             Some(p) => {
                 let src = read_input(p)?;
+                if is_module_db(p, &src) {
+                    return Err(format!(
+                        "{}: a module database (JSON); this command takes a TOML catalog (module databases are read by fk, jacobian, ik and urdf with --assembly, and by enumerate --liu)",
+                        p.display()
+                    ));
+                }
                 Catalog::from_toml_str(&src, &p.display().to_string()).map_err(|e| e.to_string())
             }
         }
+    }
+
+    /// The CoBRA/Timor module database named by `--catalog` (a `.json` file, or one
+    /// whose text starts with `{`), its unknown fields printed as warnings on stderr.
+    pub fn load_module_db(&self) -> Result<ModuleDb, String> {
+        let p = self.catalog.as_ref().ok_or(
+            "--catalog modules.json is needed: the module database the assembly draws from",
+        )?;
+        let src = read_input(p)?;
+        if !is_module_db(p, &src) {
+            return Err(format!(
+                "{}: not a module database (give the JSON file of a CoBRA/Timor module set)",
+                p.display()
+            ));
+        }
+        let db =
+            ModuleDb::from_json_str(&src, &p.display().to_string()).map_err(|e| e.to_string())?;
+        for w in &db.warnings {
+            eprintln!("warning: {w}");
+        }
+        Ok(db)
+    }
+}
+
+/// Whether a catalog file is a JSON module database rather than a TOML catalog: by
+/// its extension, else by its first character (a TOML catalog cannot start with `{`).
+pub fn is_module_db(path: &Path, src: &str) -> bool {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("json") => true,
+        Some(e) if e.eq_ignore_ascii_case("toml") => false,
+        _ => src.trim_start().starts_with('{'),
     }
 }
 

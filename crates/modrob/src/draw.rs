@@ -48,8 +48,16 @@ pub fn run(args: &Args) -> Result<(), String> {
         .ok_or_else(|| format!("unknown view `{}`; expected iso, front or top", args.view))?;
     let (catalog, aim, base) = read_aim(&args.robot)?;
     let picture = if args.graph {
-        aim.validate(&catalog)
-            .map_err(|e| format!("{}: {e}", args.robot.aim.display()))?;
+        aim.validate(&catalog).map_err(|e| {
+            format!(
+                "{}: {e}",
+                args.robot
+                    .aim
+                    .as_deref()
+                    .unwrap_or(std::path::Path::new("-"))
+                    .display()
+            )
+        })?;
         let options = GraphOptions {
             catalog: Some(catalog.clone()),
             ..GraphOptions::default()

@@ -1,7 +1,7 @@
 //! `modrob enumerate --links B,L,L --joints R,R`: every distinct tree-structured
 //! assembly configuration of an inventory (RobotEnumerate, thesis 4.3).
 
-use crate::common::{big_json, print_json, CommonArgs};
+use crate::common::{big_json, emit, print_json, CommonArgs};
 use modrob_aim::enumerate::{serial_count, Enumeration, Inventory, Topology};
 use modrob_aim::rules::{builtin_rule, PatternRule, BUILTIN_RULES};
 use modrob_aim::trees::Tree;
@@ -18,11 +18,34 @@ pub const MAX_KINEMATIC_AIMS: u64 = 200_000;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The link modules (LINK), comma separated; the base excluded.
-    #[arg(long, value_delimiter = ',', required = true)]
+    #[arg(long, value_delimiter = ',', required_unless_present = "liu")]
     pub links: Vec<String>,
     /// The joint modules (JOINT), comma separated: one fewer than the links (with the base).
-    #[arg(long, value_delimiter = ',', required = true)]
+    #[arg(long, value_delimiter = ',', required_unless_present = "liu")]
     pub joints: Vec<String>,
+    /// Liu's serial rules over a module database (--catalog modules.json), as
+    /// Timor-python's Science2019 iterator: counts `{"liu", "distinct"}`, or --list
+    /// streams the assemblies as CoBRA assembly JSON lines.
+    #[arg(long, conflicts_with_all = ["links", "joints", "base", "topology", "rule", "gallery", "kinematic_classes"])]
+    pub liu: bool,
+    /// --liu: fewest joints (Timor's default 0).
+    #[arg(long, requires = "liu", default_value_t = 0)]
+    pub min_dof: usize,
+    /// --liu: most joints (Timor's default 6).
+    #[arg(long, requires = "liu", default_value_t = 6)]
+    pub max_dof: usize,
+    /// --liu: fewest links between two joint modules (default 0).
+    #[arg(long, requires = "liu", default_value_t = 0)]
+    pub min_links_between_joints: usize,
+    /// --liu: most links between two joint modules (default 3).
+    #[arg(long, requires = "liu", default_value_t = 3)]
+    pub max_links_between_joints: usize,
+    /// --liu: most links between the base and the first joint (default 0).
+    #[arg(long, requires = "liu", default_value_t = 0)]
+    pub max_links_before_first_joint: usize,
+    /// --liu: most links between the last joint and the end-effector (default 0).
+    #[arg(long, requires = "liu", default_value_t = 0)]
+    pub max_links_after_last_joint: usize,
     /// A fixed base (a `fixed` link type): the trees are rooted at it.
     #[arg(long)]
     pub base: Option<String>,
@@ -81,6 +104,9 @@ fn shape_name(levels: &[usize], fixed_base: bool) -> String {
 
 /// Counts or lists.
 pub fn run(args: &Args) -> Result<(), String> {
+    if args.liu {
+        return run_liu(args);
+    }
     let catalog = args.common.load_catalog()?;
     let rules: Vec<Box<dyn PatternRule>> = args
         .rule
@@ -282,4 +308,68 @@ fn write_gallery(
             sort: None,
         },
     )
+}
+
+/// `modrob enumerate --liu --catalog modules.json …`: Liu's serial rules over a module
+/// database (`modrob_aim::liu`), counted — `liu`, Timor's `len(Science2019(…))`, and
+/// `distinct`, the assemblies that differ as hardware — or listed as CoBRA assembly
+/// JSON lines.
+fn run_liu(args: &Args) -> Result<(), String> {
+    let db = args.common.load_module_db()?;
+    let rules = modrob_aim::liu::LiuRules {
+        min_dof: args.min_dof,
+        max_dof: args.max_dof,
+        min_links_between_joints: args.min_links_between_joints,
+        max_links_between_joints: args.max_links_between_joints,
+        max_links_before_first_joint: args.max_links_before_first_joint,
+        max_links_after_last_joint: args.max_links_after_last_joint,
+    };
+    let space = rules.space(&db)?;
+    let liu = space.count()?;
+    if args.list {
+        if liu > u128::from(args.max) {
+            return Err(format!(
+                "{liu} assemblies; --max {} refuses to list more (raise --max, or --count)",
+                args.max
+            ));
+        }
+        let mut failure = None;
+        space.for_each(|chain| {
+            let ids: Vec<&str> = chain.iter().map(|&i| db.modules[i].id()).collect();
+            match modrob_aim::cobra::Assembly::serial(&db, &ids) {
+                Ok(a) => match emit(&a.to_json().to_string()) {
+                    Ok(()) => true,
+                    Err(e) => {
+                        failure = Some(e);
+                        false
+                    }
+                },
+                Err(e) => {
+                    failure = Some(format!("assembly {}: {e}", ids.join(" ")));
+                    false
+                }
+            }
+        });
+        return failure.map_or(Ok(()), Err);
+    }
+    let distinct = rules.distinct(&db)?;
+    if args.common.json {
+        print_json(&serde_json::json!({
+            "liu": big_json(&BigUint::from(liu)),
+            "distinct": big_json(&BigUint::from(distinct)),
+            "module_set": db.name,
+            "rules": {
+                "min_dof": rules.min_dof,
+                "max_dof": rules.max_dof,
+                "min_links_between_joints": rules.min_links_between_joints,
+                "max_links_between_joints": rules.max_links_between_joints,
+                "max_links_before_first_joint": rules.max_links_before_first_joint,
+                "max_links_after_last_joint": rules.max_links_after_last_joint,
+            },
+        }))
+    } else {
+        emit(&format!(
+            "{liu} assemblies by Liu's rules (Timor's Science2019), {distinct} of them different hardware (modules equal but for their IDs merged)"
+        ))
+    }
 }

@@ -10,12 +10,18 @@ use modrob_kinematics::{
 };
 use std::path::PathBuf;
 
-/// The robot: an AIM file, its base link and the catalog.
+/// The robot: an AIM file, its base link and the catalog — or an assembly of a
+/// module database.
 #[derive(clap::Args, Debug)]
 pub struct RobotArgs {
     /// AIM in the thesis' text form (rows of ports and a link type, a last row of joint types).
-    #[arg(long, value_name = "FILE")]
-    pub aim: PathBuf,
+    #[arg(long, value_name = "FILE", required_unless_present = "assembly")]
+    pub aim: Option<PathBuf>,
+    /// CoBRA/Timor assembly JSON (moduleOrder, moduleConnection, baseConnection,
+    /// basePose) over the module database given by --catalog modules.json; joints in
+    /// the order of moduleOrder.
+    #[arg(long, value_name = "FILE", conflicts_with = "aim")]
+    pub assembly: Option<PathBuf>,
     /// Base link, 1-based (default 1).
     #[arg(long, default_value_t = 1)]
     pub base: usize,
@@ -65,8 +71,9 @@ pub struct UrdfArgs {
 /// The catalog, the AIM read from `--aim` and the 0-based base link.
 pub(crate) fn read_aim(r: &RobotArgs) -> Result<(Catalog, Aim, usize), String> {
     let catalog = r.common.load_catalog()?;
-    let text = crate::common::read_input(&r.aim)?;
-    let aim = Aim::parse(&text).map_err(|e| format!("{}: {e}", r.aim.display()))?;
+    let path = r.aim.as_ref().ok_or("--aim FILE is needed")?;
+    let text = crate::common::read_input(path)?;
+    let aim = Aim::parse(&text).map_err(|e| format!("{}: {e}", path.display()))?;
     let base = r.base.checked_sub(1).ok_or("--base counts links from 1")?;
     Ok((catalog, aim, base))
 }
@@ -90,7 +97,7 @@ fn end_link(model: &Model, end: Option<usize>) -> Result<usize, String> {
 }
 
 /// A matrix given by rows as right-aligned text, four decimals.
-fn rows<R: AsRef<[f64]>>(m: &[R]) -> String {
+pub(crate) fn rows<R: AsRef<[f64]>>(m: &[R]) -> String {
     m.iter()
         .map(|r| {
             r.as_ref()
@@ -105,6 +112,9 @@ fn rows<R: AsRef<[f64]>>(m: &[R]) -> String {
 
 /// `modrob fk --aim FILE --angles a,b,c`: every link's pose in the base frame.
 pub fn run_fk(args: &AnglesArgs) -> Result<(), String> {
+    if args.robot.assembly.is_some() {
+        return crate::modules::run_fk(args);
+    }
     let (_, model) = load(&args.robot)?;
     if let Some(e) = args.end {
         return Err(format!(
@@ -137,6 +147,9 @@ pub fn run_fk(args: &AnglesArgs) -> Result<(), String> {
 /// `modrob jacobian --aim FILE --angles …`: the spatial (5.26) and end-link (5.71)
 /// Jacobians of the end link.
 pub fn run_jacobian(args: &AnglesArgs) -> Result<(), String> {
+    if args.robot.assembly.is_some() {
+        return crate::modules::run_jacobian(args);
+    }
     let (_, model) = load(&args.robot)?;
     let end = end_link(&model, args.end)?;
     let mut data = Data::new(&model);
@@ -167,6 +180,9 @@ pub fn run_jacobian(args: &AnglesArgs) -> Result<(), String> {
 
 /// `modrob ik --aim FILE --target x,y,z`: the NIK of 5.3 for the end link's origin.
 pub fn run_ik(args: &IkArgs) -> Result<(), String> {
+    if args.robot.assembly.is_some() {
+        return crate::modules::run_ik(args);
+    }
     let (_, model) = load(&args.robot)?;
     if args.target.len() != 3 {
         return Err(format!(
@@ -223,11 +239,15 @@ pub fn run_ik(args: &IkArgs) -> Result<(), String> {
 
 /// `modrob urdf --aim FILE [-o robot.urdf]`.
 pub fn run_urdf(args: &UrdfArgs) -> Result<(), String> {
+    if args.robot.assembly.is_some() {
+        return crate::modules::run_urdf(args);
+    }
     let (catalog, model) = load(&args.robot)?;
     let name = args
         .robot
         .aim
-        .file_stem()
+        .as_deref()
+        .and_then(|p| p.file_stem())
         .and_then(|s| s.to_str())
         .unwrap_or("robot");
     let text = to_urdf(&model, &catalog, name).map_err(|e| e.to_string())?;

@@ -14,6 +14,7 @@ mod grasp2d;
 mod grasp3d;
 mod group;
 mod kin;
+mod modules;
 mod optimize;
 mod patterns;
 mod progress;
