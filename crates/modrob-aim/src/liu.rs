@@ -20,9 +20,11 @@
 use crate::module::{Gender, Module, ModuleDb, Role};
 use std::collections::{HashMap, HashSet};
 
-/// The most link combinations between two joints that the rules set up (Timor
-/// refuses `links^max_links_between_joints > 1e8` for its memory; so does modrob).
-pub const MAX_LINK_COMBINATIONS: f64 = 1e8;
+/// The most link chains between two joints that the rules set up, counted before
+/// they are built as `Σ links^len` over the allowed lengths: each is held in memory
+/// (Timor refuses `links^max_links_between_joints > 1e8`; modrob, which keeps a
+/// vector per chain, refuses past 10⁶).
+pub const MAX_LINK_COMBINATIONS: f64 = 1e6;
 
 /// The most degrees of freedom the rules take (Timor lists `joints^max_dof` joint
 /// sequences; modrob counts without listing, but a chain is a robot).
@@ -215,9 +217,12 @@ impl LiuRules {
                 ));
             }
         }
-        if (links.len() as f64).powi(self.max_links_between_joints as i32) > MAX_LINK_COMBINATIONS {
+        let chains: f64 = (self.min_links_between_joints..=self.max_links_between_joints)
+            .map(|len| (links.len() as f64).powi(len.min(i32::MAX as usize) as i32))
+            .sum();
+        if chains > MAX_LINK_COMBINATIONS {
             return Err(format!(
-                "{} links to the power --max-links-between-joints {} is over {MAX_LINK_COMBINATIONS:e} link combinations (MAX_LINK_COMBINATIONS)",
+                "{} links and up to --max-links-between-joints {} between two joints make {chains:e} link chains, over {MAX_LINK_COMBINATIONS:e} (MAX_LINK_COMBINATIONS)",
                 links.len(),
                 self.max_links_between_joints
             ));

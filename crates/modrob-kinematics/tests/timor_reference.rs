@@ -94,3 +94,40 @@ fn body_poses_equal_timors() {
     }
     assert!(compared > 100, "{compared} bodies compared");
 }
+
+/// The URDF of every reference assembly reads back with `urdf-rs`: one link per body
+/// (plus `world` and one per joint frame), one moving joint per variable with the
+/// database's limits, masses and meshes carried.
+#[test]
+fn urdf_reads_back_with_bodies_joints_and_limits() {
+    let text =
+        std::fs::read_to_string(root().join("fixtures/modules/timor-reference.json")).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for case in doc["assemblies"].as_array().unwrap() {
+        let name = case["db"].as_str().unwrap();
+        let db = ModuleDb::from_file(&root().join(format!("fixtures/modules/{name}/modules.json")))
+            .unwrap();
+        let assembly = Assembly::from_json_str(&case["assembly"].to_string(), "case", &db).unwrap();
+        let model = AssemblyModel::new(&db, &assembly).unwrap();
+        let urdf = modrob_kinematics::assembly::to_urdf(&db, &assembly, &model, "r").unwrap();
+        let robot = urdf_rs::read_from_string(&urdf).unwrap();
+        let bodies = case["bodies"].as_array().unwrap().len();
+        assert_eq!(robot.links.len(), 1 + bodies + model.dof());
+        let moving: Vec<_> = robot
+            .joints
+            .iter()
+            .filter(|j| j.joint_type != urdf_rs::JointType::Fixed)
+            .collect();
+        assert_eq!(moving.len(), model.dof());
+        for (j, &(_, _, lo, hi)) in moving.iter().zip(&model.variables) {
+            assert_eq!((j.limit.lower, j.limit.upper), (lo, hi));
+        }
+        let mass: f64 = robot.links.iter().map(|l| l.inertial.mass.value).sum();
+        let want: f64 = assembly
+            .modules
+            .iter()
+            .map(|id| db.module(id).unwrap().mass())
+            .sum();
+        assert!((mass - want).abs() < 1e-12);
+    }
+}

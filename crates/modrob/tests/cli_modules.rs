@@ -1,0 +1,267 @@
+//! The command line over real module databases (`fixtures/modules/`): fk, jacobian,
+//! ik and urdf of CoBRA assemblies, and Liu's enumeration.
+
+mod common;
+use common::{json, modrob};
+
+const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+
+fn path(rel: &str) -> String {
+    format!("{ROOT}/{rel}")
+}
+
+fn improv() -> String {
+    path("fixtures/modules/IMPROV/modules.json")
+}
+
+/// The reference case of `timor-reference.json` whose assembly is the fixture.
+fn reference_for(assembly: &str) -> serde_json::Value {
+    let doc: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(path("fixtures/modules/timor-reference.json")).unwrap(),
+    )
+    .unwrap();
+    let a: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path(assembly)).unwrap()).unwrap();
+    doc["assemblies"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["assembly"] == a)
+        .cloned()
+        .expect("the fixture assembly is a reference case")
+}
+
+#[test]
+fn fk_json_equals_timor_for_the_fixture_assembly() {
+    let case = reference_for("fixtures/modules/assemblies/improv-6dof.json");
+    // the reference's joints are in moduleOrder here (a chain), as modrob takes them
+    let q: Vec<String> = case["q"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| format!("{}", x.as_f64().unwrap()))
+        .collect();
+    let q = q.join(",");
+    let asm = path("fixtures/modules/assemblies/improv-6dof.json");
+    let db = improv();
+    let v = json(&[
+        "fk",
+        "--catalog",
+        &db,
+        "--assembly",
+        &asm,
+        "--angles",
+        &q,
+        "--json",
+    ]);
+    let bodies = v["bodies"].as_array().unwrap();
+    assert_eq!(bodies.len(), case["bodies"].as_array().unwrap().len());
+    for want in case["bodies"].as_array().unwrap() {
+        let got = bodies
+            .iter()
+            .find(|b| b["module"] == want["module"] && b["body"] == want["body"])
+            .expect("every Timor body is printed");
+        for i in 0..4 {
+            for j in 0..4 {
+                let (a, b) = (
+                    got["transform"][i][j].as_f64().unwrap(),
+                    want["transform"][i][j].as_f64().unwrap(),
+                );
+                assert!((a - b).abs() < 1e-9, "{want}");
+            }
+        }
+    }
+    for i in 0..4 {
+        for j in 0..4 {
+            let (a, b) = (
+                v["tcp"][i][j].as_f64().unwrap(),
+                case["tcp"][i][j].as_f64().unwrap(),
+            );
+            assert!((a - b).abs() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn ik_reaches_a_reachable_point_within_the_limits() {
+    let asm = path("fixtures/modules/assemblies/improv-6dof.json");
+    let db = improv();
+    let q = "0.3,-0.4,0.5,0.2,-0.6,0.1";
+    let fk = json(&[
+        "fk",
+        "--catalog",
+        &db,
+        "--assembly",
+        &asm,
+        "--angles",
+        q,
+        "--json",
+    ]);
+    let t: Vec<String> = (0..3)
+        .map(|i| format!("{}", fk["tcp"][i][3].as_f64().unwrap()))
+        .collect();
+    let target = t.join(",");
+    let v = json(&[
+        "ik",
+        "--catalog",
+        &db,
+        "--assembly",
+        &asm,
+        "--target",
+        &target,
+        "--json",
+    ]);
+    assert_eq!(v["converged"], true, "{v}");
+    let angles: Vec<f64> = v["angles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(angles.iter().all(|a| a.abs() <= 2.9671), "{angles:?}");
+    let back = json(&[
+        "fk",
+        "--catalog",
+        &db,
+        "--assembly",
+        &asm,
+        "--angles",
+        &angles
+            .iter()
+            .map(|a| a.to_string())
+            .collect::<Vec<_>>()
+            .join(","),
+        "--json",
+    ]);
+    for i in 0..3 {
+        let d = back["tcp"][i][3].as_f64().unwrap() - fk["tcp"][i][3].as_f64().unwrap();
+        assert!(d.abs() < 1e-5, "{d}");
+    }
+}
+
+#[test]
+fn jacobian_matches_finite_differences_of_fk() {
+    let asm = path("fixtures/modules/assemblies/primitives-3dof.json");
+    let db = path("fixtures/modules/geometric_primitive_modules/modules.json");
+    let q = [0.01, 0.7, 0.02];
+    let s = |q: &[f64]| {
+        q.iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let j = json(&[
+        "jacobian",
+        "--catalog",
+        &db,
+        "--assembly",
+        &asm,
+        "--angles",
+        &s(&q),
+        "--json",
+    ]);
+    let fk = |q: &[f64]| {
+        json(&[
+            "fk",
+            "--catalog",
+            &db,
+            "--assembly",
+            &asm,
+            "--angles",
+            &s(q),
+            "--json",
+        ])
+    };
+    let p =
+        |v: &serde_json::Value| -> [f64; 3] { [0, 1, 2].map(|i| v["tcp"][i][3].as_f64().unwrap()) };
+    let p0 = p(&fk(&q));
+    let h = 1e-6;
+    for c in 0..3 {
+        let mut q1 = q;
+        q1[c] += h;
+        let p1 = p(&fk(&q1));
+        // the TCP origin's velocity: v + w × p
+        let col: Vec<f64> = (0..6)
+            .map(|r| j["spatial"][r][c].as_f64().unwrap())
+            .collect();
+        let (v, w) = ([col[0], col[1], col[2]], [col[3], col[4], col[5]]);
+        let wxp = [
+            w[1] * p0[2] - w[2] * p0[1],
+            w[2] * p0[0] - w[0] * p0[2],
+            w[0] * p0[1] - w[1] * p0[0],
+        ];
+        for r in 0..3 {
+            let fd = (p1[r] - p0[r]) / h;
+            assert!(
+                (fd - (v[r] + wxp[r])).abs() < 1e-4,
+                "joint {c} row {r}: {fd} against {}",
+                v[r] + wxp[r]
+            );
+        }
+    }
+}
+
+#[test]
+fn urdf_carries_masses_geometry_and_limits() {
+    let asm = path("fixtures/modules/assemblies/improv-6dof.json");
+    let db = improv();
+    let (ok, out, err) = modrob(&["urdf", "--catalog", &db, "--assembly", &asm]);
+    assert!(ok, "{err}");
+    assert_eq!(out.matches("type=\"revolute\"").count(), 6);
+    assert_eq!(out.matches("upper=\"2.9671\"").count(), 6);
+    assert!(out.contains("<mass value=\"3.9\"/>"));
+    assert!(out.contains("<sphere radius=\"0.09\"/>"));
+}
+
+#[test]
+fn liu_count_is_timors_example() {
+    let db = improv();
+    let v = json(&[
+        "enumerate",
+        "--catalog",
+        &db,
+        "--liu",
+        "--min-dof",
+        "1",
+        "--max-dof",
+        "3",
+        "--max-links-between-joints",
+        "1",
+        "--count",
+        "--json",
+    ]);
+    assert_eq!(v["liu"], 16);
+    // PB22 and PB24 are the same hardware under two IDs
+    assert_eq!(v["distinct"], 12);
+    let (ok, out, err) = modrob(&[
+        "enumerate",
+        "--catalog",
+        &db,
+        "--liu",
+        "--min-dof",
+        "1",
+        "--max-dof",
+        "3",
+        "--max-links-between-joints",
+        "1",
+        "--list",
+    ]);
+    assert!(ok, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 16);
+    // each line is an assembly that fk reads
+    let dir = std::env::temp_dir().join(format!("modrob-liu-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let a = dir.join("a.json");
+    std::fs::write(&a, lines[15]).unwrap();
+    let v = json(&[
+        "fk",
+        "--catalog",
+        &db,
+        "--assembly",
+        a.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(v["bodies"].as_array().unwrap().len() >= 3);
+    let _ = std::fs::remove_dir_all(dir);
+}
