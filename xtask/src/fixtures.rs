@@ -8,9 +8,12 @@
 //! - `fixtures/catalogs/thesis.toml`: the built-in thesis catalog,
 //!   `modrob_aim::Catalog::thesis().to_toml()`.
 //!
-//! No fixture of this tree comes from a scratch reference tool (a Timor venv,
-//! Pinocchio); one that does belongs here with a check that its environment is at
-//! hand, skipped with a message when it is not.
+//! Not generated here: `fixtures/modules/timor-reference.json` (Liu counts and
+//! assembly poses from Timor-python and Pinocchio) is written by
+//! `bash benches/reference/timor_modules.sh` in a scratch Timor venv, which CI does
+//! not have; its `source` field names the command. The two module databases under
+//! `fixtures/modules/` are Timor-python's, copied with their licence, and the two
+//! assemblies under `fixtures/modules/assemblies/` are cases of that reference file.
 
 use std::path::Path;
 use std::process::ExitCode;

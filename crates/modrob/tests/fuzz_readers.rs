@@ -69,6 +69,27 @@ fn readers() -> Vec<Reader> {
             },
         },
         Reader {
+            name: "modules",
+            read: |s| {
+                // a module database: read, and what is read writes back and reads
+                // again; a serial assembly of its first modules, when it has one,
+                // through the kinematic model
+                let db = modrob_aim::ModuleDb::from_json_str(s, "fuzz/modules.json")
+                    .map_err(|e| e.to_string())?;
+                let text = modrob_aim::cobra::to_json_text(&db.to_json());
+                let again = modrob_aim::ModuleDb::from_json_str(&text, "fuzz/modules.json")
+                    .map_err(|e| format!("a database modrob wrote does not read back: {e}"))?;
+                assert_eq!(again.modules, db.modules, "round trip");
+                let ids: Vec<&str> = db.modules.iter().take(4).map(|m| m.id()).collect();
+                if let Ok(a) = modrob_aim::cobra::Assembly::serial(&db, &ids) {
+                    if let Ok(model) = modrob_kinematics::assembly::AssemblyModel::new(&db, &a) {
+                        model.forward(&vec![0.1; model.dof()])?;
+                    }
+                }
+                Ok(())
+            },
+        },
+        Reader {
             name: "object",
             read: |s| {
                 // Object specs name files only through `bspline:`; leave file reads
