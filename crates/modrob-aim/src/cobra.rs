@@ -1423,3 +1423,187 @@ mod tests {
         assert!(number(&v["d"], &at).is_err());
     }
 }
+
+/// The type name of a row of an assembly's AIM: `M{module ID}.{body ID}`.
+fn body_type_name(module: &str, body: &str) -> String {
+    format!("M{module}.{body}")
+}
+
+/// The column type of a rigid connection (connector to connector) in an assembly's
+/// AIM.
+pub const RIGID_JOINT: &str = "F";
+
+impl Assembly {
+    /// The AIM of the assembly's bodies (Defs. 4.4, 4.5): one row per body of every
+    /// module instance, in `moduleOrder` and each module's body order, typed
+    /// `M{module}.{body}`; a body's ports are its connectors (1, 2, … in order) and
+    /// then one port per module joint it is an end of (in joint order). Columns are
+    /// the module joints (`R` or `P`), by instance, then the connections (`F`, rigid),
+    /// in `moduleConnection` order. [`Assembly::from_aim`] reads it back.
+    pub fn to_aim(&self, db: &ModuleDb) -> Result<crate::Aim, String> {
+        use crate::aim::End;
+        let mut rows: Vec<String> = Vec::new();
+        let mut first_row = Vec::with_capacity(self.modules.len());
+        for id in &self.modules {
+            let m = db.module(id).ok_or_else(|| format!("no module `{id}`"))?;
+            first_row.push(rows.len());
+            for b in &m.bodies {
+                rows.push(body_type_name(id, &b.id));
+            }
+        }
+        let joint_port = |m: &Module, body: usize, joint: usize| -> usize {
+            let before = m.joints[..joint]
+                .iter()
+                .filter(|j| j.parent == body || j.child == body)
+                .count();
+            m.bodies[body].connectors.len() + before
+        };
+        let mut types: Vec<String> = Vec::new();
+        let mut ends: Vec<[End; 2]> = Vec::new();
+        for (i, id) in self.modules.iter().enumerate() {
+            let m = db.module(id).expect("checked above");
+            for (j, joint) in m.joints.iter().enumerate() {
+                types.push(
+                    match joint.kind {
+                        JointKind::Prismatic => "P",
+                        _ => "R",
+                    }
+                    .into(),
+                );
+                ends.push([
+                    End::new(first_row[i] + joint.parent, joint_port(m, joint.parent, j)),
+                    End::new(first_row[i] + joint.child, joint_port(m, joint.child, j)),
+                ]);
+            }
+        }
+        let end_of = |i: usize, c: &str| -> Result<End, String> {
+            let m = db.module(&self.modules[i]).expect("checked above");
+            let (r, _) = m
+                .connector(c)
+                .ok_or_else(|| format!("module {i} has no connector `{c}`"))?;
+            Ok(End::new(first_row[i] + r.body, r.connector))
+        };
+        for c in &self.connections {
+            types.push(RIGID_JOINT.into());
+            ends.push([
+                end_of(c.module_a, &c.connector_a)?,
+                end_of(c.module_b, &c.connector_b)?,
+            ]);
+        }
+        crate::Aim::new(rows, types, ends).map_err(|e| e.to_string())
+    }
+
+    /// The assembly of an AIM written by [`Assembly::to_aim`], over `db`: rows are
+    /// read back into module instances (each module's bodies in order), the `R`/`P`
+    /// columns must be the modules' own joints, the `F` columns become the
+    /// connections (each with its lower instance first, as the AIM orders ends); the base is the one free connector of type `base`, placed at
+    /// `base_pose`. The assembly is then checked as a read one is (mating, tree).
+    pub fn from_aim(
+        db: &ModuleDb,
+        aim: &crate::Aim,
+        module_set: &str,
+        base_pose: &Pose,
+    ) -> Result<Assembly, String> {
+        // rows → (instance, module, body)
+        let mut instance_of_row: Vec<(usize, usize)> = Vec::new();
+        let mut modules: Vec<String> = Vec::new();
+        let mut expect_next: Option<(usize, usize)> = None; // (module index, next body)
+        for (r, t) in aim.link_types().iter().enumerate() {
+            let name = t.as_str();
+            let found = db.modules.iter().enumerate().find_map(|(mi, m)| {
+                m.bodies
+                    .iter()
+                    .position(|b| body_type_name(m.id(), &b.id) == name)
+                    .map(|b| (mi, b))
+            });
+            let (mi, b) = found.ok_or_else(|| {
+                format!("row {}: `{name}` is no body of the database (rows are typed M{{module}}.{{body}})", r + 1)
+            })?;
+            match expect_next {
+                Some((em, eb)) if eb < db.modules[em].bodies.len() => {
+                    if (mi, b) != (em, eb) {
+                        return Err(format!(
+                            "row {}: expected body `{}` of module `{}` (a module's bodies are consecutive rows, in order)",
+                            r + 1,
+                            db.modules[em].bodies[eb].id,
+                            db.modules[em].id()
+                        ));
+                    }
+                }
+                _ => {
+                    if b != 0 {
+                        return Err(format!(
+                            "row {}: body `{name}` is not its module's first body; a module's bodies are consecutive rows, in order",
+                            r + 1
+                        ));
+                    }
+                    modules.push(db.modules[mi].id().to_string());
+                }
+            }
+            instance_of_row.push((modules.len() - 1, b));
+            expect_next = Some((mi, b + 1));
+        }
+        if let Some((em, eb)) = expect_next {
+            if eb < db.modules[em].bodies.len() {
+                return Err(format!(
+                    "the last module `{}` lacks its body `{}`",
+                    db.modules[em].id(),
+                    db.modules[em].bodies[eb].id
+                ));
+            }
+        }
+        let mut connections = Vec::new();
+        let mut module_joints = 0;
+        for (j, (t, pair)) in aim.joint_types().iter().zip(aim.all_ends()).enumerate() {
+            let (ia, ba) = instance_of_row[pair[0].link];
+            let (ib, bb) = instance_of_row[pair[1].link];
+            if t.as_str() == RIGID_JOINT {
+                let connector = |i: usize, b: usize, port: usize| -> Result<String, String> {
+                    let m = db.module(&modules[i]).expect("found above");
+                    m.bodies[b]
+                        .connectors
+                        .get(port)
+                        .map(|c| c.id.clone())
+                        .ok_or_else(|| {
+                            format!(
+                                "column {}: port {} of body `{}` is not a connector",
+                                j + 1,
+                                port + 1,
+                                m.bodies[b].id
+                            )
+                        })
+                };
+                connections.push(serde_json::json!([
+                    ia,
+                    connector(ia, ba, pair[0].entry.port)?,
+                    ib,
+                    connector(ib, bb, pair[1].entry.port)?
+                ]));
+            } else {
+                if ia != ib {
+                    return Err(format!(
+                        "column {} (`{t}`) joins bodies of two modules; a module joint is inside one module",
+                        j + 1
+                    ));
+                }
+                module_joints += 1;
+            }
+        }
+        let expected: usize = modules
+            .iter()
+            .map(|id| db.module(id).map_or(0, |m| m.joints.len()))
+            .sum();
+        if module_joints != expected {
+            return Err(format!(
+                "{module_joints} module-joint columns; the modules have {expected} joints"
+            ));
+        }
+        let json = serde_json::json!({
+            "moduleSet": module_set,
+            "moduleOrder": modules,
+            "moduleConnection": connections,
+            "basePose": [pose_json(base_pose)],
+        });
+        Assembly::from_json_str(&json.to_string(), "<aim>", db).map_err(|e| e.to_string())
+    }
+}

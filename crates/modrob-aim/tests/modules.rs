@@ -316,3 +316,46 @@ fn liu_counts_equal_timors() {
         assert!(rules.distinct(&d).unwrap() <= want);
     }
 }
+
+/// Every reference assembly goes to the AIM of its bodies and back unchanged (the
+/// base connector found again as the free `base` one, each connection written with
+/// its lower instance first).
+#[test]
+fn assemblies_round_trip_through_the_aim_of_their_bodies() {
+    let text = std::fs::read_to_string(Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/modules/timor-reference.json"
+    )))
+    .unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for case in doc["assemblies"].as_array().unwrap() {
+        let d = db(case["db"].as_str().unwrap());
+        let a = Assembly::from_json_str(&case["assembly"].to_string(), "case", &d).unwrap();
+        let aim = a.to_aim(&d).unwrap();
+        let bodies: usize = a
+            .modules
+            .iter()
+            .map(|id| d.module(id).unwrap().bodies.len())
+            .sum();
+        assert_eq!(aim.link_count(), bodies);
+        let joints: usize = a
+            .modules
+            .iter()
+            .map(|id| d.module(id).unwrap().joints.len())
+            .sum();
+        assert_eq!(aim.joint_count(), joints + a.connections.len());
+        // the text form reads back to the same AIM
+        let again = modrob_aim::Aim::parse(&aim.to_text()).unwrap();
+        assert_eq!(again, aim);
+        let b = Assembly::from_aim(&d, &again, &a.module_set, &a.base_pose).unwrap();
+        // a connection is an unordered pair: the AIM writes the lower instance first
+        let mut a = a;
+        for c in &mut a.connections {
+            if c.module_a > c.module_b {
+                std::mem::swap(&mut c.module_a, &mut c.module_b);
+                std::mem::swap(&mut c.connector_a, &mut c.connector_b);
+            }
+        }
+        assert_eq!(b, a);
+    }
+}
