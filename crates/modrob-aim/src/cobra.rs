@@ -1404,26 +1404,6 @@ impl Assembly {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn infinity_tokens_outside_strings_only() {
-        let s = standardise(r#"{"a": Infinity, "b": -Infinity, "c": "Infinity", "d": NaN}"#);
-        let v: Value = serde_json::from_str(&s).unwrap();
-        let at = At {
-            file: "x",
-            path: String::new(),
-            context: String::new(),
-        };
-        assert_eq!(number(&v["a"], &at), Ok(f64::INFINITY));
-        assert_eq!(number(&v["b"], &at), Ok(f64::NEG_INFINITY));
-        assert_eq!(v["c"], Value::from("Infinity"));
-        assert!(number(&v["d"], &at).is_err());
-    }
-}
-
 /// The type name of a row of an assembly's AIM: `M{module ID}.{body ID}`.
 fn body_type_name(module: &str, body: &str) -> String {
     format!("M{module}.{body}")
@@ -1605,5 +1585,25 @@ impl Assembly {
             "basePose": [pose_json(base_pose)],
         });
         Assembly::from_json_str(&json.to_string(), "<aim>", db).map_err(|e| e.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn infinity_tokens_outside_strings_only() {
+        let s = standardise(r#"{"a": Infinity, "b": -Infinity, "c": "Infinity", "d": NaN}"#);
+        let v: Value = serde_json::from_str(&s).unwrap();
+        let at = At {
+            file: "x",
+            path: String::new(),
+            context: String::new(),
+        };
+        assert_eq!(number(&v["a"], &at), Ok(f64::INFINITY));
+        assert_eq!(number(&v["b"], &at), Ok(f64::NEG_INFINITY));
+        assert_eq!(v["c"], Value::from("Infinity"));
+        assert!(number(&v["d"], &at).is_err());
     }
 }
