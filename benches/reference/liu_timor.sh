@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Side-by-side run of Liu's serial enumeration: modrob's `enumerate --liu` (release
+# build, whole command: reading the database, counting or listing as CoBRA JSON
+# lines to /dev/null) against Timor-python 1.1.1's Science2019 (len() for counting;
+# iterating every ModuleAssembly for listing, inside one Python process after the
+# database is read). Best of REPEATS runs (default 5; listing in Timor best of
+# REPEATS/3). The Timor venv is built by ../shared/tools/timor-venv.sh; never by CI.
+#
+# usage: bash benches/reference/liu_timor.sh [REPEATS]
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+repeats="${1:-5}"
+tools=/work/shared/tools/timor-venv.sh
+python="$(bash "$tools")"
+cd "$root"
+cargo build -q --release -p modrob
+modrob="$(cargo metadata --format-version 1 --no-deps | sed -n 's/.*"target_directory":"\([^"]*\)".*/\1/p')/release/modrob"
+cases='[{"db": "IMPROV", "args": {"min_dof": 1, "max_dof": 3, "max_links_between_joints": 1}},
+ {"db": "IMPROV", "args": {"min_dof": 6, "max_dof": 6, "min_links_between_joints": 1, "max_links_between_joints": 1}},
+ {"db": "geometric_primitive_modules", "args": {"min_dof": 2, "max_dof": 3, "min_links_between_joints": 1, "max_links_between_joints": 2}}]'
+echo "== Liu side by side, $(date -u '+%Y-%m-%d %H:%M UTC'), nproc=$(nproc), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), load $(cut -d' ' -f1-3 /proc/loadavg)"
+best() { # best wall time in seconds of REPEATS runs of "$@"
+    local b=999999
+    for _ in $(seq "$repeats"); do
+        local s e; s=$(date +%s.%N); "$@" > /dev/null; e=$(date +%s.%N)
+        b=$(python3 -c "print(min($b, $e - $s))")
+    done
+    echo "$b"
+}
+flags() { python3 -c "import json,sys; a=json.loads(sys.argv[1]); print(' '.join(f'--{k.replace(\"_\",\"-\")} {v}' for k,v in a.items()))" "$1"; }
+timor="$("$python" "$here/liu_timor.py" "$root" "$repeats" "$cases" 2>/dev/null)"
+echo "| database | rules | assemblies | Timor count (s) | modrob count (s) | Timor list (s) | modrob list (s) |"
+echo "|---|---|---:|---:|---:|---:|---:|"
+python3 -c "import json,sys; [print(json.dumps(c)) for c in json.loads(sys.argv[1])]" "$timor" | while read -r c; do
+    db=$(python3 -c "import json,sys; print(json.loads(sys.argv[1])['db'])" "$c")
+    args=$(python3 -c "import json,sys; print(json.dumps(json.loads(sys.argv[1])['args']))" "$c")
+    f=$(flags "$args")
+    # shellcheck disable=SC2086
+    mc=$(best "$modrob" enumerate --catalog "fixtures/modules/$db/modules.json" --liu $f --count --json)
+    # shellcheck disable=SC2086
+    ml=$(best "$modrob" enumerate --catalog "fixtures/modules/$db/modules.json" --liu $f --list)
+    python3 -c "
+import json,sys
+c=json.loads(sys.argv[1]); mc=float(sys.argv[2]); ml=float(sys.argv[3])
+rules=' '.join(f'{k}={v}' for k,v in c['args'].items())
+print(f\"| {c['db']} | {rules} | {c['count']} | {c['count_s']:.4f} | {mc:.4f} | {c['list_s']:.2f} | {ml:.4f} |\")
+" "$c" "$mc" "$ml"
+done
+echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
