@@ -531,38 +531,7 @@ impl<'c> Acef<'c> {
         }
         let reached_all = found.iter().all(|f| matches!(f, Found::Reached { .. }));
         if reached_all && !all && self.check.branch == Branch::Best {
-            // Ψ = min μ_i, and refining moves a μ_i up only: refine the points in
-            // increasing order of their best unrefined TEC, and a point whose
-            // unrefined TEC is already at least the least refined μ so far cannot
-            // lower the minimum, so it keeps its unrefined branches (Ψ is the same
-            // as with every point refined, bit for bit).
-            let points = self.task.points();
-            let mut candidates = Vec::with_capacity(found.len());
-            for (i, f) in found.iter().enumerate() {
-                candidates.push(self.candidates(
-                    &model,
-                    &mut data,
-                    end,
-                    &points[i],
-                    &targets[i],
-                    f,
-                )?);
-            }
-            let lead = |c: &[(f64, Vec<f64>)]| c.first().map_or(0.0, |x| x.0);
-            let mut order: Vec<usize> = (0..found.len()).collect();
-            order.sort_by(|&a, &b| lead(&candidates[a]).total_cmp(&lead(&candidates[b])));
-            let mut settled: Vec<Option<PointEvaluation>> = vec![None; found.len()];
-            let mut least = f64::INFINITY;
-            for i in order {
-                let c = std::mem::take(&mut candidates[i]);
-                let refine = lead(&c) < least;
-                let pe = self.settle(&model, &mut data, end, &points[i], &targets[i], c, refine)?;
-                if refine {
-                    least = least.min(pe.value);
-                }
-                settled[i] = Some(pe);
-            }
-            e.points = settled.into_iter().flatten().collect();
+            e.points = self.best_for_psi(&model, &mut data, end, &targets, &found)?;
         } else {
             for (i, f) in found.iter().enumerate() {
                 let status = match f {
@@ -590,6 +559,72 @@ impl<'c> Acef<'c> {
             self.undecided.fetch_add(1, Ordering::Relaxed);
         }
         Ok(e)
+    }
+
+    /// Ψ's points under [`Branch::Best`] when every point is reached. Ψ = min_i μ_i
+    /// (6.1), and refining a redundant robot's branch only raises its TEC, so Ψ is
+    /// that of refining the points in increasing order of their best unrefined TEC
+    /// (their *lead*, ties in task order) while the lead is below the least refined
+    /// μ so far: a point whose lead is at least that cannot lower the minimum, nor
+    /// can any after it (the same Ψ as with every point refined). Two shortcuts keep
+    /// that order and those μ, so Ψ is the same bit for bit:
+    ///
+    /// - a point's lead is at least the TEC of its first solution (one of its
+    ///   candidates), so the point's other starts are solved ([`Acef::candidates`])
+    ///   only when that lower bound comes first in the order and is below the least
+    ///   refined μ; a point whose bound is already at least that is not solved
+    ///   further;
+    /// - a point's first branch stops refining once it passes the least refined μ
+    ///   (see `above` in [`Acef::settle`]).
+    ///
+    /// Returns the points refined, in the order refined: the least of their μ is Ψ
+    /// (every point left out has μ at least that).
+    fn best_for_psi(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        end: usize,
+        targets: &[IkTarget],
+        found: &[Found],
+    ) -> Result<Vec<PointEvaluation>, TaskError> {
+        let points = self.task.points();
+        let n = found.len();
+        // A lower bound on each point's lead, then (once its candidates are solved)
+        // the lead itself.
+        let mut key = Vec::with_capacity(n);
+        for (i, f) in found.iter().enumerate() {
+            let Found::Reached { first, .. } = f else {
+                return Ok(Vec::new());
+            };
+            key.push(
+                self.criterion
+                    .of(&self.measures_at(model, data, end, &points[i], first)?),
+            );
+        }
+        let mut candidates: Vec<Option<Vec<(f64, Vec<f64>)>>> = vec![None; n];
+        let mut done = vec![false; n];
+        let mut least = f64::INFINITY;
+        let mut settled = Vec::new();
+        while let Some(i) = (0..n)
+            .filter(|&i| !done[i])
+            .min_by(|&a, &b| key[a].total_cmp(&key[b]).then(a.cmp(&b)))
+        {
+            // Every point left has its lead at least its key, at least key[i].
+            if !(key[i] < least) {
+                break;
+            }
+            let Some(c) = candidates[i].take() else {
+                let c = self.candidates(model, data, end, &points[i], &targets[i], &found[i])?;
+                key[i] = c.first().map_or(0.0, |x| x.0);
+                candidates[i] = Some(c);
+                continue;
+            };
+            done[i] = true;
+            let pe = self.settle(model, data, end, &points[i], &targets[i], c, true, least)?;
+            least = least.min(pe.value);
+            settled.push(pe);
+        }
+        Ok(settled)
     }
 
     /// The escalating rounds (1 and on) at the points the first round left open, as
@@ -755,7 +790,7 @@ impl<'c> Acef<'c> {
         found: &Found,
     ) -> Result<PointEvaluation, TaskError> {
         let candidates = self.candidates(model, data, end, p, target, found)?;
-        self.settle(model, data, end, p, target, candidates, true)
+        self.settle(model, data, end, p, target, candidates, true, f64::INFINITY)
     }
 
     /// The solutions of a reached point from every start of the round that reached
@@ -814,6 +849,15 @@ impl<'c> Acef<'c> {
     /// for a redundant robot and `refine`, the [`tolerance::REFINE_BRANCHES`] most
     /// extreme moved to a local extremum of the TEC on the self-motion manifold;
     /// deduplicated; the best, worst or first of them.
+    ///
+    /// With a finite `above` (Ψ alone, [`Branch::Best`]: the least μ of the points
+    /// settled so far) the caller needs the point's μ only when it is below
+    /// `above`: μ is at least the TEC of the first branch, refinement only raises
+    /// the TEC, so once the first branch's refinement climbs past `above` by
+    /// [`tolerance::PSI_REFINE_MARGIN`] it stops there and the point is that one
+    /// branch, of μ at least `above` (the margin covers the difference between the
+    /// determinant the refinement climbs and the singular values μ is read from; a
+    /// branch that still came out below `above` is refined in full instead).
     #[allow(clippy::too_many_arguments)]
     fn settle(
         &self,
@@ -824,6 +868,7 @@ impl<'c> Acef<'c> {
         target: &IkTarget,
         mut scored: Vec<(f64, Vec<f64>)>,
         refine: bool,
+        above: f64,
     ) -> Result<PointEvaluation, TaskError> {
         if scored.is_empty() {
             return Ok(PointEvaluation::not_reached(PointStatus::Undecided));
@@ -840,9 +885,33 @@ impl<'c> Acef<'c> {
             Vec::new()
         };
         let mut branches: Vec<(JacobianMeasures, BranchEvaluation)> = Vec::new();
+        let stop = above + tolerance::PSI_REFINE_MARGIN * (1.0 + above.abs());
         for (_, angles) in scored {
             let angles = if redundant {
-                self.refine(model, data, end, p, target, angles, sign)?
+                if branches.is_empty() && stop.is_finite() {
+                    let (q, stopped) =
+                        self.refine(model, data, end, p, target, angles.clone(), sign, stop)?;
+                    if stopped {
+                        let m = self.measures_at(model, data, end, p, &q)?;
+                        let tec = self.criterion.of(&m);
+                        if tec >= above {
+                            return Ok(PointEvaluation {
+                                status: PointStatus::Reached,
+                                angles: q.clone(),
+                                measures: Some(m),
+                                value: tec,
+                                branches: vec![BranchEvaluation { tec, angles: q }],
+                            });
+                        }
+                        self.refine(model, data, end, p, target, angles, sign, f64::INFINITY)?
+                            .0
+                    } else {
+                        q
+                    }
+                } else {
+                    self.refine(model, data, end, p, target, angles, sign, f64::INFINITY)?
+                        .0
+                }
             } else {
                 angles
             };
@@ -909,7 +978,8 @@ impl<'c> Acef<'c> {
     /// a step along their combination, the NIK pulling the step back onto the
     /// manifold, halving the step until the TEC improves, until the step or the
     /// gradient is negligible ([`tolerance::REFINE_MIN_STEP`],
-    /// [`tolerance::REFINE_GRADIENT`]) or [`tolerance::REFINE_ITERATIONS`] steps.
+    /// [`tolerance::REFINE_GRADIENT`]) or [`tolerance::REFINE_ITERATIONS`] steps, or
+    /// (then with `true`) as soon as `sign` times the TEC reaches `stop`.
     #[allow(clippy::too_many_arguments)]
     fn refine(
         &self,
@@ -920,7 +990,8 @@ impl<'c> Acef<'c> {
         target: &IkTarget,
         mut q: Vec<f64>,
         sign: f64,
-    ) -> Result<Vec<f64>, TaskError> {
+        stop: f64,
+    ) -> Result<(Vec<f64>, bool), TaskError> {
         let pull = self.once(tolerance::REFINE_PULL_ITERATIONS, self.check.seed);
         let n = model.dof();
         let rows = p.rows();
@@ -967,6 +1038,9 @@ impl<'c> Acef<'c> {
                     if f2 > f {
                         q = s.angles;
                         f = f2;
+                        if f >= stop {
+                            return Ok((q, true));
+                        }
                         moved = true;
                         step *= 2.0;
                         break;
@@ -978,7 +1052,7 @@ impl<'c> Acef<'c> {
                 break;
             }
         }
-        Ok(q)
+        Ok((q, false))
     }
 
     /// The TEC of every reachable point (for multi-objective searches): `None` when

@@ -106,6 +106,15 @@ pub const REFINE_DIFFERENCE: f64 = 1e-6;
 /// the manifold (the step starts near it).
 pub const REFINE_PULL_ITERATIONS: usize = 20;
 
+/// Ψ alone under the best branch (`Acef::psi`): a point's first branch stops its
+/// self-motion refinement once its TEC passes the least μ of the points settled so
+/// far by this much (relative, and absolute below 1), since its μ can then no longer
+/// be Ψ. The refinement climbs the manipulability by a determinant and μ is read
+/// from the singular values; the two agree far closer than this, so the branch's μ
+/// is still at least that least μ (and a branch that came out below it is refined
+/// in full).
+pub const PSI_REFINE_MARGIN: f64 = 1e-6;
+
 /// A `base_pose` matrix is a rotation when `|RᵀR − I|` (largest entry) is below this.
 pub const POSE_ROTATION: f64 = 1e-9;
 
