@@ -601,7 +601,7 @@ impl<'c> Acef<'c> {
                     .of(&self.measures_at(model, data, end, &points[i], first)?),
             );
         }
-        let mut candidates: Vec<Option<Vec<(f64, Vec<f64>)>>> = vec![None; n];
+        let mut candidates: Vec<Option<Candidates>> = vec![None; n];
         let mut done = vec![false; n];
         let mut least = f64::INFINITY;
         let mut settled = Vec::new();
@@ -610,7 +610,7 @@ impl<'c> Acef<'c> {
             .min_by(|&a, &b| key[a].total_cmp(&key[b]).then(a.cmp(&b)))
         {
             // Every point left has its lead at least its key, at least key[i].
-            if !(key[i] < least) {
+            if key[i].partial_cmp(&least) != Some(std::cmp::Ordering::Less) {
                 break;
             }
             let Some(c) = candidates[i].take() else {
@@ -804,7 +804,7 @@ impl<'c> Acef<'c> {
         p: &TaskPoint,
         target: &IkTarget,
         found: &Found,
-    ) -> Result<Vec<(f64, Vec<f64>)>, TaskError> {
+    ) -> Result<Candidates, TaskError> {
         let Found::Reached {
             round,
             start,
@@ -1074,6 +1074,9 @@ impl<'c> Acef<'c> {
         ))
     }
 }
+
+/// A reached point's solutions with their TECs ([`Acef::candidates`]).
+type Candidates = Vec<(f64, Vec<f64>)>;
 
 /// What the workspace check knows of one task point.
 enum Found {

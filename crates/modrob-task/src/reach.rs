@@ -153,6 +153,38 @@ impl ArcTable {
     }
 }
 
+/// Whether `√x > t`, as `x.sqrt() > t` decides it (`t` = 0 or `t ≥ 10⁻¹⁵⁰`, so
+/// that `t²` is a normal number), with the square root taken only when `x` is within
+/// a relative `10⁻¹⁴` of `t²`: `fl(t²)·(1 ± 10⁻¹⁴)`, rounded, lies beyond
+/// `t²(1 ± 0.99·10⁻¹⁴)`, so an `x` past it has `√x` beyond `t(1 ± 0.49·10⁻¹⁴)`,
+/// which the rounding of the square root (a relative `2⁻⁵³`) cannot bring back to
+/// `t`: the answer is that of the rounded square root, bit for bit (a NaN `x` too).
+#[inline(always)]
+fn sqrt_exceeds(x: f64, t: f64) -> bool {
+    let tt = t * t;
+    if x > tt * (1.0 + 1e-14) {
+        true
+    } else if x < tt * (1.0 - 1e-14) {
+        false
+    } else {
+        x.sqrt() > t
+    }
+}
+
+/// Whether `√x ≤ t`, as `x.sqrt() <= t` decides it: [`sqrt_exceeds`]'s complement
+/// but for a NaN `x` (false for both).
+#[inline(always)]
+fn sqrt_at_most(x: f64, t: f64) -> bool {
+    let tt = t * t;
+    if x > tt * (1.0 + 1e-14) {
+        false
+    } else if x < tt * (1.0 - 1e-14) {
+        true
+    } else {
+        x.sqrt() <= t
+    }
+}
+
 /// The distance from `x` to the interval `[lo, hi]` (0 inside).
 fn outside(x: f64, (lo, hi): (f64, f64)) -> f64 {
     (lo - x).max(x - hi).max(0.0)
@@ -362,38 +394,59 @@ impl ReachBound {
         i < self.joints.len() && self.box_distance(i, y) > t
     }
 
+    /// `L_{n−1}(y) > t` for the last joint (`i = n − 1`): the end link's origin runs
+    /// over a circle about its axis, and the distance from `y` to a circle is exact
+    /// (so the shells and the box, lower bounds of it, are not needed). `y` is the
+    /// target seen at the sampled values of the joints before, so a near circle
+    /// means those values nearly reach it: give up (the budget is spent), unless the
+    /// cheap tests prove it.
+    #[inline(always)]
+    fn prove_last(
+        &self,
+        i: usize,
+        y: &Vector3<f64>,
+        t: f64,
+        give_up: f64,
+        budget: &mut usize,
+    ) -> bool {
+        let j = &self.joints[i];
+        let e = y - j.centre;
+        let a = e.dot(&j.w);
+        let rho = (e - j.w * a).norm();
+        // The squared distance; its square root is compared with t and give_up.
+        let dist2 = a * a + (rho - j.radius).powi(2);
+        if sqrt_at_most(dist2, give_up) && !self.cheap_tests_prove(i, y, t) {
+            *budget = 0;
+        }
+        sqrt_exceeds(dist2, t)
+    }
+
     /// `L_i(y) > t`, proved within `budget` arc evaluations.
     fn prove(&self, i: usize, y: &Vector3<f64>, t: f64, give_up: f64, budget: &mut usize) -> bool {
-        if i + 1 == self.joints.len() {
-            // The last joint: the end link's origin runs over a circle about its
-            // axis, and the distance from y to a circle is exact (so the shells and
-            // the box, lower bounds of it, are not needed). y is the target seen at
-            // the sampled values of the joints before, so a near circle means those
-            // values nearly reach it: give up, unless the cheap tests prove it.
-            let j = &self.joints[i];
-            let e = y - j.centre;
-            let a = e.dot(&j.w);
-            let rho = (e - j.w * a).norm();
-            let dist = (a * a + (rho - j.radius).powi(2)).sqrt();
-            if dist <= give_up && !self.cheap_tests_prove(i, y, t) {
-                *budget = 0;
-            }
-            return dist > t;
-        }
-        if self.cheap_tests_prove(i, y, t) {
-            return true;
+        let n = self.joints.len();
+        if i + 1 == n {
+            return self.prove_last(i, y, t, give_up, budget);
         }
         let Some(j) = self.joints.get(i) else {
             // Frame n (a chain with no joint): |y| is the distance itself.
-            return y.norm() > t;
+            return self.cheap_tests_prove(i, y, t) || y.norm() > t;
         };
-        // y = q0 + a·w + u with u ⊥ w; rotated by φ about the axis it is
-        // q0 + a·w + u cos φ + (w × u) sin φ; in the successor frame
-        // z(φ) = R0ᵀ(q0 + a·w − t0) + R0ᵀu cos φ + R0ᵀ(w × u) sin φ.
+        // The cheap tests of `cheap_tests_prove`, sharing y's coordinates about the
+        // axis with the search below: y = q0 + a·w + u with u ⊥ w.
+        let r = y.norm();
+        if r - self.outer[i] > t || self.inner[i] - r > t {
+            return true;
+        }
         let d = y - j.q0;
         let a = d.dot(&j.w);
         let u = d - j.w * a;
         let rho = u.norm();
+        let (bx, by) = (outside(a, j.cyl.a), outside(rho, j.cyl.r));
+        if (bx * bx + by * by).sqrt() > t {
+            return true;
+        }
+        // Rotated by φ about the axis, y is q0 + a·w + u cos φ + (w × u) sin φ; in
+        // the successor frame z(φ) = R0ᵀ(q0 + a·w − t0) + R0ᵀu cos φ + R0ᵀ(w × u) sin φ.
         let centre = j.r0t * (j.q0 + j.w * a - j.t0);
         if rho <= 1e-12 {
             if *budget == 0 {
@@ -404,6 +457,7 @@ impl ReachBound {
         }
         let (cu, cv) = (j.r0t * u, j.r0t * j.w.cross(&u));
         let table = &self.arcs;
+        let last = i + 2 == n;
         // Depth first, the stack in a fixed array: the first arcs in order (the last
         // searched first), each arc that proves nothing replaced by its halves, the
         // upper one on top.
@@ -422,7 +476,12 @@ impl ReachBound {
             *budget -= 1;
             let z = centre + cu * arc.cos + cv * arc.sin;
             let chord = rho * table.chord[arc.depth];
-            if self.prove(i + 1, &z, t + chord, give_up, budget) {
+            let proved = if last {
+                self.prove_last(i + 1, &z, t + chord, give_up, budget)
+            } else {
+                self.prove(i + 1, &z, t + chord, give_up, budget)
+            };
+            if proved {
                 continue;
             }
             if arc.depth == MAX_DEPTH {
@@ -553,6 +612,30 @@ mod tests {
                 assert!((t.chord[MAX_DEPTH] - 2.0 * (h / 2.0).sin()).abs() < 1e-18);
             }
         }
+    }
+
+    /// `sqrt_exceeds` and `sqrt_at_most` answer as the rounded square root does, at and near the
+    /// boundary `x = t²` (every ulp around it) and far from it.
+    #[test]
+    fn sqrt_exceeds_is_the_rounded_square_roots_answer() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..2000 {
+            let t: f64 = modrob_kinematics::sample::half_open(&mut rng, 0.0, 20.0);
+            let mut x = t * t;
+            for _ in 0..64 {
+                x = f64::from_bits(x.to_bits() - 1);
+            }
+            for _ in 0..128 {
+                assert_eq!(sqrt_exceeds(x, t), x.sqrt() > t, "x = {x:e}, t = {t:e}");
+                assert_eq!(sqrt_at_most(x, t), x.sqrt() <= t, "x = {x:e}, t = {t:e}");
+                x = f64::from_bits(x.to_bits() + 1);
+            }
+            for x in [0.0, t * t * 0.5, t * t * 2.0, 1e-300, 1e300] {
+                assert_eq!(sqrt_exceeds(x, t), x.sqrt() > t);
+            }
+        }
+        assert!(!sqrt_exceeds(0.0, 0.0) && sqrt_exceeds(1e-300, 0.0));
+        assert!(!sqrt_exceeds(f64::NAN, 1.0) && !sqrt_at_most(f64::NAN, 1.0));
     }
 
     #[test]
