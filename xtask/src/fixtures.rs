@@ -8,10 +8,12 @@
 //! - `fixtures/catalogs/thesis.toml`: the built-in thesis catalog,
 //!   `modrob_aim::Catalog::thesis().to_toml()`.
 //!
-//! Not generated here: `fixtures/modules/timor-reference.json` (Liu counts and
-//! assembly poses from Timor-python and Pinocchio) is written by
-//! `bash benches/reference/timor_modules.sh` in a scratch Timor venv, which CI does
-//! not have; its `source` field names the command. The two module databases under
+//! - `fixtures/modules/timor-reference.json` (Liu counts and assembly poses from
+//!   Timor-python and Pinocchio), by `benches/reference/timor_modules.py`, where a
+//!   scratch Timor venv is at hand (`TIMOR_VENV`, default `/tmp/timorvenv`, built by
+//!   `../shared/tools/timor-venv.sh`); without one (CI) it is skipped, and said so.
+//!
+//! The two module databases under
 //! `fixtures/modules/` are Timor-python's, copied with their licence, and the two
 //! assemblies under `fixtures/modules/assemblies/` are cases of that reference file.
 
@@ -37,9 +39,73 @@ pub fn all() -> Vec<Fixture> {
     }]
 }
 
+/// The Timor-derived reference fixture (relative to the workspace root).
+const TIMOR_FIXTURE: &str = "fixtures/modules/timor-reference.json";
+
+/// The Python of a scratch Timor venv (`TIMOR_VENV`, default `/tmp/timorvenv`) that
+/// imports `timor`, if there is one.
+fn timor_python() -> Option<std::path::PathBuf> {
+    let venv = std::env::var_os("TIMOR_VENV").unwrap_or_else(|| "/tmp/timorvenv".into());
+    let python = Path::new(&venv).join("bin/python");
+    let ok = std::process::Command::new(&python)
+        .args(["-c", "import timor"])
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    ok.then_some(python)
+}
+
+/// Regenerates [`TIMOR_FIXTURE`] with Timor-python into `out`; `Ok(false)` when no
+/// Timor venv is at hand.
+fn timor_fixture(root: &Path, out: &Path) -> Result<bool, String> {
+    let Some(python) = timor_python() else {
+        return Ok(false);
+    };
+    let status = std::process::Command::new(python)
+        .arg(root.join("benches/reference/timor_modules.py"))
+        .arg(root)
+        .arg(out)
+        .status()
+        .map_err(|e| format!("timor_modules.py: {e}"))?;
+    if status.success() {
+        Ok(true)
+    } else {
+        Err(format!("timor_modules.py failed ({status})"))
+    }
+}
+
 /// Writes every generated fixture (or, with `check`, compares it with what is committed).
 pub fn run(root: &Path, check: bool) -> ExitCode {
     let mut stale = Vec::new();
+    // the Timor-derived reference numbers, where Timor-python is at hand
+    let committed = root.join(TIMOR_FIXTURE);
+    let target = if check {
+        std::env::temp_dir().join(format!(
+            "modrob-timor-reference-{}.json",
+            std::process::id()
+        ))
+    } else {
+        committed.clone()
+    };
+    match timor_fixture(root, &target) {
+        Ok(false) => println!(
+            "xtask fixtures: {TIMOR_FIXTURE} skipped (no Timor venv; build one with ../shared/tools/timor-venv.sh or set TIMOR_VENV)"
+        ),
+        Ok(true) if check => {
+            let same = std::fs::read(&target).ok() == std::fs::read(&committed).ok();
+            let _ = std::fs::remove_file(&target);
+            if same {
+                println!("xtask fixtures --check: {TIMOR_FIXTURE} up to date (Timor-python)");
+            } else {
+                stale.push(format!("{TIMOR_FIXTURE} differs from what Timor-python computes"));
+            }
+        }
+        Ok(true) => println!("wrote {TIMOR_FIXTURE}"),
+        Err(e) => {
+            eprintln!("xtask fixtures: {TIMOR_FIXTURE}: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
     for f in all() {
         let path = root.join(f.path);
         if check {

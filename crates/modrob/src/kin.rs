@@ -202,29 +202,11 @@ pub fn run_ik(args: &IkArgs) -> Result<(), String> {
         ..IkOptions::default()
     };
     let s = solve_ik(&model, &mut data, end, &target, None, &opts).map_err(|e| e.to_string())?;
-    let printed = if args.robot.common.json {
-        print_json(
-            &serde_json::json!({"angles": s.angles, "converged": s.converged, "residual": s.residual, "iterations": s.iterations}),
-        )
-    } else {
-        emit(&format!(
-            "{} after {} iterations ({} starts): residual {:.3e}\nangles: {}",
-            if s.converged {
-                "converged"
-            } else {
-                "did not converge"
-            },
-            s.iterations,
-            s.starts,
-            s.residual,
-            s.angles
-                .iter()
-                .map(|x| format!("{x:.6}"))
-                .collect::<Vec<_>>()
-                .join(",")
-        ))
-    };
-    printed?;
+    report_ik(
+        args.robot.common.json,
+        (&s.angles, s.converged, s.residual),
+        (s.iterations, s.starts),
+    )?;
     if s.converged {
         Ok(())
     } else {
@@ -235,6 +217,33 @@ pub fn run_ik(args: &IkArgs) -> Result<(), String> {
             s.residual
         ))
     }
+}
+
+/// Prints an IK answer — JSON `{"angles", "converged", "residual", "iterations"}` or a
+/// line of text — for `modrob ik` on an AIM or an assembly.
+pub(crate) fn report_ik(
+    json: bool,
+    (angles, converged, residual): (&[f64], bool, f64),
+    (iterations, starts): (usize, usize),
+) -> Result<(), String> {
+    if json {
+        return print_json(
+            &serde_json::json!({"angles": angles, "converged": converged, "residual": residual, "iterations": iterations}),
+        );
+    }
+    emit(&format!(
+        "{} after {iterations} iterations ({starts} starts): residual {residual:.3e}\nangles: {}",
+        if converged {
+            "converged"
+        } else {
+            "did not converge"
+        },
+        angles
+            .iter()
+            .map(|x| format!("{x:.6}"))
+            .collect::<Vec<_>>()
+            .join(",")
+    ))
 }
 
 /// `modrob urdf --aim FILE [-o robot.urdf]`.

@@ -118,28 +118,11 @@ pub fn run_ik(args: &IkArgs) -> Result<(), String> {
     let restarts = modrob_kinematics::tolerance::IK_RESTARTS;
     let iterations = 10 * modrob_kinematics::tolerance::IK_MAX_ITERATIONS;
     let s = model.solve_position_ik(&target, args.seed, restarts, iterations)?;
-    if args.robot.common.json {
-        print_json(
-            &serde_json::json!({"angles": s.angles, "converged": s.converged, "residual": s.residual, "iterations": s.iterations}),
-        )?;
-    } else {
-        emit(&format!(
-            "{} after {} iterations ({} starts): residual {:.3e}\nangles: {}",
-            if s.converged {
-                "converged"
-            } else {
-                "did not converge"
-            },
-            s.iterations,
-            s.starts,
-            s.residual,
-            s.angles
-                .iter()
-                .map(|x| format!("{x:.6}"))
-                .collect::<Vec<_>>()
-                .join(",")
-        ))?;
-    }
+    crate::kin::report_ik(
+        args.robot.common.json,
+        (&s.angles, s.converged, s.residual),
+        (s.iterations, s.starts),
+    )?;
     if s.converged {
         Ok(())
     } else {
