@@ -11,6 +11,19 @@ use std::path::PathBuf;
 /// Mutants per seed file.
 const MUTANTS: usize = 2000;
 
+/// The shipped module databases the assembly seeds are built over.
+static IMPROV: std::sync::LazyLock<modrob_aim::ModuleDb> =
+    std::sync::LazyLock::new(|| db("IMPROV"));
+static PRIMITIVES: std::sync::LazyLock<modrob_aim::ModuleDb> =
+    std::sync::LazyLock::new(|| db("geometric_primitive_modules"));
+
+fn db(name: &str) -> modrob_aim::ModuleDb {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../../fixtures/modules/{name}/modules.json"));
+    let text = std::fs::read_to_string(&path).expect("the shipped module database");
+    modrob_aim::ModuleDb::from_json_str(&text, name).expect("the shipped module database reads")
+}
+
 /// One reader: its corpus folder and what it does with a text.
 struct Reader {
     name: &'static str,
@@ -87,6 +100,26 @@ fn readers() -> Vec<Reader> {
                     }
                 }
                 Ok(())
+            },
+        },
+        Reader {
+            name: "assembly",
+            read: |s| {
+                // a CoBRA assembly over IMPROV (the seeds') or the primitive
+                // modules: read against the database, then its kinematic model
+                for db in [&*IMPROV, &*PRIMITIVES] {
+                    if let Ok(a) =
+                        modrob_aim::cobra::Assembly::from_json_str(s, "fuzz/assembly.json", db)
+                    {
+                        if let Ok(model) = modrob_kinematics::assembly::AssemblyModel::new(db, &a) {
+                            model.forward(&vec![0.1; model.dof()])?;
+                        }
+                        return Ok(());
+                    }
+                }
+                modrob_aim::cobra::Assembly::from_json_str(s, "fuzz/assembly.json", &IMPROV)
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
             },
         },
         Reader {
