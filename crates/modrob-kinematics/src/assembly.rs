@@ -13,6 +13,9 @@
 //! module's joints in file order; the TCP is the frame of the last module's free
 //! connector (the end-effector's).
 
+use crate::error::KinematicsError;
+use crate::ik::{IkModel, IkOptions, IkSolution, IkTarget};
+use crate::model::Data;
 use crate::se3::Pose;
 use modrob_aim::cobra::Assembly;
 use modrob_aim::module::{mating_flip, ModuleDb};
@@ -79,6 +82,10 @@ pub struct AssemblyModel {
     pub modules: Vec<String>,
     /// Per instance: the database index of its module.
     module_index: Vec<usize>,
+    /// Per node: the variables of the joints between the base and it, increasing.
+    support: Vec<Vec<usize>>,
+    /// Per variable: a rotation or a translation.
+    kinds: Vec<JointKind>,
 }
 
 impl AssemblyModel {
@@ -93,6 +100,7 @@ impl AssemblyModel {
         let module = |i: usize| &db.modules[module_index[i]];
         // variables: by instance, then the module's joints in order
         let mut variables = Vec::new();
+        let mut kinds = Vec::new();
         let mut variable_of: HashMap<(usize, usize), usize> = HashMap::new();
         for (i, _) in assembly.modules.iter().enumerate() {
             for (j, joint) in module(i).joints.iter().enumerate() {
@@ -106,6 +114,7 @@ impl AssemblyModel {
                 }
                 variable_of.insert((i, j), variables.len());
                 variables.push((i, j, joint.limits.lower, joint.limits.upper));
+                kinds.push(joint.kind);
             }
         }
         let connector_index = |i: usize, id: &str| {
@@ -223,6 +232,15 @@ impl AssemblyModel {
                     assembly.modules[last]
                 )
             })?;
+        let mut support: Vec<Vec<usize>> = Vec::with_capacity(nodes.len());
+        for n in &nodes {
+            let mut s = n.parent.map_or_else(Vec::new, |p| support[p].clone());
+            if let NodeKind::Joint { variable, .. } = n.kind {
+                s.push(variable);
+                s.sort_unstable();
+            }
+            support.push(s);
+        }
         Ok(AssemblyModel {
             nodes,
             root: assembly.base_pose * mating_flip(),
@@ -230,6 +248,8 @@ impl AssemblyModel {
             tcp,
             modules: assembly.modules.clone(),
             module_index,
+            support,
+            kinds,
         })
     }
 
@@ -243,41 +263,54 @@ impl AssemblyModel {
         self.module_index[i]
     }
 
-    /// The world pose of every node at joint positions `q`.
-    pub fn forward(&self, q: &[f64]) -> Result<Vec<Pose>, String> {
+    /// Checks a joint-value vector: its length and that every value is finite.
+    pub fn check_variables(&self, q: &[f64]) -> Result<(), KinematicsError> {
         if q.len() != self.dof() {
-            return Err(format!(
-                "{} joint values given; the assembly has {} joints",
-                q.len(),
-                self.dof()
-            ));
+            return Err(KinematicsError::AssemblyDof {
+                found: q.len(),
+                expected: self.dof(),
+            });
         }
-        if let Some(x) = q.iter().find(|x| !x.is_finite()) {
-            return Err(format!("joint value {x} is not a finite number"));
+        match q.iter().position(|x| !x.is_finite()) {
+            Some(i) => Err(KinematicsError::NotFinite {
+                what: "joint value",
+                index: i + 1,
+                value: q[i],
+            }),
+            None => Ok(()),
         }
-        let mut poses: Vec<Pose> = Vec::with_capacity(self.nodes.len());
-        for n in &self.nodes {
-            let base = n.parent.map_or(self.root, |p| poses[p]);
+    }
+
+    /// The joint values of `q` outside their position limits: (variable, value,
+    /// lower, upper).
+    pub fn limit_violations(&self, q: &[f64]) -> Vec<(usize, f64, f64, f64)> {
+        q.iter()
+            .zip(&self.variables)
+            .enumerate()
+            .filter(|(_, (x, &(_, _, lo, hi)))| **x < lo || **x > hi)
+            .map(|(i, (x, &(_, _, lo, hi)))| (i, *x, lo, hi))
+            .collect()
+    }
+
+    /// The world pose of every node at joint positions `q`.
+    pub fn forward(&self, q: &[f64]) -> Result<Vec<Pose>, KinematicsError> {
+        let mut data = Data::new(self);
+        self.forward_data(&mut data, q)?;
+        Ok(data.poses)
+    }
+
+    /// Forward kinematics at `q` into `data` (made with [`Data::new`] for this
+    /// model): every node's world pose in `data.poses` and every joint variable's
+    /// unit twist in the world frame in `data.twists` (`(−w × p, w)` for a revolute
+    /// joint through `p` with axis `w`, `(w, 0)` for a prismatic one, as (5.25)).
+    pub fn forward_data(&self, data: &mut Data, q: &[f64]) -> Result<(), KinematicsError> {
+        self.check_variables(q)?;
+        data.fit(self);
+        for (i, n) in self.nodes.iter().enumerate() {
+            let base = n.parent.map_or(self.root, |p| data.poses[p]);
             let mut g = base * n.offset;
             if let NodeKind::Joint { variable, kind, .. } = n.kind {
                 g *= motion(kind, q[variable]);
-            }
-            poses.push(g);
-        }
-        Ok(poses)
-    }
-
-    /// The spatial Jacobian of the TCP at `q` (6 × n, rows `(v, w)` as in (5.7): column
-    /// `j` is joint `j`'s unit twist in the world frame, `(−w × p, w)` for a revolute
-    /// joint through `p` with axis `w`, `(w, 0)` for a prismatic one), zero for joints
-    /// not between the base and the TCP.
-    pub fn spatial_jacobian(&self, q: &[f64]) -> Result<DMatrix<f64>, String> {
-        let poses = self.forward(q)?;
-        let mut j = DMatrix::zeros(6, self.dof());
-        let mut at = Some(self.tcp);
-        while let Some(i) = at {
-            if let NodeKind::Joint { variable, kind, .. } = self.nodes[i].kind {
-                let g = poses[i];
                 let w = g.rotation.matrix().column(2).into_owned();
                 let p = g.translation.vector;
                 let col: Vector6<f64> = match kind {
@@ -287,11 +320,105 @@ impl AssemblyModel {
                         Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z)
                     }
                 };
-                j.set_column(variable, &col);
+                data.twists.set_column(variable, &col);
             }
-            at = self.nodes[i].parent;
+            data.poses[i] = g;
+        }
+        Ok(())
+    }
+
+    /// The spatial Jacobian of the TCP at `q` (6 × n, rows `(v, w)` as in (5.7): column
+    /// `j` is joint `j`'s unit twist in the world frame, see [`Self::forward_data`]),
+    /// zero for joints not between the base and the TCP.
+    pub fn spatial_jacobian(&self, q: &[f64]) -> Result<DMatrix<f64>, KinematicsError> {
+        let mut data = Data::new(self);
+        self.forward_data(&mut data, q)?;
+        let mut j = DMatrix::zeros(6, self.dof());
+        for &c in &self.support[self.tcp] {
+            j.set_column(c, &data.twists.column(c));
         }
         Ok(j)
+    }
+
+    /// The NIK of 5.3 for the TCP, within the joints' position limits: the Newton
+    /// scheme of [`crate::solve_ik`] (singularity-robust inverse (5.60),
+    /// Levenberg–Marquardt safeguard, seeded restarts), each trial step projected
+    /// into the limits (the box of `[lower, upper]`; the step taken is the projected
+    /// one, and the acceptance test and gain ratio are those of the projected step).
+    /// Starts: `initial` (the zero posture when `None`) projected into the limits,
+    /// then `options.restarts` seeded random postures within the limits (rotations
+    /// without limits drawn from `[−π, π]`). Rotations are wrapped into (−π, π] where
+    /// that keeps them within their limits. On return `data` holds the forward
+    /// kinematics at the answer. Errors on a non-finite target or a wrong-length or
+    /// non-finite initial posture; an unreachable target gives `converged: false`.
+    pub fn solve_ik(
+        &self,
+        data: &mut Data,
+        target: &IkTarget,
+        initial: Option<&[f64]>,
+        options: &IkOptions,
+    ) -> Result<IkSolution, KinematicsError> {
+        target.check()?;
+        if let Some(q0) = initial {
+            self.check_variables(q0)?;
+        }
+        Ok(crate::ik::solve_stacked(
+            self,
+            data,
+            &[(self.tcp, *target)],
+            initial,
+            options,
+        ))
+    }
+}
+
+impl IkModel for AssemblyModel {
+    fn dof(&self) -> usize {
+        self.variables.len()
+    }
+    fn frame_count(&self) -> usize {
+        self.nodes.len()
+    }
+    fn support(&self, frame: usize) -> &[usize] {
+        self.support.get(frame).map_or(&[], Vec::as_slice)
+    }
+    fn forward_into(&self, data: &mut Data, q: &[f64]) -> bool {
+        self.forward_data(data, q).is_ok()
+    }
+    fn start_ranges(&self) -> Vec<(f64, f64)> {
+        use std::f64::consts::PI;
+        self.variables
+            .iter()
+            .zip(&self.kinds)
+            .map(|(&(_, _, lo, hi), kind)| match kind {
+                // a translation without limits: a metre either way
+                JointKind::Prismatic => (lo.max(-1.0), hi.min(1.0)),
+                _ => (lo.max(-PI), hi.min(PI)),
+            })
+            .collect()
+    }
+    fn project(&self, q: &mut [f64]) -> bool {
+        let mut moved = false;
+        for (x, &(_, _, lo, hi)) in q.iter_mut().zip(&self.variables) {
+            let y = x.clamp(lo, hi);
+            moved |= y != *x;
+            *x = y;
+        }
+        moved
+    }
+    fn wrap(&self, q: &mut [f64]) {
+        use std::f64::consts::PI;
+        for (v, x) in q.iter_mut().enumerate() {
+            if self.kinds[v] == JointKind::Prismatic {
+                continue;
+            }
+            let (lo, hi) = (self.variables[v].2, self.variables[v].3);
+            let y = (*x + PI).rem_euclid(2.0 * PI) - PI;
+            let y = if y <= -PI { y + 2.0 * PI } else { y };
+            if (lo..=hi).contains(&y) {
+                *x = y;
+            }
+        }
     }
 }
 
@@ -310,118 +437,6 @@ fn motion(kind: JointKind, x: f64) -> Pose {
                 Rotation3::from_matrix_unchecked(r),
             )
         }
-    }
-}
-
-/// The answer of [`AssemblyModel::solve_position_ik`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct AssemblyIk {
-    /// Joint values, within the joints' limits.
-    pub angles: Vec<f64>,
-    /// Whether the TCP reached the target within [`crate::tolerance::IK_TOLERANCE`].
-    pub converged: bool,
-    /// The remaining distance to the target.
-    pub residual: f64,
-    /// Iterations over all starts.
-    pub iterations: usize,
-    /// Starts tried.
-    pub starts: usize,
-}
-
-impl AssemblyModel {
-    /// Moves the TCP's origin to `target` (world frame): damped least squares on the
-    /// position rows of the spatial Jacobian (the singularity-robust inverse of
-    /// (5.60) in its non-square form), every step projected into the joints' position
-    /// limits, from the zero posture (clamped into the limits) and then from
-    /// `restarts` seeded random postures within the limits (angles without limits
-    /// drawn in `[−π, π]`).
-    pub fn solve_position_ik(
-        &self,
-        target: &nalgebra::Vector3<f64>,
-        seed: u64,
-        restarts: usize,
-        max_iterations: usize,
-    ) -> Result<AssemblyIk, String> {
-        use rand::SeedableRng;
-        let n = self.dof();
-        let clamp = |q: &mut [f64]| {
-            for (x, &(_, _, lo, hi)) in q.iter_mut().zip(&self.variables) {
-                *x = x.clamp(lo, hi);
-            }
-        };
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let mut best: Option<AssemblyIk> = None;
-        let mut iterations = 0;
-        for start in 0..=restarts {
-            let mut q: Vec<f64> = if start == 0 {
-                vec![0.0; n]
-            } else {
-                self.variables
-                    .iter()
-                    .map(|&(_, _, lo, hi)| {
-                        crate::sample::closed(
-                            &mut rng,
-                            lo.max(-std::f64::consts::PI),
-                            hi.min(std::f64::consts::PI),
-                        )
-                    })
-                    .collect()
-            };
-            clamp(&mut q);
-            let mut residual = f64::INFINITY;
-            for _ in 0..max_iterations {
-                iterations += 1;
-                let poses = self.forward(&q)?;
-                let p = poses[self.tcp].translation.vector;
-                let e = target - p;
-                residual = e.norm();
-                if residual < crate::tolerance::IK_TOLERANCE {
-                    break;
-                }
-                let js = self.spatial_jacobian(&q)?;
-                // velocity of the TCP origin: v + w × p
-                let mut jp = DMatrix::zeros(3, n);
-                for c in 0..n {
-                    let v = nalgebra::Vector3::new(js[(0, c)], js[(1, c)], js[(2, c)]);
-                    let w = nalgebra::Vector3::new(js[(3, c)], js[(4, c)], js[(5, c)]);
-                    let col = v + w.cross(&p);
-                    for r in 0..3 {
-                        jp[(r, c)] = col[r];
-                    }
-                }
-                let lambda = crate::tolerance::IK_DAMPING_START;
-                let a = &jp * jp.transpose() + DMatrix::identity(3, 3) * (lambda * lambda);
-                let Some(y) = a
-                    .lu()
-                    .solve(&DMatrix::from_column_slice(3, 1, e.as_slice()))
-                else {
-                    break;
-                };
-                let dq = jp.transpose() * y;
-                for (x, d) in q.iter_mut().zip(dq.iter()) {
-                    *x += d;
-                }
-                clamp(&mut q);
-            }
-            let answer = AssemblyIk {
-                angles: q,
-                converged: residual < crate::tolerance::IK_TOLERANCE,
-                residual,
-                iterations,
-                starts: start + 1,
-            };
-            let better = best.as_ref().is_none_or(|b| answer.residual < b.residual);
-            if better {
-                best = Some(answer);
-            }
-            if best.as_ref().is_some_and(|b| b.converged) {
-                break;
-            }
-        }
-        let mut best = best.ok_or("no start")?;
-        best.iterations = iterations;
-        best.starts = best.starts.max(1);
-        Ok(best)
     }
 }
 

@@ -30,6 +30,14 @@ pub enum KinematicsError {
         /// Joints (columns of the AIM).
         joints: usize,
     },
+    /// The wrong number of joint values for an assembly of real modules.
+    #[error("{found} joint values given; the assembly has {expected} joints")]
+    AssemblyDof {
+        /// Values given.
+        found: usize,
+        /// Joint variables of the assembly.
+        expected: usize,
+    },
     /// A NaN or infinite input value.
     #[error("{what} {index} is {value}, not a finite number")]
     NotFinite {

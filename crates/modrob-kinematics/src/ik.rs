@@ -77,7 +77,7 @@ impl IkTarget {
         }
     }
 
-    fn check(&self) -> Result<(), KinematicsError> {
+    pub(crate) fn check(&self) -> Result<(), KinematicsError> {
         let values: Vec<f64> = match self {
             IkTarget::Position(p) => p.iter().copied().collect(),
             IkTarget::Pose(g) => g
@@ -112,6 +112,55 @@ impl IkTarget {
                 Vector6::new(e.x, e.y, e.z, w.x, w.y, w.z)
             }
         }
+    }
+}
+
+/// A forward model the NIK (5.3) iterates on: an AIM's [`Model`] (thesis 5.1) or an
+/// assembly of real modules ([`crate::assembly::AssemblyModel`]). Its forward
+/// kinematics fills a [`Data`]: the pose of every frame (a link of an AIM, a node of an
+/// assembly) and, per joint variable, its twist in the base (world) frame (5.25), from
+/// which the end-link Jacobian (5.69) of any frame is read. One Newton scheme serves
+/// both.
+pub trait IkModel {
+    /// The number of joint variables.
+    fn dof(&self) -> usize;
+    /// The number of frames [`IkModel::forward_into`] places (`Data::poses`).
+    fn frame_count(&self) -> usize;
+    /// The joint variables that move frame `frame`, increasing.
+    fn support(&self, frame: usize) -> &[usize];
+    /// Forward kinematics at `q` into `data`'s poses and twists; false when `q` is
+    /// not `dof` finite values.
+    fn forward_into(&self, data: &mut Data, q: &[f64]) -> bool;
+    /// The box the random starts are drawn from, per variable.
+    fn start_ranges(&self) -> Vec<(f64, f64)>;
+    /// Moves `q` into the joints' position limits (the nearest point of the box);
+    /// whether any value moved. A model without limits leaves `q` alone.
+    fn project(&self, _q: &mut [f64]) -> bool {
+        false
+    }
+    /// Wraps the values of rotations into (−π, π] where that keeps them within
+    /// their limits.
+    fn wrap(&self, q: &mut [f64]);
+}
+
+impl IkModel for Model {
+    fn dof(&self) -> usize {
+        Model::dof(self)
+    }
+    fn frame_count(&self) -> usize {
+        self.link_count()
+    }
+    fn support(&self, frame: usize) -> &[usize] {
+        Model::support(self, frame)
+    }
+    fn forward_into(&self, data: &mut Data, q: &[f64]) -> bool {
+        forward_kinematics(self, data, q).is_ok()
+    }
+    fn start_ranges(&self) -> Vec<(f64, f64)> {
+        self.variable_ranges()
+    }
+    fn wrap(&self, q: &mut [f64]) {
+        wrap_rotations(self, q);
     }
 }
 
@@ -154,7 +203,8 @@ impl Default for IkOptions {
 }
 
 /// The NIK's starting postures (5.3): the given one (or the zero posture), then
-/// seeded random postures drawn uniformly from [`Model::variable_ranges`], each
+/// seeded random postures drawn uniformly from [`IkModel::start_ranges`]
+/// ([`Model::variable_ranges`] for an AIM), each
 /// coordinate in turn from one ChaCha8 stream seeded with `seed`. [`solve_ik`] and
 /// [`solve_ik_many`] run through these; a caller that solves from each start on its
 /// own (`restarts: 0` with the start as `initial`) sees the same postures.
@@ -162,17 +212,17 @@ impl Default for IkOptions {
 /// The sampling ranges and the generator are made at the first random start, so a
 /// single start costs nothing.
 #[derive(Clone, Debug)]
-pub struct Starts<'m, 'q> {
-    model: &'m Model,
+pub struct Starts<'m, 'q, M: IkModel + ?Sized = Model> {
+    model: &'m M,
     seed: u64,
     first: Option<Option<&'q [f64]>>,
     random: Option<(Vec<(f64, f64)>, ChaCha8Rng)>,
 }
 
-impl<'m, 'q> Starts<'m, 'q> {
+impl<'m, 'q, M: IkModel + ?Sized> Starts<'m, 'q, M> {
     /// The starts of `model`: `first` (the zero posture when `None`), then random
     /// postures from the stream seeded with `seed`.
-    pub fn new(model: &'m Model, first: Option<&'q [f64]>, seed: u64) -> Self {
+    pub fn new(model: &'m M, first: Option<&'q [f64]>, seed: u64) -> Self {
         Starts {
             model,
             seed,
@@ -189,7 +239,7 @@ impl<'m, 'q> Starts<'m, 'q> {
             None => {
                 let (ranges, rng) = self.random.get_or_insert_with(|| {
                     (
-                        self.model.variable_ranges(),
+                        self.model.start_ranges(),
                         ChaCha8Rng::seed_from_u64(self.seed),
                     )
                 });
@@ -201,7 +251,7 @@ impl<'m, 'q> Starts<'m, 'q> {
     }
 }
 
-impl Iterator for Starts<'_, '_> {
+impl<M: IkModel + ?Sized> Iterator for Starts<'_, '_, M> {
     type Item = Vec<f64>;
     fn next(&mut self) -> Option<Vec<f64>> {
         let mut q = vec![0.0; self.model.dof()];
@@ -378,11 +428,11 @@ fn damped_solve<N: NormalMatrix>(
 /// What the Newton scheme of [`newton`] iterates on: the error of one end link's
 /// target ([`OneEnd`]) or the stacked errors of several ([`Stacked`]), their
 /// weighted Jacobian and its normal matrix. One scheme, two sizes of linear algebra.
-trait Linearisation {
+trait Linearisation<M: IkModel + ?Sized> {
     /// The error (5.58) at `data.q` (at `data.q_trial` when `trial`) after the
     /// forward kinematics there: `(|e|, |W e|²)`, the weighted error kept as the
     /// current one (or as the trial's); `None` when the joint values are not finite.
-    fn evaluate(&mut self, model: &Model, data: &mut Data, trial: bool) -> Option<(f64, f64)>;
+    fn evaluate(&mut self, model: &M, data: &mut Data, trial: bool) -> Option<(f64, f64)>;
     /// Makes the trial's weighted error the current one (its step was taken).
     fn accept_trial(&mut self);
     /// The weighted Jacobian and its normal matrix at the current iterate, from the
@@ -396,6 +446,14 @@ trait Linearisation {
     /// `F − |W e − W J (s·dq)|²` for the step in `data.step` scaled by `s`: the
     /// decrease of `F = |W e|²` the linear model predicts.
     fn predicted(&mut self, data: &Data, s: f64, f: f64) -> f64;
+    /// Holds the variables marked in `held` (joints at a position limit that the
+    /// step pushes out of it): their Jacobian columns are zeroed until the next
+    /// [`Linearisation::linearise`], so that the next [`Linearisation::step`] moves
+    /// the other joints only. False when this linearisation cannot hold joints (one
+    /// for models without limits).
+    fn hold(&mut self, _held: &[bool]) -> bool {
+        false
+    }
 }
 
 /// The NIK of one end link: its target, the rows' weights, the support and the
@@ -432,7 +490,7 @@ impl<'a> OneEnd<'a> {
     }
 }
 
-impl Linearisation for OneEnd<'_> {
+impl Linearisation<Model> for OneEnd<'_> {
     fn evaluate(&mut self, model: &Model, data: &mut Data, trial: bool) -> Option<(f64, f64)> {
         let e = error_at(model, data, trial, self.end, self.target)?;
         let r = e.norm();
@@ -575,7 +633,7 @@ struct Stacked<'a> {
 }
 
 impl<'a> Stacked<'a> {
-    fn new(model: &Model, targets: &'a [(usize, IkTarget)]) -> Self {
+    fn new<M: IkModel + ?Sized>(model: &M, targets: &'a [(usize, IkTarget)]) -> Self {
         let mut offsets = Vec::with_capacity(targets.len());
         let mut rows = 0;
         let mut weights = Vec::new();
@@ -626,14 +684,48 @@ impl<'a> Stacked<'a> {
     }
 }
 
-impl Linearisation for Stacked<'_> {
-    fn evaluate(&mut self, model: &Model, data: &mut Data, trial: bool) -> Option<(f64, f64)> {
+impl Stacked<'_> {
+    /// The normal matrix of (5.60) and its factor from `J_W` (see [`StackedNormal`]).
+    fn form_normal(&mut self) {
+        let rows = self.rows;
+        let u = self.cols.len();
+        let n = &mut self.normal;
+        n.a.fill(0.0);
+        let jw = &self.jw;
+        n.k = if u >= rows {
+            for x in 0..u {
+                let col = &jw[x * rows..(x + 1) * rows];
+                for i in 0..rows {
+                    for j in 0..=i {
+                        n.a[i * rows + j] += col[i] * col[j];
+                    }
+                }
+            }
+            rows
+        } else {
+            for x in 0..u {
+                for y in 0..=x {
+                    let (cx, cy) = (&jw[x * rows..(x + 1) * rows], &jw[y * rows..(y + 1) * rows]);
+                    n.a[x * u + y] = cx.iter().zip(cy).map(|(a, b)| a * b).sum();
+                }
+            }
+            u
+        };
+        let k = n.k;
+        n.scale = ((0..k).map(|i| n.a[i * k + i]).sum::<f64>() / k.max(1) as f64).max(1e-12);
+        n.plain_ok = n.plain.factor(&n.a, k, 0.0);
+        n.w = if n.plain_ok { n.plain.sqrt_det() } else { 0.0 };
+    }
+}
+
+impl<M: IkModel + ?Sized> Linearisation<M> for Stacked<'_> {
+    fn evaluate(&mut self, model: &M, data: &mut Data, trial: bool) -> Option<(f64, f64)> {
         let q = if trial {
             std::mem::take(&mut data.q_trial)
         } else {
             std::mem::take(&mut data.q)
         };
-        let ok = forward_kinematics(model, data, &q).is_ok();
+        let ok = model.forward_into(data, &q);
         if trial {
             data.q_trial = q;
         } else {
@@ -676,33 +768,18 @@ impl Linearisation for Stacked<'_> {
                 }
             }
         }
-        let u = self.cols.len();
-        let n = &mut self.normal;
-        n.a.fill(0.0);
-        let jw = &self.jw;
-        n.k = if u >= rows {
-            for x in 0..u {
-                let col = &jw[x * rows..(x + 1) * rows];
-                for i in 0..rows {
-                    for j in 0..=i {
-                        n.a[i * rows + j] += col[i] * col[j];
-                    }
-                }
+        self.form_normal();
+    }
+
+    fn hold(&mut self, held: &[bool]) -> bool {
+        let rows = self.rows;
+        for (x, &c) in self.cols.iter().enumerate() {
+            if held[c] {
+                self.jw[x * rows..(x + 1) * rows].fill(0.0);
             }
-            rows
-        } else {
-            for x in 0..u {
-                for y in 0..=x {
-                    let (cx, cy) = (&jw[x * rows..(x + 1) * rows], &jw[y * rows..(y + 1) * rows]);
-                    n.a[x * u + y] = cx.iter().zip(cy).map(|(a, b)| a * b).sum();
-                }
-            }
-            u
-        };
-        let k = n.k;
-        n.scale = ((0..k).map(|i| n.a[i * k + i]).sum::<f64>() / k.max(1) as f64).max(1e-12);
-        n.plain_ok = n.plain.factor(&n.a, k, 0.0);
-        n.w = if n.plain_ok { n.plain.sqrt_det() } else { 0.0 };
+        }
+        self.form_normal();
+        true
     }
 
     fn scale(&self) -> f64 {
@@ -829,8 +906,8 @@ fn error_at(
 /// below [`tolerance::IK_MIN_PREDICTED_DECREASE`] times `F` (a local minimum of the
 /// residual or a singular valley the linear model sees no way out of), or when the
 /// residual has not halved over `options.stall_window` iterations.
-fn newton<S: Linearisation>(
-    model: &Model,
+fn newton<M: IkModel + ?Sized, S: Linearisation<M>>(
+    model: &M,
     data: &mut Data,
     sys: &mut S,
     options: &IkOptions,
@@ -855,6 +932,8 @@ fn newton<S: Linearisation>(
     let mut slot = 0;
     // Whether the forward kinematics in `data` is that of `data.q`.
     let mut consistent = true;
+    // The joints held at their limits in this step (made at the first projection).
+    let mut held: Option<Vec<bool>> = None;
     while it < options.max_iterations && r >= options.tolerance {
         if options.stall_window > 0 && it > 0 && it % options.stall_window == 0 {
             if r > 0.5 * r_mark {
@@ -880,12 +959,45 @@ fn newton<S: Linearisation>(
         } else {
             1.0
         };
+        for c in 0..data.q.len() {
+            data.q_trial[c] = data.q[c] + scale * data.step[c];
+        }
+        // Joint limits, by an active set: the joints that the projection of the trial
+        // into the limits stops are held (their columns zeroed until the next
+        // linearisation) and the step is solved again for the others, then projected;
+        // the step taken, and the decrease the linear model predicts, are the
+        // projected one's.
+        let scale = if model.project(&mut data.q_trial) {
+            let n = data.q.len();
+            let held = held.get_or_insert_with(|| vec![false; n]);
+            for (c, h) in held.iter_mut().enumerate() {
+                *h = data.q_trial[c] != data.q[c] + scale * data.step[c];
+            }
+            if sys.hold(held) {
+                let Some(norm2) = sys.step(data, damping, options) else {
+                    break;
+                };
+                let norm = norm2.sqrt();
+                let s = if norm > options.max_step {
+                    options.max_step / norm
+                } else {
+                    1.0
+                };
+                for c in 0..n {
+                    data.q_trial[c] = data.q[c] + s * data.step[c];
+                }
+                model.project(&mut data.q_trial);
+            }
+            for c in 0..n {
+                data.step[c] = data.q_trial[c] - data.q[c];
+            }
+            1.0
+        } else {
+            scale
+        };
         let predicted = sys.predicted(data, scale, f);
         if predicted.is_nan() || predicted <= tolerance::IK_MIN_PREDICTED_DECREASE * f {
             break;
-        }
-        for c in 0..data.q.len() {
-            data.q_trial[c] = data.q[c] + scale * data.step[c];
         }
         let Some((rt, ft)) = sys.evaluate(model, data, true) else {
             consistent = false;
@@ -1026,8 +1138,8 @@ fn check_target(model: &Model, end: usize, target: &IkTarget) -> Result<(), Kine
 /// The starts of 5.3 in turn ([`Starts`]: `initial`, then `restarts` seeded random
 /// postures), each iterated by [`newton`] on `sys`, until one meets the tolerance;
 /// the best answer, its rotations wrapped.
-fn solve<S: Linearisation>(
-    model: &Model,
+fn solve<M: IkModel + ?Sized, S: Linearisation<M>>(
+    model: &M,
     data: &mut Data,
     sys: &mut S,
     initial: Option<&[f64]>,
@@ -1040,6 +1152,7 @@ fn solve<S: Linearisation>(
     let mut starts = 0;
     for _ in 0..=restarts {
         from.next_into(&mut data.q);
+        model.project(&mut data.q);
         starts += 1;
         let (r, it) = newton(model, data, sys, options);
         iterations += it;
@@ -1052,7 +1165,7 @@ fn solve<S: Linearisation>(
         }
     }
     let mut angles = data.q_best.clone();
-    wrap_rotations(model, &mut angles);
+    model.wrap(&mut angles);
     IkSolution {
         converged: best < options.tolerance,
         residual: best,
@@ -1090,11 +1203,24 @@ pub fn solve_ik_many(
     if let Some(q0) = initial {
         model.check_variables(q0)?;
     }
+    Ok(solve_stacked(model, data, targets, initial, options))
+}
+
+/// The stacked NIK of [`solve_ik_many`] on any [`IkModel`], its targets and initial
+/// posture checked by the caller; on return `data` holds the forward kinematics at
+/// the answer.
+pub(crate) fn solve_stacked<M: IkModel + ?Sized>(
+    model: &M,
+    data: &mut Data,
+    targets: &[(usize, IkTarget)],
+    initial: Option<&[f64]>,
+    options: &IkOptions,
+) -> IkSolution {
     data.fit(model);
     let mut sys = Stacked::new(model, targets);
     let s = solve(model, data, &mut sys, initial, options.restarts, options);
-    let _ = forward_kinematics(model, data, &s.angles);
-    Ok(s)
+    model.forward_into(data, &s.angles);
+    s
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@
 //! takes two values, its rotation then its translation.
 
 use crate::error::KinematicsError;
+use crate::ik::IkModel;
 use crate::ports::{self, Line, Motion};
 use crate::se3::{angular, exp_twist, linear, twist, Pose, Twist};
 use modrob_aim::{Aim, Catalog, JointKind, TypeName};
@@ -455,7 +456,8 @@ impl Model {
     }
 }
 
-/// The workspace of a [`Model`]: every link's pose and every joint's twist in the
+/// The workspace of a [`Model`] (or of another [`IkModel`]: the frames of an
+/// assembly): every link's pose and every joint's twist in the
 /// base frame after [`forward_kinematics`], the last Jacobian computed, and IK
 /// scratch. Built once with [`Data::new`]; algorithms overwrite it in place.
 #[derive(Clone, Debug)]
@@ -474,11 +476,13 @@ pub struct Data {
 }
 
 impl Data {
-    /// A workspace sized for `model`, poses at identity.
-    pub fn new(model: &Model) -> Self {
+    /// A workspace sized for `model` (an AIM's [`Model`], or any other
+    /// [`IkModel`]: one pose per frame, one twist per joint variable), poses at
+    /// identity.
+    pub fn new<M: IkModel + ?Sized>(model: &M) -> Self {
         let n = model.dof();
         Data {
-            poses: vec![Pose::identity(); model.link_count()],
+            poses: vec![Pose::identity(); model.frame_count()],
             twists: Matrix6xX::zeros(n),
             jacobian: Matrix6xX::zeros(n),
             q: vec![0.0; n],
@@ -490,9 +494,10 @@ impl Data {
 
     /// Makes this a workspace of `model` ([`Data::new`]) unless it is one already
     /// (its buffers of the sizes `model` needs).
-    pub(crate) fn fit(&mut self, model: &Model) {
+    pub(crate) fn fit<M: IkModel + ?Sized>(&mut self, model: &M) {
         let n = model.dof();
-        if self.poses.len() != model.link_count() || self.twists.ncols() != n || self.q.len() != n {
+        if self.poses.len() != model.frame_count() || self.twists.ncols() != n || self.q.len() != n
+        {
             *self = Data::new(model);
         }
     }

@@ -9,6 +9,7 @@ use modrob_aim::cobra::Assembly;
 use modrob_aim::ModuleDb;
 use modrob_kinematics::assembly::{AssemblyModel, NodeKind};
 use modrob_kinematics::se3::homogeneous_rows;
+use modrob_kinematics::{Data, IkOptions, IkTarget};
 
 /// The database, the assembly read against it and its model.
 fn load(r: &RobotArgs) -> Result<(ModuleDb, Assembly, AssemblyModel), String> {
@@ -46,8 +47,8 @@ pub fn run_fk(args: &AnglesArgs) -> Result<(), String> {
     }
     let (db, _, model) = load(&args.robot)?;
     let q = angles(&model, &args.angles);
-    let poses = model.forward(&q)?;
-    let bodies: Vec<(String, String, [[f64; 4]; 4])> = model
+    let poses = model.forward(&q).map_err(|e| e.to_string())?;
+    let bodies: Vec<(usize, &str, [[f64; 4]; 4])> = model
         .nodes
         .iter()
         .zip(&poses)
@@ -57,29 +58,45 @@ pub fn run_fk(args: &AnglesArgs) -> Result<(), String> {
         })
         .map(|(m, b, g)| {
             let module = &db.modules[model.module_of(m)];
-            (
-                format!("{m}"),
-                module.bodies[b].id.clone(),
-                homogeneous_rows(g),
-            )
+            (m, module.bodies[b].id.as_str(), homogeneous_rows(g))
         })
         .collect();
     let tcp = homogeneous_rows(&poses[model.tcp]);
+    let violations = limit_violations(&model, &q);
     if args.robot.common.json {
         let bodies: Vec<serde_json::Value> = bodies
             .iter()
-            .map(|(m, b, t)| {
-                serde_json::json!({"module": m.parse::<usize>().unwrap_or(0), "body": b, "transform": t})
-            })
+            .map(|(m, b, t)| serde_json::json!({"module": m, "body": b, "transform": t}))
             .collect();
-        print_json(&serde_json::json!({"bodies": bodies, "tcp": tcp}))
+        print_json(
+            &serde_json::json!({"bodies": bodies, "tcp": tcp, "limit_violations": violations}),
+        )
     } else {
         for (m, b, t) in &bodies {
-            let id = &model.modules[m.parse::<usize>().unwrap_or(0)];
+            let id = &model.modules[*m];
             emit(&format!("module {m} (`{id}`), body `{b}`:\n{}", rows(t)))?;
         }
         emit(&format!("TCP:\n{}", rows(&tcp)))
     }
+}
+
+/// The joint values of `q` outside their position limits, each with a warning on
+/// stderr: JSON `{"joint", "module", "value", "lower", "upper"}` (`joint` 1-based, in
+/// the order of `--angles`).
+fn limit_violations(model: &AssemblyModel, q: &[f64]) -> Vec<serde_json::Value> {
+    model
+        .limit_violations(q)
+        .into_iter()
+        .map(|(v, x, lo, hi)| {
+            let m = model.variables[v].0;
+            eprintln!(
+                "warning: joint {} (module {m}, `{}`) at {x} is outside its limits [{lo}, {hi}]",
+                v + 1,
+                model.modules[m]
+            );
+            serde_json::json!({"joint": v + 1, "module": m, "value": x, "lower": lo, "upper": hi})
+        })
+        .collect()
 }
 
 /// `modrob jacobian --catalog modules.json --assembly a.json`: the spatial Jacobian
@@ -90,7 +107,7 @@ pub fn run_jacobian(args: &AnglesArgs) -> Result<(), String> {
     }
     let (_, _, model) = load(&args.robot)?;
     let q = angles(&model, &args.angles);
-    let j = model.spatial_jacobian(&q)?;
+    let j = model.spatial_jacobian(&q).map_err(|e| e.to_string())?;
     let s: Vec<Vec<f64>> = (0..6)
         .map(|r| (0..model.dof()).map(|c| j[(r, c)] + 0.0).collect())
         .collect();
@@ -114,10 +131,19 @@ pub fn run_ik(args: &IkArgs) -> Result<(), String> {
         ));
     }
     let (_, _, model) = load(&args.robot)?;
-    let target = nalgebra::Vector3::new(args.target[0], args.target[1], args.target[2]);
-    let restarts = modrob_kinematics::tolerance::IK_RESTARTS;
-    let iterations = 10 * modrob_kinematics::tolerance::IK_MAX_ITERATIONS;
-    let s = model.solve_position_ik(&target, args.seed, restarts, iterations)?;
+    let target = IkTarget::Position(nalgebra::Vector3::new(
+        args.target[0],
+        args.target[1],
+        args.target[2],
+    ));
+    let options = IkOptions {
+        seed: args.seed,
+        ..IkOptions::default()
+    };
+    let mut data = Data::new(&model);
+    let s = model
+        .solve_ik(&mut data, &target, None, &options)
+        .map_err(|e| e.to_string())?;
     crate::kin::report_ik(
         args.robot.common.json,
         (&s.angles, s.converged, s.residual),

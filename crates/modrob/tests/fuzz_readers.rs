@@ -96,7 +96,9 @@ fn readers() -> Vec<Reader> {
                 let ids: Vec<&str> = db.modules.iter().take(4).map(|m| m.id()).collect();
                 if let Ok(a) = modrob_aim::cobra::Assembly::serial(&db, &ids) {
                     if let Ok(model) = modrob_kinematics::assembly::AssemblyModel::new(&db, &a) {
-                        model.forward(&vec![0.1; model.dof()])?;
+                        model
+                            .forward(&vec![0.1; model.dof()])
+                            .map_err(|e| e.to_string())?;
                     }
                 }
                 Ok(())
@@ -112,7 +114,9 @@ fn readers() -> Vec<Reader> {
                         modrob_aim::cobra::Assembly::from_json_str(s, "fuzz/assembly.json", db)
                     {
                         if let Ok(model) = modrob_kinematics::assembly::AssemblyModel::new(db, &a) {
-                            model.forward(&vec![0.1; model.dof()])?;
+                            model
+                                .forward(&vec![0.1; model.dof()])
+                                .map_err(|e| e.to_string())?;
                         }
                         return Ok(());
                     }
