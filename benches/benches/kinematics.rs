@@ -2,7 +2,8 @@
 //! side with the `k` crate in the same run: forward kinematics, FK + spatial Jacobian
 //! (5.25)–(5.26), FK + the end-link Jacobian `J^E` of (5.69) (the quantity `k::jacobian`
 //! computes), and numerical IK (5.3) for a position and a full pose reached from FK
-//! of seeded random postures.
+//! of seeded random postures; and the stacked IK of the 18-DOF hexapod and the 60-DOF
+//! snake (`many_joints`).
 //!
 //! `k` loads the URDF that modrob exports for the same arm (`modrob_kinematics::to_urdf`,
 //! written to a temporary file and read by `k::Chain::from_urdf_file`); before any
@@ -17,8 +18,8 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use modrob_benches::kin::{arm_6r, samples};
 use modrob_kinematics::{
-    end_link_jacobian_6, forward_kinematics, solve_ik, spatial_jacobian, to_urdf, Data, IkOptions,
-    IkTarget, Model,
+    end_link_jacobian_6, forward_kinematics, solve_ik, solve_ik_many, spatial_jacobian, to_urdf,
+    Data, IkOptions, IkTarget, Model,
 };
 use std::hint::black_box;
 
@@ -166,5 +167,64 @@ fn kinematics(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, kinematics);
+/// The stacked IK (5.3, `solve_ik_many`) of the many-joint robots of
+/// `modrob_aim::shapes`: the 18-DOF hexapod's six foot positions (six blocks of 3 × 3)
+/// and the 60-DOF snake's end pose, targets from forward kinematics at seeded random
+/// postures, solved from the zero posture without restarts.
+fn many_joints(c: &mut Criterion) {
+    let catalog = modrob_aim::Catalog::thesis();
+    let hexapod = Model::new(&modrob_aim::shapes::legged(6, 3).unwrap(), &catalog, 0).unwrap();
+    let snake = Model::new(&modrob_aim::shapes::snake(60).unwrap(), &catalog, 0).unwrap();
+    let opts = IkOptions {
+        restarts: 0,
+        ..IkOptions::default()
+    };
+    for (name, model, ends, pose) in [
+        (
+            "kinematics/ik_many_hexapod_18dof",
+            &hexapod,
+            hexapod.end_links(),
+            false,
+        ),
+        ("kinematics/ik_pose_snake_60dof", &snake, vec![60], true),
+    ] {
+        let mut data = Data::new(model);
+        let half: Vec<(f64, f64)> = model
+            .variable_ranges()
+            .iter()
+            .map(|&(lo, hi)| (0.5 * lo, 0.5 * hi))
+            .collect();
+        let cases: Vec<Vec<(usize, IkTarget)>> = samples(&half, 32, 3)
+            .iter()
+            .map(|q| {
+                forward_kinematics(model, &mut data, q).expect("valid posture");
+                ends.iter()
+                    .map(|&e| {
+                        let g = data.poses[e];
+                        let t = if pose {
+                            IkTarget::Pose(g)
+                        } else {
+                            IkTarget::Position(g.translation.vector)
+                        };
+                        (e, t)
+                    })
+                    .collect()
+            })
+            .collect();
+        let zero = vec![0.0; model.dof()];
+        let mut i = 0;
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                i = (i + 1) % cases.len();
+                black_box(
+                    solve_ik_many(model, &mut data, &cases[i], Some(&zero), &opts)
+                        .expect("valid input")
+                        .residual,
+                )
+            })
+        });
+    }
+}
+
+criterion_group!(benches, kinematics, many_joints);
 criterion_main!(benches);

@@ -8,6 +8,10 @@
 //! - `fixtures/catalogs/thesis.toml`: the built-in thesis catalog,
 //!   `modrob_aim::Catalog::thesis().to_toml()`.
 //!
+//! - `fixtures/aims/hexapod-18.aim`, `fixtures/aims/snake-60.aim`: the many-joint
+//!   robots of `modrob_aim::shapes` (the stacked IK's benchmark and its reference
+//!   script `benches/reference/ik_many_pinocchio.sh`).
+//!
 //! - `fixtures/modules/timor-reference.json` (Liu counts and assembly poses from
 //!   Timor-python and Pinocchio), by `benches/reference/timor_modules.py`, where a
 //!   scratch Timor venv is at hand (`TIMOR_VENV`, default `/tmp/timorvenv`, built by
@@ -31,13 +35,32 @@ pub struct Fixture {
 
 /// Every generated fixture.
 pub fn all() -> Vec<Fixture> {
-    vec![Fixture {
-        path: "fixtures/catalogs/thesis.toml",
-        content: format!(
-            "# The built-in thesis catalog (modrob_aim::Catalog::thesis), written by `cargo xtask fixtures`; do not edit.\n{}",
-            modrob_aim::Catalog::thesis().to_toml()
+    let shape = |path: &'static str, what: &str, aim: Result<modrob_aim::Aim, _>| Fixture {
+        path,
+        content: match aim {
+            Ok(a) => format!("# {what}, written by `cargo xtask fixtures`; do not edit.\n{a}\n"),
+            Err(e) => panic!("{path}: {e}"),
+        },
+    };
+    vec![
+        Fixture {
+            path: "fixtures/catalogs/thesis.toml",
+            content: format!(
+                "# The built-in thesis catalog (modrob_aim::Catalog::thesis), written by `cargo xtask fixtures`; do not edit.\n{}",
+                modrob_aim::Catalog::thesis().to_toml()
+            ),
+        },
+        shape(
+            "fixtures/aims/hexapod-18.aim",
+            "A hexapod of 18 R joints (modrob_aim::shapes::legged(6, 3))",
+            modrob_aim::shapes::legged(6, 3),
         ),
-    }]
+        shape(
+            "fixtures/aims/snake-60.aim",
+            "A snake of 60 R joints (modrob_aim::shapes::snake(60))",
+            modrob_aim::shapes::snake(60),
+        ),
+    ]
 }
 
 /// The Timor-derived reference fixture (relative to the workspace root).

@@ -54,6 +54,7 @@ pub mod module;
 pub mod name;
 pub mod patterns;
 pub mod rules;
+pub mod shapes;
 pub mod symmetry;
 pub mod text;
 pub mod tolerance;

@@ -46,16 +46,20 @@
 //! Robots with several end links (a multifinger hand, 5.3) are solved with
 //! [`solve_ik_many`] by the same scheme (one [`newton`] over a [`Linearisation`]):
 //! the targets' errors and Jacobians stacked, block-diagonal when the fingers share
-//! no joint, factored in general buffers ([`crate::ldl::LdlDyn`]) instead of the
-//! fixed 6 × 6 ones of one end link.
+//! no joint, formed and factored (`L Lᵀ`) block by block by faer instead of in the
+//! fixed 6 × 6 arrays of one end link.
 
 use crate::error::KinematicsError;
 use crate::jacobian::end_link_column;
-use crate::ldl::{add_outer, Ldl6, LdlDyn};
+use crate::ldl::{add_outer, Ldl6};
 use crate::model::{end_link_kinematics_unchecked, forward_kinematics, Data, Model};
 use crate::sample;
 use crate::se3::{rotation_log, Pose};
 use crate::tolerance;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Conj, Mat, MatMut, MatRef, Par};
 use nalgebra::{Vector3, Vector6};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -569,18 +573,83 @@ impl Linearisation<Model> for OneEnd<'_> {
     }
 }
 
-/// The normal matrix of the stacked weighted Jacobian `J_W` (`R` rows, `u` joint
-/// columns) of several end links: `J_W J_Wᵀ` (`R × R`) when `u ≥ R`, else
-/// `J_WᵀJ_W` (`u × u`), row-major, with its factor, as [`Normal`] is for one.
-#[derive(Default)]
-struct StackedNormal {
-    a: Vec<f64>,
+/// One diagonal block of the stacked system: the targets that share joints (a
+/// finger, a leg), rows `r0..r0 + r` and columns `c0..c0 + u` of `J_W` after the
+/// targets and columns are ordered by block. Its normal matrix is `J_b J_bᵀ`
+/// (`k = r`) when `u ≥ r`, else `J_bᵀ J_b` (`k = u`), as [`Normal`] chooses for one.
+struct Block {
+    r0: usize,
+    r: usize,
+    c0: usize,
+    u: usize,
     k: usize,
+    /// Its normal matrix `A_b`.
+    a: Mat<f64>,
+    /// The Cholesky factor of `A_b` (for the undamped solve and the manipulability).
+    plain: Mat<f64>,
+    /// The Cholesky factor of `A_b + λI`.
+    damped: Mat<f64>,
+}
+
+/// The normal matrix of the stacked weighted Jacobian `J_W` of several end links,
+/// block diagonal over the [`Block`]s (one block when every target shares a joint
+/// with another), each block formed and factored (`L Lᵀ`) by faer in buffers made
+/// once: `det A = Π det A_b`, so the manipulability is the product of the blocks'.
+/// Vectors hold the blocks' `k` entries one block after another.
+struct StackedNormal {
+    blocks: Vec<Block>,
     scale: f64,
     w: f64,
-    plain: LdlDyn,
     plain_ok: bool,
-    damped: LdlDyn,
+    /// faer's scratch for the factorisation.
+    stack: MemBuffer,
+}
+
+impl StackedNormal {
+    /// Factors `A_b + σI` of every block into `plain` (σ = 0) or `damped`; false when
+    /// one is not positive definite or not finite.
+    fn factor(&mut self, sigma: f64, damped: bool) -> bool {
+        let stack = MemStack::new(&mut self.stack);
+        for b in &mut self.blocks {
+            let f = if damped { &mut b.damped } else { &mut b.plain };
+            f.copy_from(&b.a);
+            for i in 0..b.k {
+                f[(i, i)] += sigma;
+            }
+            let ok = llt::factor::cholesky_in_place(
+                f.as_mut(),
+                Default::default(),
+                Par::Seq,
+                stack,
+                Default::default(),
+            )
+            .is_ok();
+            if !ok || !(0..b.k).all(|i| f[(i, i)].is_finite()) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// `y = (A + σI)⁻¹ b` block by block from the factors in `plain` or `damped`.
+    fn solve(&mut self, damped: bool, b: &[f64], y: &mut [f64]) -> bool {
+        let stack = MemStack::new(&mut self.stack);
+        let mut o = 0;
+        for blk in &self.blocks {
+            let f = if damped { &blk.damped } else { &blk.plain };
+            let seg = &mut y[o..o + blk.k];
+            seg.copy_from_slice(&b[o..o + blk.k]);
+            llt::solve::solve_in_place_with_conj(
+                f.as_ref(),
+                Conj::No,
+                MatMut::from_column_major_slice_mut(seg, blk.k, 1),
+                Par::Seq,
+                stack,
+            );
+            o += blk.k;
+        }
+        y[..o].iter().all(|x| x.is_finite())
+    }
 }
 
 impl NormalMatrix for StackedNormal {
@@ -589,132 +658,186 @@ impl NormalMatrix for StackedNormal {
         self.w
     }
     fn solve_plain(&mut self, b: &Vec<f64>, y: &mut Vec<f64>) -> bool {
-        if !self.plain_ok {
-            return false;
-        }
-        self.plain.solve(b, y);
-        y[..self.k].iter().all(|x| x.is_finite())
+        self.plain_ok && self.solve(false, b, y)
     }
     fn solve_damped(&mut self, lambda: f64, b: &Vec<f64>, y: &mut Vec<f64>) -> bool {
-        if !self.damped.factor(&self.a, self.k, lambda) {
-            return false;
-        }
-        self.damped.solve(b, y);
-        y[..self.k].iter().all(|x| x.is_finite())
+        self.factor(lambda, true) && self.solve(true, b, y)
     }
 }
 
 /// The NIK of several end links at once (a multifinger hand, 5.3): the targets'
 /// errors stacked, their Jacobians stacked (the rows of a finger are zero in the
 /// columns of joints it does not depend on: block diagonal when the fingers share
-/// no joint, as the thesis forms the hand Jacobian). Every buffer is allocated
-/// once, in [`Stacked::new`].
+/// no joint, as the thesis forms the hand Jacobian, and solved block by block). Every
+/// buffer is allocated once, in [`Stacked::new`].
 struct Stacked<'a> {
-    targets: &'a [(usize, IkTarget)],
-    /// The first row of each target.
-    offsets: Vec<usize>,
+    /// The targets in block order, with their rows' first index.
+    targets: Vec<(usize, &'a IkTarget, usize)>,
     /// All rows.
     rows: usize,
-    /// The joints any target depends on, increasing (the Jacobian's columns).
+    /// The joints any target depends on, in block order (the Jacobian's columns).
     cols: Vec<usize>,
-    /// Per target, its support as positions in `cols`.
+    /// Per target (in `targets`' order), its support as positions in `cols`.
     local: Vec<Vec<usize>>,
     /// Row weights `W` (orientation rows of pose targets weighted as in [`OneEnd`]).
     weights: Vec<f64>,
     ew: Vec<f64>,
     ew_trial: Vec<f64>,
-    /// `J_W`, column-major `rows × cols.len()`.
-    jw: Vec<f64>,
+    /// `J_W`, `rows × cols.len()`.
+    jw: Mat<f64>,
     normal: StackedNormal,
-    /// Scratch: right-hand side and solution of (5.60), the model's `J_W dq`.
+    /// Scratch: right-hand side and solution of (5.60) (the blocks' `k` entries),
+    /// the step on `cols`, the model's `J_W dq`.
     b: Vec<f64>,
     y: Vec<f64>,
+    dq: Vec<f64>,
     jdq: Vec<f64>,
 }
 
 impl<'a> Stacked<'a> {
     fn new<M: IkModel + ?Sized>(model: &M, targets: &'a [(usize, IkTarget)]) -> Self {
-        let mut offsets = Vec::with_capacity(targets.len());
-        let mut rows = 0;
+        // Blocks: targets joined when their supports share a joint (union–find).
+        let n = targets.len();
+        let mut root: Vec<usize> = (0..n).collect();
+        fn find(root: &mut [usize], mut i: usize) -> usize {
+            while root[i] != i {
+                root[i] = root[root[i]];
+                i = root[i];
+            }
+            i
+        }
+        let mut owner: std::collections::HashMap<usize, usize> = Default::default();
+        for (t, (end, _)) in targets.iter().enumerate() {
+            for &c in model.support(*end) {
+                if let Some(&o) = owner.get(&c) {
+                    let (a, b) = (find(&mut root, o), find(&mut root, t));
+                    root[a.max(b)] = a.min(b);
+                } else {
+                    owner.insert(c, t);
+                }
+            }
+        }
+        let group: Vec<usize> = (0..n).map(|t| find(&mut root, t)).collect();
+        let mut firsts: Vec<usize> = group.clone();
+        firsts.sort_unstable();
+        firsts.dedup();
+        // Targets, rows and columns in block order (blocks by their first target).
+        let mut ordered = Vec::with_capacity(n);
         let mut weights = Vec::new();
         let mut cols: Vec<usize> = Vec::new();
-        for (end, t) in targets {
-            offsets.push(rows);
-            rows += t.rows();
-            let wr = match t {
-                IkTarget::Position(_) => 0.0,
-                IkTarget::Pose(_) => tolerance::IK_ORIENTATION_WEIGHT,
-            };
-            weights.extend(&[1.0, 1.0, 1.0, wr, wr, wr][..t.rows()]);
-            cols.extend(model.support(*end));
+        let mut blocks = Vec::new();
+        let mut rows = 0;
+        for &g in &firsts {
+            let (r0, c0) = (rows, cols.len());
+            let mut mine: Vec<usize> = Vec::new();
+            for (t, (end, target)) in targets.iter().enumerate() {
+                if group[t] != g {
+                    continue;
+                }
+                ordered.push((*end, target, rows));
+                rows += target.rows();
+                let wr = match target {
+                    IkTarget::Position(_) => 0.0,
+                    IkTarget::Pose(_) => tolerance::IK_ORIENTATION_WEIGHT,
+                };
+                weights.extend(&[1.0, 1.0, 1.0, wr, wr, wr][..target.rows()]);
+                mine.extend(model.support(*end));
+            }
+            mine.sort_unstable();
+            mine.dedup();
+            cols.extend(&mine);
+            let (r, u) = (rows - r0, cols.len() - c0);
+            let k = r.min(u);
+            blocks.push(Block {
+                r0,
+                r,
+                c0,
+                u,
+                k,
+                a: Mat::zeros(k, k),
+                plain: Mat::zeros(k, k),
+                damped: Mat::zeros(k, k),
+            });
         }
-        cols.sort_unstable();
-        cols.dedup();
-        let local = targets
+        let local = ordered
             .iter()
-            .map(|(end, _)| {
+            .map(|(end, _, _)| {
                 model
                     .support(*end)
                     .iter()
-                    .map(|c| cols.binary_search(c).unwrap_or(0))
+                    .map(|c| cols.iter().position(|x| x == c).unwrap_or(0))
                     .collect()
             })
             .collect();
+        let kmax = blocks.iter().map(|b| b.k).max().unwrap_or(0);
+        let ktotal = blocks.iter().map(|b| b.k).sum();
+        let scratch =
+            llt::factor::cholesky_in_place_scratch::<f64>(kmax, Par::Seq, Default::default())
+                .or(llt::solve::solve_in_place_scratch::<f64>(kmax, 1, Par::Seq));
         let u = cols.len();
-        let k = rows.min(u);
         Stacked {
-            targets,
-            offsets,
+            targets: ordered,
             rows,
             local,
             weights,
             ew: vec![0.0; rows],
             ew_trial: vec![0.0; rows],
-            jw: vec![0.0; rows * u],
+            jw: Mat::zeros(rows, u),
             normal: StackedNormal {
-                a: vec![0.0; k * k],
+                blocks,
                 scale: 1.0,
-                ..StackedNormal::default()
+                w: 0.0,
+                plain_ok: false,
+                stack: MemBuffer::new(scratch),
             },
-            b: vec![0.0; k],
-            y: vec![0.0; k],
+            b: vec![0.0; ktotal],
+            y: vec![0.0; ktotal],
+            dq: vec![0.0; u],
             jdq: vec![0.0; rows],
             cols,
         }
     }
-}
 
-impl Stacked<'_> {
-    /// The normal matrix of (5.60) and its factor from `J_W` (see [`StackedNormal`]).
+    /// The normal matrix of (5.60) of every block, its factor and the
+    /// manipulability, from `J_W`.
     fn form_normal(&mut self) {
-        let rows = self.rows;
-        let u = self.cols.len();
         let n = &mut self.normal;
-        n.a.fill(0.0);
-        let jw = &self.jw;
-        n.k = if u >= rows {
-            for x in 0..u {
-                let col = &jw[x * rows..(x + 1) * rows];
-                for i in 0..rows {
-                    for j in 0..=i {
-                        n.a[i * rows + j] += col[i] * col[j];
-                    }
-                }
+        let (mut diag, mut k_all) = (0.0, 0);
+        for b in &mut n.blocks {
+            let jb = self.jw.as_ref().submatrix(b.r0, b.c0, b.r, b.u);
+            if b.k == b.r {
+                matmul(
+                    b.a.as_mut(),
+                    Accum::Replace,
+                    jb,
+                    jb.transpose(),
+                    1.0,
+                    Par::Seq,
+                );
+            } else {
+                matmul(
+                    b.a.as_mut(),
+                    Accum::Replace,
+                    jb.transpose(),
+                    jb,
+                    1.0,
+                    Par::Seq,
+                );
             }
-            rows
+            diag += (0..b.k).map(|i| b.a[(i, i)]).sum::<f64>();
+            k_all += b.k;
+        }
+        n.scale = (diag / k_all.max(1) as f64).max(1e-12);
+        n.plain_ok = n.factor(0.0, false);
+        // sqrt(det A) = Π_b Π_i L_b,ii
+        n.w = if n.plain_ok {
+            n.blocks
+                .iter()
+                .map(|b| (0..b.k).map(|i| b.plain[(i, i)]).product::<f64>())
+                .product()
         } else {
-            for x in 0..u {
-                for y in 0..=x {
-                    let (cx, cy) = (&jw[x * rows..(x + 1) * rows], &jw[y * rows..(y + 1) * rows]);
-                    n.a[x * u + y] = cx.iter().zip(cy).map(|(a, b)| a * b).sum();
-                }
-            }
-            u
+            0.0
         };
-        let k = n.k;
-        n.scale = ((0..k).map(|i| n.a[i * k + i]).sum::<f64>() / k.max(1) as f64).max(1e-12);
-        n.plain_ok = n.plain.factor(&n.a, k, 0.0);
-        n.w = if n.plain_ok { n.plain.sqrt_det() } else { 0.0 };
     }
 }
 
@@ -740,8 +863,8 @@ impl<M: IkModel + ?Sized> Linearisation<M> for Stacked<'_> {
             &mut self.ew
         };
         let (mut r2, mut f) = (0.0, 0.0);
-        for ((end, t), &off) in self.targets.iter().zip(&self.offsets) {
-            let e = t.error(&data.poses[*end]);
+        for &(end, t, off) in &self.targets {
+            let e = t.error(&data.poses[end]);
             for i in 0..t.rows() {
                 r2 += e[i] * e[i];
                 ew[off + i] = e[i] * self.weights[off + i];
@@ -756,15 +879,13 @@ impl<M: IkModel + ?Sized> Linearisation<M> for Stacked<'_> {
     }
 
     fn linearise(&mut self, data: &mut Data, _first: bool) {
-        let rows = self.rows;
         self.jw.fill(0.0);
-        for (((end, t), &off), local) in self.targets.iter().zip(&self.offsets).zip(&self.local) {
-            let p = data.poses[*end].translation.vector;
-            let sup = data_support(&self.cols, local);
-            for (x, c) in sup {
+        for (&(end, t, off), local) in self.targets.iter().zip(&self.local) {
+            let p = data.poses[end].translation.vector;
+            for (x, c) in data_support(&self.cols, local) {
                 let col = end_link_column(data, c, &p);
                 for i in 0..t.rows() {
-                    self.jw[x * rows + off + i] = col[i] * self.weights[off + i];
+                    self.jw[(off + i, x)] = col[i] * self.weights[off + i];
                 }
             }
         }
@@ -772,10 +893,9 @@ impl<M: IkModel + ?Sized> Linearisation<M> for Stacked<'_> {
     }
 
     fn hold(&mut self, held: &[bool]) -> bool {
-        let rows = self.rows;
         for (x, &c) in self.cols.iter().enumerate() {
             if held[c] {
-                self.jw[x * rows..(x + 1) * rows].fill(0.0);
+                self.jw.col_mut(x).fill(0.0);
             }
         }
         self.form_normal();
@@ -787,47 +907,71 @@ impl<M: IkModel + ?Sized> Linearisation<M> for Stacked<'_> {
     }
 
     fn step(&mut self, data: &mut Data, damping: (f64, f64), options: &IkOptions) -> Option<f64> {
-        let (rows, u) = (self.rows, self.cols.len());
+        // Right-hand sides per block: W e (k = r: dq = J_bᵀ (J_b J_bᵀ + λI)⁻¹ W e) or
+        // J_bᵀ W e (k = u: dq = (J_bᵀ J_b + λI)⁻¹ J_bᵀ W e).
+        let mut o = 0;
+        for blk in &self.normal.blocks {
+            let seg = &mut self.b[o..o + blk.k];
+            if blk.k == blk.r {
+                seg.copy_from_slice(&self.ew[blk.r0..blk.r0 + blk.r]);
+            } else {
+                let jb = self.jw.as_ref().submatrix(blk.r0, blk.c0, blk.r, blk.u);
+                let e = MatRef::from_column_major_slice(&self.ew[blk.r0..blk.r0 + blk.r], blk.r, 1);
+                matmul(
+                    MatMut::from_column_major_slice_mut(seg, blk.k, 1),
+                    Accum::Replace,
+                    jb.transpose(),
+                    e,
+                    1.0,
+                    Par::Seq,
+                );
+            }
+            o += blk.k;
+        }
+        if !damped_solve(&mut self.normal, &self.b, &mut self.y, damping, options) {
+            return None;
+        }
+        let mut o = 0;
+        for blk in &self.normal.blocks {
+            let dq = &mut self.dq[blk.c0..blk.c0 + blk.u];
+            if blk.k == blk.r {
+                let jb = self.jw.as_ref().submatrix(blk.r0, blk.c0, blk.r, blk.u);
+                let y = MatRef::from_column_major_slice(&self.y[o..o + blk.k], blk.k, 1);
+                matmul(
+                    MatMut::from_column_major_slice_mut(dq, blk.u, 1),
+                    Accum::Replace,
+                    jb.transpose(),
+                    y,
+                    1.0,
+                    Par::Seq,
+                );
+            } else {
+                dq.copy_from_slice(&self.y[o..o + blk.k]);
+            }
+            o += blk.k;
+        }
         data.step.fill(0.0);
         let mut norm2 = 0.0;
-        if self.normal.k == rows {
-            // dq = J_Wᵀ (J_W J_Wᵀ + λI)⁻¹ W e
-            self.b.copy_from_slice(&self.ew);
-            if !damped_solve(&mut self.normal, &self.b, &mut self.y, damping, options) {
-                return None;
-            }
-            for (x, &c) in self.cols.iter().enumerate() {
-                let col = &self.jw[x * rows..(x + 1) * rows];
-                let s: f64 = col.iter().zip(&self.y).map(|(a, b)| a * b).sum();
-                data.step[c] = s;
-                norm2 += s * s;
-            }
-        } else {
-            // dq = (J_WᵀJ_W + λI)⁻¹ J_Wᵀ W e
-            for x in 0..u {
-                let col = &self.jw[x * rows..(x + 1) * rows];
-                self.b[x] = col.iter().zip(&self.ew).map(|(a, b)| a * b).sum();
-            }
-            if !damped_solve(&mut self.normal, &self.b, &mut self.y, damping, options) {
-                return None;
-            }
-            for (x, &c) in self.cols.iter().enumerate() {
-                data.step[c] = self.y[x];
-                norm2 += self.y[x] * self.y[x];
-            }
+        for (&c, &s) in self.cols.iter().zip(&self.dq) {
+            data.step[c] = s;
+            norm2 += s * s;
         }
         Some(norm2)
     }
 
     fn predicted(&mut self, data: &Data, s: f64, f: f64) -> f64 {
-        let rows = self.rows;
-        self.jdq.fill(0.0);
         for (x, &c) in self.cols.iter().enumerate() {
-            let d = s * data.step[c];
-            for (i, v) in self.jw[x * rows..(x + 1) * rows].iter().enumerate() {
-                self.jdq[i] += v * d;
-            }
+            self.dq[x] = s * data.step[c];
         }
+        let u = self.cols.len();
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut self.jdq, self.rows, 1),
+            Accum::Replace,
+            self.jw.as_ref(),
+            MatRef::from_column_major_slice(&self.dq, u, 1),
+            1.0,
+            Par::Seq,
+        );
         f - self
             .ew
             .iter()
@@ -1250,6 +1394,55 @@ mod tests {
             let a = solve_ik(&model, &mut data, 4, &t, Some(&start), &options).unwrap();
             let b = solve_ik_from(&model, &mut data, 4, &t, &start, &options).unwrap();
             assert_eq!(a, b);
+        }
+    }
+
+    /// The stacked system of the hexapod's six feet falls into six blocks of 3 rows
+    /// and 3 joints (the legs share no joint); a snake's three targets into one.
+    /// Block by block, the factor solves `(A + λI) y = b` and gives `sqrt(det A)` as
+    /// nalgebra's Cholesky factor of the whole (block-diagonal) normal matrix does.
+    #[test]
+    fn blocks_of_the_stacked_system() {
+        let c = Catalog::thesis();
+        let hexapod = Model::new(&modrob_aim::shapes::legged(6, 3).unwrap(), &c, 0).unwrap();
+        let snake = Model::new(&modrob_aim::shapes::snake(12).unwrap(), &c, 0).unwrap();
+        for (model, ends, blocks) in [
+            (&hexapod, hexapod.end_links(), 6),
+            (&snake, vec![4, 8, 12], 1),
+        ] {
+            let mut data = Data::new(model);
+            let q: Vec<f64> = (0..model.dof()).map(|i| 0.1 * i as f64 - 0.4).collect();
+            forward_kinematics(model, &mut data, &q).unwrap();
+            let targets: Vec<(usize, IkTarget)> = ends
+                .iter()
+                .map(|&e| (e, IkTarget::Position(Vector3::new(0.5, 0.2, 0.1))))
+                .collect();
+            let mut sys = Stacked::new(model, &targets);
+            assert_eq!(sys.normal.blocks.len(), blocks);
+            Linearisation::<Model>::linearise(&mut sys, &mut data, true);
+            // the whole normal matrix, from the stacked J_W in nalgebra
+            let (rows, u) = (sys.rows, sys.cols.len());
+            let jw = nalgebra::DMatrix::from_fn(rows, u, |i, j| sys.jw[(i, j)]);
+            let whole = if u >= rows {
+                &jw * jw.transpose()
+            } else {
+                jw.transpose() * &jw
+            };
+            let k = whole.nrows();
+            let b: Vec<f64> = (0..k).map(|i| (i as f64 * 0.7).sin()).collect();
+            let mut y = vec![0.0; k];
+            assert!(sys.normal.solve_damped(0.3, &b, &mut y));
+            let shifted = &whole + nalgebra::DMatrix::identity(k, k) * 0.3;
+            let y0 = shifted
+                .cholesky()
+                .unwrap()
+                .solve(&nalgebra::DVector::from_column_slice(&b));
+            for i in 0..k {
+                assert!((y[i] - y0[i]).abs() < 1e-9 * (1.0 + y0[i].abs()), "{i}");
+            }
+            let det = whole.determinant().max(0.0).sqrt();
+            let w = sys.normal.manipulability();
+            assert!((w - det).abs() < 1e-9 * (1.0 + det), "{w} vs {det}");
         }
     }
 }

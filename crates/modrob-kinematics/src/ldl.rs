@@ -3,8 +3,8 @@
 //! factored in fixed arrays — the square-root-free Cholesky factorisation
 //! `A + σI = L D Lᵀ`, unrolled for each block size ([`Ldl6`]) — rather than by a
 //! general dense decomposition. The stacked system of several end links (a hand, a
-//! legged robot) has larger normal matrices: the same factorisation in buffers
-//! allocated once per solve ([`LdlDyn`]).
+//! legged robot) has larger normal matrices, block diagonal when the end links share
+//! no joint: those are factored by faer, block by block (`crate::ik`'s `Stacked`).
 
 use nalgebra::Vector6;
 
@@ -135,85 +135,6 @@ impl Ldl6 {
     }
 }
 
-/// The factorisation `A + σI = L D Lᵀ` of a symmetric `k × k` matrix of any size,
-/// in buffers that are reused: [`Ldl6`]'s algorithm for the stacked normal
-/// matrices of several end links. `a` is row-major `k × k` (its lower triangle is
-/// read); nothing is allocated once the buffers have grown to `k`.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct LdlDyn {
-    /// `L` below its unit diagonal, row-major `k × k`.
-    l: Vec<f64>,
-    /// The pivots `D_jj`.
-    d: Vec<f64>,
-    /// Their reciprocals.
-    inv: Vec<f64>,
-    /// Row `j` of `L` times `D`, scratch.
-    v: Vec<f64>,
-    k: usize,
-}
-
-impl LdlDyn {
-    /// Factors `A + σI` from the lower triangle of row-major `a` (`k × k`); false (and
-    /// `self` unusable) when a pivot is not positive or not finite.
-    pub(crate) fn factor(&mut self, a: &[f64], k: usize, sigma: f64) -> bool {
-        self.k = k;
-        for buf in [&mut self.l, &mut self.v] {
-            buf.resize(k * k.max(1), 0.0);
-        }
-        self.d.resize(k, 0.0);
-        self.inv.resize(k, 0.0);
-        let (l, d, inv, v) = (&mut self.l, &mut self.d, &mut self.inv, &mut self.v);
-        for j in 0..k {
-            let mut p = a[j * k + j] + sigma;
-            for c in 0..j {
-                v[c] = l[j * k + c] * d[c];
-                p -= l[j * k + c] * v[c];
-            }
-            if !(p > 0.0 && p < f64::INFINITY) {
-                return false;
-            }
-            d[j] = p;
-            inv[j] = 1.0 / p;
-            for i in j + 1..k {
-                let mut s = a[i * k + j];
-                for c in 0..j {
-                    s -= l[i * k + c] * v[c];
-                }
-                l[i * k + j] = s * inv[j];
-            }
-        }
-        true
-    }
-
-    /// `sqrt(det(A + σI)) = sqrt(Π D_jj)`.
-    pub(crate) fn sqrt_det(&self) -> f64 {
-        self.d[..self.k].iter().product::<f64>().sqrt()
-    }
-
-    /// `y` with `(A + σI) y = b` (both of length `k`).
-    pub(crate) fn solve(&self, b: &[f64], y: &mut [f64]) {
-        let (k, l) = (self.k, &self.l);
-        y[..k].copy_from_slice(&b[..k]);
-        for i in 0..k {
-            let mut s = y[i];
-            for c in 0..i {
-                s -= l[i * k + c] * y[c];
-            }
-            y[i] = s;
-        }
-        for (x, inv) in y[..k].iter_mut().zip(&self.inv) {
-            *x *= inv;
-        }
-        for i in (0..k).rev() {
-            let mut s = y[i];
-            for r in i + 1..k {
-                s -= l[r * k + i] * y[r];
-            }
-            y[i] = s;
-        }
-    }
-}
-
 /// `a += x xᵀ` on the lower triangle of the upper-left `M × M` block.
 #[inline(always)]
 pub(crate) fn add_outer<const M: usize>(a: &mut [[f64; 6]; 6], x: &Vector6<f64>) {
@@ -269,30 +190,6 @@ mod tests {
                 let det = shifted.determinant().sqrt();
                 assert!((f.sqrt_det() - det).abs() < 1e-12 * (1.0 + det), "k = {k}");
             }
-        }
-        for k in [1usize, 4, 9, 14] {
-            let j = nalgebra::DMatrix::from_fn(k, k + 1, |_, _| next());
-            let a = &j * j.transpose() + nalgebra::DMatrix::identity(k, k) * 0.01;
-            let rows: Vec<f64> = (0..k * k).map(|x| a[(x / k, x % k)]).collect();
-            let mut f = LdlDyn::default();
-            assert!(f.factor(&rows, k, 0.2));
-            let shifted = &a + nalgebra::DMatrix::identity(k, k) * 0.2;
-            let b: Vec<f64> = (0..k).map(|_| next()).collect();
-            let mut y = vec![0.0; k];
-            f.solve(&b, &mut y);
-            let y0 = shifted
-                .clone()
-                .cholesky()
-                .unwrap()
-                .solve(&nalgebra::DVector::from_column_slice(&b));
-            for r in 0..k {
-                assert!((y[r] - y0[r]).abs() < 1e-9 * (1.0 + y0[r].abs()), "k = {k}");
-            }
-            let det = shifted.determinant().sqrt();
-            assert!((f.sqrt_det() - det).abs() < 1e-9 * (1.0 + det), "k = {k}");
-            let mut neg = rows.clone();
-            neg[0] = -1.0;
-            assert!(!f.factor(&neg, k, 0.0));
         }
         let mut singular = [[0.0; 6]; 6];
         singular[0][0] = 1.0;

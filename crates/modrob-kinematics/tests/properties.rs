@@ -349,26 +349,7 @@ fn stacked_ik_of_one_target_is_solve_ik() {
 #[test]
 fn hexapod_feet_by_one_stacked_solve() {
     let c = Catalog::thesis();
-    // links: the body B, then per leg three prisms; joints: per leg B face → L1,
-    // L1 → L2, L2 → L3 (ports 1/6 and 1/8 of each prism, as Example 5.9's arm)
-    let (links, joints) = (19usize, 18usize);
-    let mut rows = vec![vec![0usize; joints]; links];
-    for leg in 0..6 {
-        let (l1, j1) = (1 + 3 * leg, 3 * leg);
-        rows[0][j1] = leg + 1;
-        rows[l1][j1] = 1;
-        rows[l1][j1 + 1] = 6;
-        rows[l1 + 1][j1 + 1] = 1;
-        rows[l1 + 1][j1 + 2] = 8;
-        rows[l1 + 2][j1 + 2] = 1;
-    }
-    let mut text = String::new();
-    for (i, r) in rows.iter().enumerate() {
-        let cells: Vec<String> = r.iter().map(usize::to_string).collect();
-        text += &format!("{} {}\n", cells.join(" "), if i == 0 { "B" } else { "L" });
-    }
-    text += &format!("{} 0", vec!["R"; joints].join(" "));
-    let aim = modrob_aim::Aim::parse(&text).unwrap();
+    let aim = modrob_aim::shapes::legged(6, 3).unwrap();
     let m = Model::new(&aim, &c, 0).unwrap();
     assert_eq!((m.dof(), m.end_links().len()), (18, 6));
     let mut d = Data::new(&m);
@@ -387,6 +368,34 @@ fn hexapod_feet_by_one_stacked_solve() {
                 unreachable!()
             };
             assert!((d.origin(*end).unwrap() - p).norm() < 1e-6);
+        }
+    }
+}
+
+/// A 60-DOF snake of prisms (`shapes::snake(60)`): the end link's pose, and the
+/// poses of links 20, 40 and 61 at once (three targets sharing joints: one block of
+/// 18 rows), reached from the zero posture.
+#[test]
+fn snake_of_sixty_joints() {
+    let c = Catalog::thesis();
+    let m = Model::new(&modrob_aim::shapes::snake(60).unwrap(), &c, 0).unwrap();
+    assert_eq!(m.dof(), 60);
+    let mut d = Data::new(&m);
+    for seed in 0..2 {
+        let q: Vec<f64> = random_angles(seed, 60).iter().map(|x| 0.3 * x).collect();
+        forward_kinematics(&m, &mut d, &q).unwrap();
+        let one = [(60, IkTarget::Pose(d.poses[60]))];
+        let three: Vec<(usize, IkTarget)> = [19, 39, 60]
+            .into_iter()
+            .map(|e| (e, IkTarget::Pose(d.poses[e])))
+            .collect();
+        for targets in [&one[..], &three[..]] {
+            let s = solve_ik_many(&m, &mut d, targets, None, &IkOptions::default()).unwrap();
+            assert!(s.converged, "{} targets: {}", targets.len(), s.residual);
+            for (end, t) in targets {
+                let IkTarget::Pose(g) = t else { unreachable!() };
+                assert!((d.poses[*end].translation.vector - g.translation.vector).norm() < 1e-5);
+            }
         }
     }
 }
