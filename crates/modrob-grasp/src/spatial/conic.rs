@@ -9,6 +9,10 @@
 //!   (and |τ| ≤ γ for soft fingers), so (w − P)ᵀx ≤ 1 for all w ∈ D_i reads
 //!   (g_i1 − P)ᵀx + μ‖(g_i2ᵀx, g_i3ᵀx)‖ ± γ n_iᵀx_m ≤ 1: one (two for soft fingers)
 //!   second-order cone of dimension 3 per contact.
+//! - [`ConeWhitening`]: the linear change of wrench coordinates in which
+//!   [`super::ForceClosureTest::test_exact`] solves that problem, so that the rows
+//!   of a large μ (tangent rows μ times the normal rows) do not ruin the conditioning
+//!   of either interior-point method.
 
 use super::contact::{ContactModel, Grasp};
 use super::error::SpatialError;
@@ -18,7 +22,7 @@ use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus,
     SupportedConeT::{NonnegativeConeT, SecondOrderConeT},
 };
-use nalgebra::{Vector3, Vector6};
+use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// How a clarabel solve of a ray-shooting problem ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -141,9 +145,11 @@ impl Clone for ExactConeSolver {
 }
 
 /// Clarabel settings of the exact-cone SOCP: the general settings with the tolerances
-/// of [`tolerance::CLARABEL_EXACT_EPS`] and without equilibration (the rows are
-/// already of unit scale: unit normals and tangents, moments of the object's size),
-/// which also keeps `update_A` exact across grasps.
+/// of [`tolerance::CLARABEL_EXACT_EPS`] and without equilibration, which keeps
+/// `update_A` exact across grasps. [`super::ForceClosureTest::test_exact`] hands
+/// clarabel rows brought to unit scale by [`ConeWhitening`]; the raw rows of
+/// [`solve_exact_cone_clarabel`] are of unit scale only for μ and γ of order one
+/// (the tangent rows are μ times longer than the normal rows).
 pub fn exact_cone_settings() -> Result<DefaultSettings<f64>, SpatialError> {
     let eps = tolerance::CLARABEL_EXACT_EPS;
     DefaultSettingsBuilder::default()
@@ -187,6 +193,68 @@ pub fn exact_cone_rows(grasp: &Grasp, p: &Vector6<f64>, out: &mut Vec<[Vector6<f
     }
 }
 
+/// A linear change of wrench coordinates w ↦ L⁻¹w that makes the exact-cone problem
+/// isotropic: L is the Cholesky factor of Σ_i G_iᵀG_i = L Lᵀ, the sum over every row
+/// of [`exact_cone_rows`] (the normal matrix of both interior-point methods at their
+/// starting point), so that the rows L⁻¹ r of the new coordinates have Σ r rᵀ = I.
+///
+/// Ray shooting commutes with invertible linear maps of wrench space: with rows
+/// L⁻¹ r (the cone sections and P mapped by L⁻¹, the origin fixed), objective
+/// t′ = −P′/‖P′‖ for P′ = L⁻¹P and optimum x′, the original problem has the optimum
+/// x = L⁻ᵀx′ (the same hyperplanes, (w − P)ᵀx = (L⁻¹(w − P))ᵀx′) and the same
+/// z_max(−P) = ‖P′‖ t′ᵀx′. Nothing changes but the conditioning. Without it the
+/// rows of a contact are [g₁ − P ± γτ; μg₂; μg₃], μ times longer along the tangents
+/// than along the normal, so the normal matrix is up to about μ² times worse
+/// conditioned from the first iteration on; when the optimal hyperplane also contains
+/// a whole section (seen with two soft fingers: s_i → 0 at the apex of both cones of
+/// a contact while z_i stays interior, so W_i⁻² grows without bound), both the
+/// dedicated method and clarabel stalled short of their tolerances at the saturated
+/// μ = [`tolerance::FRICTION_SATURATION`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeWhitening {
+    /// L⁻¹.
+    l_inv: Matrix6<f64>,
+}
+
+impl ConeWhitening {
+    /// The whitening of the rows `rows` ([`exact_cone_rows`]); `None` if Σ r rᵀ is
+    /// not numerically positive definite (the rows do not span ℝ⁶) or not finite.
+    pub fn new(rows: &[[Vector6<f64>; 3]]) -> Option<Self> {
+        let mut scatter = Matrix6::zeros();
+        for cone in rows {
+            for r in cone {
+                scatter += r * r.transpose();
+            }
+        }
+        let l = scatter.cholesky()?.l();
+        let l_inv = l.solve_lower_triangular(&Matrix6::identity())?;
+        l_inv
+            .iter()
+            .all(|v| v.is_finite())
+            .then_some(Self { l_inv })
+    }
+
+    /// Maps the rows to the new coordinates, r ↦ L⁻¹r.
+    pub fn apply(&self, rows: &mut [[Vector6<f64>; 3]]) {
+        for cone in rows {
+            for r in cone.iter_mut() {
+                *r = self.l_inv * *r;
+            }
+        }
+    }
+
+    /// A wrench (P) in the new coordinates, L⁻¹w.
+    pub fn wrench(&self, w: &Vector6<f64>) -> Vector6<f64> {
+        self.l_inv * w
+    }
+
+    /// An optimum x′ of the new coordinates as the optimum of the original problem,
+    /// L⁻ᵀx′ (hyperplane normals transform contragrediently).
+    pub fn facet(&self, x: &Vector6<f64>) -> Vector6<f64> {
+        self.l_inv.tr_mul(x)
+    }
+}
+
 impl ExactConeSolver {
     /// See [`solve_exact_cone_clarabel`].
     pub fn solve(
@@ -195,9 +263,23 @@ impl ExactConeSolver {
         p: &Vector6<f64>,
         t: &Vector6<f64>,
     ) -> Result<ConicOutcome, SpatialError> {
-        exact_cone_rows(grasp, p, &mut self.cone_rows);
+        let mut cone_rows = std::mem::take(&mut self.cone_rows);
+        exact_cone_rows(grasp, p, &mut cone_rows);
+        let out = self.solve_rows(&cone_rows, t);
+        self.cone_rows = cone_rows;
+        out
+    }
+
+    /// Maximises tᵀx subject to e − G_i x ∈ SOC(3) for the rows G_i in `cone_rows`
+    /// (three per cone, as [`exact_cone_rows`] writes them, possibly mapped by
+    /// [`ConeWhitening::apply`]).
+    pub fn solve_rows(
+        &mut self,
+        cone_rows: &[[Vector6<f64>; 3]],
+        t: &Vector6<f64>,
+    ) -> Result<ConicOutcome, SpatialError> {
         self.rows.clear();
-        for rows in &self.cone_rows {
+        for rows in cone_rows {
             self.rows.extend(rows.iter().map(arr));
         }
         let m = self.rows.len();

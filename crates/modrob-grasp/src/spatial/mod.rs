@@ -37,7 +37,8 @@
 //! solver, and the exact-cone variant with second-order cones; [`socp`] is a small
 //! primal–dual interior-point method for that exact-cone SOCP (6 variables, a
 //! handful of 3-D cones), which [`ForceClosureTest::test_exact`] uses, with clarabel
-//! as its cross-check and fallback.
+//! as its cross-check and fallback, both in the whitened wrench coordinates of
+//! [`conic::ConeWhitening`].
 //!
 //! # z_max as an index
 //!

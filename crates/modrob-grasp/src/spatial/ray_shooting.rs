@@ -1,7 +1,9 @@
 //! The ray-shooting force-closure test (Liu 1999) with Zheng & Qian's shortcut:
 //! the grasp is force closure iff z_max(−P) < 1 (Thm. 2).
 
-use super::conic::{exact_cone_rows, solve_ray_lp_clarabel, ConicOutcome, ExactConeSolver};
+use super::conic::{
+    exact_cone_rows, solve_ray_lp_clarabel, ConeWhitening, ConicOutcome, ExactConeSolver,
+};
 use super::contact::{ContactModel, Grasp, Normalised};
 use super::error::SpatialError;
 use super::simplex::{solve_ray_lp_shifted, DenseOutcome};
@@ -287,7 +289,11 @@ impl ForceClosureTest {
                     }
                     (ConicOutcome::Unbounded, LpSolver::Dense)
                 }
-                DenseOutcome::RankDeficient => {
+                DenseOutcome::RankDeficient | DenseOutcome::Failed => {
+                    // Clarabel does not see the rank of the columns (a flat set gives
+                    // a bounded LP (2) and a meaningless z_max), so check it first,
+                    // also when the simplex merely failed: two point contacts at
+                    // μ = 30 (rank 5) made it fail rather than report the deficiency.
                     let rank = self.rank(grasp);
                     if rank < 6 {
                         report.reason = Reason::RankDeficient { rank };
@@ -297,7 +303,6 @@ impl ForceClosureTest {
                     // wrenches: let clarabel decide.
                     (self.clarabel_lp(&p, &t)?, LpSolver::Clarabel)
                 }
-                DenseOutcome::Failed => (self.clarabel_lp(&p, &t)?, LpSolver::Clarabel),
             },
             LpSolver::Clarabel | LpSolver::ConeIpm => {
                 // Clarabel does not see the rank of the columns: a rank-deficient set
@@ -328,7 +333,9 @@ impl ForceClosureTest {
     /// The same test with exact Coulomb cones (no linearisation): one second-order
     /// cone per contact (two per soft finger), solved by the dedicated interior-point
     /// method [`super::socp`], with clarabel ([`super::conic`]) as the fallback if it
-    /// fails (the report names the solver). Only raw wrenches are defined; P is the raw centroid
+    /// fails (the report names the solver), both in the whitened wrench coordinates
+    /// of [`ConeWhitening`] (same z_max, unit-scale rows for every μ and γ). Only raw
+    /// wrenches are defined; P is the raw centroid
     /// [`raw_centroid`], identical to the pyramid's, so z_max(exact) ≤ z_max(pyramid)
     /// (the pyramid is inscribed) and the pyramid verdict "force closure" implies the
     /// exact one. The degenerate cases are decided on the pyramid wrenches, whose
@@ -371,8 +378,19 @@ impl ForceClosureTest {
             report.solver = None;
             return Ok(self.at_origin(report, grasp));
         }
-        let t = -p / pn;
         exact_cone_rows(grasp, &p, &mut self.cone_rows);
+        // Both solvers work in whitened wrench coordinates (see ConeWhitening): the
+        // same z_max(−P), rows of unit scale whatever μ and γ. P′ = L⁻¹P ≠ 0.
+        let whitening = ConeWhitening::new(&self.cone_rows);
+        let pw = match &whitening {
+            Some(w) => {
+                w.apply(&mut self.cone_rows);
+                w.wrench(&p)
+            }
+            None => p,
+        };
+        let pwn = pw.norm();
+        let t = -pw / pwn;
         self.ipm.clear();
         for rows in &self.cone_rows {
             self.ipm.push_cone(*rows);
@@ -383,8 +401,17 @@ impl ForceClosureTest {
             SocpOutcome::Unbounded { .. } => ConicOutcome::Unbounded,
             SocpOutcome::Failed => {
                 report.solver = Some(LpSolver::Clarabel);
-                self.exact.solve(grasp, &p, &t)?
+                self.exact.solve_rows(&self.cone_rows, &t)?
             }
+        };
+        // Back to the original coordinates: x = L⁻ᵀx′, and z for t = −P/‖P‖ is
+        // z_max(−P)/‖P‖ = z′‖P′‖/‖P‖.
+        let solved = match (solved, &whitening) {
+            (ConicOutcome::Optimal { z, x }, Some(w)) => ConicOutcome::Optimal {
+                z: z * (pwn / pn),
+                x: w.facet(&x),
+            },
+            (other, _) => other,
         };
         self.finish(report, solved, &p, None)
     }

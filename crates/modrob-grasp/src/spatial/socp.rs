@@ -594,6 +594,46 @@ mod problem_tests {
     }
 
     #[test]
+    fn whitening_keeps_z_max_and_makes_the_rows_isotropic() {
+        use crate::spatial::conic::ConeWhitening;
+        for name in ["zq-example1-mu05.json", "zq-example2-four-fingers.json"] {
+            let g = grasp(name);
+            let p = raw_centroid(&g);
+            let mut rows = Vec::new();
+            exact_cone_rows(&g, &p, &mut rows);
+            let whitening = ConeWhitening::new(&rows).unwrap();
+            let mut white = rows.clone();
+            whitening.apply(&mut white);
+            let mut scatter = Matrix6::zeros();
+            for r in white.iter().flatten() {
+                scatter += r * r.transpose();
+            }
+            assert!((scatter - Matrix6::identity()).amax() < 1e-12, "{name}");
+            let solve = |rows: &[[Vector6<f64>; 3]], p: &Vector6<f64>| {
+                let mut ipm = ExactConeIpm::new();
+                for r in rows {
+                    ipm.push_cone(*r);
+                }
+                match ipm.solve(&(-p / p.norm())) {
+                    SocpOutcome::Optimal { z, x, .. } => (z * p.norm(), x),
+                    other => panic!("{name}: {other:?}"),
+                }
+            };
+            let (z, _) = solve(&rows, &p);
+            let pw = whitening.wrench(&p);
+            let (zw, xw) = solve(&white, &pw);
+            assert!((z - zw).abs() < 1e-9 * z.max(1.0), "{name}: {z} vs {zw}");
+            // L⁻ᵀx′ is feasible and optimal for the original rows.
+            let back = whitening.facet(&xw);
+            assert!((-p.dot(&back) - z).abs() < 1e-9 * z.max(1.0), "{name}");
+            for r in &rows {
+                let rim = r[1].dot(&back).hypot(r[2].dot(&back));
+                assert!(rim <= 1.0 - r[0].dot(&back) + 1e-7 * back.norm().max(1.0));
+            }
+        }
+    }
+
+    #[test]
     fn a_point_outside_the_sections_is_unbounded() {
         // P far outside conv(D) (force component 10 against |f| ≤ √(1 + μ²)): the ray
         // x = s e₁ stays feasible for every s, so z_max(e₁) = +∞.

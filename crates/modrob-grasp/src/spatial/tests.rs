@@ -758,3 +758,175 @@ fn both_grasp_forms_are_read() {
     .unwrap_err();
     assert!(e.to_string().contains("b1 = -1"), "{e}");
 }
+
+/// z_max(−P) of LP (2) for the raw m-sided pyramids of friction `mu`, solved by the
+/// dense simplex directly (no normalisation, so μ is not capped).
+fn raw_pyramid_z(g: &Grasp, mu: f64, sides: usize) -> f64 {
+    let h = Grasp::new(mu, sides, g.model(), g.contacts().to_vec()).unwrap();
+    let mut w = Vec::new();
+    primitive_wrenches(&h, WrenchScaling::Raw, &mut w);
+    let p = raw_centroid(&h);
+    let cols: Vec<Vector6<f64>> = w.iter().map(|x| x - p).collect();
+    match simplex::solve_ray_lp(&cols, &(-p / p.norm())) {
+        simplex::DenseOutcome::Optimal { z, .. } => z * p.norm(),
+        other => panic!("mu = {mu}, m = {sides}: {other:?}"),
+    }
+}
+
+#[test]
+fn two_soft_fingers_at_saturated_friction_regression() {
+    // Found by `verdict_is_monotone_in_mu`: at μ = 1e3 (decided at the saturated
+    // μ = 100) both exact-cone solvers stalled (the dedicated method failed, clarabel
+    // ended with InsufficientProgress). The optimal hyperplane contains the whole
+    // section of the first contact (both of its cones at the apex), and the raw rows
+    // are 100 times longer along the tangents than along the normals. Frames are
+    // given by their columns (normal, tangent, tangent), as the failure printed them.
+    let c = |p: [f64; 3], cols: [[f64; 3]; 3]| Contact {
+        position: Vector3::from(p),
+        frame: nalgebra::Matrix3::from_columns(&cols.map(Vector3::from)),
+    };
+    let g = Grasp::new(
+        1000.0,
+        4,
+        ContactModel::SoftFinger {
+            gamma: 0.2579032547448545,
+        },
+        vec![
+            c(
+                [0.7157528359199008, 0.6757733788518923, -0.472892613010242],
+                [
+                    [-0.7053104285872317, -0.5801892206754914, 0.4073299246778485],
+                    [-0.6459849604418656, 0.2893750652545773, -0.7063749022239042],
+                    [
+                        0.29195998049221905,
+                        -0.7613425903106139,
+                        -0.5788927620640183,
+                    ],
+                ],
+            ),
+            c(
+                [0.468854942521864, 0.6827421731485873, -0.11698560742602256],
+                [
+                    [
+                        -0.9811473426465035,
+                        -0.1610400111992544,
+                        0.10684571498496577,
+                    ],
+                    [0.19325491282246993, -0.8220003617142668, 0.5356938902130525],
+                    [0.0015590662859791783, 0.5462430961893784, 0.837625243875659],
+                ],
+            ),
+        ],
+    )
+    .unwrap();
+    // The exact cone lies between the inscribed pyramid of friction μ and the
+    // circumscribed one of friction μ / cos(π/m), which share the raw centroid:
+    // z_outer ≤ z_exact ≤ z_inner, within 5e-8 of each other here for m = 4096.
+    let m = 4096;
+    let mu = tolerance::FRICTION_SATURATION;
+    let inner = raw_pyramid_z(&g, mu, m);
+    let outer = raw_pyramid_z(&g, mu / (std::f64::consts::PI / m as f64).cos(), m);
+    assert!(outer <= inner && inner - outer < 1e-7, "{outer} {inner}");
+    for mu in [1e3, 100.0, 1e300] {
+        let r = force_closure_exact(&g.with_mu(mu).unwrap()).unwrap();
+        assert_eq!(r.solver, Some(LpSolver::ConeIpm), "mu = {mu}: {r:?}");
+        assert_eq!(r.reason, Reason::RayShooting);
+        let z = r.z_max.unwrap();
+        assert!(
+            outer - 1e-9 <= z && z <= inner + 1e-9,
+            "mu = {mu}: {outer} ≤ {z} ≤ {inner} fails"
+        );
+        // z_max ≈ 16.7 ≫ 1: not force closure.
+        assert!(!r.force_closure);
+        if mu > tolerance::FRICTION_SATURATION {
+            assert_eq!(r.normalised.unwrap().mu, tolerance::FRICTION_SATURATION);
+        }
+    }
+    // The fallback, clarabel, solves the whitened problem too, to the same z_max.
+    let h = g.with_mu(mu).unwrap();
+    let p = raw_centroid(&h);
+    let mut rows = Vec::new();
+    conic::exact_cone_rows(&h, &p, &mut rows);
+    let whitening = conic::ConeWhitening::new(&rows).unwrap();
+    whitening.apply(&mut rows);
+    let pw = whitening.wrench(&p);
+    let out = conic::ExactConeSolver::default()
+        .solve_rows(&rows, &(-pw / pw.norm()))
+        .unwrap();
+    let conic::ConicOutcome::Optimal { z, x } = out else {
+        panic!("{out:?}");
+    };
+    let z = z * pw.norm();
+    assert!(outer - 1e-9 <= z && z <= inner + 1e-9, "clarabel {z}");
+    // x back in the original coordinates is the original problem's optimum.
+    assert!((-p.dot(&whitening.facet(&x)) - z).abs() < 1e-9 * z);
+}
+
+#[test]
+fn two_point_contacts_where_the_simplex_fails_are_rank_deficient_regression() {
+    // Found by `verdict_is_monotone_in_mu` (seed in proptest-regressions): at μ = 30
+    // the dense simplex failed on the raw wrenches of these two point contacts and the
+    // clarabel fallback, which does not see the rank, returned z_max ≈ 0.042, "force
+    // closure". Two point contacts never are: their wrenches span 5 dimensions (no
+    // moment about the line through the contacts). Frames are given by their columns.
+    let c = |p: [f64; 3], cols: [[f64; 3]; 3]| Contact {
+        position: Vector3::from(p),
+        frame: nalgebra::Matrix3::from_columns(&cols.map(Vector3::from)),
+    };
+    let g = Grasp::new(
+        0.05,
+        9,
+        ContactModel::PointWithFriction,
+        vec![
+            c(
+                [
+                    -0.8997720515360448,
+                    -0.9076983909904001,
+                    0.39472445712417137,
+                ],
+                [
+                    [0.6673495636883955, 0.7392462013443315, -0.09033057977719514],
+                    [
+                        -0.1231428743317264,
+                        -0.0100901326912273,
+                        -0.9923376550970914,
+                    ],
+                    [-0.7344932895174934, 0.6733596683944246, 0.08429925642330255],
+                ],
+            ),
+            c(
+                [-0.8995224745295113, 0.9738336303663194, 0.43545111167944145],
+                [
+                    [
+                        0.43281595133893014,
+                        -0.7121267604085242,
+                        -0.5527620006627061,
+                    ],
+                    [0.8170003096398868, 0.5690282740081376, -0.0933665755377656],
+                    [0.3810260441425315, -0.411196182483958, 0.8280922975101953],
+                ],
+            ),
+        ],
+    )
+    .unwrap();
+    for mu in [0.05, 3.0, 30.0, 100.0, 1e3] {
+        let h = g.with_mu(mu).unwrap();
+        for scaling in [WrenchScaling::Unit, WrenchScaling::Raw] {
+            for solver in [LpSolver::Dense, LpSolver::Clarabel] {
+                let r = force_closure(&h, options(scaling, solver)).unwrap();
+                assert_eq!(
+                    r.reason,
+                    Reason::RankDeficient { rank: 5 },
+                    "mu = {mu}: {r:?}"
+                );
+                assert!(!r.force_closure);
+            }
+        }
+        let r = force_closure_exact(&h).unwrap();
+        assert_eq!(
+            r.reason,
+            Reason::RankDeficient { rank: 5 },
+            "mu = {mu}: {r:?}"
+        );
+    }
+}

@@ -123,8 +123,9 @@ pub const NEWTON_DIFFERENCE: f64 = 1e-6;
 /// planes than along the normals, and a soft finger's torsion γ/μ times shorter;
 /// the LP's pivot and condition tolerances ([`SIMPLEX_PIVOT`],
 /// [`SIMPLEX_CONDITION`]) and the exact-cone solvers lose their grip on such sets
-/// from μ ≈ 10³ (two soft fingers at μ = 10³ already stall clarabel), the normal
-/// components of unit wrenches (≈ 1/μ) sink towards the verdict margin, and from
+/// from μ ≈ 10³ (on the raw rows two soft fingers at μ = 10³ stall clarabel, and
+/// rarely already at 10², which is why the exact-cone test solves whitened rows,
+/// [`super::conic::ConeWhitening`]), the normal components of unit wrenches (≈ 1/μ) sink towards the verdict margin, and from
 /// μ ≈ 1e154 the wrenches overflow. At 10² the edges lie within 0.01 rad (0.6°)
 /// of the tangent plane; a grasp that needs a steeper friction angle is decided
 /// as not force closure. Saturating keeps the verdict monotone in μ (and γ) and
