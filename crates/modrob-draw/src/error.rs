@@ -36,6 +36,18 @@ pub enum DrawError {
     /// A rule of a gallery card cannot be checked.
     #[error(transparent)]
     Task(#[from] modrob_task::TaskError),
+    /// A mesh file that cannot be read (missing, truncated, not STL).
+    #[error("{path}: {problem}")]
+    Mesh {
+        /// The file, as resolved against its module database (and, where drawn,
+        /// the module and body that use it).
+        path: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// An assembly that cannot be drawn (the wrong number of joint values, …).
+    #[error("{0}")]
+    Assembly(String),
     /// The PNG encoder failed.
     #[error("cannot encode the PNG: {0}")]
     Encode(String),

@@ -14,6 +14,10 @@
 //!   module as a cylinder along its axis coloured by joint type ([`colour`]), the
 //!   base marked, optional link, joint and port labels; hidden surfaces by the
 //!   painter's algorithm over convex parts. Poses come from modrob-kinematics.
+//! - [`assembly`]: [`assembly::draw_assembly`] draws an assembly of real modules
+//!   (a CoBRA/Timor module database) in a posture, every body's geometry —
+//!   boxes, cylinders, spheres and STL meshes ([`mesh`]) — at its pose, hidden
+//!   surfaces by the painter's algorithm per triangle.
 //! - [`graph`]: [`graph::draw_graph`] draws a kinematic graph (Section 3.5, Figs. 3.5,
 //!   3.6, 4.9).
 //! - [`chart`]: charts (title, labelled axes with round ticks, legend) on which
@@ -44,6 +48,7 @@
 //! assert!(picture.to_png().unwrap().starts_with(b"\x89PNG"));
 //! ```
 
+pub mod assembly;
 pub mod chart;
 pub mod colour;
 pub mod error;
@@ -51,6 +56,7 @@ pub mod font;
 pub mod gallery;
 pub mod graph;
 pub mod grasp;
+pub mod mesh;
 pub mod picture;
 mod raster;
 pub mod robot;

@@ -134,7 +134,7 @@ pub fn draw_posed(
     Ok(paint(&parts, options))
 }
 
-fn check_size(width: u32, height: u32) -> Result<(), DrawError> {
+pub(crate) fn check_size(width: u32, height: u32) -> Result<(), DrawError> {
     if (1..=16384).contains(&width) && (1..=16384).contains(&height) {
         Ok(())
     } else {
@@ -314,7 +314,7 @@ fn painting_order(parts: &[Part], cam: &Matrix3<f64>) -> Vec<usize> {
 
 /// Light on a face with camera-frame normal `n`: ambient plus diffuse from the
 /// upper left, in front.
-fn light(n: &Vector3<f64>) -> f64 {
+pub(crate) fn light(n: &Vector3<f64>) -> f64 {
     let l = Vector3::new(-0.45, 0.75, 0.5).normalize();
     0.55 + 0.45 * n.dot(&l).max(0.0)
 }
@@ -334,28 +334,17 @@ fn paint(parts: &[Part], o: &DrawOptions) -> Picture {
         } else {
             0.0
         };
-    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
-    for v in parts.iter().flat_map(|p| p.solid.vertices()) {
-        let c = cam * v;
-        x0 = x0.min(c.x);
-        x1 = x1.max(c.x);
-        y0 = y0.min(c.y);
-        y1 = y1.max(c.y);
-    }
-    if x0 > x1 {
-        (x0, x1, y0, y1) = (-1.0, 1.0, -1.0, 1.0);
-    }
-    let (aw, ah) = (
-        (w - 2.0 * o.margin).max(1.0),
-        (h - o.margin - bottom).max(1.0),
+    let fit = crate::view::Fit::new(
+        parts
+            .iter()
+            .flat_map(|p| p.solid.vertices())
+            .map(|v| cam * v),
+        w,
+        h,
+        o.margin,
+        bottom,
     );
-    let s = (aw / (x1 - x0).max(1e-9)).min(ah / (y1 - y0).max(1e-9));
-    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-    let (px, py) = (o.margin + aw / 2.0, o.margin + ah / 2.0);
-    let to_px = |v: &Vector3<f64>| -> (f64, f64) {
-        let c = cam * v;
-        (px + (c.x - cx) * s, py - (c.y - cy) * s)
-    };
+    let to_px = |v: &Vector3<f64>| fit.px(&(cam * v));
     let text = |at: (f64, f64), t: &str, size: f64, fill: Rgb| {
         Item::Text(Text {
             at,
@@ -435,41 +424,47 @@ fn paint(parts: &[Part], o: &DrawOptions) -> Picture {
         y -= 16.0;
     }
     if o.legend && !legend_kinds.is_empty() {
-        let mut lx = o.margin;
-        let mut legend = Vec::new();
-        for (kind, c) in legend_kinds {
-            legend.push(Item::Polygon {
-                points: vec![
-                    (lx, y - 11.0),
-                    (lx + 10.0, y - 11.0),
-                    (lx + 10.0, y - 1.0),
-                    (lx, y - 1.0),
-                ],
-                fill: c,
-                stroke: INK,
-                stroke_width: 0.5,
-            });
-            let name = kind.as_str();
-            legend.push(Item::Text(Text {
-                at: (lx + 14.0, y - 6.0),
-                text: name.to_string(),
-                size: 10.0,
-                fill: INK,
-                anchor: Anchor::Start,
-                vertical: false,
-            }));
-            lx += 22.0 + crate::font::text_width(name, 10.0);
-        }
-        items.push(Item::Group {
-            class: "legend".into(),
-            title: "joint types".into(),
-            items: legend,
-        });
+        items.push(legend(&legend_kinds, o.margin, y));
     }
     Picture {
         width: o.width,
         height: o.height,
         items,
+    }
+}
+
+/// The legend of the joint kinds drawn, with their colours, on the baseline `y`
+/// from `x`.
+pub(crate) fn legend(kinds: &[(JointKind, Rgb)], x: f64, y: f64) -> Item {
+    let mut lx = x;
+    let mut legend = Vec::new();
+    for &(kind, c) in kinds {
+        legend.push(Item::Polygon {
+            points: vec![
+                (lx, y - 11.0),
+                (lx + 10.0, y - 11.0),
+                (lx + 10.0, y - 1.0),
+                (lx, y - 1.0),
+            ],
+            fill: c,
+            stroke: INK,
+            stroke_width: 0.5,
+        });
+        let name = kind.as_str();
+        legend.push(Item::Text(Text {
+            at: (lx + 14.0, y - 6.0),
+            text: name.to_string(),
+            size: 10.0,
+            fill: INK,
+            anchor: Anchor::Start,
+            vertical: false,
+        }));
+        lx += 22.0 + crate::font::text_width(name, 10.0);
+    }
+    Item::Group {
+        class: "legend".into(),
+        title: "joint types".into(),
+        items: legend,
     }
 }
 

@@ -307,6 +307,50 @@ pub fn cylinder(
     Solid { faces }
 }
 
+/// A sphere of radius `radius` about the origin as a convex polyhedron: `bands`
+/// bands of latitude (at least 2) of `sides` faces each (at least 3), triangles
+/// at the poles and quadrilaterals between, every corner on the sphere.
+pub fn sphere(radius: f64, bands: usize, sides: usize) -> Solid {
+    let (bands, sides) = (bands.max(2), sides.max(3));
+    let corner = |band: usize, side: usize| {
+        let polar = std::f64::consts::PI * band as f64 / bands as f64;
+        let azimuth = std::f64::consts::TAU * side as f64 / sides as f64;
+        Vector3::new(
+            polar.sin() * azimuth.cos(),
+            polar.sin() * azimuth.sin(),
+            polar.cos(),
+        ) * radius
+    };
+    let mut faces = Vec::with_capacity(bands * sides);
+    for b in 0..bands {
+        for k in 0..sides {
+            let k1 = (k + 1) % sides;
+            // counter-clockwise seen from outside: down the meridian, then east
+            let mut vertices = vec![
+                corner(b, k),
+                corner(b + 1, k),
+                corner(b + 1, k1),
+                corner(b, k1),
+            ];
+            if b == 0 {
+                vertices.remove(3);
+            } else if b + 1 == bands {
+                vertices.remove(2);
+            }
+            let c = vertices.iter().sum::<Vector3<f64>>() / vertices.len() as f64;
+            let n = (vertices[1] - vertices[0])
+                .cross(&(vertices[2] - vertices[0]))
+                .try_normalize(0.0)
+                .unwrap_or_else(|| c.normalize());
+            faces.push(Face {
+                vertices,
+                normal: n,
+            });
+        }
+    }
+    Solid { faces }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -370,6 +414,19 @@ mod tests {
         assert!((c - Vector3::new(2.0, 0.0, 0.0)).norm() < 1e-9);
         for f in &s.faces {
             assert!(f.normal.dot(&(f.centroid() - c)) > 0.0);
+        }
+    }
+
+    #[test]
+    fn sphere_faces_point_outwards_and_are_planar() {
+        let s = sphere(2.0, 6, 10);
+        assert_eq!(s.faces.len(), 60);
+        for f in &s.faces {
+            assert!(f.normal.dot(&f.centroid()) > 0.0);
+            for v in &f.vertices {
+                assert!((v.norm() - 2.0).abs() < 1e-12);
+                assert!((f.normal.dot(v) - f.offset()).abs() < 1e-12);
+            }
         }
     }
 }

@@ -20,3 +20,17 @@ pub const CLIP: f64 = 1e-9;
 /// A joint shorter than this (JointLength 0 in a catalog, or a prismatic joint
 /// pushed in) is drawn as a disc this thick.
 pub const MIN_JOINT_LENGTH: f64 = 1e-3;
+
+/// The longest edge of a triangle painted in an assembly drawing, as a fraction of
+/// the robot's extent (the diagonal of its bounding box): faces are cut finer so
+/// that ordering triangles by the depth of their centroids hides surfaces right
+/// where pieces meet.
+pub const PAINTER_EDGE: f64 = 1.0 / 60.0;
+
+/// The most triangles an assembly drawing cuts its faces into; past it faces are
+/// painted as they are.
+pub const MAX_TRIANGLES: usize = 4_000_000;
+
+/// The width, in pixels, of the outline a triangle is drawn with in its own
+/// colour, which closes the anti-aliased seams between neighbours.
+pub const SEAM: f64 = 1.0;

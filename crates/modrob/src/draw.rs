@@ -1,7 +1,8 @@
 //! `modrob draw --aim FILE [--angles …] [--view iso|front|top] -o robot.svg|robot.png`:
 //! a drawing of the assembled robot in a posture (the thesis' Figs. 4.10–4.15,
 //! 5.12, 5.13), or with `--graph` its kinematic graph (Figs. 3.5, 3.6, 4.9), through
-//! modrob-draw.
+//! modrob-draw; `modrob draw --catalog modules.json --assembly a.json` draws an
+//! assembly of real modules with its meshes (`modrob_draw::assembly`).
 
 use crate::common::{picture_format, print_json, write_picture};
 use crate::kin::{read_aim, RobotArgs};
@@ -46,9 +47,56 @@ pub fn run(args: &Args) -> Result<(), String> {
     let format = picture_format(&args.output)?;
     let view = View::parse(&args.view)
         .ok_or_else(|| format!("unknown view `{}`; expected iso, front or top", args.view))?;
-    let (catalog, aim, base) = read_aim(&args.robot)?;
-    let picture = if args.graph {
-        aim.validate(&catalog).map_err(|e| {
+    let picture = if args.robot.assembly.is_some() {
+        if args.graph || args.labels || args.port_labels {
+            return Err(
+                "--graph, --labels and --port-labels are for AIMs; an assembly is drawn with its bodies' geometry".into(),
+            );
+        }
+        let (db, _, model) = crate::modules::load(&args.robot)?;
+        let q = crate::modules::angles(&model, &args.angles);
+        let options = DrawOptions {
+            view,
+            width: args.width,
+            height: args.height,
+            ..DrawOptions::default()
+        };
+        modrob_draw::assembly::draw_assembly(&db, &model, &q, &options)
+            .map_err(|e| e.to_string())?
+    } else {
+        let (catalog, aim, base) = read_aim(&args.robot)?;
+        draw_aim(args, view, &catalog, &aim, base)?
+    };
+    write_picture(&picture, &args.output)?;
+    if args.robot.common.json {
+        print_json(&serde_json::json!({
+            "output": args.output.display().to_string(),
+            "format": format.name(),
+            "width": picture.width,
+            "height": picture.height,
+            "kind": if args.graph { "graph" } else if args.robot.assembly.is_some() { "assembly" } else { "robot" },
+        }))
+    } else {
+        crate::out!(
+            "wrote {} ({} × {} pixels)",
+            args.output.display(),
+            picture.width,
+            picture.height
+        )
+    }
+}
+
+/// The picture of an AIM: its robot in a posture, or with `--graph` its kinematic
+/// graph.
+fn draw_aim(
+    args: &Args,
+    view: View,
+    catalog: &modrob_aim::Catalog,
+    aim: &modrob_aim::Aim,
+    base: usize,
+) -> Result<modrob_draw::Picture, String> {
+    Ok(if args.graph {
+        aim.validate(catalog).map_err(|e| {
             format!(
                 "{}: {e}",
                 args.robot
@@ -62,7 +110,7 @@ pub fn run(args: &Args) -> Result<(), String> {
             catalog: Some(catalog.clone()),
             ..GraphOptions::default()
         };
-        draw_graph(&aim, base, &options).map_err(|e| e.to_string())?
+        draw_graph(aim, base, &options).map_err(|e| e.to_string())?
     } else {
         let dof: usize = aim
             .joint_types()
@@ -82,23 +130,6 @@ pub fn run(args: &Args) -> Result<(), String> {
             port_labels: args.port_labels,
             ..DrawOptions::default()
         };
-        draw_robot(&aim, &catalog, base, &q, &options).map_err(|e| e.to_string())?
-    };
-    write_picture(&picture, &args.output)?;
-    if args.robot.common.json {
-        print_json(&serde_json::json!({
-            "output": args.output.display().to_string(),
-            "format": format.name(),
-            "width": picture.width,
-            "height": picture.height,
-            "kind": if args.graph { "graph" } else { "robot" },
-        }))
-    } else {
-        crate::out!(
-            "wrote {} ({} × {} pixels)",
-            args.output.display(),
-            picture.width,
-            picture.height
-        )
-    }
+        draw_robot(aim, catalog, base, &q, &options).map_err(|e| e.to_string())?
+    })
 }

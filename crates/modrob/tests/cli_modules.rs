@@ -265,3 +265,47 @@ fn liu_count_is_timors_example() {
     assert!(v["bodies"].as_array().unwrap().len() >= 3);
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn draw_writes_an_improv_robot_with_its_meshes() {
+    let dir = std::env::temp_dir().join(format!("modrob-cli-draw-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let assembly = path("fixtures/modules/assemblies/improv-upright.json");
+    let svg = dir.join("robot.svg");
+    let v = json(&[
+        "draw",
+        "--catalog",
+        &improv(),
+        "--assembly",
+        &assembly,
+        "--angles",
+        "0.6,0.8,1.6,0,1.2,0",
+        "--view",
+        "front",
+        "-o",
+        svg.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(v["kind"], "assembly");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    // the L9 link (module 15) is its STL mesh: thousands of triangles
+    let l9: usize = text
+        .split("<g ")
+        .filter(|g| g.contains("(`15`, L9), body `15`"))
+        .map(|g| g.matches("<polygon").count())
+        .sum();
+    assert!(l9 > 1000, "{l9} triangles of L9");
+    // AIM-only flags are refused with a reason
+    let (ok, _, err) = modrob(&[
+        "draw",
+        "--catalog",
+        &improv(),
+        "--assembly",
+        &assembly,
+        "--graph",
+        "-o",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("are for AIMs"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -254,3 +254,45 @@ fn mutated_inputs_never_panic_any_reader() {
         failures.join("\n")
     );
 }
+
+/// The STL mesh reader takes bytes (binary STL is not text): the same mutations of
+/// its seeds (`fuzz/corpus/stl/`, a binary tetrahedron whose header begins with
+/// `solid`, as IMPROV's `L11.stl` does, and an ASCII one) must give a mesh or an
+/// error naming the file, never a panic.
+#[test]
+fn mutated_stl_meshes_never_panic_the_mesh_reader() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/stl");
+    let mut seeds: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter_map(|p| std::fs::read(&p).ok().map(|b| (p, b)))
+        .collect();
+    seeds.sort();
+    assert_eq!(seeds.len(), 2, "seeds in {}", dir.display());
+    let mut rng = Rng(0x51_7cc1_b727_220a);
+    let mut failures = Vec::new();
+    for (k, (path, seed)) in seeds.iter().enumerate() {
+        let mesh = modrob_draw::mesh::parse_stl(seed, "fuzz.stl")
+            .unwrap_or_else(|e| panic!("{}: the seed is refused: {e}", path.display()));
+        assert_eq!(mesh.triangles.len(), 4, "{}", path.display());
+        assert!(mesh.oriented, "{}", path.display());
+        let other = &seeds[(k + 1) % seeds.len()].1;
+        for m in 0..MUTANTS {
+            let bytes = mutate(seed, other, &mut rng);
+            match catch_unwind(AssertUnwindSafe(|| {
+                modrob_draw::mesh::parse_stl(&bytes, "fuzz.stl")
+            })) {
+                Ok(Err(e)) if !e.to_string().starts_with("fuzz.stl: ") => failures.push(format!(
+                    "mutant {m} of {}: an error that does not name the file: {e}",
+                    path.display()
+                )),
+                Ok(_) => {}
+                Err(_) => failures.push(format!(
+                    "mutant {m} of {} panicked on {bytes:?}",
+                    path.display()
+                )),
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
