@@ -10,11 +10,25 @@ Writes fixtures/modules/timor-reference.json:
   (ModuleAssembly.from_json_data(...).robot, frames "module.body", TCP = the
   model's last frame).
 
-Run by benches/reference/timor_modules.sh (which builds the Timor venv); never by CI.
+Run by benches/reference/timor_modules.sh (which builds the Timor venv) and by
+`cargo xtask fixtures` where a Timor venv is at hand; never needed by CI.
+
+The output is the same byte for byte on every run: every random choice comes from
+one seeded `random.Random` (and numpy's global generator is seeded too), modules
+are picked from lists sorted by ID, the script runs with PYTHONHASHSEED=0 (it
+re-executes itself so when it is not set) so that the order in which Timor walks
+its sets of modules and connections does not change from run to run, and each
+assembly's `moduleConnection` is written sorted.
 """
+import os
+import sys
+
+if os.environ.get("PYTHONHASHSEED") != "0":
+    os.environ["PYTHONHASHSEED"] = "0"
+    os.execv(sys.executable, [sys.executable] + sys.argv)
+
 import json
 import random
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +57,7 @@ for n in names:
         liu.append({"db": n, "args": s, "count": len(Science2019(dbs[n], **s))})
 
 rng = random.Random(20)
+np.random.seed(20)
 def random_pose():
     a = np.array([rng.uniform(-1, 1) for _ in range(3)])
     R = pin.exp3(a * rng.uniform(0, np.pi) / max(np.linalg.norm(a), 1e-12))
@@ -86,6 +101,7 @@ for n in names:
         for a in picked:
             data = a.to_json_data()
             data["basePose"] = [random_pose().tolist()]
+            data["moduleConnection"] = sorted(data["moduleConnection"])
             data = json.loads(json.dumps(data))
             a = ModuleAssembly.from_json_data(data, db)
             robot = a.robot

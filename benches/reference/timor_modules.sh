@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates fixtures/modules/timor-reference.json, the Timor-python reference
 # numbers of modrob's module-database tests (Science2019 counts; body and TCP poses
-# of random assemblies at random joint positions), with Timor-python 1.1.1 in a
+# of seeded random assemblies at random joint positions, the same bytes on every
+# run, which `cargo xtask fixtures --check` compares), with Timor-python 1.1.1 in a
 # scratch venv (TIMOR_VENV, default /tmp/timorvenv) built offline by
 # ../shared/tools/timor-venv.sh. Never needed by CI: the JSON it writes is committed.
 #
