@@ -16,9 +16,49 @@
 //! count over the database with modules that are equal in everything but their IDs
 //! and header merged into one (the rules depend on connectors only, so the listing
 //! maps onto the merged listing and the image's size is the merged count).
+//! [`LiuSpace::distinct_robots`] counts the assemblies that are distinct robots up to
+//! module symmetry by canonical forms, as [`crate::canon`] does for the thesis'
+//! modules: each module of a chain replaced by its hardware class and its two
+//! connectors (in, out) by the least image of the pair under the module's rotation
+//! group ([`Module::rotation_group`]); the count is that of distinct forms over the
+//! listing.
 
 use crate::module::{Gender, Module, ModuleDb, Role};
 use std::collections::{HashMap, HashSet};
+
+/// The most assemblies [`LiuSpace::distinct_robots`] lists to count canonical forms;
+/// past it the count is the merged database's (equal to it when every module's
+/// rotation group fixes its connectors, as in every space Liu's rules accept).
+pub const DISTINCT_LISTING_LIMIT: u128 = 200_000;
+
+/// How [`LiuSpace::distinct_robots`] arrived at its count.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DistinctMethod {
+    /// Distinct canonical forms over the listing.
+    CanonicalForms,
+    /// The count over the database with identical modules merged, which equals the
+    /// number of canonical forms because every module's rotation group fixes both of
+    /// its connectors (checked); used above [`DISTINCT_LISTING_LIMIT`].
+    MergedModules,
+}
+
+impl DistinctMethod {
+    /// A name for JSON and text output.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            DistinctMethod::CanonicalForms => "canonical forms of the listed assemblies",
+            DistinctMethod::MergedModules => {
+                "count over the database with identical modules merged (every module's rotation group fixes its connectors)"
+            }
+        }
+    }
+}
+
+/// One module of a chain in canonical form: its hardware class and its (in, out)
+/// connectors, the least image of the pair under its rotation group (`usize::MAX`
+/// for the base's in and the end-effector's out, which are not attached to a module
+/// of the chain).
+pub type CanonicalModule = (usize, usize, usize);
 
 /// The most link chains between two joints that the rules set up, counted before
 /// they are built as `Σ links^len` over the allowed lengths: each is held in memory
@@ -504,15 +544,15 @@ impl LiuSpace<'_> {
 /// `db` with modules equal in everything but their header and IDs merged (the first
 /// of each class kept).
 pub fn merge_identical(db: &ModuleDb) -> ModuleDb {
-    let mut keys: Vec<String> = Vec::new();
-    let mut kept = Vec::new();
-    for m in &db.modules {
-        let key = hardware_key(m);
-        if !keys.contains(&key) {
-            keys.push(key);
-            kept.push(m.clone());
-        }
-    }
+    let classes = hardware_classes(db);
+    let kept = db
+        .modules
+        .iter()
+        .zip(&classes)
+        .enumerate()
+        .filter(|(i, (_, c))| !classes[..*i].contains(c))
+        .map(|(_, (m, _))| m.clone())
+        .collect();
     ModuleDb {
         modules: kept,
         ..db.clone()
@@ -534,6 +574,117 @@ fn hardware_key(m: &Module) -> String {
         joint.id = j.to_string();
     }
     format!("{m:?}")
+}
+
+impl LiuSpace<'_> {
+    /// The canonical form of `chain` (module indices, as [`LiuSpace::for_each`] gives
+    /// them): per module, its hardware class ([`hardware_classes`]) and its (in, out)
+    /// connector indices ([`Module::connectors`] order) made least under its
+    /// rotation group's permutations of its connectors, as the canonical form of a
+    /// thesis link takes the least port list over the link's group (Def. 4.12,
+    /// [`crate::canon`]). `classes` and `groups` are per database module.
+    pub fn canonical_form(
+        &self,
+        chain: &[usize],
+        classes: &[usize],
+        groups: &[modrob_groups::PermGroup],
+    ) -> Result<Vec<CanonicalModule>, String> {
+        let ids: Vec<&str> = chain.iter().map(|&i| self.db.modules[i].id()).collect();
+        let a = crate::cobra::Assembly::serial(self.db, &ids)?;
+        let index = |m: usize, id: &str| {
+            self.db.modules[chain[m]]
+                .connectors()
+                .position(|(_, c)| c.id == id)
+                .ok_or_else(|| format!("module `{}` has no connector `{id}`", ids[m]))
+        };
+        let mut ends = vec![(usize::MAX, usize::MAX); chain.len()];
+        for c in &a.connections {
+            ends[c.module_a].0 = index(c.module_a, &c.connector_a)?;
+            ends[c.module_b].1 = index(c.module_b, &c.connector_b)?;
+        }
+        Ok(chain
+            .iter()
+            .zip(ends)
+            .map(|(&m, (i, o))| {
+                let image = |g: &modrob_groups::Perm, k: usize| {
+                    if k == usize::MAX {
+                        k
+                    } else {
+                        g.image(k)
+                    }
+                };
+                let (ci, co) = groups[m]
+                    .elements()
+                    .iter()
+                    .map(|g| (image(g, i), image(g, o)))
+                    .min()
+                    .unwrap_or((i, o));
+                (classes[m], ci, co)
+            })
+            .collect())
+    }
+
+    /// How many of the assemblies are distinct robots up to module symmetry: the
+    /// number of distinct canonical forms ([`LiuSpace::canonical_form`]) over the
+    /// listing when it has at most `limit` assemblies; past it, the count over the
+    /// database with identical modules merged, which is the same number when every
+    /// module's rotation group fixes its connectors (checked; `None` otherwise).
+    pub fn distinct_robots(&self, limit: u128) -> Result<Option<(u128, DistinctMethod)>, String> {
+        let classes = hardware_classes(self.db);
+        let mut groups = Vec::with_capacity(self.db.modules.len());
+        for m in &self.db.modules {
+            let g = m
+                .rotation_group()
+                .map_err(|e| format!("module `{}`: {e}", m.id()))?;
+            groups.push(g.port_group().clone());
+        }
+        if self.count()? <= limit {
+            let mut forms: HashSet<Vec<CanonicalModule>> = HashSet::new();
+            let mut failure = None;
+            self.for_each(
+                |chain| match self.canonical_form(chain, &classes, &groups) {
+                    Ok(f) => {
+                        forms.insert(f);
+                        true
+                    }
+                    Err(e) => {
+                        failure = Some(e);
+                        false
+                    }
+                },
+            );
+            if let Some(e) = failure {
+                return Err(e);
+            }
+            return Ok(Some((forms.len() as u128, DistinctMethod::CanonicalForms)));
+        }
+        if groups.iter().all(|g| g.order() == 1) {
+            let merged = merge_identical(self.db);
+            let n = self.rules.space(&merged)?.count()?;
+            return Ok(Some((n, DistinctMethod::MergedModules)));
+        }
+        Ok(None)
+    }
+}
+
+/// Per module of `db`, the index of its hardware class: modules equal in everything
+/// but their header and IDs ([`merge_identical`]) share one, numbered in file order
+/// of their first member.
+pub fn hardware_classes(db: &ModuleDb) -> Vec<usize> {
+    let mut keys: Vec<String> = Vec::new();
+    db.modules
+        .iter()
+        .map(|m| {
+            let key = hardware_key(m);
+            match keys.iter().position(|k| *k == key) {
+                Some(i) => i,
+                None => {
+                    keys.push(key);
+                    keys.len() - 1
+                }
+            }
+        })
+        .collect()
 }
 
 impl LiuRules {

@@ -312,6 +312,14 @@ fn liu_counts_equal_timors() {
                 true
             });
             assert_eq!(listed, want, "{case}");
+            // canonical forms over the listing agree with the count over the
+            // merged database (every Liu module's group fixes its connectors)
+            let (n, method) = space.distinct_robots(u128::MAX).unwrap().unwrap();
+            assert_eq!(method, modrob_aim::liu::DistinctMethod::CanonicalForms);
+            assert_eq!(n, rules.distinct(&d).unwrap(), "{case}");
+            let (m, method) = space.distinct_robots(0).unwrap().unwrap();
+            assert_eq!(method, modrob_aim::liu::DistinctMethod::MergedModules);
+            assert_eq!(m, n, "{case}");
         }
         assert!(rules.distinct(&d).unwrap() <= want);
     }

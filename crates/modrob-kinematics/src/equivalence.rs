@@ -443,7 +443,16 @@ pub fn kinematic_classes(
     for model in &models {
         chains.push(serial_chain(model, catalog)?);
     }
-    let mut parent: Vec<usize> = (0..aims.len()).collect();
+    Ok(chain_classes(&chains))
+}
+
+/// The kinematic equivalence classes (Def. 5.12) of serial chains: a partition of
+/// `0..chains.len()` into classes, each in increasing order, classes ordered by
+/// their first member. Chains are first bucketed by joint motions and `(d, α)`
+/// signature (5.40)–(5.41), then compared within a bucket
+/// ([`chains_equivalent`]).
+pub fn chain_classes(chains: &[SerialChain]) -> Vec<Vec<usize>> {
+    let mut parent: Vec<usize> = (0..chains.len()).collect();
     fn find(p: &mut [usize], mut x: usize) -> usize {
         while p[x] != x {
             p[x] = p[p[x]];
@@ -480,13 +489,62 @@ pub fn kinematic_classes(
         }
     }
     let mut classes: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
-    for i in 0..aims.len() {
+    for i in 0..chains.len() {
         let r = find(&mut parent, i);
         classes.entry(r).or_default().push(i);
     }
     let mut out: Vec<Vec<usize>> = classes.into_values().collect();
     out.sort_by_key(|c| c[0]);
-    Ok(out)
+    out
+}
+
+/// (5.32), (5.33) for a serial assembly of real modules: the joint twists of `model`
+/// at joint position 0 in its world frame (`basePose`'s), base to TCP (the columns
+/// of [`AssemblyModel::spatial_jacobian`], rows `(v, w)`), their motions, and the
+/// TCP's pose as the end pose, with no symmetric rotation but the identity (a
+/// module's free connector is keyed). Joint limits are left out, as Def. 5.12
+/// leaves them. Errors when a joint is not between the base and the TCP (the
+/// assembly branches).
+///
+/// [`AssemblyModel::spatial_jacobian`]: crate::assembly::AssemblyModel::spatial_jacobian
+pub fn assembly_chain(model: &crate::assembly::AssemblyModel) -> Result<SerialChain, String> {
+    use crate::assembly::NodeKind;
+    let zero = vec![0.0; model.dof()];
+    let poses = model.forward(&zero)?;
+    let j = model.spatial_jacobian(&zero)?;
+    let mut on_path = Vec::new();
+    let mut at = Some(model.tcp);
+    while let Some(i) = at {
+        if let NodeKind::Joint { variable, kind, .. } = model.nodes[i].kind {
+            on_path.push((variable, kind));
+        }
+        at = model.nodes[i].parent;
+    }
+    if on_path.len() != model.dof() {
+        return Err(format!(
+            "{} of the assembly's {} joints are not between the base and the TCP: kinematic equivalence (Def. 5.12) is for serial robots",
+            model.dof() - on_path.len(),
+            model.dof()
+        ));
+    }
+    on_path.reverse();
+    Ok(SerialChain {
+        twists: on_path
+            .iter()
+            .map(|&(v, _)| Twist::from_iterator((0..6).map(|r| j[(r, v)])))
+            .collect(),
+        motions: on_path
+            .iter()
+            .map(|&(_, k)| match k {
+                modrob_aim::JointKind::Prismatic => Motion::Prismatic,
+                _ => Motion::Revolute,
+            })
+            .collect(),
+        variables: on_path.iter().map(|&(v, _)| v).collect(),
+        end_pose: poses[model.tcp],
+        end_link: model.tcp,
+        end_symmetries: vec![Matrix3::identity()],
+    })
 }
 
 /// A tree robot at its zero posture, as the extension of Def. 5.12 to trees needs:

@@ -323,8 +323,9 @@ fn write_gallery(
 
 /// `modrob enumerate --liu --catalog modules.json …`: Liu's serial rules over a module
 /// database (`modrob_aim::liu`), counted — `liu`, Timor's `len(Science2019(…))`, and
-/// `distinct`, the assemblies that differ as hardware — or listed as CoBRA assembly
-/// JSON lines.
+/// `distinct`, the assemblies that are distinct robots up to module symmetry
+/// (canonical forms), and `kinematic_classes` (Def. 5.12) where there are at most
+/// [`KINEMATIC_CLASSES_LIMIT`] — or listed as CoBRA assembly JSON lines.
 fn run_liu(args: &Args) -> Result<(), String> {
     let db = args.common.load_module_db()?;
     let rules = modrob_aim::liu::LiuRules {
@@ -363,11 +364,18 @@ fn run_liu(args: &Args) -> Result<(), String> {
         });
         return failure.map_or(Ok(()), Err);
     }
-    let distinct = rules.distinct(&db)?;
+    let distinct = space.distinct_robots(modrob_aim::liu::DISTINCT_LISTING_LIMIT)?;
+    let classes = liu_kinematic_classes(&space, liu);
+    let (classes_json, classes_text) = match &classes {
+        Ok(n) => (serde_json::json!(n), n.to_string()),
+        Err(reason) => (serde_json::Value::Null, format!("not computed ({reason})")),
+    };
     if args.common.json {
-        print_json(&serde_json::json!({
+        let mut v = serde_json::json!({
             "liu": big_json(&BigUint::from(liu)),
-            "distinct": big_json(&BigUint::from(distinct)),
+            "distinct": distinct.map(|(n, _)| big_json(&BigUint::from(n))),
+            "distinct_method": distinct.map(|(_, m)| m.as_str()),
+            "kinematic_classes": classes_json,
             "module_set": db.name,
             "rules": {
                 "min_dof": rules.min_dof,
@@ -377,10 +385,58 @@ fn run_liu(args: &Args) -> Result<(), String> {
                 "max_links_before_first_joint": rules.max_links_before_first_joint,
                 "max_links_after_last_joint": rules.max_links_after_last_joint,
             },
-        }))
+        });
+        if let Err(reason) = &classes {
+            v["kinematic_classes_reason"] = serde_json::json!(reason);
+        }
+        print_json(&v)
     } else {
+        let distinct = distinct.map_or("an unknown number".to_string(), |(n, _)| n.to_string());
         emit(&format!(
-            "{liu} assemblies by Liu's rules (Timor's Science2019), {distinct} of them different hardware (modules equal but for their IDs merged)"
+            "{liu} assemblies by Liu's rules (Timor's Science2019), {distinct} of them distinct robots up to module symmetry (canonical forms: identical modules merged, connectors up to each module's rotation group); kinematic classes (Def. 5.12): {classes_text}"
         ))
     }
+}
+
+/// The most assemblies whose kinematic classes `enumerate --liu` computes: each is
+/// built into its kinematic model and compared with the others of its `(d, α)`
+/// bucket, up to `n²/2` equivalence tests.
+pub const KINEMATIC_CLASSES_LIMIT: u128 = 2_000;
+
+/// The number of kinematic equivalence classes (Def. 5.12) of the `liu` assemblies of
+/// `space`, or why it is not computed (more than [`KINEMATIC_CLASSES_LIMIT`]).
+fn liu_kinematic_classes(
+    space: &modrob_aim::liu::LiuSpace<'_>,
+    liu: u128,
+) -> Result<usize, String> {
+    use modrob_kinematics::assembly::AssemblyModel;
+    use modrob_kinematics::equivalence::{assembly_chain, chain_classes};
+    if liu > KINEMATIC_CLASSES_LIMIT {
+        return Err(format!(
+            "{liu} assemblies are more than the {KINEMATIC_CLASSES_LIMIT} whose kinematic models are compared pairwise"
+        ));
+    }
+    let db = space.db();
+    let mut chains = Vec::new();
+    let mut failure = None;
+    space.for_each(|chain| {
+        let ids: Vec<&str> = chain.iter().map(|&i| db.modules[i].id()).collect();
+        let built = modrob_aim::cobra::Assembly::serial(db, &ids)
+            .and_then(|a| AssemblyModel::new(db, &a))
+            .and_then(|m| assembly_chain(&m));
+        match built {
+            Ok(c) => {
+                chains.push(c);
+                true
+            }
+            Err(e) => {
+                failure = Some(format!("assembly {}: {e}", ids.join(" ")));
+                false
+            }
+        }
+    });
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    Ok(chain_classes(&chains).len())
 }

@@ -309,3 +309,149 @@ fn draw_writes_an_improv_robot_with_its_meshes() {
     assert!(!ok && err.contains("are for AIMs"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The chains of a Liu setting and their kinematic models, listed by the library.
+fn liu_models(
+    db: &modrob_aim::ModuleDb,
+    rules: &modrob_aim::liu::LiuRules,
+) -> Vec<(Vec<String>, modrob_kinematics::assembly::AssemblyModel)> {
+    let space = rules.space(db).unwrap();
+    let mut out = Vec::new();
+    space.for_each(|chain| {
+        let ids: Vec<&str> = chain.iter().map(|&i| db.modules[i].id()).collect();
+        let a = modrob_aim::cobra::Assembly::serial(db, &ids).unwrap();
+        let m = modrob_kinematics::assembly::AssemblyModel::new(db, &a).unwrap();
+        out.push((ids.iter().map(|s| s.to_string()).collect(), m));
+        true
+    });
+    out
+}
+
+#[test]
+fn liu_distinct_and_kinematic_classes_are_derived_independently() {
+    let v = json(&[
+        "enumerate",
+        "--catalog",
+        &improv(),
+        "--liu",
+        "--min-dof",
+        "1",
+        "--max-dof",
+        "3",
+        "--max-links-between-joints",
+        "1",
+        "--count",
+        "--json",
+    ]);
+    assert_eq!(v["liu"], 16);
+    let text = std::fs::read_to_string(improv()).unwrap();
+    let db = modrob_aim::ModuleDb::from_json_str(&text, &improv()).unwrap();
+    let rules = modrob_aim::liu::LiuRules {
+        min_dof: 1,
+        max_dof: 3,
+        max_links_between_joints: 1,
+        ..Default::default()
+    };
+    let models = liu_models(&db, &rules);
+    assert_eq!(models.len(), 16);
+    // distinct by hand: the 16 are base 1, one PB joint module (21, 22, 23, 29) and
+    // one of four end modules; PB24 (ID 29) is PB22 (ID 22) under another ID, and
+    // every module's connectors are a male and a female (trivial rotation groups):
+    // 3 × 4 robots
+    let renamed: std::collections::HashSet<Vec<String>> = models
+        .iter()
+        .map(|(ids, _)| {
+            ids.iter()
+                .map(|i| {
+                    if i == "29" {
+                        "22".to_string()
+                    } else {
+                        i.clone()
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    assert_eq!(renamed.len(), 12);
+    assert_eq!(v["distinct"], 12);
+    // kinematic classes by brute force over joint-angle samples. An upper bound:
+    // chains merged when f_A(θ) = f_B(sθ + φ) at sampled θ for some signs s = ±1
+    // and offsets φ in quarter turns. A lower bound: chains whose TCP distance from
+    // the base has different extremes over a grid of postures are not equivalent.
+    let tcp = |m: &modrob_kinematics::assembly::AssemblyModel, q: &[f64]| {
+        m.forward(q).unwrap()[m.tcp].to_homogeneous()
+    };
+    let samples: Vec<Vec<f64>> = (0..5)
+        .map(|k| vec![0.37 + 1.1 * k as f64, -0.81 + 0.7 * k as f64])
+        .collect();
+    let equivalent = |a: &modrob_kinematics::assembly::AssemblyModel,
+                      b: &modrob_kinematics::assembly::AssemblyModel| {
+        let turns = [0.0, 0.5, 1.0, 1.5].map(|t| t * std::f64::consts::PI);
+        for s0 in [1.0, -1.0] {
+            for s1 in [1.0, -1.0] {
+                for p0 in turns {
+                    for p1 in turns {
+                        if samples.iter().all(|q| {
+                            let qb = [s0 * q[0] + p0, s1 * q[1] + p1];
+                            (tcp(a, q) - tcp(b, &qb)).norm() < 1e-9
+                        }) {
+                            return true;
+                        }
+                    }
+                }
+            }
+        }
+        false
+    };
+    let n = models.len();
+    let mut class: Vec<usize> = (0..n).collect();
+    for i in 0..n {
+        for j in 0..i {
+            if class[j] == j && equivalent(&models[i].1, &models[j].1) {
+                class[i] = j;
+                break;
+            }
+        }
+    }
+    let upper = (0..n).filter(|&i| class[i] == i).count();
+    let extremes = |m: &modrob_kinematics::assembly::AssemblyModel| {
+        let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+        for a in 0..60 {
+            for b in 0..60 {
+                let t =
+                    |k: i32| -std::f64::consts::PI + std::f64::consts::TAU * f64::from(k) / 60.0;
+                let p = tcp(m, &[t(a), t(b)]);
+                let d = (p[(0, 3)].powi(2) + p[(1, 3)].powi(2) + p[(2, 3)].powi(2)).sqrt();
+                lo = lo.min(d);
+                hi = hi.max(d);
+            }
+        }
+        ((lo * 1e6).round() as i64, (hi * 1e6).round() as i64)
+    };
+    let lower = models
+        .iter()
+        .map(|(_, m)| extremes(m))
+        .collect::<std::collections::HashSet<_>>()
+        .len();
+    assert_eq!((lower, upper), (8, 8), "bounds on the kinematic classes");
+    assert_eq!(v["kinematic_classes"], 8);
+}
+
+#[test]
+fn liu_kinematic_classes_are_null_with_a_reason_above_the_limit() {
+    let v = json(&[
+        "enumerate",
+        "--catalog",
+        &improv(),
+        "--liu",
+        "--count",
+        "--json",
+    ]);
+    assert!(v["liu"].as_u64().unwrap() > 2000);
+    assert!(v["kinematic_classes"].is_null());
+    assert!(v["kinematic_classes_reason"]
+        .as_str()
+        .unwrap()
+        .contains("more than the 2000"));
+    assert!(v["distinct"].as_u64().unwrap() <= v["liu"].as_u64().unwrap());
+}
