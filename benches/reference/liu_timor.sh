@@ -11,7 +11,9 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 repeats="${1:-5}"
-tools=/work/shared/tools/timor-venv.sh
+tools="${TIMOR_VENV_SCRIPT:-$root/../shared/tools/timor-venv.sh}"
+[ -f "$tools" ] || tools="$root/../../shared/tools/timor-venv.sh"
+[ -f "$tools" ] || tools=/work/shared/tools/timor-venv.sh
 python="$(bash "$tools")"
 cd "$root"
 cargo build -q --release -p modrob
