@@ -1,5 +1,6 @@
 """Times Timor-python's Science2019 on the settings of liu_timor.sh: len() (counting)
-and iterating every assembly (listing), best of REPEATS runs each; prints JSON."""
+and iterating every assembly (listing, skipped for a case with "count_only"), best
+of REPEATS runs each; prints JSON."""
 import json, sys, time
 from pathlib import Path
 from timor.Module import ModulesDB
@@ -13,8 +14,12 @@ for c in cases:
     best_count = best_list = float("inf")
     for _ in range(repeats):
         t = time.perf_counter(); n = len(Science2019(db, **c["args"])); best_count = min(best_count, time.perf_counter() - t)
-    for _ in range(max(1, repeats // 3)):
-        t = time.perf_counter(); m = sum(1 for _ in Science2019(db, **c["args"])); best_list = min(best_list, time.perf_counter() - t)
-    assert n == m, (n, m)
-    out.append({"db": c["db"], "args": c["args"], "count": n, "count_s": best_count, "list_s": best_list})
+    if c.get("count_only"):
+        best_list = None
+    else:
+        for _ in range(max(1, repeats // 3)):
+            t = time.perf_counter(); m = sum(1 for _ in Science2019(db, **c["args"])); best_list = min(best_list, time.perf_counter() - t)
+        assert n == m, (n, m)
+    out.append({"db": c["db"], "args": c["args"], "count": n, "count_s": best_count, "list_s": best_list,
+                "count_only": bool(c.get("count_only"))})
 print(json.dumps(out))

@@ -4,7 +4,8 @@
 # lines to /dev/null) against Timor-python 1.1.1's Science2019 (len() for counting;
 # iterating every ModuleAssembly for listing, inside one Python process after the
 # database is read). Best of REPEATS runs (default 5; listing in Timor best of
-# REPEATS/3). The Timor venv is built by ../shared/tools/timor-venv.sh; never by CI.
+# REPEATS/3). Cases marked count_only (too many assemblies to list) are counted
+# only. The Timor venv is built by ../shared/tools/timor-venv.sh; never by CI.
 #
 # usage: bash benches/reference/liu_timor.sh [REPEATS]
 set -euo pipefail
@@ -20,7 +21,9 @@ cargo build -q --release -p modrob
 modrob="$(cargo metadata --format-version 1 --no-deps | sed -n 's/.*"target_directory":"\([^"]*\)".*/\1/p')/release/modrob"
 cases='[{"db": "IMPROV", "args": {"min_dof": 1, "max_dof": 3, "max_links_between_joints": 1}},
  {"db": "IMPROV", "args": {"min_dof": 6, "max_dof": 6, "min_links_between_joints": 1, "max_links_between_joints": 1}},
- {"db": "geometric_primitive_modules", "args": {"min_dof": 2, "max_dof": 3, "min_links_between_joints": 1, "max_links_between_joints": 2}}]'
+ {"db": "geometric_primitive_modules", "args": {"min_dof": 2, "max_dof": 3, "min_links_between_joints": 1, "max_links_between_joints": 2}},
+ {"db": "IMPROV", "args": {"min_dof": 0, "max_dof": 6}, "count_only": true},
+ {"db": "IMPROV", "args": {"min_dof": 0, "max_dof": 8}, "count_only": true}]'
 echo "== Liu side by side, $(date -u '+%Y-%m-%d %H:%M UTC'), nproc=$(nproc), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), load $(cut -d' ' -f1-3 /proc/loadavg)"
 best() { # best wall time in seconds of REPEATS runs of "$@"
     local b=999999
@@ -32,21 +35,28 @@ best() { # best wall time in seconds of REPEATS runs of "$@"
 }
 flags() { python3 -c "import json,sys; a=json.loads(sys.argv[1]); print(' '.join(f'--{k.replace(\"_\",\"-\")} {v}' for k,v in a.items()))" "$1"; }
 timor="$("$python" "$here/liu_timor.py" "$root" "$repeats" "$cases" 2>/dev/null)"
-echo "| database | rules | assemblies | Timor count (s) | modrob count (s) | Timor list (s) | modrob list (s) |"
-echo "|---|---|---:|---:|---:|---:|---:|"
+echo "| database | rules | assemblies | Timor count (s) | modrob count (s) | ratio | Timor list (s) | modrob list (s) | ratio |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
 python3 -c "import json,sys; [print(json.dumps(c)) for c in json.loads(sys.argv[1])]" "$timor" | while read -r c; do
     db=$(python3 -c "import json,sys; print(json.loads(sys.argv[1])['db'])" "$c")
     args=$(python3 -c "import json,sys; print(json.dumps(json.loads(sys.argv[1])['args']))" "$c")
     f=$(flags "$args")
     # shellcheck disable=SC2086
     mc=$(best "$modrob" enumerate --catalog "fixtures/modules/$db/modules.json" --liu $f --count --json)
-    # shellcheck disable=SC2086
-    ml=$(best "$modrob" enumerate --catalog "fixtures/modules/$db/modules.json" --liu $f --list)
+    ml=nan
+    if [ "$(python3 -c "import json,sys; print(json.loads(sys.argv[1])['count_only'])" "$c")" = False ]; then
+        # shellcheck disable=SC2086
+        ml=$(best "$modrob" enumerate --catalog "fixtures/modules/$db/modules.json" --liu $f --list --max 100000000)
+    fi
     python3 -c "
 import json,sys
 c=json.loads(sys.argv[1]); mc=float(sys.argv[2]); ml=float(sys.argv[3])
 rules=' '.join(f'{k}={v}' for k,v in c['args'].items())
-print(f\"| {c['db']} | {rules} | {c['count']} | {c['count_s']:.4f} | {mc:.4f} | {c['list_s']:.2f} | {ml:.4f} |\")
+ratio=lambda t, m: f'{t / m:.0f}×' if m > 0 else '—'
+tl='—' if c['list_s'] is None else f\"{c['list_s']:.2f}\"
+mls='—' if c['list_s'] is None else f'{ml:.4f}'
+lr='—' if c['list_s'] is None else ratio(c['list_s'], ml)
+print(f\"| {c['db']} | {rules} | {c['count']} | {c['count_s']:.4f} | {mc:.4f} | {ratio(c['count_s'], mc)} | {tl} | {mls} | {lr} |\")
 " "$c" "$mc" "$ml"
 done
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -29,7 +29,7 @@ use std::collections::{HashMap, HashSet};
 /// The most assemblies [`LiuSpace::distinct_robots`] lists to count canonical forms;
 /// past it the count is the merged database's (equal to it when every module's
 /// rotation group fixes its connectors, as in every space Liu's rules accept).
-pub const DISTINCT_LISTING_LIMIT: u128 = 200_000;
+pub const DISTINCT_LISTING_LIMIT: u128 = 2_000;
 
 /// How [`LiuSpace::distinct_robots`] arrived at its count.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
