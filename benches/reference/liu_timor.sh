@@ -52,7 +52,7 @@ python3 -c "import json,sys; [print(json.dumps(c)) for c in json.loads(sys.argv[
 import json,sys
 c=json.loads(sys.argv[1]); mc=float(sys.argv[2]); ml=float(sys.argv[3])
 rules=' '.join(f'{k}={v}' for k,v in c['args'].items())
-ratio=lambda t, m: f'{t / m:.0f}×' if m > 0 else '—'
+ratio=lambda t, m: '—' if m <= 0 else (f'{t / m:.0f}×' if t / m >= 10 else f'{t / m:.1f}×')
 tl='—' if c['list_s'] is None else f\"{c['list_s']:.2f}\"
 mls='—' if c['list_s'] is None else f'{ml:.4f}'
 lr='—' if c['list_s'] is None else ratio(c['list_s'], ml)
