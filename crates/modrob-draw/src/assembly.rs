@@ -85,7 +85,9 @@ pub fn draw_assembly(
     options: &DrawOptions,
 ) -> Result<Picture, DrawError> {
     crate::robot::check_size(options.width, options.height)?;
-    let poses = model.forward(q).map_err(DrawError::Assembly)?;
+    let poses = model
+        .forward(q)
+        .map_err(|e| DrawError::Assembly(e.to_string()))?;
     let mut meshes: HashMap<PathBuf, Mesh> = HashMap::new();
     let mut drawn: Vec<Drawn> = Vec::new();
     let mut faces: Vec<(Face, usize)> = Vec::new();

@@ -510,8 +510,8 @@ pub fn chain_classes(chains: &[SerialChain]) -> Vec<Vec<usize>> {
 pub fn assembly_chain(model: &crate::assembly::AssemblyModel) -> Result<SerialChain, String> {
     use crate::assembly::NodeKind;
     let zero = vec![0.0; model.dof()];
-    let poses = model.forward(&zero)?;
-    let j = model.spatial_jacobian(&zero)?;
+    let poses = model.forward(&zero).map_err(|e| e.to_string())?;
+    let j = model.spatial_jacobian(&zero).map_err(|e| e.to_string())?;
     let mut on_path = Vec::new();
     let mut at = Some(model.tcp);
     while let Some(i) = at {
