@@ -261,6 +261,9 @@ pub struct LinkType {
     /// The built-in `FB` stands robots on its top face, port 5, as Chapter 6's
     /// robots do (the hashed AIM (5.29) of Example 5.10).
     pub base_port: Option<usize>,
+    /// The link module's mass, centre of mass and inertia (in the module frame), when
+    /// the catalog gives them (`mass`, `com`, `inertia`); the thesis gives none.
+    pub inertia: Option<Inertia>,
     group: RotationGroup,
 }
 
@@ -321,6 +324,7 @@ impl LinkType {
             orientations,
             symmetry,
             base_port: None,
+            inertia: None,
             group,
         })
     }
@@ -379,7 +383,7 @@ impl LinkType {
             },
             bodies: vec![Body {
                 id: self.name.clone(),
-                inertia: Inertia::zero(),
+                inertia: self.inertia.clone().unwrap_or_else(Inertia::zero),
                 visual: Vec::new(),
                 collision: Vec::new(),
                 connectors: self

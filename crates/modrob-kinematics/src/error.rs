@@ -70,6 +70,24 @@ pub enum KinematicsError {
         /// What was asked.
         operation: &'static str,
     },
+    /// A vector of the wrong length for the dynamics (joint velocities, accelerations).
+    #[error(
+        "{found} values given for the {what}s, but the robot has {expected} degrees of freedom"
+    )]
+    WrongLength {
+        /// Which input (`joint velocity`, `joint acceleration`).
+        what: &'static str,
+        /// Values given.
+        found: usize,
+        /// Degrees of freedom.
+        expected: usize,
+    },
+    /// A dynamics model that cannot be built (no masses, a malformed body list).
+    #[error("dynamics: {problem}")]
+    Dynamics {
+        /// What is wrong.
+        problem: String,
+    },
     /// The URDF writer failed.
     #[error("cannot write the URDF: {problem}")]
     Urdf {

@@ -24,6 +24,11 @@
 //!   pre-test (5.40)–(5.43) and end-link symmetric rotations (5.34), its extension
 //!   to branching trees, and a partition of any list of AIMs into kinematic
 //!   equivalence classes.
+//! - [`dynamics`]: inverse dynamics of any tree — recursive Newton–Euler [`rnea`],
+//!   [`generalized_gravity`] and the joint-space inertia matrix by the
+//!   composite-rigid-body algorithm [`crba`] — on one [`DynamicsModel`] that both an
+//!   AIM [`Model`] (link types with masses) and an [`assembly::AssemblyModel`] lower
+//!   into, with a [`DynamicsData`] workspace.
 //! - [`urdf`]: URDF export of any tree through `urdf-rs`.
 //! - [`assembly`]: kinematics of assemblies of real modules (CoBRA/Timor module
 //!   databases): every body's pose, the TCP, its spatial Jacobian.
@@ -49,6 +54,7 @@
 //! ```
 
 pub mod assembly;
+pub mod dynamics;
 pub mod equivalence;
 pub mod error;
 pub mod ik;
@@ -63,6 +69,7 @@ pub mod tolerance;
 pub mod trig;
 pub mod urdf;
 
+pub use dynamics::{crba, generalized_gravity, rnea, DynamicsData, DynamicsModel};
 pub use equivalence::{
     kinematic_classes, kinematically_equivalent, tree_equivalent, Equivalence, TreeEquivalence,
 };

@@ -49,17 +49,17 @@ pub struct Dyad {
 /// (`s = |w|`, pitch `h = w·v/|w|²`), `A · Tz(sθ) · A⁻¹` for a translation
 /// (`s = |v|`). Built once in [`Model::new`].
 #[derive(Clone, Debug)]
-struct ScrewFrame {
+pub(crate) struct ScrewFrame {
     /// `|w|` (rotary) or `|v|` (translation): the rate along the unit screw.
-    scale: f64,
+    pub(crate) scale: f64,
     /// Pitch `h` of the unit screw (0 for R); unused for a translation.
-    pitch: f64,
+    pub(crate) pitch: f64,
     /// Whether the motion is a pure translation (w = 0).
-    prismatic: bool,
+    pub(crate) prismatic: bool,
     /// What follows this motion: `A_k⁻¹ A_{k+1}` before the next motion of the same
     /// dyad (`None` when the frames coincide, as for the two motions of a C joint), or
     /// `A_k⁻¹ T_ij(0)` after the last.
-    next: Option<Fixed>,
+    pub(crate) next: Option<Fixed>,
 }
 
 /// A constant pose of the model (an axis frame, a port's `T_ij(0)`, their
@@ -69,8 +69,8 @@ struct ScrewFrame {
 /// same to the bit as the full product (the products by 0 and ±1 it skips are exact),
 /// signs of zero apart.
 #[derive(Clone, Copy, Debug)]
-struct Fixed {
-    pose: Pose,
+pub(crate) struct Fixed {
+    pub(crate) pose: Pose,
     /// For every column `k` of the rotation, the column of the left factor it takes
     /// and its sign, when every entry of the rotation is exactly 0 or ±1.
     permutation: Option<[(usize, f64); 3]>,
@@ -125,16 +125,16 @@ impl Fixed {
 /// The precomputed frames of one dyad: `A_1` (the first motion's axis frame in the
 /// predecessor's frame) and its motions.
 #[derive(Clone, Debug)]
-struct DyadFrames {
-    pre: Fixed,
-    motions: Vec<ScrewFrame>,
+pub(crate) struct DyadFrames {
+    pub(crate) pre: Fixed,
+    pub(crate) motions: Vec<ScrewFrame>,
 }
 
 impl DyadFrames {
     /// `A_K⁻¹ T_ij(0)`: from the last motion's axis frame to the successor's frame.
     /// `None` only for a dyad without motions, which no joint kind has
     /// (`ports::motions`).
-    fn last_next(&self) -> Option<&Fixed> {
+    pub(crate) fn last_next(&self) -> Option<&Fixed> {
         self.motions.last().and_then(|m| m.next.as_ref())
     }
 }
@@ -209,12 +209,12 @@ pub struct Model {
     link_types: Vec<modrob_aim::TypeName>,
     dyads: Vec<Dyad>,
     /// For every dyad, its screw frames (the fast form of (5.12)).
-    frames: Vec<DyadFrames>,
+    pub(crate) frames: Vec<DyadFrames>,
     /// For every dyad, the pose of its first axis frame `A_1` in the frame of the
     /// parent dyad's last axis frame (that dyad's last `next` times this dyad's
     /// `pre`), or in the base frame for a dyad at the base: the one product per joint
     /// of [`end_link_kinematics`].
-    bridge: Vec<Fixed>,
+    pub(crate) bridge: Vec<Fixed>,
     /// For every link, the dyads on its path from the base, base first.
     path: Vec<Vec<usize>>,
     /// For every 0-based joint (column), its position in `dyads`.
