@@ -18,6 +18,10 @@
 //! kind = "revolute"        # revolute | prismatic | helical | cylindrical | limited-revolute
 //! length = 1.0
 //! # pitch = 0.1            # helical joints: advance per radian
+//! # lower = -1.5           # optional limits: position (rad or length units),
+//! # upper = 1.5            #   speed and torque (or force); not for C joints
+//! # velocity = 2.0
+//! # torque = 40.0
 //!
 //! [[link]]
 //! name = "HEX"
@@ -25,6 +29,9 @@
 //! # fixed = true           # a base that cannot rotate: trivial rotation group
 //! # generators = [[2, 1]]  # declare the group (1-based images) instead of deriving it
 //! # base_port = 5          # a fixed base: the port robots stand on by default
+//! # mass = 2.0             # optional, for dynamics: mass, centre of mass in the
+//! # com = [0.0, 0.0, 0.1]  #   module frame (default the origin) and inertia about
+//! # inertia = [[0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.05]]  # it (default 0)
 //! ports = [                # port 1, 2, ... in this order
 //!   { position = [1.0, 0.0, 1.5], normal = [1.0, 0.0, 0.0] },
 //!   { position = [1.0, 0.0, -1.5], normal = [1.0, 0.0, 0.0], key = [0.0, 0.0, 1.0] },
@@ -58,6 +65,10 @@ pub const MAX_ORIENTATIONS: usize = 64;
 /// millimetres. Larger numbers are typos (`1e308`) that turn forward kinematics into
 /// infinities and the drawings into dots.
 pub const MAX_LENGTH: f64 = 1e5;
+
+/// The largest mass a catalog may give a link type, in the catalog's own unit (10⁶:
+/// a thousand tonnes in kilograms); larger numbers are typos.
+pub const MAX_MASS: f64 = 1e6;
 
 /// The longest type name, in characters; names are printed in every AIM.
 pub const MAX_NAME_CHARS: usize = 64;
@@ -216,6 +227,9 @@ pub struct JointType {
     pub length: f64,
     /// Advance per radian, for helical joints.
     pub pitch: Option<f64>,
+    /// Position, velocity and torque limits (`lower`, `upper`, `velocity`, `torque` in
+    /// the catalog; none when not given: [`JointLimits::none`]).
+    pub limits: JointLimits,
 }
 
 /// A connecting port of a link module (Section 2.2): its centre, its outward unit
@@ -369,7 +383,7 @@ impl LinkType {
     }
 
     /// The link as an instance of the one module model: one body (named after the
-    /// type, without mass) whose connectors are the ports `1`, `2`, … — the port's
+    /// type, with the link's mass when the catalog gives one) whose connectors are the ports `1`, `2`, … — the port's
     /// normal as the connector's `z`, its key as `x`, mating at the link's keyed
     /// orientations (or at any turn when keyless). Its
     /// [`Module::rotation_group`](crate::module::Module::rotation_group) is this
@@ -435,7 +449,7 @@ impl JointType {
                 child: 1,
                 pose_parent: Pose::identity(),
                 pose_child: Pose::translation(0.0, 0.0, self.length),
-                limits: JointLimits::none(),
+                limits: self.limits.clone(),
                 gear_ratio: 1.0,
                 motor_inertia: 0.0,
                 friction_coulomb: 0.0,
@@ -581,6 +595,10 @@ struct RawJoint {
     kind: JointKind,
     length: Option<Spanned<f64>>,
     pitch: Option<Spanned<f64>>,
+    lower: Option<Spanned<f64>>,
+    upper: Option<Spanned<f64>>,
+    velocity: Option<Spanned<f64>>,
+    torque: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -596,6 +614,9 @@ struct RawLink {
     generators: Option<Vec<Vec<usize>>>,
     #[serde(default)]
     base_port: Option<usize>,
+    mass: Option<Spanned<f64>>,
+    com: Option<Spanned<[f64; 3]>>,
+    inertia: Option<Spanned<[[f64; 3]; 3]>>,
 }
 
 #[derive(Deserialize)]
@@ -604,6 +625,128 @@ struct RawPort {
     position: [f64; 3],
     normal: [f64; 3],
     key: Option<[f64; 3]>,
+}
+
+/// A link's `mass`, `com` and `inertia` checked (mass finite, ≥ 0 and at most
+/// [`MAX_MASS`]; centre of mass finite and within [`MAX_LENGTH`]; the tensor
+/// symmetric and positive semi-definite, [`Inertia::tensor_problem`]), or `None` when
+/// the link gives none of them; errors carry the field's line.
+type RawInertia<'a> = (
+    &'a Option<Spanned<f64>>,
+    &'a Option<Spanned<[f64; 3]>>,
+    &'a Option<Spanned<[[f64; 3]; 3]>>,
+);
+
+fn link_inertia(
+    (mass, com, inertia): RawInertia<'_>,
+    at: &impl Fn(usize) -> Location,
+) -> Result<Option<Inertia>, (Location, String)> {
+    let Some(mass) = mass else {
+        return match (com, inertia) {
+            (None, None) => Ok(None),
+            (Some(c), _) => Err((
+                at(c.span().start),
+                "`com` without `mass`: give the link's `mass` too".into(),
+            )),
+            (None, Some(i)) => Err((
+                at(i.span().start),
+                "`inertia` without `mass`: give the link's `mass` too".into(),
+            )),
+        };
+    };
+    let m = *mass.get_ref();
+    if !m.is_finite() || !(0.0..=MAX_MASS).contains(&m) {
+        return Err((
+            at(mass.span().start),
+            format!("mass {m:?}: give a finite number ≥ 0 and at most {MAX_MASS:e} (MAX_MASS)"),
+        ));
+    }
+    let com = match com {
+        None => Vector3::zeros(),
+        Some(c) => {
+            let v = Vector3::from(*c.get_ref());
+            if !v.iter().all(|x| x.is_finite() && x.abs() <= MAX_LENGTH) {
+                return Err((
+                    at(c.span().start),
+                    format!(
+                        "com {:?}: give finite coordinates of at most {MAX_LENGTH:e} (MAX_LENGTH)",
+                        c.get_ref()
+                    ),
+                ));
+            }
+            v
+        }
+    };
+    let inertia = match inertia {
+        None => nalgebra::Matrix3::zeros(),
+        Some(i) => {
+            let r = i.get_ref();
+            let t = nalgebra::Matrix3::from_fn(|a, b| r[a][b]);
+            if let Some(problem) = Inertia::tensor_problem(&t) {
+                return Err((at(i.span().start), format!("inertia: {problem}")));
+            }
+            t
+        }
+    };
+    Ok(Some(Inertia {
+        mass: m,
+        com,
+        inertia,
+    }))
+}
+
+/// A joint's `lower`, `upper`, `velocity` and `torque` checked (finite; `lower ≤
+/// upper`; speed and torque > 0; none on a cylindrical joint, whose two motions one
+/// pair of numbers cannot limit), the absent ones unlimited; errors carry the field's
+/// line.
+fn joint_limits(
+    j: &RawJoint,
+    at: &impl Fn(usize) -> Location,
+) -> Result<JointLimits, (Location, String)> {
+    let mut limits = JointLimits::none();
+    let fields = [
+        ("lower", &j.lower),
+        ("upper", &j.upper),
+        ("velocity", &j.velocity),
+        ("torque", &j.torque),
+    ];
+    for (key, v) in fields {
+        let Some(v) = v else { continue };
+        let x = *v.get_ref();
+        let here = at(v.span().start);
+        if j.kind == JointKind::Cylindrical {
+            return Err((
+                here,
+                format!("`{key}`: a cylindrical joint takes no limits (it has two motions)"),
+            ));
+        }
+        let positive = matches!(key, "velocity" | "torque");
+        if !x.is_finite() || (positive && x <= 0.0) {
+            let what = if positive {
+                "a finite number > 0"
+            } else {
+                "a finite number"
+            };
+            return Err((here, format!("{key} = {x:?}: give {what}")));
+        }
+        match key {
+            "lower" => limits.lower = x,
+            "upper" => limits.upper = x,
+            "velocity" => limits.velocity = x,
+            _ => limits.torque = x,
+        }
+    }
+    if limits.lower > limits.upper {
+        let here = j.lower.as_ref().map_or(0, |v| v.span().start);
+        return Err((
+            at(here),
+            format!(
+                "lower = {:?} is above upper = {:?}",
+                limits.lower, limits.upper
+            ),
+        ));
+    }
+    Ok(limits)
 }
 
 /// The text of the file at `path`: at most [`MAX_CATALOG_BYTES`], UTF-8 checked (the
@@ -733,11 +876,13 @@ impl Catalog {
                 }
                 _ => {}
             }
+            let limits = joint_limits(&j, &at).map_err(|(l, p)| err_at(&l, p))?;
             joints.push(JointType {
                 name: j.name,
                 kind: j.kind,
                 length,
                 pitch,
+                limits,
             });
         }
         let mut links: Vec<LinkType> = Vec::new();
@@ -795,6 +940,13 @@ impl Catalog {
                     });
                 }
             }
+            let inertia = link_inertia((&l.mass, &l.com, &l.inertia), &at).map_err(
+                |(location, problem)| CatalogError::Link {
+                    location,
+                    link: l.name.clone(),
+                    problem,
+                },
+            )?;
             let symmetry = match (l.fixed, l.generators) {
                 (true, Some(_)) => {
                     return Err(CatalogError::Link {
@@ -846,6 +998,8 @@ impl Catalog {
                 link: l.name.clone(),
                 problem,
             })?;
+            let mut link = link;
+            link.inertia = inertia;
             links.push(link);
         }
         Ok(Catalog {
@@ -890,6 +1044,7 @@ impl Catalog {
             kind,
             length: d.joint_length,
             pitch,
+            limits: JointLimits::none(),
         };
         let joints = vec![
             joint("R", JointKind::Revolute, None),
@@ -988,6 +1143,17 @@ impl Catalog {
             if let Some(p) = j.pitch {
                 let _ = writeln!(s, "pitch = {}", num(p));
             }
+            let lim = &j.limits;
+            for (key, x) in [
+                ("lower", lim.lower),
+                ("upper", lim.upper),
+                ("velocity", lim.velocity),
+                ("torque", lim.torque),
+            ] {
+                if x.is_finite() {
+                    let _ = writeln!(s, "{key} = {}", num(x));
+                }
+            }
         }
         for l in &self.links {
             let _ = writeln!(s, "\n[[link]]\nname = \"{}\"", l.name);
@@ -996,6 +1162,16 @@ impl Catalog {
             }
             if let Some(p) = l.base_port {
                 let _ = writeln!(s, "base_port = {}", p + 1);
+            }
+            if let Some(i) = &l.inertia {
+                let rows: Vec<String> = i.inertia.row_iter().map(|r| f(&r.transpose())).collect();
+                let _ = writeln!(
+                    s,
+                    "mass = {}\ncom = {}\ninertia = [{}]",
+                    num(i.mass),
+                    f(&i.com),
+                    rows.join(", ")
+                );
             }
             match &l.symmetry {
                 SymmetrySource::Derived => {}

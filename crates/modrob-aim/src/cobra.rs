@@ -626,18 +626,8 @@ fn read_body(
     let com = position(required(m, "r_com", &at)?, &at.key("r_com"))?;
     let inertia = matrix3(required(m, "inertia", &at)?, &at.key("inertia"))?;
     let iat = at.key("inertia");
-    if (inertia - inertia.transpose())
-        .iter()
-        .any(|x| x.abs() > 1e-9 * (1.0 + inertia.norm()))
-    {
-        return Err(iat.err("the inertia tensor is not symmetric"));
-    }
-    if inertia
-        .symmetric_eigenvalues()
-        .iter()
-        .any(|&e| e < -1e-12 * (1.0 + inertia.norm()))
-    {
-        return Err(iat.err("the inertia tensor is not positive semi-definite"));
+    if let Some(problem) = Inertia::tensor_problem(&inertia) {
+        return Err(iat.err(problem));
     }
     let cat = at.key("connectors");
     let mut connectors = Vec::new();

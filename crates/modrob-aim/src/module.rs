@@ -175,6 +175,31 @@ pub struct Inertia {
 }
 
 impl Inertia {
+    /// What is wrong with an inertia tensor, if anything: not symmetric, or not
+    /// positive semi-definite (within [`crate::tolerance::INERTIA_SYMMETRY`] and
+    /// [`crate::tolerance::INERTIA_DEFINITE`] relative to `1 + |I|`). The readers of
+    /// catalogs and module databases share it.
+    pub fn tensor_problem(inertia: &Matrix3<f64>) -> Option<&'static str> {
+        let scale = 1.0 + inertia.norm();
+        if !inertia.iter().all(|x| x.is_finite()) {
+            return Some("the inertia tensor has an entry that is not a finite number");
+        }
+        if (inertia - inertia.transpose())
+            .iter()
+            .any(|x| x.abs() > crate::tolerance::INERTIA_SYMMETRY * scale)
+        {
+            return Some("the inertia tensor is not symmetric");
+        }
+        if inertia
+            .symmetric_eigenvalues()
+            .iter()
+            .any(|&e| e < -crate::tolerance::INERTIA_DEFINITE * scale)
+        {
+            return Some("the inertia tensor is not positive semi-definite");
+        }
+        None
+    }
+
     /// No mass (the thesis' modules carry none).
     pub fn zero() -> Self {
         Inertia {

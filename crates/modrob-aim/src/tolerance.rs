@@ -22,3 +22,11 @@ pub const COINCIDENT: f64 = 1e-6;
 /// Vectors with a cross product smaller than this (relative) are treated as parallel
 /// when building candidate rotations.
 pub const PARALLEL: f64 = 1e-6;
+
+/// An inertia tensor counts as symmetric when its asymmetric entries differ by less
+/// than this, relative to `1 + |I|` (catalogs and module databases alike).
+pub const INERTIA_SYMMETRY: f64 = 1e-9;
+
+/// An inertia tensor counts as positive semi-definite when no eigenvalue is below
+/// minus this, relative to `1 + |I|`.
+pub const INERTIA_DEFINITE: f64 = 1e-12;

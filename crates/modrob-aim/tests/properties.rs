@@ -61,6 +61,7 @@ fn joint(name: &str) -> JointType {
         kind: JointKind::Revolute,
         length: 1.0,
         pitch: None,
+        limits: modrob_aim::module::JointLimits::none(),
     }
 }
 

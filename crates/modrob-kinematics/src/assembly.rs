@@ -504,26 +504,9 @@ pub fn to_urdf(
             NodeKind::Body { module, body } => {
                 let b = &db.modules[model.module_of(module)].bodies[body];
                 let body_name = urdf_body_name(db, model, module, body);
-                let inertia = &b.inertia.inertia;
                 links.push(urdf_rs::Link {
                     name: body_name.clone(),
-                    inertial: urdf_rs::Inertial {
-                        origin: urdf_rs::Pose {
-                            xyz: crate::urdf::vec3(&b.inertia.com),
-                            rpy: urdf_rs::Vec3([0.0; 3]),
-                        },
-                        mass: urdf_rs::Mass {
-                            value: b.inertia.mass,
-                        },
-                        inertia: urdf_rs::Inertia {
-                            ixx: inertia[(0, 0)],
-                            ixy: inertia[(0, 1)],
-                            ixz: inertia[(0, 2)],
-                            iyy: inertia[(1, 1)],
-                            iyz: inertia[(1, 2)],
-                            izz: inertia[(2, 2)],
-                        },
-                    },
+                    inertial: crate::urdf::inertial(&b.inertia),
                     visual: b
                         .visual
                         .iter()

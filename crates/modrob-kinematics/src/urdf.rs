@@ -19,8 +19,14 @@
 //! kinematics equals [`crate::forward_kinematics`] for R, R_l, P and C joints
 //! (tested by reading the file back with `urdf-rs` and composing its joints).
 //!
-//! Links carry no inertia (the thesis gives no masses): `urdf-rs` writes a zero
-//! `<inertial>`, which kinematic tools (Pinocchio, the `k` crate, urdfdom) accept.
+//! A link whose type carries a mass in the catalog (`mass`, `com`, `inertia`) gets
+//! it as its `<inertial>` (origin at the centre of mass, the tensor about it in the
+//! module axes); others carry none (the thesis gives no masses): `urdf-rs` writes a
+//! zero `<inertial>`, which kinematic tools (Pinocchio, the `k` crate, urdfdom)
+//! accept. A joint type's `lower`/`upper` limits make an R joint `revolute` and
+//! replace the default range of R_l and P joints; its `velocity` and `torque` become
+//! the `<limit>`'s `velocity` and `effort`. A catalog without these fields gives the
+//! file it gave before they existed.
 
 use crate::error::KinematicsError;
 use crate::model::Model;
@@ -63,6 +69,27 @@ pub fn urdf_joint_name(joint: usize, n: usize, motions: usize) -> String {
     }
 }
 
+/// A URDF `<inertial>` of a module's inertia: origin at the centre of mass, the
+/// tensor about it.
+pub(crate) fn inertial(i: &modrob_aim::module::Inertia) -> urdf_rs::Inertial {
+    let t = &i.inertia;
+    urdf_rs::Inertial {
+        origin: urdf_rs::Pose {
+            xyz: vec3(&i.com),
+            rpy: urdf_rs::Vec3([0.0; 3]),
+        },
+        mass: urdf_rs::Mass { value: i.mass },
+        inertia: urdf_rs::Inertia {
+            ixx: t[(0, 0)],
+            ixy: t[(0, 1)],
+            ixz: t[(0, 2)],
+            iyy: t[(1, 1)],
+            iyz: t[(1, 2)],
+            izz: t[(2, 2)],
+        },
+    }
+}
+
 fn limit(lower: f64, upper: f64) -> urdf_rs::JointLimit {
     urdf_rs::JointLimit {
         lower,
@@ -83,9 +110,14 @@ pub fn urdf_robot(model: &Model, catalog: &Catalog, name: &str) -> urdf_rs::Robo
         let size = catalog.link(t).map_or(Vector3::repeat(0.1), |l| {
             l.port_half_extents().map(|x| (2.0 * x).max(1e-3))
         });
+        let inertial = catalog
+            .link(t)
+            .ok()
+            .and_then(|l| l.inertia.as_ref())
+            .map_or_else(urdf_rs::Inertial::default, inertial);
         links.push(urdf_rs::Link {
             name: format!("v{}", i + 1),
-            inertial: urdf_rs::Inertial::default(),
+            inertial,
             visual: vec![urdf_rs::Visual {
                 name: Some(t.to_string()),
                 origin: urdf_rs::Pose::default(),
@@ -105,9 +137,13 @@ pub fn urdf_robot(model: &Model, catalog: &Catalog, name: &str) -> urdf_rs::Robo
         let mut parent = format!("v{}", d.predecessor + 1);
         let mut frame = d.initial * Translation3::from(port_point);
         let n_motions = d.motions.len();
+        let given = catalog.joint(&d.joint_type).map_or_else(
+            |_| modrob_aim::module::JointLimits::none(),
+            |j| j.limits.clone(),
+        );
         for (n, mo) in d.motions.iter().enumerate() {
             let child = format!("e{}_{n}", d.joint + 1);
-            let (joint_type, lim) = match (mo, d.kind) {
+            let (mut joint_type, mut lim) = match (mo, d.kind) {
                 (Motion::Prismatic, _) => (
                     urdf_rs::JointType::Prismatic,
                     limit(-d.joint_length, d.joint_length),
@@ -121,6 +157,26 @@ pub fn urdf_robot(model: &Model, catalog: &Catalog, name: &str) -> urdf_rs::Robo
                     urdf_rs::JointLimit::default(),
                 ),
             };
+            if given.lower.is_finite() || given.upper.is_finite() {
+                // URDF needs both bounds: a side the catalog leaves open keeps the
+                // default range's bound
+                if joint_type == urdf_rs::JointType::Continuous {
+                    joint_type = urdf_rs::JointType::Revolute;
+                    lim = limit(-std::f64::consts::PI, std::f64::consts::PI);
+                }
+                if given.lower.is_finite() {
+                    lim.lower = given.lower;
+                }
+                if given.upper.is_finite() {
+                    lim.upper = given.upper;
+                }
+            }
+            if given.velocity.is_finite() {
+                lim.velocity = given.velocity;
+            }
+            if given.torque.is_finite() {
+                lim.effort = given.torque;
+            }
             links.push(urdf_rs::Link {
                 name: child.clone(),
                 inertial: urdf_rs::Inertial::default(),

@@ -154,3 +154,48 @@ fn urdf_notes_lost_pitch() {
     let e2 = robot.joints.iter().find(|j| j.name == "e2").unwrap();
     assert_eq!(e2.joint_type, urdf_rs::JointType::Continuous);
 }
+
+/// A catalog with masses and joint limits (`fixtures/catalogs/thesis-masses.toml`)
+/// puts them into the URDF; the same AIM over the thesis catalog keeps its file.
+#[test]
+fn masses_and_limits_reach_the_urdf() {
+    let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
+    let masses = Catalog::from_file(&root.join("fixtures/catalogs/thesis-masses.toml")).unwrap();
+    let aim = modrob_aim::Aim::parse("5/1 0 0 FB\n1/1 2 0 B\n0 1 9 L\n0 0 10 L\nRl P R 0").unwrap();
+    let model = Model::new(&aim, &masses, 0).unwrap();
+    let text = to_urdf(&model, &masses, "m").unwrap();
+    let robot = urdf_rs::read_from_string(&text).unwrap();
+    let link = |n: &str| robot.links.iter().find(|l| l.name == n).unwrap();
+    assert_eq!(link("v2").inertial.mass.value, 1.0);
+    assert_eq!(link("v3").inertial.mass.value, 2.0);
+    assert_eq!(link("v3").inertial.origin.xyz.0, [0.0, 0.0, 0.1]);
+    assert_eq!(link("v3").inertial.inertia.izz, 1.0 / 3.0);
+    let joint = |n: &str| robot.joints.iter().find(|j| j.name == n).unwrap();
+    let e1 = joint("e1");
+    assert_eq!(e1.joint_type, urdf_rs::JointType::Revolute);
+    assert_eq!(
+        (
+            e1.limit.lower,
+            e1.limit.upper,
+            e1.limit.velocity,
+            e1.limit.effort
+        ),
+        (-2.5, 2.5, 3.0, 40.0)
+    );
+    let e2 = joint("e2");
+    assert_eq!(
+        (e2.limit.lower, e2.limit.upper, e2.limit.effort),
+        (-0.5, 0.5, 200.0)
+    );
+    assert_eq!(joint("e3").joint_type, urdf_rs::JointType::Continuous);
+    // over the thesis catalog: no inertia, the default limits
+    let thesis = Catalog::thesis();
+    let plain = to_urdf(&Model::new(&aim, &thesis, 0).unwrap(), &thesis, "m").unwrap();
+    let robot = urdf_rs::read_from_string(&plain).unwrap();
+    assert!(robot.links.iter().all(|l| l.inertial.mass.value == 0.0));
+    let e1 = robot.joints.iter().find(|j| j.name == "e1").unwrap();
+    assert_eq!(
+        (e1.limit.lower, e1.limit.upper),
+        (-std::f64::consts::PI, std::f64::consts::PI)
+    );
+}
