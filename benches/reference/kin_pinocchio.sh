@@ -20,17 +20,12 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 calls="${1:-200000}"
-venv="$here/.venv"
 target="$(cd "$root" && cargo metadata --format-version 1 --no-deps | sed -n 's/.*"target_directory":"\([^"]*\)".*/\1/p')"
 [ -n "$target" ] || { echo "kin_pinocchio.sh: cannot read the target directory from cargo metadata" >&2; exit 1; }
 out="$here/out"
 mkdir -p "$out"
-if [ ! -x "$venv/bin/python" ]; then
-    python3 -m venv "$venv"
-fi
-if ! "$venv/bin/python" -c 'import pinocchio' 2>/dev/null; then
-    "$venv/bin/pip" install --quiet pin
-fi
+# the scratch venv with Pinocchio: $venv
+. "$here/venv.sh"
 echo "== $(date -u '+%Y-%m-%d %H:%M UTC'), load: $(uptime)"
 echo "== building modrob (release)"
 # Both targets named: with `--example` alone cargo builds only the example, not the

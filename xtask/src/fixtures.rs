@@ -14,6 +14,14 @@
 //!   `../shared/tools/timor-venv.sh`); without one it is skipped, and said so. `--check`
 //!   does not check it: its random assemblies differ from run to run.
 //!
+//! - `fixtures/dynamics/pinocchio-reference.json` (RNEA, CRBA and generalized gravity
+//!   of random AIM trees and assemblies from Pinocchio), by
+//!   `benches/reference/dynamics_pinocchio.py` over the URDFs of a debug `modrob`
+//!   built here, where the scratch venv `benches/reference/.venv` (made by
+//!   `benches/reference/venv.sh`; or `PINOCCHIO_VENV`) imports Pinocchio; without
+//!   one it is skipped, and said so. The script is seeded: `--check` regenerates it
+//!   into a scratch file and compares, where the venv is at hand.
+//!
 //! The two module databases under
 //! `fixtures/modules/` are Timor-python's, copied with their licence, and the two
 //! assemblies under `fixtures/modules/assemblies/` are cases of that reference file.
@@ -75,9 +83,96 @@ fn timor_fixture(root: &Path, out: &Path) -> Result<bool, String> {
     }
 }
 
+/// The Pinocchio-derived dynamics reference (relative to the workspace root).
+const DYNAMICS_FIXTURE: &str = "fixtures/dynamics/pinocchio-reference.json";
+
+/// The Python of the Pinocchio venv (`PINOCCHIO_VENV`, default
+/// `benches/reference/.venv`) if it imports `pinocchio`.
+fn pinocchio_python(root: &Path) -> Option<std::path::PathBuf> {
+    let venv = std::env::var_os("PINOCCHIO_VENV")
+        .map_or_else(|| root.join("benches/reference/.venv"), Into::into);
+    let python = venv.join("bin/python");
+    let ok = std::process::Command::new(&python)
+        .args(["-c", "import pinocchio"])
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    ok.then_some(python)
+}
+
+/// Regenerates [`DYNAMICS_FIXTURE`] into `out` with Pinocchio, over a debug `modrob`
+/// built for it; `Ok(false)` when no Pinocchio venv is at hand.
+fn dynamics_fixture(root: &Path, out: &Path) -> Result<bool, String> {
+    let Some(python) = pinocchio_python(root) else {
+        return Ok(false);
+    };
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let built = std::process::Command::new(&cargo)
+        .args(["build", "-q", "-p", "modrob", "--bin", "modrob"])
+        .current_dir(root)
+        .status()
+        .map_err(|e| format!("cargo build: {e}"))?;
+    if !built.success() {
+        return Err(format!("cargo build -p modrob failed ({built})"));
+    }
+    let target =
+        std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), Into::into);
+    let modrob = target.join("debug/modrob");
+    let status = std::process::Command::new(python)
+        .arg(root.join("benches/reference/dynamics_pinocchio.py"))
+        .arg(root)
+        .arg(out)
+        .arg(&modrob)
+        .status()
+        .map_err(|e| format!("dynamics_pinocchio.py: {e}"))?;
+    if status.success() {
+        Ok(true)
+    } else {
+        Err(format!("dynamics_pinocchio.py failed ({status})"))
+    }
+}
+
+/// Regenerates or checks [`DYNAMICS_FIXTURE`]; pushes onto `stale` when a check
+/// finds it differs. `Err` when the script fails.
+fn dynamics(root: &Path, check: bool, stale: &mut Vec<String>) -> Result<(), String> {
+    let path = root.join(DYNAMICS_FIXTURE);
+    let skipped =
+        "no Pinocchio venv; make one with `bash benches/reference/venv.sh` or set PINOCCHIO_VENV";
+    if !check {
+        if dynamics_fixture(root, &path)? {
+            println!("wrote {DYNAMICS_FIXTURE}");
+        } else {
+            println!("xtask fixtures: {DYNAMICS_FIXTURE} skipped ({skipped})");
+        }
+        return Ok(());
+    }
+    let scratch = std::env::temp_dir().join(format!("modrob-dynamics-{}.json", std::process::id()));
+    let made = dynamics_fixture(root, &scratch)?;
+    if !made {
+        println!("xtask fixtures --check: {DYNAMICS_FIXTURE} not checked ({skipped})");
+        return Ok(());
+    }
+    let fresh = std::fs::read_to_string(&scratch).map_err(|e| e.to_string())?;
+    let _ = std::fs::remove_file(&scratch);
+    match std::fs::read_to_string(&path) {
+        Ok(old) if old == fresh => {
+            println!("xtask fixtures --check: {DYNAMICS_FIXTURE} up to date")
+        }
+        Ok(_) => stale.push(format!(
+            "{DYNAMICS_FIXTURE} differs from what dynamics_pinocchio.py computes"
+        )),
+        Err(e) => stale.push(format!("{DYNAMICS_FIXTURE}: {e}")),
+    }
+    Ok(())
+}
+
 /// Writes every generated fixture (or, with `check`, compares it with what is committed).
 pub fn run(root: &Path, check: bool) -> ExitCode {
     let mut stale = Vec::new();
+    if let Err(e) = dynamics(root, check, &mut stale) {
+        eprintln!("xtask fixtures: {DYNAMICS_FIXTURE}: {e}");
+        return ExitCode::FAILURE;
+    }
     // the Timor-derived reference numbers, where Timor-python is at hand; not
     // checked: its random assemblies differ from run to run (Timor's listing order),
     // so a regenerated file is new reference data, not a check of the old

@@ -74,3 +74,9 @@ pub const IK_STALL_WINDOW: usize = 0;
 
 /// Step of the central finite differences the tests compare Jacobians with.
 pub const FINITE_DIFFERENCE_STEP: f64 = 1e-6;
+
+/// Inverse dynamics (RNEA, CRBA, generalized gravity) equal Pinocchio's on the URDFs
+/// modrob exports to this, relative to `1 + |value|` (the fixture
+/// `fixtures/dynamics/pinocchio-reference.json`): the URDF's roll–pitch–yaw angles
+/// and decimal numbers round each placement by a few ulps.
+pub const DYNAMICS_REFERENCE: f64 = 1e-9;
