@@ -78,7 +78,8 @@ pub(crate) fn read_aim(r: &RobotArgs) -> Result<(Catalog, Aim, usize), String> {
     Ok((catalog, aim, base))
 }
 
-fn load(r: &RobotArgs) -> Result<(Catalog, Model), String> {
+/// The catalog and the kinematic model of `--aim` (`--base`, `--catalog`).
+pub(crate) fn load(r: &RobotArgs) -> Result<(Catalog, Model), String> {
     let (catalog, aim, base) = read_aim(r)?;
     let model = Model::new(&aim, &catalog, base).map_err(|e| e.to_string())?;
     Ok((catalog, model))

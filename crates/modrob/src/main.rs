@@ -7,6 +7,7 @@ mod aim;
 mod common;
 mod dist;
 mod draw;
+mod dynamics;
 mod enumerate;
 mod evaluate;
 mod gallery;
@@ -51,6 +52,8 @@ enum Command {
     Ik(kin::IkArgs),
     /// URDF export of an AIM.
     Urdf(kin::UrdfArgs),
+    /// Inverse dynamics of an AIM (a catalog with masses) or an assembly: RNEA τ, gravity torques, mass matrix.
+    Dynamics(dynamics::Args),
     /// MuJoCo MJCF export of an AIM (the URDF's frames, axes, limits and boxes).
     Mjcf(kin::UrdfArgs),
     /// A drawing of an AIM's robot in a posture (SVG or PNG), or with --graph its kinematic graph.
@@ -74,6 +77,7 @@ fn main() -> ExitCode {
         Command::Ik(args) => kin::run_ik(&args),
         Command::Urdf(args) => kin::run_urdf(&args),
         Command::Mjcf(args) => kin::run_mjcf(&args),
+        Command::Dynamics(args) => dynamics::run(&args),
         Command::Draw(args) => draw::run(&args),
         Command::Optimize(args) => optimize::run(&args),
         Command::Evaluate(args) => evaluate::run(&args),

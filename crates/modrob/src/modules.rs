@@ -11,7 +11,7 @@ use modrob_kinematics::assembly::{AssemblyModel, NodeKind};
 use modrob_kinematics::se3::homogeneous_rows;
 
 /// The database, the assembly read against it and its model.
-fn load(r: &RobotArgs) -> Result<(ModuleDb, Assembly, AssemblyModel), String> {
+pub(crate) fn load(r: &RobotArgs) -> Result<(ModuleDb, Assembly, AssemblyModel), String> {
     let db = r.common.load_module_db()?;
     let path = r.assembly.as_ref().ok_or("--assembly FILE is needed")?;
     let text = read_input(path)?;

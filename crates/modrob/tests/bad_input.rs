@@ -7,7 +7,7 @@
 //!
 //! ```toml
 //! what = "one line: what the case is about"
-//! args = ["patterns", "--link", "L", "--joints", "{dir}/x.toml"]   # {dir}: the case's scratch folder
+//! args = ["patterns", "--link", "L", "--joints", "{dir}/x.toml"]   # {dir}: the case's scratch folder, {root}: the workspace's
 //! stdin = "text fed to standard input"          # optional
 //! exit = 1                                      # 0 success, 1 user error, 2 usage
 //! stderr = ["substring", "another"]             # each must appear in stderr
@@ -56,7 +56,12 @@ fn run_case(path: &Path, scratch: &Path) -> Result<(), String> {
         std::fs::write(dir.join(name), content).map_err(|e| e.to_string())?;
     }
     let d = dir.display().to_string();
-    let args: Vec<String> = case.args.iter().map(|a| a.replace("{dir}", &d)).collect();
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let args: Vec<String> = case
+        .args
+        .iter()
+        .map(|a| a.replace("{dir}", &d).replace("{root}", root))
+        .collect();
     let kib = case.memory_mib.unwrap_or(1024) * 1024;
     let mut child = Command::new("sh")
         .arg("-c")
