@@ -56,3 +56,33 @@ pub fn thread_cpu_ns() -> Option<u64> {
     let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
     s.split_whitespace().next()?.parse().ok()
 }
+
+/// The catalog with masses (`fixtures/catalogs/thesis-masses.toml`: the thesis
+/// modules with link masses and inertias) for the dynamics benches.
+pub const THESIS_MASSES: &str = include_str!("../../fixtures/catalogs/thesis-masses.toml");
+
+/// The 6-DOF arm over the catalog with masses and its dynamics model (the dynamics
+/// benches, `benches/dynamics.rs`, `examples/dyn_side_by_side.rs`).
+pub fn arm_6r_dynamics() -> Result<(Model, modrob_kinematics::DynamicsModel), String> {
+    let catalog =
+        Catalog::from_toml_str(THESIS_MASSES, "thesis-masses.toml").map_err(|e| e.to_string())?;
+    let aim = Aim::parse(ARM_6R).map_err(|e| format!("arm-6r.aim: {e}"))?;
+    let model = Model::new(&aim, &catalog, 0).map_err(|e| e.to_string())?;
+    let dynamics = modrob_kinematics::DynamicsModel::from_model(&model, &catalog)
+        .map_err(|e| e.to_string())?;
+    Ok((model, dynamics))
+}
+
+/// The 6-DOF IMPROV assembly `fixtures/modules/assemblies/improv-6dof.json` and its
+/// dynamics model (the module database's own masses).
+pub fn improv_6dof_dynamics() -> Result<modrob_kinematics::DynamicsModel, String> {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let db = modrob_aim::ModuleDb::from_file(&root.join("fixtures/modules/IMPROV/modules.json"))
+        .map_err(|e| e.to_string())?;
+    let path = root.join("fixtures/modules/assemblies/improv-6dof.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let assembly = modrob_aim::cobra::Assembly::from_json_str(&text, "improv-6dof.json", &db)
+        .map_err(|e| e.to_string())?;
+    let model = modrob_kinematics::assembly::AssemblyModel::new(&db, &assembly)?;
+    modrob_kinematics::DynamicsModel::from_assembly(&model, &db).map_err(|e| e.to_string())
+}

@@ -173,14 +173,20 @@ impl SpatialInertia {
         let r = g.rotation.matrix();
         let p = g.translation.vector;
         let rh = r * self.first_moment;
-        let (sp, srh) = (skew(&p), skew(&rh));
+        // S(a) S(b) = b aᵀ − (a·b) I: the three skew products as outer products
+        let diagonal = 2.0 * rh.dot(&p) + self.mass * p.norm_squared();
+        let cross = p * rh.transpose();
+        let mut rotational = r * self.rotational * r.transpose()
+            - cross
+            - cross.transpose()
+            - p * p.transpose() * self.mass;
+        for k in 0..3 {
+            rotational[(k, k)] += diagonal;
+        }
         SpatialInertia {
             mass: self.mass,
             first_moment: rh + p * self.mass,
-            rotational: r * self.rotational * r.transpose()
-                - srh * sp
-                - sp * srh
-                - sp * sp * self.mass,
+            rotational,
         }
     }
 
