@@ -89,6 +89,9 @@ pub enum EnumerateError {
     /// An unknown topology name.
     #[error("unknown topology `{0}`; expected all, serial or star")]
     Topology(String),
+    /// An unknown rule name (see [`crate::rules::builtin_rules`]).
+    #[error("unknown rule `{0}`; the rules are different-ends, no-collinear")]
+    UnknownRule(String),
     /// A given tree that does not fit the inventory.
     #[error("the given tree has {found} vertices, the inventory {expected} links")]
     TreeSize {
@@ -1135,6 +1138,54 @@ impl<'c> Enumeration<'c> {
     /// The catalog enumerated over.
     pub fn catalog(&self) -> &'c Catalog {
         self.catalog
+    }
+}
+
+impl From<EnumerationCount> for ShapeCount {
+    /// The totals and the per-shape counts, without the per-specialised-tree detail.
+    fn from(c: EnumerationCount) -> Self {
+        ShapeCount {
+            distinct: c.distinct,
+            brute_force: c.brute_force,
+            by_tree: c.by_tree,
+        }
+    }
+}
+
+/// RobotEnumerate's counts of an inventory (4.3) by the cheapest exact method, the
+/// one `modrob enumerate --count` and the Python `modrob.count` use: serial chains
+/// of two links or more by the transfer matrix ([`serial_count`]), stars by Pólya on
+/// the centre ([`star_count`], where it applies), everything else by Burnside over
+/// `H(G̃)` on an enumeration prepared for counting ([`Enumeration::counting`], which
+/// calls `progress(done, total)` per tree shape). All three give the same numbers.
+pub fn count_configurations(
+    catalog: &Catalog,
+    inventory: &Inventory,
+    topology: &Topology,
+    rules: &[Box<dyn PatternRule>],
+    keyed_prismatic: bool,
+    progress: &dyn Fn(usize, usize),
+) -> Result<ShapeCount, EnumerateError> {
+    let n = inventory.links.len() + usize::from(inventory.base.is_some());
+    let formula = match topology {
+        Topology::Serial if n >= 2 => {
+            Some(serial_count(catalog, inventory, rules, keyed_prismatic)?)
+        }
+        Topology::Star => star_count(catalog, inventory, rules, keyed_prismatic)?,
+        _ => None,
+    };
+    match formula {
+        Some(c) => Ok(c),
+        None => Ok(Enumeration::counting(
+            catalog,
+            inventory,
+            topology,
+            rules,
+            keyed_prismatic,
+            progress,
+        )?
+        .count()
+        .into()),
     }
 }
 

@@ -134,3 +134,18 @@ pub fn builtin_rule(name: &str) -> Option<Box<dyn PatternRule>> {
 
 /// The names of the built-in rules.
 pub const BUILTIN_RULES: &[&str] = &["different-ends", "no-collinear"];
+
+/// The built-in rules called `names`, in order (names trimmed): what `modrob
+/// enumerate --rule` and the Python `modrob.enumerate(rules=…)` take. An unknown
+/// name is refused with the names there are.
+pub fn builtin_rules<S: AsRef<str>>(
+    names: &[S],
+) -> Result<Vec<Box<dyn PatternRule>>, crate::enumerate::EnumerateError> {
+    names
+        .iter()
+        .map(|r| {
+            let r = r.as_ref().trim();
+            builtin_rule(r).ok_or_else(|| crate::enumerate::EnumerateError::UnknownRule(r.into()))
+        })
+        .collect()
+}

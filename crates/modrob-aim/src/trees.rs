@@ -120,6 +120,23 @@ impl Tree {
         Self::from_edges(levels.len(), &edges)
     }
 
+    /// The name of a tree shape given by its level sequence, as `modrob enumerate`
+    /// prints it: `serial` (a path; with a fixed base, the base at an end), `star`, or
+    /// `tree L0,L1,…`; for a fixed-base robot the root is the base.
+    pub fn shape_name(levels: &[usize], fixed_base: bool) -> String {
+        let Ok(tree) = Tree::from_level_sequence(levels) else {
+            return format!("{levels:?}");
+        };
+        if tree.is_path() && (!fixed_base || tree.neighbours(0).len() <= 1) {
+            "serial".into()
+        } else if tree.is_star() {
+            "star".into()
+        } else {
+            let s: Vec<String> = levels.iter().map(usize::to_string).collect();
+            format!("tree {}", s.join(","))
+        }
+    }
+
     /// The path on `n` vertices (a serial robot).
     pub fn path(n: usize) -> Self {
         let edges: Vec<_> = (1..n).map(|i| (i - 1, i)).collect();

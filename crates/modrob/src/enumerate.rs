@@ -2,8 +2,8 @@
 //! assembly configuration of an inventory (RobotEnumerate, thesis 4.3).
 
 use crate::common::{big_json, emit, print_json, CommonArgs};
-use modrob_aim::enumerate::{serial_count, star_count, Enumeration, Inventory, Topology};
-use modrob_aim::rules::{builtin_rule, PatternRule, BUILTIN_RULES};
+use modrob_aim::enumerate::{count_configurations, Enumeration, Inventory, ShapeCount, Topology};
+use modrob_aim::rules::builtin_rules;
 use modrob_aim::trees::Tree;
 use num_bigint::BigUint;
 use serde_json::json;
@@ -86,20 +86,38 @@ pub struct Args {
     pub common: CommonArgs,
 }
 
-/// `serial`, `star` or `tree L0,L1,…` (the level sequence) for a tree shape; for a
-/// fixed-base robot the root is the base.
-fn shape_name(levels: &[usize], fixed_base: bool) -> String {
-    let Ok(tree) = Tree::from_level_sequence(levels) else {
-        return format!("{levels:?}");
-    };
-    if tree.is_path() && (!fixed_base || tree.neighbours(0).len() <= 1) {
-        "serial".into()
-    } else if tree.is_star() {
-        "star".into()
-    } else {
-        let s: Vec<String> = levels.iter().map(usize::to_string).collect();
-        format!("tree {}", s.join(","))
+/// Prints RobotEnumerate's counts: JSON `{distinct, by_topology, brute_force}` (with
+/// `kinematic_classes` when computed) or lines of text.
+fn print_count(args: &Args, c: &ShapeCount, classes: Option<usize>) -> Result<(), String> {
+    let fixed = args.base.is_some();
+    if args.common.json {
+        let by: Vec<_> = c
+            .by_tree
+            .iter()
+            .map(|(levels, n)| json!({"topology": Tree::shape_name(levels, fixed), "levels": levels, "distinct": big_json(n)}))
+            .collect();
+        let mut out = json!({
+            "distinct": big_json(&c.distinct),
+            "by_topology": by,
+            "brute_force": big_json(&c.brute_force),
+        });
+        if let Some(k) = classes {
+            out["kinematic_classes"] = json!(k);
+        }
+        return print_json(&out);
     }
+    crate::out!(
+        "{} distinct configurations ({} with symmetry ignored)",
+        c.distinct,
+        c.brute_force
+    )?;
+    if let Some(k) = classes {
+        crate::out!("{k} kinematic equivalence classes (Def. 5.12)")?;
+    }
+    for (levels, n) in &c.by_tree {
+        crate::out!("  {:<24} {n}", Tree::shape_name(levels, fixed))?;
+    }
+    Ok(())
 }
 
 /// Counts or lists.
@@ -108,18 +126,7 @@ pub fn run(args: &Args) -> Result<(), String> {
         return run_liu(args);
     }
     let catalog = args.common.load_catalog()?;
-    let rules: Vec<Box<dyn PatternRule>> = args
-        .rule
-        .iter()
-        .map(|r| {
-            builtin_rule(r.trim()).ok_or_else(|| {
-                format!(
-                    "unknown rule `{r}`; the rules are {}",
-                    BUILTIN_RULES.join(", ")
-                )
-            })
-        })
-        .collect::<Result<_, _>>()?;
+    let rules = builtin_rules(&args.rule).map_err(|e| e.to_string())?;
     let inventory = Inventory {
         links: args.links.iter().map(|s| s.trim().to_string()).collect(),
         joints: args.joints.iter().map(|s| s.trim().to_string()).collect(),
@@ -131,41 +138,6 @@ pub fn run(args: &Args) -> Result<(), String> {
     };
     let topology = Topology::parse(&args.topology).map_err(|e| e.to_string())?;
     let listing = args.list || args.gallery.is_some() || args.kinematic_classes;
-    // serial chains by the transfer matrix, stars by Pólya on the centre: no
-    // specialised tree, no automorphism group listed
-    let n = inventory.links.len() + usize::from(inventory.base.is_some());
-    let formula = match topology {
-        Topology::Serial if !listing && n >= 2 => Some(
-            serial_count(&catalog, &inventory, &rules, args.keyed_p).map_err(|e| e.to_string())?,
-        ),
-        Topology::Star if !listing => {
-            star_count(&catalog, &inventory, &rules, args.keyed_p).map_err(|e| e.to_string())?
-        }
-        _ => None,
-    };
-    if let Some(c) = formula {
-        if args.common.json {
-            let by: Vec<_> = c
-                .by_tree
-                .iter()
-                .map(|(levels, n)| json!({"topology": shape_name(levels, args.base.is_some()), "levels": levels, "distinct": big_json(n)}))
-                .collect();
-            return print_json(&json!({
-                "distinct": big_json(&c.distinct),
-                "by_topology": by,
-                "brute_force": big_json(&c.brute_force),
-            }));
-        }
-        crate::out!(
-            "{} distinct configurations ({} with symmetry ignored)",
-            c.distinct,
-            c.brute_force
-        )?;
-        for (levels, n) in &c.by_tree {
-            crate::out!("  {:<24} {n}", shape_name(levels, args.base.is_some()))?;
-        }
-        return Ok(());
-    }
     // a bar while the trees are prepared (Steps 1–5a), when someone is watching
     let bar = std::io::stderr()
         .is_terminal()
@@ -175,13 +147,16 @@ pub fn run(args: &Args) -> Result<(), String> {
             b.plain(done as u64, total as u64, "tree shapes");
         }
     };
-    // a count alone needs Step 5c's tables for one element per conjugacy class only
-    let prepare = if listing {
-        Enumeration::with_progress
-    } else {
-        Enumeration::counting
-    };
-    let prepared = prepare(&catalog, &inventory, &topology, &rules, args.keyed_p, &draw);
+    if !listing {
+        let counted =
+            count_configurations(&catalog, &inventory, &topology, &rules, args.keyed_p, &draw);
+        if let Some(b) = &bar {
+            b.finish();
+        }
+        return print_count(args, &counted.map_err(|e| e.to_string())?, None);
+    }
+    let prepared =
+        Enumeration::with_progress(&catalog, &inventory, &topology, &rules, args.keyed_p, &draw);
     if let Some(b) = &bar {
         b.finish();
     }
@@ -208,34 +183,7 @@ pub fn run(args: &Args) -> Result<(), String> {
         } else {
             None
         };
-        if args.common.json {
-            let by: Vec<_> = count
-                .by_tree
-                .iter()
-                .map(|(levels, n)| json!({"topology": shape_name(levels, args.base.is_some()), "levels": levels, "distinct": big_json(n)}))
-                .collect();
-            let mut out = json!({
-                "distinct": big_json(&count.distinct),
-                "by_topology": by,
-                "brute_force": big_json(&count.brute_force),
-            });
-            if let Some(k) = classes {
-                out["kinematic_classes"] = json!(k);
-            }
-            return print_json(&out);
-        }
-        crate::out!(
-            "{} distinct configurations ({} with symmetry ignored)",
-            count.distinct,
-            count.brute_force
-        )?;
-        if let Some(k) = classes {
-            crate::out!("{k} kinematic equivalence classes (Def. 5.12)")?;
-        }
-        for (levels, n) in &count.by_tree {
-            crate::out!("  {:<24} {n}", shape_name(levels, args.base.is_some()))?;
-        }
-        return Ok(());
+        return print_count(args, &count.into(), classes);
     }
     if count.distinct > BigUint::from(args.max) {
         return Err(format!(
