@@ -378,6 +378,16 @@ fn pose(v: &Value, at: &At) -> Result<Pose, JsonError> {
     ))
 }
 
+/// Whether a catalog file is a JSON module database rather than a TOML catalog: by
+/// its extension, else by its first character (a TOML catalog cannot start with `{`).
+pub fn is_module_db(path: &Path, src: &str) -> bool {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("json") => true,
+        Some(e) if e.eq_ignore_ascii_case("toml") => false,
+        _ => src.trim_start().starts_with('{'),
+    }
+}
+
 /// The rows of a pose as the format writes them.
 pub fn pose_rows(g: &Pose) -> [[f64; 4]; 4] {
     let r = g.rotation.matrix();

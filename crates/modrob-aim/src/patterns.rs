@@ -56,6 +56,11 @@ pub struct PatternCount {
     pub method: CountMethod,
 }
 
+/// The most patterns a listing (`modrob patterns --list`, the Python
+/// `modrob.patterns(list=True)`) holds: ten million are already more than anyone
+/// reads.
+pub const MAX_LISTED_PATTERNS: u64 = 10_000_000;
+
 /// One assembly pattern: where each joint sits, in the order the joints were given.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct JointPattern {

@@ -52,7 +52,7 @@ pub fn count<'py>(
     topology: &str,
     rules: Vec<String>,
     keyed_p: bool,
-    catalog: Option<PyRef<'_, Catalog>>,
+    catalog: Option<&Bound<'_, Catalog>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let c = counted(
         py, links, joints, base, base_port, topology, rules, keyed_p, catalog,
@@ -75,7 +75,7 @@ pub fn counts<'py>(
     topology: &str,
     rules: Vec<String>,
     keyed_p: bool,
-    catalog: Option<PyRef<'_, Catalog>>,
+    catalog: Option<&Bound<'_, Catalog>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let fixed = base.is_some();
     let c = counted(
@@ -109,12 +109,12 @@ fn counted(
     topology: &str,
     rules: Vec<String>,
     keyed_p: bool,
-    catalog: Option<PyRef<'_, Catalog>>,
+    catalog: Option<&Bound<'_, Catalog>>,
 ) -> PyResult<modrob_aim::enumerate::ShapeCount> {
     let inventory = inventory(links, joints, base, base_port)?;
     let topology = Topology::parse(topology).map_err(errors::aim)?;
     let rules = builtin_rules(&rules).map_err(errors::aim)?;
-    let catalog = Catalog::shared(catalog);
+    let catalog = Catalog::types(catalog)?;
     py.detach(|| count_configurations(&catalog, &inventory, &topology, &rules, keyed_p, &|_, _| {}))
         .map_err(errors::aim)
 }

@@ -436,6 +436,43 @@ impl TaskFile {
         Preference::builtin(&self.rules)
     }
 
+    /// The optimisation of `modrob optimize` and the Python `modrob.optimize` on one
+    /// process: the file's search on `problem` (built from [`TaskFile::acef`] and the
+    /// file's structure), then, when it found no configuration with Ψ > 0 and
+    /// `max_dof` exceeds the structure's DOF, the DOF escalation of 6.3.1
+    /// ([`crate::escalate::escalate_observed`], calling `round` with each round's
+    /// DOF). Progress goes to `observer`; [`crate::escalate::Tally::of`] gives the answer.
+    pub fn search_and_escalate(
+        &self,
+        catalog: &Catalog,
+        problem: &crate::space::Problem<'_>,
+        observer: &dyn crate::search::Observer,
+        round: impl Fn(usize),
+    ) -> Result<
+        (
+            crate::search::SearchOutcome,
+            Option<crate::escalate::Escalation>,
+        ),
+        TaskError,
+    > {
+        let strategy = self.search.strategy();
+        let outcome = strategy.run_observed(problem, observer)?;
+        let solved = outcome.best.as_ref().is_some_and(|b| b.fitness > 0.0);
+        let dof: usize = self.structure.inventory.joints.len();
+        let escalation = match self.max_dof {
+            Some(max) if !solved && max > dof => Some(crate::escalate::escalate_observed(
+                || self.acef(catalog),
+                &self.structure,
+                max,
+                strategy.as_ref(),
+                observer,
+                round,
+            )?),
+            _ => None,
+        };
+        Ok((outcome, escalation))
+    }
+
     /// The ACEF on `catalog`.
     pub fn acef<'c>(&self, catalog: &'c Catalog) -> Result<Acef<'c>, TaskError> {
         Acef::new(

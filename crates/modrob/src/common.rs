@@ -56,15 +56,7 @@ impl CommonArgs {
     }
 }
 
-/// Whether a catalog file is a JSON module database rather than a TOML catalog: by
-/// its extension, else by its first character (a TOML catalog cannot start with `{`).
-pub fn is_module_db(path: &Path, src: &str) -> bool {
-    match path.extension().and_then(|e| e.to_str()) {
-        Some(e) if e.eq_ignore_ascii_case("json") => true,
-        Some(e) if e.eq_ignore_ascii_case("toml") => false,
-        _ => src.trim_start().starts_with('{'),
-    }
-}
+pub use modrob_aim::cobra::is_module_db;
 
 /// The most bytes any input file may have: 64 MiB. Every file the CLI reads (catalogs,
 /// AIMs, task files, grasps, objects) is far smaller; the cap keeps `/dev/zero` or a

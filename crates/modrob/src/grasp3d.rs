@@ -5,7 +5,7 @@
 
 use modrob_grasp::spatial::{
     antipodal_grasps, grasp_from_json, AntipodalOptions, ContactModel, ForceClosureTest, Grasp,
-    Options, Reason, Report, SphericalProduct, WrenchScaling,
+    Reason, Report, SphericalProduct, WrenchScaling,
 };
 use std::path::PathBuf;
 
@@ -34,20 +34,9 @@ pub fn run_fc3d(args: &Fc3dArgs) -> Result<(), String> {
     let text = crate::common::read_input(&args.input)?;
     let (grasp, _) =
         grasp_from_json(&text).map_err(|e| format!("{}: {e}", args.input.display()))?;
-    let mut test = ForceClosureTest::new();
-    let report = if args.exact {
-        test.test_exact(&grasp, args.wrenches.unwrap_or(WrenchScaling::Raw))
-    } else {
-        let scaling = args.wrenches.unwrap_or(WrenchScaling::Unit);
-        test.test(
-            &grasp,
-            Options {
-                scaling,
-                ..Options::default()
-            },
-        )
-    }
-    .map_err(|e| e.to_string())?;
+    let report = ForceClosureTest::new()
+        .decide(&grasp, args.exact, args.wrenches)
+        .map_err(|e| e.to_string())?;
     if args.json {
         let s = serde_json::to_string_pretty(&report).map_err(|e| e.to_string())?;
         crate::out!("{s}")?;

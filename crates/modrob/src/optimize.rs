@@ -5,8 +5,8 @@
 
 use crate::common::{emit, picture_format, print_json, write_picture, CommonArgs};
 use modrob_draw::search::fitness_curve;
-use modrob_task::escalate::{escalate_observed, Tally};
-use modrob_task::search::{Observer, Quiet, SearchOutcome};
+use modrob_task::escalate::Tally;
+use modrob_task::search::{Observer, Quiet};
 use modrob_task::space::Problem;
 use serde_json::json;
 use std::io::IsTerminal;
@@ -53,7 +53,6 @@ pub fn run(args: &Args) -> Result<(), String> {
     let (mut file, name) = crate::evaluate::load_task(args.task.as_ref())?;
     file.with_search(args.search.as_deref(), args.seed)
         .map_err(|e| e.to_string())?;
-    let strategy = file.search.strategy();
     let show = args.progress || (std::io::stderr().is_terminal() && !args.common.json);
     let bar = crate::progress::Bar::new(format!("{} on {name}", file.search.name()));
     let observer: &dyn Observer = if show { &bar } else { &Quiet };
@@ -101,24 +100,11 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
         (sharded.outcome, sharded.undecided, None)
     } else {
-        let outcome: SearchOutcome = strategy
-            .run_observed(&problem, observer)
+        let (outcome, escalation) = file
+            .search_and_escalate(&catalog, &problem, observer, |d| {
+                bar.set_label(format!("{} on {name}, {d} DOF", file.search.name()))
+            })
             .map_err(|e| e.to_string())?;
-        let solved = outcome.best.as_ref().is_some_and(|b| b.fitness > 0.0);
-        let escalation = match file.max_dof {
-            Some(max) if !solved && max > dof => Some(
-                escalate_observed(
-                    || file.acef(&catalog),
-                    &file.structure,
-                    max,
-                    strategy.as_ref(),
-                    observer,
-                    |d| bar.set_label(format!("{} on {name}, {d} DOF", file.search.name())),
-                )
-                .map_err(|e| e.to_string())?,
-            ),
-            _ => None,
-        };
         let undecided = problem.acef().undecided_evaluations();
         (outcome, undecided, escalation)
     };

@@ -5,8 +5,8 @@ use modrob_aim::patterns::{CountMethod, Labelling, PatternRequest};
 use serde_json::json;
 
 /// The most patterns `--list` prints (and holds: the list is gathered before
-/// printing): ten million lines are already more than anyone reads.
-pub const MAX_LISTED: u64 = 10_000_000;
+/// printing).
+pub const MAX_LISTED: u64 = modrob_aim::patterns::MAX_LISTED_PATTERNS;
 
 /// Arguments of `modrob patterns`.
 #[derive(clap::Args, Debug)]

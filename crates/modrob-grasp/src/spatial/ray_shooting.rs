@@ -325,6 +325,30 @@ impl ForceClosureTest {
         solve_ray_lp_clarabel(&self.cols, t)
     }
 
+    /// The test `modrob grasp fc3d` and the Python `force_closure_3d` run: with
+    /// `exact` the true Coulomb cones ([`ForceClosureTest::test_exact`], raw wrenches
+    /// unless `scaling` says otherwise), else the m-sided pyramids by ray shooting
+    /// ([`ForceClosureTest::test`], unit wrenches — the paper's convention — unless
+    /// `scaling` says otherwise).
+    pub fn decide(
+        &mut self,
+        grasp: &Grasp,
+        exact: bool,
+        scaling: Option<WrenchScaling>,
+    ) -> Result<Report, SpatialError> {
+        if exact {
+            self.test_exact(grasp, scaling.unwrap_or(WrenchScaling::Raw))
+        } else {
+            self.test(
+                grasp,
+                Options {
+                    scaling: scaling.unwrap_or(WrenchScaling::Unit),
+                    ..Options::default()
+                },
+            )
+        }
+    }
+
     /// The same test with exact Coulomb cones (no linearisation): one second-order
     /// cone per contact (two per soft finger), solved by the dedicated interior-point
     /// method [`super::socp`], with clarabel ([`super::conic`]) as the fallback if it
