@@ -1,0 +1,113 @@
+"""The Python package against Pinocchio from Python (see py_overhead.sh).
+
+usage: python py_overhead.py ARM.aim [CALLS]
+
+1. Builds modrob.Model from the AIM and a Pinocchio model from the same robot's
+   URDF (Model.to_urdf, what `modrob urdf` writes), and checks that the pose of link
+   v7 agrees at 20 seeded postures to 1e-9.
+2. Per call, from Python, over 256 seeded postures cycled (the median over 7 rounds
+   of the mean of CALLS calls): Model.fk(q) (every link's pose, a (7, 4, 4) array),
+   Model.fk(q, link=7) (a (4, 4) array), pinocchio.forwardKinematics(model, data, q)
+   (fills data.oMi, returns nothing).
+3. Batch: Model.fk_many(Q) over 10^5 seeded postures against the Python loop
+   [m.fk(q) for q in Q] (and the same with link=7): median of 5 rounds each.
+"""
+
+import json
+import math
+import os
+import sys
+import time
+
+import numpy as np
+import pinocchio as pin
+
+import modrob
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from kin_pinocchio import median_ns, q_of  # noqa: E402  (one mapping of postures)
+
+
+def median_s(f, rounds=5):
+    ts = []
+    for _ in range(rounds):
+        t = time.perf_counter()
+        f()
+        ts.append(time.perf_counter() - t)
+    ts.sort()
+    return ts[rounds // 2]
+
+
+def main():
+    aim = sys.argv[1]
+    calls = int(sys.argv[2]) if len(sys.argv) > 2 else 200_000
+    m = modrob.Model(modrob.Aim.from_file(aim))
+    model = pin.buildModelFromXML(m.to_urdf("arm-6r"))
+    data = model.createData()
+    fid = model.getFrameId("v7")
+    rng = np.random.default_rng(11)
+    worst = 0.0
+    for _ in range(20):
+        a = rng.uniform(-math.pi, math.pi, 6)
+        pin.forwardKinematics(model, data, q_of(model, a))
+        pin.updateFramePlacements(model, data)
+        worst = max(worst, float(np.abs(data.oMf[fid].homogeneous - m.fk(a, link=7)).max()))
+    print(f"modrob.Model.fk vs Pinocchio at 20 postures: pose of v7 differs by {worst:.2e}")
+    if worst > 1e-9:
+        sys.exit("modrob and Pinocchio disagree")
+
+    angles = [rng.uniform(-math.pi, math.pi, 6) for _ in range(256)]
+    qs = [q_of(model, a) for a in angles]
+
+    def pin_loop(n):
+        for i in range(n):
+            pin.forwardKinematics(model, data, qs[i & 255])
+
+    def fk_loop(n):
+        fk = m.fk
+        for i in range(n):
+            fk(angles[i & 255])
+
+    def fk_link_loop(n):
+        fk = m.fk
+        for i in range(n):
+            fk(angles[i & 255], 7)
+
+    wall0, cpu0 = time.perf_counter(), time.process_time()
+    t_pin = median_ns(calls, pin_loop)
+    t_fk = median_ns(calls, fk_loop)
+    t_fk1 = median_ns(calls, fk_link_loop)
+    cpu = min(1.0, (time.process_time() - cpu0) / (time.perf_counter() - wall0))
+
+    big = rng.uniform(-math.pi, math.pi, (100_000, 6))
+    s_many = median_s(lambda: m.fk_many(big))
+    s_loop = median_s(lambda: [m.fk(q) for q in big])
+    s_many1 = median_s(lambda: m.fk_many(big, link=7))
+    s_loop1 = median_s(lambda: [m.fk(q, link=7) for q in big])
+    assert np.array_equal(m.fk_many(big[:3]), np.stack([m.fk(q) for q in big[:3]]))
+
+    print()
+    print(f"{'per call from Python (median of 7 rounds)':<48} {'ns':>8}  vs Pinocchio")
+    print(f"{'pinocchio.forwardKinematics ' + pin.__version__:<48} {t_pin:>8.0f}")
+    print(f"{'modrob.Model.fk(q): (7, 4, 4) array':<48} {t_fk:>8.0f}  {t_fk / t_pin:.2f}x the time")
+    print(f"{'modrob.Model.fk(q, link=7): (4, 4) array':<48} {t_fk1:>8.0f}  {t_fk1 / t_pin:.2f}x the time")
+    print(f"(cpu share of wall time: {cpu:.2f})")
+    print()
+    print(f"{'10^5 postures (median of 5 rounds)':<48} {'s':>8}")
+    print(f"{'Model.fk_many(Q)':<48} {s_many:>8.3f}  {s_loop / s_many:.1f}x faster than the loop")
+    print(f"{'[m.fk(q) for q in Q]':<48} {s_loop:>8.3f}")
+    print(f"{'Model.fk_many(Q, link=7)':<48} {s_many1:>8.3f}  {s_loop1 / s_many1:.1f}x faster than the loop")
+    print(f"{'[m.fk(q, link=7) for q in Q]':<48} {s_loop1:>8.3f}")
+    if os.environ.get("BENCH_JSON"):
+        with open(os.environ["BENCH_JSON"], "w") as f:
+            json.dump({
+                "pinocchio_version": pin.__version__,
+                "ns_per_call": {"pinocchio_fk": t_pin, "modrob_fk": t_fk, "modrob_fk_link": t_fk1},
+                "cpu_fraction": cpu,
+                "seconds_1e5": {"fk_many": s_many, "fk_loop": s_loop,
+                                "fk_many_link": s_many1, "fk_loop_link": s_loop1},
+            }, f)
+
+
+if __name__ == "__main__":
+    main()
