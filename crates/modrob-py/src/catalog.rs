@@ -66,7 +66,7 @@ impl Catalog {
     /// module database (JSON, meshes resolved relative to the file) — by its
     /// extension, else by its first character, as `--catalog` is read. Errors name
     /// the file and the line or JSON path; a module database's unknown fields are
-    /// kept as `warnings`.
+    /// kept as `warnings` and issued as Python `UserWarning`s.
     #[staticmethod]
     fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let name = path.display().to_string();
@@ -85,6 +85,19 @@ impl Catalog {
         })
         .map(|source| Catalog { source })
         .map_err(errors::aim)
+        .and_then(|c| {
+            // unknown fields of a module database: Python warnings, as the CLI's
+            // `warning:` lines
+            for w in c.warnings() {
+                PyErr::warn(
+                    py,
+                    &py.get_type::<pyo3::exceptions::PyUserWarning>(),
+                    &std::ffi::CString::new(w).unwrap_or_default(),
+                    1,
+                )?;
+            }
+            Ok(c)
+        })
     }
 
     /// A TOML catalog from its text; `name` names it in errors.

@@ -208,17 +208,15 @@ impl Model {
             let mut out = vec![0.0; rows * per * 16];
             let chunk = 256;
             out.par_chunks_mut(chunk * per * 16)
-                .zip(flat.par_chunks(chunk * cols.max(1)))
                 .enumerate()
                 .try_for_each_init(
                     || Data::new(model),
-                    |data, (k, (out, qs))| {
-                        let n = out.len() / (per * 16);
-                        for r in 0..n {
-                            let q = &qs[r * cols..(r + 1) * cols];
+                    |data, (k, out)| {
+                        for (r, o) in out.chunks_exact_mut(per * 16).enumerate() {
+                            let row = k * chunk + r;
+                            let q = &flat[row * cols..(row + 1) * cols];
                             forward_kinematics(model, data, q)
-                                .map_err(|e| format!("row {}: {e}", k * chunk + r))?;
-                            let o = &mut out[r * per * 16..(r + 1) * per * 16];
+                                .map_err(|e| format!("row {row}: {e}"))?;
                             match only {
                                 Some(l) => write_pose(&data.poses[l], o),
                                 None => {

@@ -31,7 +31,9 @@ pub mod tolerance;
 
 use pyo3::prelude::*;
 
-/// The Python module `modrob`.
+/// modrob: modular reconfigurable robots (Chen 1994) and grasp planning (Zheng & Qian
+/// 2005) from Python — RobotEnumerate, kinematics with numpy, task optimisation and
+/// force closure over the modrob crates. See docs/python.md.
 #[pymodule(name = "modrob")]
 fn modrob_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;

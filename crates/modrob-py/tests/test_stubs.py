@@ -50,3 +50,9 @@ def test_every_public_item_has_a_docstring():
             for m in dir(item):
                 if not m.startswith("_"):
                     assert (getattr(item, m).__doc__ or "").strip(), f"{n}.{m}"
+
+
+def test_the_package_ships_its_stubs():
+    here = pathlib.Path(modrob.__file__).parent
+    assert (here / "py.typed").exists()
+    assert (here / "__init__.pyi").read_text() == STUBS.read_text()
