@@ -6,11 +6,12 @@ usage: python py_overhead.py ARM.aim [CALLS]
    URDF (Model.to_urdf, what `modrob urdf` writes), and checks that the pose of link
    v7 agrees at 20 seeded postures to 1e-9.
 2. Per call, from Python, over 256 seeded postures cycled (the median over 7 rounds
-   of the mean of CALLS calls): Model.fk(q) (every link's pose, a (7, 4, 4) array),
+   of the mean of CALLS calls, wall and process CPU time; each round times every
+   method in turn, so that all see the same load): Model.fk(q) (every link's pose, a (7, 4, 4) array),
    Model.fk(q, link=7) (a (4, 4) array), pinocchio.forwardKinematics(model, data, q)
    (fills data.oMi, returns nothing).
 3. Batch: Model.fk_many(Q) over 10^5 seeded postures against the Python loop
-   [m.fk(q) for q in Q] (and the same with link=7): median of 5 rounds each.
+   [m.fk(q) for q in Q] (and the same with link=7): median of 5 interleaved rounds.
 """
 
 import json
@@ -25,17 +26,7 @@ import pinocchio as pin
 import modrob
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from kin_pinocchio import median_ns, q_of  # noqa: E402  (one mapping of postures)
-
-
-def median_s(f, rounds=5):
-    ts = []
-    for _ in range(rounds):
-        t = time.perf_counter()
-        f()
-        ts.append(time.perf_counter() - t)
-    ts.sort()
-    return ts[rounds // 2]
+from kin_pinocchio import q_of  # noqa: E402  (one mapping of postures)
 
 
 def main():
@@ -73,24 +64,43 @@ def main():
         for i in range(n):
             fk(angles[i & 255], 7)
 
-    wall0, cpu0 = time.perf_counter(), time.process_time()
-    t_pin = median_ns(calls, pin_loop)
-    t_fk = median_ns(calls, fk_loop)
-    t_fk1 = median_ns(calls, fk_link_loop)
-    cpu = min(1.0, (time.process_time() - cpu0) / (time.perf_counter() - wall0))
+    # Rounds interleave the methods, so that each sees the same share of a loaded
+    # machine; per method the median over the rounds, of wall and of process CPU time.
+    per_call = {"pin": pin_loop, "fk": fk_loop, "fk_link": fk_link_loop}
+    walls = {k: [] for k in per_call}
+    cpus = {k: [] for k in per_call}
+    for _ in range(7):
+        for k, f in per_call.items():
+            w, c = time.perf_counter(), time.process_time()
+            f(calls)
+            walls[k].append((time.perf_counter() - w) * 1e9 / calls)
+            cpus[k].append((time.process_time() - c) * 1e9 / calls)
+    med = lambda xs: sorted(xs)[len(xs) // 2]  # noqa: E731
+    t_pin, t_fk, t_fk1 = (med(walls[k]) for k in ("pin", "fk", "fk_link"))
+    c_pin, c_fk, c_fk1 = (med(cpus[k]) for k in ("pin", "fk", "fk_link"))
+    cpu = min(1.0, sum(map(sum, cpus.values())) / sum(map(sum, walls.values())))
 
     big = rng.uniform(-math.pi, math.pi, (100_000, 6))
-    s_many = median_s(lambda: m.fk_many(big))
-    s_loop = median_s(lambda: [m.fk(q) for q in big])
-    s_many1 = median_s(lambda: m.fk_many(big, link=7))
-    s_loop1 = median_s(lambda: [m.fk(q, link=7) for q in big])
+    batch = {
+        "many": lambda: m.fk_many(big),
+        "loop": lambda: [m.fk(q) for q in big],
+        "many1": lambda: m.fk_many(big, link=7),
+        "loop1": lambda: [m.fk(q, link=7) for q in big],
+    }
+    secs = {k: [] for k in batch}
+    for _ in range(5):
+        for k, f in batch.items():
+            t = time.perf_counter()
+            f()
+            secs[k].append(time.perf_counter() - t)
+    s_many, s_loop, s_many1, s_loop1 = (med(secs[k]) for k in ("many", "loop", "many1", "loop1"))
     assert np.array_equal(m.fk_many(big[:3]), np.stack([m.fk(q) for q in big[:3]]))
 
     print()
-    print(f"{'per call from Python (median of 7 rounds)':<48} {'ns':>8}  vs Pinocchio")
-    print(f"{'pinocchio.forwardKinematics ' + pin.__version__:<48} {t_pin:>8.0f}")
-    print(f"{'modrob.Model.fk(q): (7, 4, 4) array':<48} {t_fk:>8.0f}  {t_fk / t_pin:.2f}x the time")
-    print(f"{'modrob.Model.fk(q, link=7): (4, 4) array':<48} {t_fk1:>8.0f}  {t_fk1 / t_pin:.2f}x the time")
+    print(f"{'per call from Python (median of 7 rounds)':<48} {'wall ns':>8} {'cpu ns':>8}  time vs Pinocchio (wall, cpu)")
+    print(f"{'pinocchio.forwardKinematics ' + pin.__version__:<48} {t_pin:>8.0f} {c_pin:>8.0f}")
+    print(f"{'modrob.Model.fk(q): (7, 4, 4) array':<48} {t_fk:>8.0f} {c_fk:>8.0f}  {t_fk / t_pin:.2f}x, {c_fk / c_pin:.2f}x")
+    print(f"{'modrob.Model.fk(q, link=7): (4, 4) array':<48} {t_fk1:>8.0f} {c_fk1:>8.0f}  {t_fk1 / t_pin:.2f}x, {c_fk1 / c_pin:.2f}x")
     print(f"(cpu share of wall time: {cpu:.2f})")
     print()
     print(f"{'10^5 postures (median of 5 rounds)':<48} {'s':>8}")
@@ -103,6 +113,7 @@ def main():
             json.dump({
                 "pinocchio_version": pin.__version__,
                 "ns_per_call": {"pinocchio_fk": t_pin, "modrob_fk": t_fk, "modrob_fk_link": t_fk1},
+                "cpu_ns_per_call": {"pinocchio_fk": c_pin, "modrob_fk": c_fk, "modrob_fk_link": c_fk1},
                 "cpu_fraction": cpu,
                 "seconds_1e5": {"fk_many": s_many, "fk_loop": s_loop,
                                 "fk_many_link": s_many1, "fk_loop_link": s_loop1},

@@ -3,8 +3,8 @@
 
 use modrob_kinematics::Pose;
 use num_bigint::BigUint;
-use numpy::ndarray::{ArrayView2, ArrayView3, ArrayView4};
-use numpy::{PyArray2, PyArray3, PyArray4};
+use numpy::ndarray::{ArrayView2, ArrayView3};
+use numpy::{PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyInt, PyList};
 
@@ -81,17 +81,6 @@ pub fn pose_array<'py>(py: Python<'py>, g: &Pose) -> Bound<'py, PyArray2<f64>> {
 pub fn from_flat3<'py>(py: Python<'py>, buf: &[f64], n: usize) -> Bound<'py, PyArray3<f64>> {
     let view = ArrayView3::from_shape((n, 4, 4), buf).expect("16 entries a matrix");
     PyArray3::from_array(py, &view)
-}
-
-/// `n × per` row-major 4 × 4 matrices from `buf` as an `(n, per, 4, 4)` array.
-pub fn from_flat4<'py>(
-    py: Python<'py>,
-    buf: &[f64],
-    n: usize,
-    per: usize,
-) -> Bound<'py, PyArray4<f64>> {
-    let view = ArrayView4::from_shape((n, per, 4, 4), buf).expect("16 entries a matrix");
-    PyArray4::from_array(py, &view)
 }
 
 /// A row-major `rows × cols` matrix as a 2-D array.

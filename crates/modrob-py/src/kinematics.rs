@@ -5,18 +5,35 @@
 
 use crate::aim::Aim;
 use crate::catalog::Catalog;
-use crate::convert::{
-    from_flat3, from_flat4, matrix_array, pose_array, pose_from, poses_array, write_pose,
-};
+use crate::convert::{matrix_array, pose_array, pose_from, poses_array, write_pose};
 use crate::errors;
 use modrob_kinematics::{
     body_jacobian, end_link_jacobian_6, forward_kinematics, solve_ik, spatial_jacobian, Data,
     IkOptions, IkTarget,
 };
-use numpy::{AllowTypeChange, PyArray2, PyArrayLike1, PyArrayLike2, PyUntypedArrayMethods};
+use numpy::{
+    AllowTypeChange, PyArray2, PyArray3, PyArray4, PyArrayLike1, PyArrayLike2, PyArrayMethods,
+    PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyAny;
 use std::sync::{Arc, Mutex};
+
+/// The writable view of `fk_many`'s answer.
+enum Written<'py> {
+    Three(numpy::PyReadwriteArray3<'py, f64>),
+    Four(numpy::PyReadwriteArray4<'py, f64>),
+}
+
+impl Written<'_> {
+    fn slice(&mut self) -> PyResult<&mut [f64]> {
+        match self {
+            Written::Three(a) => a.as_slice_mut(),
+            Written::Four(a) => a.as_slice_mut(),
+        }
+        .map_err(|e| errors::kinematics(format!("fk_many: {e}")))
+    }
+}
 
 /// A posture: any sequence of numbers (a numpy array of float64 is read in place).
 type Posture<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
@@ -203,11 +220,21 @@ impl Model {
         };
         let per = only.map_or(self.model.link_count(), |_| 1);
         let model = &*self.model;
-        let out = py.detach(|| {
+        // the answer is written straight into the numpy array, with the GIL released
+        let out = match only {
+            Some(_) => PyArray3::<f64>::zeros(py, [rows, 4, 4], false).into_any(),
+            None => PyArray4::<f64>::zeros(py, [rows, per, 4, 4], false).into_any(),
+        };
+        let mut rw = match only {
+            Some(_) => Written::Three(out.cast::<PyArray3<f64>>().expect("3-D").readwrite()),
+            None => Written::Four(out.cast::<PyArray4<f64>>().expect("4-D").readwrite()),
+        };
+        let slice = rw.slice()?;
+        py.detach(|| {
             use rayon::prelude::*;
-            let mut out = vec![0.0; rows * per * 16];
             let chunk = 256;
-            out.par_chunks_mut(chunk * per * 16)
+            slice
+                .par_chunks_mut(chunk * per * 16)
                 .enumerate()
                 .try_for_each_init(
                     || Data::new(model),
@@ -229,13 +256,10 @@ impl Model {
                         Ok::<(), String>(())
                     },
                 )
-                .map(|()| out)
-        });
-        let out = out.map_err(errors::kinematics)?;
-        match only {
-            Some(_) => Ok(from_flat3(py, &out, rows).into_any()),
-            None => Ok(from_flat4(py, &out, rows, per).into_any()),
-        }
+        })
+        .map_err(errors::kinematics)?;
+        drop(rw);
+        Ok(out)
     }
 
     /// The Jacobian of link `link` (1-based; default the last end link) at `q`:
