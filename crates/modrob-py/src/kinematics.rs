@@ -8,8 +8,8 @@ use crate::catalog::Catalog;
 use crate::convert::{matrix_array, pose_array, pose_from, poses_array, write_pose};
 use crate::errors;
 use modrob_kinematics::{
-    body_jacobian, end_link_jacobian_6, forward_kinematics, solve_ik, spatial_jacobian, Data,
-    IkOptions, IkTarget,
+    body_jacobian, end_link_jacobian_6, end_link_kinematics, forward_kinematics, solve_ik,
+    spatial_jacobian, Data, IkOptions, IkTarget,
 };
 use numpy::{
     AllowTypeChange, PyArray2, PyArray3, PyArray4, PyArrayLike1, PyArrayLike2, PyArrayMethods,
@@ -172,7 +172,8 @@ impl Model {
 
     /// Forward kinematics (TreeRobotKinematics, 5.1.3): every link's pose in the base
     /// frame as an `(links, 4, 4)` array (`[i]` is link `i + 1`), or link `link`'s
-    /// (1-based) as a `(4, 4)` array. `q` in AIM column order.
+    /// (1-based) as a `(4, 4)` array, computed along its path alone (one product per
+    /// joint, as the IK does; the whole tree's to rounding). `q` in AIM column order.
     #[pyo3(signature = (q, link=None))]
     fn fk<'py>(
         &self,
@@ -184,11 +185,14 @@ impl Model {
             .as_slice()
             .map_err(|e| errors::kinematics(format!("q: {e}")))?;
         let mut data = self.lock()?;
-        forward_kinematics(&self.model, &mut data, q).map_err(errors::kinematics)?;
         match link {
-            None => Ok(poses_array(py, &data.poses).into_any()),
+            None => {
+                forward_kinematics(&self.model, &mut data, q).map_err(errors::kinematics)?;
+                Ok(poses_array(py, &data.poses).into_any())
+            }
             Some(_) => {
                 let l = self.end(link)?;
+                end_link_kinematics(&self.model, &mut data, q, l).map_err(errors::kinematics)?;
                 Ok(pose_array(py, &data.poses[l]).into_any())
             }
         }
@@ -242,11 +246,15 @@ impl Model {
                         for (r, o) in out.chunks_exact_mut(per * 16).enumerate() {
                             let row = k * chunk + r;
                             let q = &flat[row * cols..(row + 1) * cols];
-                            forward_kinematics(model, data, q)
-                                .map_err(|e| format!("row {row}: {e}"))?;
                             match only {
-                                Some(l) => write_pose(&data.poses[l], o),
+                                Some(l) => {
+                                    end_link_kinematics(model, data, q, l)
+                                        .map_err(|e| format!("row {row}: {e}"))?;
+                                    write_pose(&data.poses[l], o);
+                                }
                                 None => {
+                                    forward_kinematics(model, data, q)
+                                        .map_err(|e| format!("row {row}: {e}"))?;
                                     for (g, o) in data.poses.iter().zip(o.chunks_exact_mut(16)) {
                                         write_pose(g, o);
                                     }

@@ -26,7 +26,9 @@ def test_fk_equals_cli(cli, aim):
     assert got.shape == (m.link_count, 4, 4)
     for link in want["links"]:
         np.testing.assert_array_equal(got[link["link"] - 1], np.array(link["transform"]))
-        np.testing.assert_array_equal(m.fk(q, link=link["link"]), got[link["link"] - 1])
+        # one link alone is computed along its path: the whole tree's to rounding
+        np.testing.assert_allclose(m.fk(q, link=link["link"]), got[link["link"] - 1],
+                                   rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("aim", [ARM, EX510])
@@ -78,7 +80,9 @@ def test_fk_many_equals_fk():
         np.testing.assert_array_equal(many[i], m.fk(q[i]))
     ends = m.fk_many(q, link=7)
     assert ends.shape == (1001, 4, 4)
-    np.testing.assert_array_equal(ends, many[:, 6])
+    np.testing.assert_allclose(ends, many[:, 6], rtol=0, atol=1e-12)
+    for i in (0, 999):
+        np.testing.assert_array_equal(ends[i], m.fk(q[i], link=7))
     # a non-contiguous and an integer array are read as well
     np.testing.assert_array_equal(m.fk_many(q[::2]), many[::2])
     np.testing.assert_array_equal(m.fk_many(np.zeros((2, m.dof), dtype=int)),
