@@ -168,7 +168,9 @@ fn slow_task(dir: &Path, dof: usize) -> String {
 #[test]
 fn a_killed_process_stops_its_partner_within_seconds() {
     let dir = scratch("kill");
-    let task = slow_task(&dir, 5);
+    // 6 DOF: far longer than the 3 s before the kill on any machine (the 5-DOF
+    // search, halved, can end within 3 s on a quiet one)
+    let task = slow_task(&dir, 6);
     for victim in ["1", "0"] {
         let hosts = hosts(&dir, 2);
         let other = if victim == "1" { "0" } else { "1" };
