@@ -271,14 +271,7 @@ impl AssemblyModel {
                 expected: self.dof(),
             });
         }
-        match q.iter().position(|x| !x.is_finite()) {
-            Some(i) => Err(KinematicsError::NotFinite {
-                what: "joint value",
-                index: i + 1,
-                value: q[i],
-            }),
-            None => Ok(()),
-        }
+        crate::model::finite_joint_values(q)
     }
 
     /// The joint values of `q` outside their position limits: (variable, value,

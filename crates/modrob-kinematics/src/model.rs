@@ -430,14 +430,7 @@ impl Model {
                 joints: self.joint_count(),
             });
         }
-        match q.iter().position(|x| !x.is_finite()) {
-            Some(i) => Err(KinematicsError::NotFinite {
-                what: "joint value",
-                index: i + 1,
-                value: q[i],
-            }),
-            None => Ok(()),
-        }
+        finite_joint_values(q)
     }
 
     /// A variable vector's natural range for sampling: `[−π, π]` for rotations,
@@ -453,6 +446,19 @@ impl Model {
             }
         }
         r
+    }
+}
+
+/// Every joint value of `q` finite, or [`KinematicsError::NotFinite`] naming the first
+/// that is not (1-based).
+pub(crate) fn finite_joint_values(q: &[f64]) -> Result<(), KinematicsError> {
+    match q.iter().position(|x| !x.is_finite()) {
+        Some(i) => Err(KinematicsError::NotFinite {
+            what: "joint value",
+            index: i + 1,
+            value: q[i],
+        }),
+        None => Ok(()),
     }
 }
 
