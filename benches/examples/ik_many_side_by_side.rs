@@ -18,7 +18,6 @@ use modrob_aim::{shapes, Catalog};
 use modrob_benches::kin::samples;
 use modrob_kinematics::{forward_kinematics, solve_ik_many, Data, IkOptions, IkTarget, Model};
 use std::hint::black_box;
-use std::time::Instant;
 
 const ROUNDS: usize = 5;
 const CASES: usize = 50;
@@ -67,18 +66,16 @@ fn run_robot(
         iterations += s.iterations;
         converged += usize::from(s.converged);
     }
-    let mut per_solve: Vec<f64> = (0..ROUNDS)
-        .map(|_| {
-            let start = Instant::now();
-            for t in &cases {
-                let s = solve_ik_many(model, &mut data, black_box(t), Some(&zero), &options);
-                black_box(s.map(|s| s.residual).unwrap_or(0.0));
-            }
-            start.elapsed().as_secs_f64() * 1e9 / cases.len() as f64
-        })
-        .collect();
-    per_solve.sort_by(f64::total_cmp);
-    let ns = per_solve[ROUNDS / 2];
+    let ns = modrob_benches::kin::median_ns(ROUNDS, cases.len(), |i| {
+        let s = solve_ik_many(
+            model,
+            &mut data,
+            black_box(&cases[i]),
+            Some(&zero),
+            &options,
+        );
+        black_box(s.map(|s| s.residual).unwrap_or(0.0));
+    });
     let mean_it = iterations as f64 / cases.len() as f64;
     let targets: Vec<Vec<serde_json::Value>> = cases
         .iter()

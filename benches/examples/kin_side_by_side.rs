@@ -23,18 +23,8 @@ use std::time::Instant;
 const ROUNDS: usize = 7;
 
 /// Median over rounds of the mean time per call (ns) of `f(i)`.
-fn time(calls: usize, mut f: impl FnMut(usize)) -> f64 {
-    let mut per_call: Vec<f64> = (0..ROUNDS)
-        .map(|_| {
-            let t = Instant::now();
-            for i in 0..calls {
-                f(i);
-            }
-            t.elapsed().as_secs_f64() * 1e9 / calls as f64
-        })
-        .collect();
-    per_call.sort_by(f64::total_cmp);
-    per_call[ROUNDS / 2]
+fn time(calls: usize, f: impl FnMut(usize)) -> f64 {
+    modrob_benches::kin::median_ns(ROUNDS, calls, f)
 }
 
 fn run() -> Result<(), String> {

@@ -31,20 +31,7 @@ db="$root/fixtures/modules/IMPROV/modules.json"; asm="$root/fixtures/modules/ass
 "$target/release/modrob" urdf --aim "$arm_aim" --catalog "$arm_cat" -o "$out/arm-6r-masses.urdf"
 "$target/release/modrob" urdf --catalog "$db" --assembly "$asm" -o "$out/improv-6dof.urdf"
 cpp_json="-"
-if command -v g++ >/dev/null; then
-    "$venv/bin/pip" install --quiet cmeel-eigen cmeel-urdfdom-headers
-    prefix="$("$venv/bin/python" -c 'import cmeel, sys; print(cmeel.__path__[0] + ".prefix")' 2>/dev/null || true)"
-    [ -d "$prefix" ] || prefix="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/cmeel.prefix"
-    if [ ! -x "$out/dyn_pinocchio" ] || [ "$here/dyn_pinocchio.cpp" -nt "$out/dyn_pinocchio" ]; then
-        echo "== building dyn_pinocchio.cpp (g++ -O3)"
-        g++ -O3 -DNDEBUG -std=c++17 \
-            -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 \
-            -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS -DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION \
-            -DPINOCCHIO_WITH_URDFDOM \
-            -I"$prefix/include" -I"$prefix/include/eigen3" -I"$prefix/include/urdfdom_headers" \
-            "$here/dyn_pinocchio.cpp" -o "$out/dyn_pinocchio" \
-            -L"$prefix/lib" -Wl,-rpath,"$prefix/lib" -lpinocchio_parsers -lpinocchio_default
-    fi
+if build_pinocchio_cpp "$here/dyn_pinocchio.cpp" "$out/dyn_pinocchio"; then
     echo "== Pinocchio (C++), $calls calls per round"
     "$out/dyn_pinocchio" "$out/arm-6r-masses.urdf" "$out/improv-6dof.urdf" "$calls" | tee "$out/dyn_pinocchio_cpp.json"
     cpp_json="$out/dyn_pinocchio_cpp.json"

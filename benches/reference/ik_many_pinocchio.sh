@@ -14,17 +14,12 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-venv="$here/.venv"
 target="$(cd "$root" && cargo metadata --format-version 1 --no-deps | sed -n 's/.*"target_directory":"\([^"]*\)".*/\1/p')"
 [ -n "$target" ] || { echo "ik_many_pinocchio.sh: cannot read the target directory from cargo metadata" >&2; exit 1; }
 out="$here/out"
 mkdir -p "$out"
-if [ ! -x "$venv/bin/python" ]; then
-    python3 -m venv "$venv"
-fi
-if ! "$venv/bin/python" -c 'import pinocchio' 2>/dev/null; then
-    "$venv/bin/pip" install --quiet pin
-fi
+# shellcheck source=venv.sh
+. "$here/venv.sh"
 echo "== $(date -u '+%Y-%m-%d %H:%M UTC'), CPU: $(sed -n 's/^model name\s*: //p' /proc/cpuinfo | head -1), load: $(uptime)"
 echo "== building modrob (release)"
 (cd "$root" && cargo build -q --release -p modrob -p modrob-benches --bin modrob --example ik_many_side_by_side)

@@ -37,21 +37,7 @@ echo "== modrob and k (examples/kin_side_by_side, $calls calls per round)"
 echo "== URDF: modrob urdf --aim fixtures/aims/arm-6r.aim -o $out/arm-6r.urdf"
 "$target/release/modrob" urdf --aim "$root/fixtures/aims/arm-6r.aim" -o "$out/arm-6r.urdf"
 cpp_json="-"
-if command -v g++ >/dev/null; then
-    # Headers the wheel does not carry: Eigen and urdfdom_headers (cmeel packages).
-    "$venv/bin/pip" install --quiet cmeel-eigen cmeel-urdfdom-headers
-    prefix="$("$venv/bin/python" -c 'import cmeel, sys; print(cmeel.__path__[0] + ".prefix")' 2>/dev/null || true)"
-    [ -d "$prefix" ] || prefix="$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/cmeel.prefix"
-    if [ ! -x "$out/kin_pinocchio" ] || [ "$here/kin_pinocchio.cpp" -nt "$out/kin_pinocchio" ]; then
-        echo "== building kin_pinocchio.cpp (g++ -O3)"
-        g++ -O3 -DNDEBUG -std=c++17 \
-            -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 \
-            -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS -DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION \
-            -DPINOCCHIO_WITH_URDFDOM \
-            -I"$prefix/include" -I"$prefix/include/eigen3" -I"$prefix/include/urdfdom_headers" \
-            "$here/kin_pinocchio.cpp" -o "$out/kin_pinocchio" \
-            -L"$prefix/lib" -Wl,-rpath,"$prefix/lib" -lpinocchio_parsers -lpinocchio_default
-    fi
+if build_pinocchio_cpp "$here/kin_pinocchio.cpp" "$out/kin_pinocchio"; then
     echo "== Pinocchio (C++), $calls calls per round"
     "$out/kin_pinocchio" "$out/arm-6r.urdf" "$calls" | tee "$out/kin_pinocchio_cpp.json"
     cpp_json="$out/kin_pinocchio_cpp.json"

@@ -86,3 +86,19 @@ pub fn improv_6dof_dynamics() -> Result<modrob_kinematics::DynamicsModel, String
     let model = modrob_kinematics::assembly::AssemblyModel::new(&db, &assembly)?;
     modrob_kinematics::DynamicsModel::from_assembly(&model, &db).map_err(|e| e.to_string())
 }
+
+/// The median over `rounds` rounds of the mean wall time per call (ns) of `f(i)`,
+/// `i` in `0..calls`: the timing of the side-by-side examples.
+pub fn median_ns(rounds: usize, calls: usize, mut f: impl FnMut(usize)) -> f64 {
+    let mut per_call: Vec<f64> = (0..rounds.max(1))
+        .map(|_| {
+            let t = std::time::Instant::now();
+            for i in 0..calls {
+                f(i);
+            }
+            t.elapsed().as_secs_f64() * 1e9 / calls.max(1) as f64
+        })
+        .collect();
+    per_call.sort_by(f64::total_cmp);
+    per_call[per_call.len() / 2]
+}

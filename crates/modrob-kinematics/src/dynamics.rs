@@ -593,14 +593,7 @@ pub fn rnea<'a>(
         data.velocities[i] = v;
         data.accelerations[i] = a;
     }
-    for (i, b) in model.bodies.iter().enumerate().rev() {
-        let f = data.forces[i];
-        data.tau[b.variable] = b.axis.project(&f);
-        if let Some(p) = b.parent {
-            let up = f.force_to_parent(&data.placements[i]);
-            data.forces[p] += up;
-        }
-    }
+    backward(model, &mut data.forces, &data.placements, &mut data.tau);
     Ok(&data.tau)
 }
 
@@ -628,15 +621,22 @@ pub fn generalized_gravity<'a>(
         data.placements[i] = g;
         data.accelerations[i] = a;
     }
+    backward(model, &mut data.forces, &data.placements, &mut data.gravity);
+    Ok(&data.gravity)
+}
+
+/// The backward pass of the recursive Newton–Euler algorithm (Featherstone, Table
+/// 5.1): from the leaves, each body's net force (`forces`, in its own frame) is
+/// projected on its joint's axis into `out` and added, in its parent's frame, to the
+/// parent's. Shared by [`rnea`] and [`generalized_gravity`].
+fn backward(model: &DynamicsModel, forces: &mut [Spatial], placements: &[Pose], out: &mut [f64]) {
     for (i, b) in model.bodies.iter().enumerate().rev() {
-        let f = data.forces[i];
-        data.gravity[b.variable] = b.axis.project(&f);
+        let f = forces[i];
+        out[b.variable] = b.axis.project(&f);
         if let Some(p) = b.parent {
-            let up = f.force_to_parent(&data.placements[i]);
-            data.forces[p] += up;
+            forces[p] += f.force_to_parent(&placements[i]);
         }
     }
-    Ok(&data.gravity)
 }
 
 /// The composite-rigid-body algorithm (Featherstone, Table 6.2): the joint-space

@@ -213,13 +213,13 @@ fn urdf_carries_masses_geometry_and_limits() {
     assert!(out.contains("<sphere radius=\"0.09\"/>"));
 }
 
-#[test]
-fn liu_count_is_timors_example() {
-    let db = improv();
-    let v = json(&[
+/// `enumerate --liu --count --json` on Timor's documented example: IMPROV, 1–3 DOF,
+/// at most one link between joints.
+fn timor_example_count() -> serde_json::Value {
+    json(&[
         "enumerate",
         "--catalog",
-        &db,
+        &improv(),
         "--liu",
         "--min-dof",
         "1",
@@ -229,7 +229,13 @@ fn liu_count_is_timors_example() {
         "1",
         "--count",
         "--json",
-    ]);
+    ])
+}
+
+#[test]
+fn liu_count_is_timors_example() {
+    let db = improv();
+    let v = timor_example_count();
     assert_eq!(v["liu"], 16);
     // PB22 and PB24 are the same hardware under two IDs
     assert_eq!(v["distinct"], 12);
@@ -329,20 +335,7 @@ fn liu_models(
 
 #[test]
 fn liu_distinct_and_kinematic_classes_are_derived_independently() {
-    let v = json(&[
-        "enumerate",
-        "--catalog",
-        &improv(),
-        "--liu",
-        "--min-dof",
-        "1",
-        "--max-dof",
-        "3",
-        "--max-links-between-joints",
-        "1",
-        "--count",
-        "--json",
-    ]);
+    let v = timor_example_count();
     assert_eq!(v["liu"], 16);
     let text = std::fs::read_to_string(improv()).unwrap();
     let db = modrob_aim::ModuleDb::from_json_str(&text, &improv()).unwrap();
