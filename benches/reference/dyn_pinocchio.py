@@ -163,14 +163,15 @@ def main():
     for robot in ["arm", "improv"]:
         for call in ["rnea", "gravity", "crba"]:
             m = mod["modrob_ns"][robot][call]
-            c = cpp[robot][call] if cpp else float("nan")
+            c = cpp[robot][call] if cpp else None
             p = py[robot][call]
             po = p - py["overhead"][call]
             rows.append({"robot": robot, "call": call, "modrob": m, "cpp": c, "python": p, "python_minus_overhead": po})
-            print(f"{robot:8} {call:8} {m:9.1f} {c:9.1f} {p:9.1f} {po:9.1f} {c / m:11.2f} {po / m:16.2f}")
+            cs, cr = ("-", "-") if c is None else (f"{c:.1f}", f"{c / m:.2f}")
+            print(f"{robot:8} {call:8} {m:9.1f} {cs:>9} {p:9.1f} {po:9.1f} {cr:>11} {po / m:16.2f}")
     if os.environ.get("BENCH_JSON"):
         with open(os.environ["BENCH_JSON"], "w") as f:
-            json.dump({"pinocchio_version": pin.__version__, "rows": rows, "overhead": py["overhead"],
+            json.dump({"pinocchio_version": pin.__version__, "agreement": agree, "rows": rows, "overhead": py["overhead"],
                        "cpu_fraction": {"modrob": mod["cpu_fraction"], "cpp": cpp["cpu_fraction"] if cpp else None, "python": py_cpu}}, f)
 
 

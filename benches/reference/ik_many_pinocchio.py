@@ -87,6 +87,7 @@ def main():
         row = {
             "robot": robot["robot"],
             "dof": robot["dof"],
+            "cases": len(cases),
             "pinocchio": {"converged": conv, "iterations_per_solve": its, "ns_per_solve": ns,
                           "ns_per_iteration": ns / max(its, 1.0)},
             "modrob": {k: robot[k] for k in ("converged", "iterations_per_solve", "ns_per_solve", "ns_per_iteration")},
@@ -102,7 +103,7 @@ def main():
               f"per iteration {p['ns_per_iteration'] / m['ns_per_iteration']:.1f}x")
     if os.environ.get("BENCH_JSON"):
         with open(os.environ["BENCH_JSON"], "w") as f:
-            json.dump(out, f)
+            json.dump({"pinocchio_version": pin.__version__, "rows": out}, f)
 
 
 if __name__ == "__main__":

@@ -7,6 +7,9 @@
 # REPEATS/3). Cases marked count_only (too many assemblies to list) are counted
 # only. The Timor venv is built by ../shared/tools/timor-venv.sh; never by CI.
 #
+# With BENCH_JSON=FILE the figures are also written there as JSON (read by
+# `cargo xtask bench --side-by-side modules`).
+#
 # usage: bash benches/reference/liu_timor.sh [REPEATS]
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -37,6 +40,8 @@ flags() { python3 -c "import json,sys; a=json.loads(sys.argv[1]); print(' '.join
 timor="$("$python" "$here/liu_timor.py" "$root" "$repeats" "$cases" 2>/dev/null)"
 echo "| database | rules | assemblies | Timor count (s) | modrob count (s) | ratio | Timor list (s) | modrob list (s) | ratio |"
 echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
+lines="$(mktemp)"
+trap 'rm -f "$lines"' EXIT
 python3 -c "import json,sys; [print(json.dumps(c)) for c in json.loads(sys.argv[1])]" "$timor" | while read -r c; do
     db=$(python3 -c "import json,sys; print(json.loads(sys.argv[1])['db'])" "$c")
     args=$(python3 -c "import json,sys; print(json.dumps(json.loads(sys.argv[1])['args']))" "$c")
@@ -57,6 +62,11 @@ tl='—' if c['list_s'] is None else f\"{c['list_s']:.2f}\"
 mls='—' if c['list_s'] is None else f'{ml:.4f}'
 lr='—' if c['list_s'] is None else ratio(c['list_s'], ml)
 print(f\"| {c['db']} | {rules} | {c['count']} | {c['count_s']:.4f} | {mc:.4f} | {ratio(c['count_s'], mc)} | {tl} | {mls} | {lr} |\")
-" "$c" "$mc" "$ml"
+c.update(modrob_count_s=mc, modrob_list_s=None if c['list_s'] is None else ml)
+print(json.dumps(c), file=open(sys.argv[4], 'a'))
+" "$c" "$mc" "$ml" "$lines"
 done
+if [ -n "${BENCH_JSON:-}" ]; then
+    python3 -c "import json,sys; print(json.dumps({'repeats': int(sys.argv[2]), 'cases': [json.loads(l) for l in open(sys.argv[1])]}))" "$lines" "$repeats" > "$BENCH_JSON"
+fi
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"

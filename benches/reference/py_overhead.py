@@ -115,6 +115,7 @@ def main():
                 "ns_per_call": {"pinocchio_fk": t_pin, "modrob_fk": t_fk, "modrob_fk_link": t_fk1},
                 "cpu_ns_per_call": {"pinocchio_fk": c_pin, "modrob_fk": c_fk, "modrob_fk_link": c_fk1},
                 "cpu_fraction": cpu,
+                "postures": len(big),
                 "seconds_1e5": {"fk_many": s_many, "fk_loop": s_loop,
                                 "fk_many_link": s_many1, "fk_loop_link": s_loop1},
             }, f)

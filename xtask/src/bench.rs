@@ -21,62 +21,87 @@ use std::time::SystemTime;
 
 /// The usage line of `cargo xtask bench`.
 pub const USAGE: &str = "usage: cargo xtask bench [--quick | --no-run] [--side-by-side] [AREA...]
-  AREA: orbits enumerate canon kinematics task fc2d fc3d (default: all)
+  AREA: orbits enumerate canon kinematics dynamics task fc2d fc3d modules python (default: all;
+        modules and python have side-by-side figures only)
   --quick         short criterion runs of a subset; report drift against docs/benchmarks.md, write nothing
   --no-run        run nothing: write the tables from the criterion results already under target/criterion
                   (from an earlier `cargo bench`; date from the files, load not recorded)
-  --side-by-side  also run the reference scripts of benches/reference/ (installs GAP, nauty, a Python venv)";
+  --side-by-side  also run the reference scripts of benches/reference/ (installs GAP, nauty, Python venvs;
+                  Timor's venv from ../shared/tools/timor-venv.sh)";
 
-/// One area of `docs/benchmarks.md`: a criterion bench target and its reference script.
+/// One area of `docs/benchmarks.md`: a criterion bench target and its reference scripts.
 struct Area {
-    /// The marker name and the `cargo bench --bench` target.
+    /// The marker name (and, where `criterion` is true, the `cargo bench --bench` target).
     name: &'static str,
+    /// Whether the area has a criterion bench of that name (the `modules` and `python`
+    /// areas are side-by-side runs only).
+    criterion: bool,
     /// The criterion filter of `--quick` (a regex; `None`: the whole bench).
     quick_filter: Option<&'static str>,
-    /// The reference script under `benches/reference/`, if the area has one.
-    script: Option<&'static str>,
+    /// The reference scripts under `benches/reference/` that `--side-by-side` runs.
+    scripts: &'static [&'static str],
 }
 
 const AREAS: &[Area] = &[
     Area {
         name: "orbits",
+        criterion: true,
         quick_filter: None,
-        script: Some("orbits.sh"),
+        scripts: &["orbits.sh"],
     },
     Area {
         name: "enumerate",
+        criterion: true,
         quick_filter: Some("count|star|trees"),
-        script: Some("trees.sh"),
+        scripts: &["trees.sh"],
     },
     Area {
         name: "canon",
+        criterion: true,
         quick_filter: None,
-        script: None,
+        scripts: &[],
     },
     Area {
         name: "kinematics",
+        criterion: true,
         quick_filter: None,
-        script: Some("kin_pinocchio.sh"),
+        scripts: &["kin_pinocchio.sh", "ik_many_pinocchio.sh"],
     },
     Area {
         name: "dynamics",
+        criterion: true,
         quick_filter: None,
-        script: None,
+        scripts: &["dyn_pinocchio.sh"],
     },
     Area {
         name: "task",
+        criterion: true,
         quick_filter: Some("thesis_cap|example_6_6"),
-        script: None,
+        scripts: &[],
     },
     Area {
         name: "fc2d",
+        criterion: true,
         quick_filter: Some("_x64/(3|8)$"),
-        script: None,
+        scripts: &[],
     },
     Area {
         name: "fc3d",
+        criterion: true,
         quick_filter: None,
-        script: Some("fc3d_scipy.sh"),
+        scripts: &["fc3d_scipy.sh"],
+    },
+    Area {
+        name: "modules",
+        criterion: false,
+        quick_filter: None,
+        scripts: &["liu_timor.sh"],
+    },
+    Area {
+        name: "python",
+        criterion: false,
+        quick_filter: None,
+        scripts: &["py_overhead.sh"],
     },
 ];
 
@@ -331,12 +356,19 @@ fn run_opts(root: &Path, opts: &Options) -> Result<(), String> {
     let mut doc = doc;
     for area in &opts.areas {
         let mut rows = Vec::new();
-        match run_criterion(root, &criterion_dir, area, opts, &machine) {
-            Ok(r) => rows.extend(r),
-            Err(e) => failures.push(e),
+        if area.criterion {
+            match run_criterion(root, &criterion_dir, area, opts, &machine) {
+                Ok(r) => rows.extend(r),
+                Err(e) => failures.push(e),
+            }
+        } else if !opts.side_by_side {
+            println!(
+                "== {}: side-by-side figures only; pass --side-by-side to measure them",
+                area.name
+            );
         }
         if opts.side_by_side {
-            if let Some(script) = area.script {
+            for script in area.scripts {
                 match run_script(root, script, opts.quick, &machine) {
                     Ok(r) => rows.extend(r),
                     Err(e) => failures.push(e),
@@ -619,6 +651,14 @@ fn run_script(
             cmd.env("SCIPY_REPEATS", "2");
             "`SCIPY_REPEATS=2 bash benches/reference/fc3d_scipy.sh`".to_string()
         }
+        ("dyn_pinocchio.sh" | "py_overhead.sh", true) => {
+            cmd.arg("20000");
+            format!("`bash benches/reference/{script} 20000`")
+        }
+        ("liu_timor.sh", true) => {
+            cmd.arg("1");
+            "`bash benches/reference/liu_timor.sh 1`".to_string()
+        }
         _ => format!("`bash benches/reference/{script}`"),
     };
     println!("== side by side: {shown}");
@@ -635,6 +675,29 @@ fn run_script(
     let _ = std::fs::remove_file(&json);
     let v: Value = serde_json::from_str(&text)
         .map_err(|e| format!("{script} wrote figures that are not JSON: {e}"))?;
+    script_rows(
+        script,
+        &v,
+        &Stamp {
+            shown,
+            date,
+            cpu: machine.cpu.clone(),
+            load,
+        },
+    )
+}
+
+/// Where and when a side-by-side run was made: the last four cells of its rows.
+struct Stamp {
+    /// The command, as shown in the table.
+    shown: String,
+    date: String,
+    cpu: String,
+    load: String,
+}
+
+/// The rows of the figures `v` that `script` wrote (its `BENCH_JSON`).
+fn script_rows(script: &str, v: &Value, stamp: &Stamp) -> Result<Vec<Row>, String> {
     let f = |v: &Value, what: &str| -> Result<f64, String> {
         v.as_f64()
             .ok_or_else(|| format!("{script}: no number `{what}` in its figures"))
@@ -646,10 +709,10 @@ fn run_script(
             fmt_ns(modrob_ns),
             format!("{reference}: {}", fmt_ns(ref_ns)),
             fmt_ratio(ref_ns / modrob_ns),
-            shown.clone(),
-            date.clone(),
-            machine.cpu.clone(),
-            load.clone(),
+            stamp.shown.clone(),
+            stamp.date.clone(),
+            stamp.cpu.clone(),
+            stamp.load.clone(),
         ],
     };
     let mut rows = Vec::new();
@@ -736,6 +799,166 @@ fn run_script(
                     mo,
                     "`k` 0.32".into(),
                     f(&v["k"][field], field)?,
+                ));
+            }
+        }
+        "ik_many_pinocchio.sh" => {
+            let pin = format!(
+                "Pinocchio {} Jacobians + numpy DLS step, from Python",
+                v["pinocchio_version"].as_str().unwrap_or("?")
+            );
+            for r in v["rows"].as_array().into_iter().flatten() {
+                let robot = r["robot"].as_str().unwrap_or("?");
+                let name = Path::new(robot)
+                    .file_stem()
+                    .and_then(|s| s.to_str())
+                    .unwrap_or(robot)
+                    .to_string();
+                let (m, p) = (&r["modrob"], &r["pinocchio"]);
+                let cases = f(&r["cases"], "cases")?;
+                let conv = |x: &Value, who: &str| -> Result<String, String> {
+                    Ok(format!(
+                        "{who} {:.0}/{cases:.0} converged in {:.1} it",
+                        f(&x["converged"], "converged")?,
+                        f(&x["iterations_per_solve"], "iterations_per_solve")?
+                    ))
+                };
+                rows.push(row(
+                    format!("ik_many/{name}_solve"),
+                    format!(
+                        "stacked IK of `{name}.aim` ({:.0} DOF) from the zero posture, per solve; {}, {}",
+                        f(&r["dof"], "dof")?,
+                        conv(m, "modrob")?,
+                        conv(p, "Pinocchio")?
+                    ),
+                    f(&m["ns_per_solve"], "ns_per_solve")?,
+                    pin.clone(),
+                    f(&p["ns_per_solve"], "ns_per_solve")?,
+                ));
+                rows.push(row(
+                    format!("ik_many/{name}_iteration"),
+                    "the same, per iteration".into(),
+                    f(&m["ns_per_iteration"], "ns_per_iteration")?,
+                    pin.clone(),
+                    f(&p["ns_per_iteration"], "ns_per_iteration")?,
+                ));
+            }
+        }
+        "dyn_pinocchio.sh" => {
+            let pv = v["pinocchio_version"].as_str().unwrap_or("?");
+            for r in v["rows"].as_array().into_iter().flatten() {
+                let (robot, call) = (
+                    r["robot"].as_str().unwrap_or("?"),
+                    r["call"].as_str().unwrap_or("?"),
+                );
+                let what = match robot {
+                    "arm" => "the 6-DOF arm over `thesis-masses.toml`",
+                    "improv" => "the 6-DOF IMPROV assembly `improv-6dof.json`",
+                    other => other,
+                };
+                let modrob = f(&r["modrob"], "modrob")?;
+                if !r["cpp"].is_null() {
+                    rows.push(row(
+                        format!("dyn_pinocchio/cpp_{robot}_{call}"),
+                        format!("`{call}` of {what}, median of 7 rounds"),
+                        modrob,
+                        format!("Pinocchio {pv} C++"),
+                        f(&r["cpp"], "cpp")?,
+                    ));
+                }
+                rows.push(row(
+                    format!("dyn_pinocchio/python_{robot}_{call}"),
+                    format!("`{call}` of {what}, same run"),
+                    modrob,
+                    format!("Pinocchio {pv} from Python"),
+                    f(&r["python"], "python")?,
+                ));
+            }
+        }
+        "liu_timor.sh" => {
+            let repeats = f(&v["repeats"], "repeats")?;
+            for c in v["cases"].as_array().into_iter().flatten() {
+                let db = c["db"].as_str().unwrap_or("?");
+                let args = c["args"]
+                    .as_object()
+                    .ok_or("liu_timor.sh: a case without args")?;
+                let rules = args
+                    .iter()
+                    .map(|(k, x)| format!("{k}={x}"))
+                    .collect::<Vec<_>>()
+                    .join(" ");
+                let slug = args
+                    .iter()
+                    .map(|(k, x)| {
+                        // `max_links_between_joints` → `maxlbj`: unambiguous for Timor's rules.
+                        let mut words = k.split('_');
+                        let mut short: String =
+                            words.next().unwrap_or("").chars().take(3).collect();
+                        short.extend(words.filter_map(|w| w.chars().next()));
+                        format!("{short}{x}")
+                    })
+                    .collect::<Vec<_>>()
+                    .join("_");
+                let n = f(&c["count"], "count")?;
+                rows.push(row(
+                    format!("liu/{db}_{slug}_count"),
+                    format!(
+                        "Liu's rules on {db}, {rules}: count {n:.0} assemblies (whole release run; Timor in a running Python), best of {repeats:.0}"
+                    ),
+                    f(&c["modrob_count_s"], "modrob_count_s")? * 1e9,
+                    "Timor-python `len(Science2019(...))`".into(),
+                    f(&c["count_s"], "count_s")? * 1e9,
+                ));
+                if !c["list_s"].is_null() {
+                    rows.push(row(
+                        format!("liu/{db}_{slug}_list"),
+                        "the same, list every assembly (modrob: CoBRA JSON lines to /dev/null)"
+                            .into(),
+                        f(&c["modrob_list_s"], "modrob_list_s")? * 1e9,
+                        "Timor-python, iterate `Science2019(...)`".into(),
+                        f(&c["list_s"], "list_s")? * 1e9,
+                    ));
+                }
+            }
+        }
+        "py_overhead.sh" => {
+            let pv = v["pinocchio_version"].as_str().unwrap_or("?");
+            let cpu = &v["cpu_ns_per_call"];
+            let pin = f(&cpu["pinocchio_fk"], "pinocchio_fk")?;
+            for (key, what) in [
+                ("modrob_fk", "`Model.fk(q)` → (7, 4, 4) array"),
+                ("modrob_fk_link", "`Model.fk(q, link=7)` → (4, 4) array"),
+            ] {
+                rows.push(row(
+                    format!("py_overhead/{key}"),
+                    format!("{what}, per call from Python, process CPU time, median of 7 rounds (issue #16: ratio ≥ 0.5×)"),
+                    f(&cpu[key], key)?,
+                    format!("`pinocchio.forwardKinematics` {pv}"),
+                    pin,
+                ));
+            }
+            let n = f(&v["postures"], "postures")?;
+            let secs = &v["seconds_1e5"];
+            for (many, lp, what, call) in [
+                (
+                    "fk_many",
+                    "fk_loop",
+                    "`Model.fk_many(Q)` → (N, 7, 4, 4)",
+                    "m.fk(q)",
+                ),
+                (
+                    "fk_many_link",
+                    "fk_loop_link",
+                    "`Model.fk_many(Q, link=7)` → (N, 4, 4)",
+                    "m.fk(q, link=7)",
+                ),
+            ] {
+                rows.push(row(
+                    format!("py_overhead/{many}"),
+                    format!("{what} over N = {n:.0} postures, per posture, median of 5 rounds (issue #16: ratio ≥ 20×)"),
+                    f(&secs[many], many)? * 1e9 / n,
+                    format!("the Python loop `[{call} for q in Q]`"),
+                    f(&secs[lp], lp)? * 1e9 / n,
                 ));
             }
         }
@@ -891,6 +1114,102 @@ mod tests {
         assert_eq!(rows, vec![row("a", "3 ms"), row("b", "2 ms")]);
         assert!(doc.starts_with("x\n") && doc.ends_with("y\n"));
         assert!(table_span(&doc, "fc2d").is_err());
+    }
+
+    /// Every script's reader, on figures in the shape the script writes.
+    #[test]
+    fn every_script_has_a_reader() {
+        let stamp = Stamp {
+            shown: "`c`".into(),
+            date: "d".into(),
+            cpu: "cpu".into(),
+            load: "1–2".into(),
+        };
+        let samples: &[(&str, &str, &[&str])] = &[
+            (
+                "ik_many_pinocchio.sh",
+                r#"{"pinocchio_version": "4.1.0", "rows": [{"robot": "fixtures/aims/hexapod-18.aim", "dof": 18, "cases": 50,
+                   "pinocchio": {"converged": 50, "iterations_per_solve": 18.1, "ns_per_solve": 3046000.0, "ns_per_iteration": 168700.0},
+                   "modrob": {"converged": 50, "iterations_per_solve": 12.0, "ns_per_solve": 81500.0, "ns_per_iteration": 6790.0}}]}"#,
+                &["ik_many/hexapod-18_solve", "ik_many/hexapod-18_iteration"],
+            ),
+            (
+                "dyn_pinocchio.sh",
+                r#"{"pinocchio_version": "4.1.0", "rows": [
+                   {"robot": "arm", "call": "rnea", "modrob": 470.0, "cpp": 959.0, "python": 1680.0, "python_minus_overhead": 945.0},
+                   {"robot": "improv", "call": "crba", "modrob": 650.0, "cpp": null, "python": 1220.0, "python_minus_overhead": 627.0}]}"#,
+                &[
+                    "dyn_pinocchio/cpp_arm_rnea",
+                    "dyn_pinocchio/python_arm_rnea",
+                    "dyn_pinocchio/python_improv_crba",
+                ],
+            ),
+            (
+                "liu_timor.sh",
+                r#"{"repeats": 3, "cases": [
+                   {"db": "IMPROV", "args": {"min_dof": 1, "max_dof": 3}, "count": 16, "count_s": 0.018, "list_s": 0.02, "count_only": false,
+                    "modrob_count_s": 0.0095, "modrob_list_s": 0.013},
+                   {"db": "IMPROV", "args": {"min_dof": 0, "max_dof": 8}, "count": 65576985620, "count_s": 0.19, "list_s": null, "count_only": true,
+                    "modrob_count_s": 0.0168, "modrob_list_s": null}]}"#,
+                &[
+                    "liu/IMPROV_maxd3_mind1_count",
+                    "liu/IMPROV_maxd3_mind1_list",
+                    "liu/IMPROV_maxd8_mind0_count",
+                ],
+            ),
+            (
+                "py_overhead.sh",
+                r#"{"pinocchio_version": "4.1.0", "ns_per_call": {"pinocchio_fk": 1260.0, "modrob_fk": 2040.0, "modrob_fk_link": 1800.0},
+                   "cpu_ns_per_call": {"pinocchio_fk": 489.0, "modrob_fk": 815.0, "modrob_fk_link": 711.0}, "cpu_fraction": 0.5, "postures": 100000,
+                   "seconds_1e5": {"fk_many": 0.115, "fk_loop": 0.373, "fk_many_link": 0.078, "fk_loop_link": 0.356}}"#,
+                &[
+                    "py_overhead/modrob_fk",
+                    "py_overhead/modrob_fk_link",
+                    "py_overhead/fk_many",
+                    "py_overhead/fk_many_link",
+                ],
+            ),
+        ];
+        for (script, json, keys) in samples {
+            let v: Value = serde_json::from_str(json).unwrap();
+            let rows = script_rows(script, &v, &stamp).unwrap();
+            let got: Vec<&str> = rows.iter().map(|r| r.key.as_str()).collect();
+            assert_eq!(&got, keys, "{script}");
+            for r in &rows {
+                assert!(
+                    r.cells[0].ends_with(&format!("`{}`", r.key)),
+                    "{:?}",
+                    r.cells
+                );
+                assert!(parse_ns(&r.cells[1]).is_some(), "{:?}", r.cells);
+                assert!(r.cells[3].ends_with('×'), "{:?}", r.cells);
+            }
+        }
+        // 3046 µs against 81.5 µs.
+        let v: Value = serde_json::from_str(samples[0].1).unwrap();
+        assert_eq!(
+            script_rows("ik_many_pinocchio.sh", &v, &stamp).unwrap()[0].cells[3],
+            "37.37×"
+        );
+        // A missing figure is named, not read as zero.
+        let bad: Value = serde_json::from_str(
+            r#"{"pinocchio_version": "4", "rows": [{"robot": "a", "call": "rnea", "cpp": null}]}"#,
+        )
+        .unwrap();
+        assert!(script_rows("dyn_pinocchio.sh", &bad, &stamp)
+            .unwrap_err()
+            .contains("modrob"));
+        for area in AREAS {
+            for script in area.scripts {
+                assert!(
+                    !script_rows(script, &Value::Null, &stamp)
+                        .err()
+                        .unwrap_or_default()
+                        .contains("no reader"),
+                    "{script} has no reader"
+                );
+            }
+        }
     }
 
     #[test]
