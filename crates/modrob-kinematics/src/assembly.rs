@@ -359,6 +359,7 @@ impl AssemblyModel {
             self,
             data,
             &[(self.tcp, *target)],
+            None,
             initial,
             options,
         ))

@@ -33,6 +33,7 @@
 use crate::error::KinematicsError;
 use crate::model::Model;
 use crate::se3::{skew, Pose};
+use modrob_aim::module::JointLimits;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// A spatial vector `(linear, angular)`: a twist, a spatial acceleration or (as a
@@ -284,6 +285,23 @@ pub struct DynamicsModel {
     bodies: Vec<DynamicsBody>,
     /// For every joint variable, the body it drives.
     body_of: Vec<usize>,
+    /// For every joint variable, its limits (none unless set by
+    /// [`DynamicsModel::with_limits`]; the two constructors from robots set them).
+    limits: Vec<JointLimits>,
+}
+
+/// One joint value outside its limit, found by [`DynamicsModel::limit_violations`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct LimitViolation {
+    /// The 0-based joint variable.
+    pub variable: usize,
+    /// Which limit: `"position"` (below `lower` or above `upper`), `"velocity"` (|q̇|
+    /// above `velocity`) or `"torque"` (|τ| above `torque`).
+    pub kind: &'static str,
+    /// The value.
+    pub value: f64,
+    /// The bound it passes (`lower` or `upper` for a position, else the magnitude).
+    pub limit: f64,
 }
 
 impl DynamicsModel {
@@ -330,7 +348,71 @@ impl DynamicsModel {
                 )));
             }
         }
-        Ok(DynamicsModel { bodies, body_of })
+        let limits = vec![JointLimits::none(); n];
+        Ok(DynamicsModel {
+            bodies,
+            body_of,
+            limits,
+        })
+    }
+
+    /// This model with the joint limits `limits`, one per variable (error on a wrong
+    /// count).
+    pub fn with_limits(mut self, limits: Vec<JointLimits>) -> Result<Self, KinematicsError> {
+        if limits.len() != self.dof() {
+            return Err(KinematicsError::Dynamics {
+                problem: format!(
+                    "{} joint limits given for {} joint variables",
+                    limits.len(),
+                    self.dof()
+                ),
+            });
+        }
+        self.limits = limits;
+        Ok(self)
+    }
+
+    /// The limits of every joint variable (position, velocity, acceleration, torque;
+    /// infinite where none is given).
+    pub fn limits(&self) -> &[JointLimits] {
+        &self.limits
+    }
+
+    /// The values of a state and its joint forces outside the joints' limits
+    /// (#22 item 2): positions `q` outside `[lower, upper]`, speeds `|q̇|` above
+    /// `velocity`, forces `|τ|` above `torque`, in variable order (position, then
+    /// velocity, then torque for each). The slices must be `dof()` long (shorter ones
+    /// are read as far as they go).
+    pub fn limit_violations(&self, q: &[f64], qd: &[f64], tau: &[f64]) -> Vec<LimitViolation> {
+        let mut out = Vec::new();
+        for (v, l) in self.limits.iter().enumerate() {
+            let mut push = |kind, value, limit| {
+                out.push(LimitViolation {
+                    variable: v,
+                    kind,
+                    value,
+                    limit,
+                })
+            };
+            if let Some(&x) = q.get(v) {
+                if x < l.lower {
+                    push("position", x, l.lower);
+                } else if x > l.upper {
+                    push("position", x, l.upper);
+                }
+            }
+            if let Some(&x) = qd.get(v) {
+                if x.abs() > l.velocity {
+                    push("velocity", x, l.velocity);
+                }
+            }
+            if let Some(&x) = tau.get(v) {
+                if x.abs() > l.torque {
+                    push("torque", x, l.torque);
+                }
+            }
+        }
+        out
     }
 
     /// The dynamics of an AIM robot (see the module documentation): one body per
@@ -404,7 +486,14 @@ impl DynamicsModel {
                 problem: "no moving link carries a mass: give the catalog's link types `mass`, `com` and `inertia`".into(),
             });
         }
-        DynamicsModel::new(bodies)
+        let mut limits = vec![JointLimits::none(); model.dof()];
+        for d in model.dyads() {
+            let l = &catalog.joint(&d.joint_type)?.limits;
+            for v in &mut limits[d.first_variable..d.first_variable + d.motions.len()] {
+                *v = l.clone();
+            }
+        }
+        DynamicsModel::new(bodies)?.with_limits(limits)
     }
 
     /// The dynamics of an assembly of a module database (see the module
@@ -463,7 +552,12 @@ impl DynamicsModel {
                 problem: "no body moved by a joint has a mass in the module database".into(),
             });
         }
-        DynamicsModel::new(bodies)
+        let limits = model
+            .variables
+            .iter()
+            .map(|&(i, j, _, _)| db.modules[model.module_of(i)].joints[j].limits.clone())
+            .collect();
+        DynamicsModel::new(bodies)?.with_limits(limits)
     }
 
     /// The moving bodies, parents before children.

@@ -59,6 +59,12 @@ pub enum KinematicsError {
     /// An inverse kinematics of several end links given none.
     #[error("no target given: the inverse kinematics needs at least one end link and its target")]
     NoTargets,
+    /// Target weights of a weighted inverse kinematics that do not fit its targets.
+    #[error("bad target weights: {problem}")]
+    Weights {
+        /// What is wrong.
+        problem: String,
+    },
     /// An operation that needs a link other than the base.
     #[error("link v{link} is the base: no joint moves it")]
     BaseLink {

@@ -163,6 +163,18 @@ impl IkModel for Model {
     fn start_ranges(&self) -> Vec<(f64, f64)> {
         self.variable_ranges()
     }
+    fn project(&self, q: &mut [f64]) -> bool {
+        if !self.has_limits() {
+            return false;
+        }
+        let mut moved = false;
+        for (x, &(lo, hi)) in q.iter_mut().zip(self.position_limits()) {
+            let y = x.clamp(lo, hi);
+            moved |= y != *x;
+            *x = y;
+        }
+        moved
+    }
     fn wrap(&self, q: &mut [f64]) {
         wrap_rotations(self, q);
     }
@@ -453,9 +465,8 @@ trait Linearisation<M: IkModel + ?Sized> {
     /// Holds the variables marked in `held` (joints at a position limit that the
     /// step pushes out of it): their Jacobian columns are zeroed until the next
     /// [`Linearisation::linearise`], so that the next [`Linearisation::step`] moves
-    /// the other joints only. False when this linearisation cannot hold joints (one
-    /// for models without limits).
-    fn hold(&mut self, _held: &[bool]) -> bool {
+    /// the other joints only. False when this linearisation cannot hold joints.
+    fn hold(&mut self, _data: &mut Data, _held: &[bool]) -> bool {
         false
     }
 }
@@ -466,6 +477,11 @@ struct OneEnd<'a> {
     end: usize,
     target: &'a IkTarget,
     sup: &'a [usize],
+    /// While `holding`: the support's variables not held at a limit
+    /// ([`Linearisation::hold`]); the whole support is used again after the next
+    /// [`Linearisation::linearise`]. Allocated at the first hold only.
+    active: Vec<usize>,
+    holding: bool,
     m: usize,
     weights: Vector6<f64>,
     normal: Normal,
@@ -485,6 +501,8 @@ impl<'a> OneEnd<'a> {
             end,
             target,
             sup: model.support(end),
+            active: Vec::new(),
+            holding: false,
             m: target.rows(),
             weights: Vector6::new(1.0, 1.0, 1.0, wr, wr, wr),
             normal: Normal::EMPTY,
@@ -516,8 +534,24 @@ impl Linearisation<Model> for OneEnd<'_> {
         if first {
             data.jacobian.fill(0.0);
         }
+        self.holding = false;
         self.normal
             .refresh(data, self.end, self.sup, self.m, &self.weights);
+    }
+
+    fn hold(&mut self, data: &mut Data, held: &[bool]) -> bool {
+        if !self.holding {
+            self.active.clear();
+            self.active.extend_from_slice(self.sup);
+            self.holding = true;
+        }
+        self.active.retain(|&c| !held[c]);
+        for (c, _) in held.iter().enumerate().filter(|(_, &h)| h) {
+            data.jacobian.column_mut(c).fill(0.0);
+        }
+        self.normal
+            .refresh(data, self.end, &self.active, self.m, &self.weights);
+        true
     }
 
     fn scale(&self) -> f64 {
@@ -525,6 +559,7 @@ impl Linearisation<Model> for OneEnd<'_> {
     }
 
     fn step(&mut self, data: &mut Data, damping: (f64, f64), options: &IkOptions) -> Option<f64> {
+        let cols: &[usize] = if self.holding { &self.active } else { self.sup };
         let mut norm2 = 0.0;
         data.step.fill(0.0);
         let j = &data.jacobian;
@@ -536,7 +571,7 @@ impl Linearisation<Model> for OneEnd<'_> {
             }
             // Rows m.. of y are 0 (zero error rows of a position target).
             let wy = y.component_mul(&self.weights);
-            for &c in self.sup {
+            for &c in cols {
                 let s = j.fixed_view::<6, 1>(0, c).dot(&wy);
                 data.step[c] = s;
                 norm2 += s * s;
@@ -546,14 +581,14 @@ impl Linearisation<Model> for OneEnd<'_> {
             // dq = (J_WᵀJ_W + λI)⁻¹ J_Wᵀ W e, with the n × n matrix (n < m ≤ 6).
             let mut g = Vector6::zeros();
             let wew = self.ew.component_mul(&self.weights);
-            for (x, &c) in self.sup.iter().enumerate() {
+            for (x, &c) in cols.iter().enumerate() {
                 g[x] = j.fixed_view::<6, 1>(0, c).dot(&wew);
             }
             let mut dq = Vector6::zeros();
             if !damped_solve(&mut self.normal, &g, &mut dq, damping, options) {
                 return None;
             }
-            for (x, &c) in self.sup.iter().enumerate() {
+            for (x, &c) in cols.iter().enumerate() {
                 data.step[c] = dq[x];
                 norm2 += dq[x] * dq[x];
             }
@@ -562,9 +597,10 @@ impl Linearisation<Model> for OneEnd<'_> {
     }
 
     fn predicted(&mut self, data: &Data, s: f64, f: f64) -> f64 {
+        let cols: &[usize] = if self.holding { &self.active } else { self.sup };
         let j = &data.jacobian;
         let mut jdq = Vector6::zeros();
-        for &c in self.sup {
+        for &c in cols {
             jdq += j.fixed_view::<6, 1>(0, c) * (s * data.step[c]);
         }
         // Rows the target does not have are 0 in both (their weights are 0).
@@ -673,6 +709,8 @@ impl NormalMatrix for StackedNormal {
 struct Stacked<'a> {
     /// The targets in block order, with their rows' first index.
     targets: Vec<(usize, &'a IkTarget, usize)>,
+    /// Per block, the indices of its targets in the caller's order.
+    block_targets: Vec<Vec<usize>>,
     /// All rows.
     rows: usize,
     /// The joints any target depends on, in block order (the Jacobian's columns).
@@ -695,7 +733,13 @@ struct Stacked<'a> {
 }
 
 impl<'a> Stacked<'a> {
-    fn new<M: IkModel + ?Sized>(model: &M, targets: &'a [(usize, IkTarget)]) -> Self {
+    /// The system of `targets`, each target's rows weighted by its entry of
+    /// `task_weights` (all 1 when `None`).
+    fn new<M: IkModel + ?Sized>(
+        model: &M,
+        targets: &'a [(usize, IkTarget)],
+        task_weights: Option<&[f64]>,
+    ) -> Self {
         // Blocks: targets joined when their supports share a joint (union–find).
         let n = targets.len();
         let mut root: Vec<usize> = (0..n).collect();
@@ -726,10 +770,12 @@ impl<'a> Stacked<'a> {
         let mut weights = Vec::new();
         let mut cols: Vec<usize> = Vec::new();
         let mut blocks = Vec::new();
+        let mut block_targets = Vec::new();
         let mut rows = 0;
         for &g in &firsts {
             let (r0, c0) = (rows, cols.len());
             let mut mine: Vec<usize> = Vec::new();
+            block_targets.push((0..n).filter(|&t| group[t] == g).collect());
             for (t, (end, target)) in targets.iter().enumerate() {
                 if group[t] != g {
                     continue;
@@ -740,7 +786,12 @@ impl<'a> Stacked<'a> {
                     IkTarget::Position(_) => 0.0,
                     IkTarget::Pose(_) => tolerance::IK_ORIENTATION_WEIGHT,
                 };
-                weights.extend(&[1.0, 1.0, 1.0, wr, wr, wr][..target.rows()]);
+                let wt = task_weights.map_or(1.0, |w| w[t]);
+                weights.extend(
+                    [1.0, 1.0, 1.0, wr, wr, wr][..target.rows()]
+                        .iter()
+                        .map(|x| x * wt),
+                );
                 mine.extend(model.support(*end));
             }
             mine.sort_unstable();
@@ -777,6 +828,7 @@ impl<'a> Stacked<'a> {
         let u = cols.len();
         Stacked {
             targets: ordered,
+            block_targets,
             rows,
             local,
             weights,
@@ -892,7 +944,7 @@ impl<M: IkModel + ?Sized> Linearisation<M> for Stacked<'_> {
         self.form_normal();
     }
 
-    fn hold(&mut self, held: &[bool]) -> bool {
+    fn hold(&mut self, _data: &mut Data, held: &[bool]) -> bool {
         for (x, &c) in self.cols.iter().enumerate() {
             if held[c] {
                 self.jw.col_mut(x).fill(0.0);
@@ -1117,7 +1169,7 @@ fn newton<M: IkModel + ?Sized, S: Linearisation<M>>(
             for (c, h) in held.iter_mut().enumerate() {
                 *h = data.q_trial[c] != data.q[c] + scale * data.step[c];
             }
-            if sys.hold(held) {
+            if sys.hold(data, held) {
                 let Some(norm2) = sys.step(data, damping, options) else {
                     break;
                 };
@@ -1183,12 +1235,20 @@ fn newton<M: IkModel + ?Sized, S: Linearisation<M>>(
 /// (−π, π]; helical values are left alone (their translation depends on the turn).
 fn wrap_rotations(model: &Model, q: &mut [f64]) {
     use std::f64::consts::PI;
+    let limits = model.position_limits();
     for d in model.dyads() {
         for (k, mo) in d.motions.iter().enumerate() {
             if matches!(mo, crate::ports::Motion::Revolute) {
-                let x = &mut q[d.first_variable + k];
+                let v = d.first_variable + k;
+                let x = &mut q[v];
                 let y = (*x + PI).rem_euclid(2.0 * PI) - PI;
-                *x = if y <= -PI { y + 2.0 * PI } else { y };
+                let y = if y <= -PI { y + 2.0 * PI } else { y };
+                // Only where the wrapped value keeps within the joint's limits (always,
+                // without limits).
+                let (lo, hi) = limits[v];
+                if (lo..=hi).contains(&y) {
+                    *x = y;
+                }
             }
         }
     }
@@ -1347,22 +1407,109 @@ pub fn solve_ik_many(
     if let Some(q0) = initial {
         model.check_variables(q0)?;
     }
-    Ok(solve_stacked(model, data, targets, initial, options))
+    Ok(solve_stacked(model, data, targets, None, initial, options))
 }
 
-/// The stacked NIK of [`solve_ik_many`] on any [`IkModel`], its targets and initial
-/// posture checked by the caller; on return `data` holds the forward kinematics at
-/// the answer.
+/// [`solve_ik_many`] with a weight per target (#22 item 3: weights between tasks):
+/// target `t`'s rows of the stacked error and Jacobian are scaled by `weights[t]`, so
+/// that where the targets cannot all be met (they conflict, or one is out of reach)
+/// the answer is the damped Newton scheme's least-squares compromise
+/// `min Σ_t w_t² |e_t|²` (a target of weight 10 counts 100 times one of weight 1;
+/// reachable together, the targets are met whatever their weights). The residual
+/// reported and tested against the tolerance stays the unweighted `|x_d − x_k|`
+/// over all targets. Errors as [`solve_ik_many`], and when the weights are not one
+/// finite positive number per target.
+pub fn solve_ik_weighted(
+    model: &Model,
+    data: &mut Data,
+    targets: &[(usize, IkTarget)],
+    weights: &[f64],
+    initial: Option<&[f64]>,
+    options: &IkOptions,
+) -> Result<IkSolution, KinematicsError> {
+    if weights.len() != targets.len() {
+        return Err(KinematicsError::Weights {
+            problem: format!(
+                "{} weights given for {} targets",
+                weights.len(),
+                targets.len()
+            ),
+        });
+    }
+    if let Some((t, w)) = weights
+        .iter()
+        .enumerate()
+        .find(|(_, w)| !(w.is_finite() && **w > 0.0))
+    {
+        return Err(KinematicsError::Weights {
+            problem: format!(
+                "the weight of target {} is {w}: weights are finite and positive",
+                t + 1
+            ),
+        });
+    }
+    if targets.is_empty() {
+        return Err(KinematicsError::NoTargets);
+    }
+    for (end, t) in targets {
+        check_target(model, *end, t)?;
+    }
+    if let Some(q0) = initial {
+        model.check_variables(q0)?;
+    }
+    Ok(solve_stacked(
+        model,
+        data,
+        targets,
+        Some(weights),
+        initial,
+        options,
+    ))
+}
+
+/// The stacked NIK of [`solve_ik_many`] on any [`IkModel`] (target weights as
+/// [`solve_ik_weighted`], all 1 when `None`), its targets and initial posture
+/// checked by the caller; on return `data` holds the forward kinematics at the
+/// answer.
 pub(crate) fn solve_stacked<M: IkModel + ?Sized>(
     model: &M,
     data: &mut Data,
     targets: &[(usize, IkTarget)],
+    weights: Option<&[f64]>,
     initial: Option<&[f64]>,
     options: &IkOptions,
 ) -> IkSolution {
     data.fit(model);
-    let mut sys = Stacked::new(model, targets);
-    let s = solve(model, data, &mut sys, initial, options.restarts, options);
+    let mut sys = Stacked::new(model, targets, weights);
+    let mut s = solve(model, data, &mut sys, initial, options.restarts, options);
+    if !s.converged && sys.block_targets.len() > 1 {
+        // The blocks share no joint, so each can be solved on its own: a start that
+        // meets five legs' targets but not the sixth's should not be thrown away, nor
+        // the five redrawn at the next restart. Each block gets its own starts from
+        // the answer so far; its variables are taken from its own best answer.
+        let mut q = s.angles.clone();
+        for group in &sys.block_targets {
+            let sub: Vec<(usize, IkTarget)> = group.iter().map(|&t| targets[t]).collect();
+            let w: Option<Vec<f64>> = weights.map(|w| group.iter().map(|&t| w[t]).collect());
+            let mut part = Stacked::new(model, &sub, w.as_deref());
+            let p = solve(model, data, &mut part, Some(&q), options.restarts, options);
+            s.iterations += p.iterations;
+            s.starts += p.starts;
+            for &c in &part.cols {
+                q[c] = p.angles[c];
+            }
+        }
+        // The residual of every target at the combined answer.
+        data.q.copy_from_slice(&q);
+        let r = sys
+            .evaluate(model, data, false)
+            .map_or(f64::INFINITY, |(r, _)| r);
+        if r < s.residual {
+            s.residual = r;
+            s.converged = r < options.tolerance;
+            s.angles = q;
+        }
+    }
     model.forward_into(data, &s.angles);
     s
 }
@@ -1417,7 +1564,7 @@ mod tests {
                 .iter()
                 .map(|&e| (e, IkTarget::Position(Vector3::new(0.5, 0.2, 0.1))))
                 .collect();
-            let mut sys = Stacked::new(model, &targets);
+            let mut sys = Stacked::new(model, &targets, None);
             assert_eq!(sys.normal.blocks.len(), blocks);
             Linearisation::<Model>::linearise(&mut sys, &mut data, true);
             // the whole normal matrix, from the stacked J_W in nalgebra

@@ -74,7 +74,10 @@ pub use equivalence::{
     kinematic_classes, kinematically_equivalent, tree_equivalent, Equivalence, TreeEquivalence,
 };
 pub use error::KinematicsError;
-pub use ik::{solve_ik, solve_ik_from, solve_ik_many, IkOptions, IkSolution, IkTarget, Starts};
+pub use ik::{
+    solve_ik, solve_ik_from, solve_ik_many, solve_ik_weighted, IkOptions, IkSolution, IkTarget,
+    Starts,
+};
 pub use jacobian::{body_jacobian, end_link_jacobian, end_link_jacobian_6, spatial_jacobian};
 pub use mjcf::{mjcf_bodies, to_mjcf, MjcfBody, MjcfJoint};
 pub use model::{dyad_transform, end_link_kinematics, forward_kinematics, Data, Dyad, Model};

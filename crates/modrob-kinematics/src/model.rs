@@ -227,6 +227,11 @@ pub struct Model {
     /// For every link, its successors.
     children: Vec<Vec<usize>>,
     dof: usize,
+    /// For every joint variable, its position limits `(lower, upper)` from the
+    /// catalog's joint type (infinite where the catalog gives none).
+    limits: Vec<(f64, f64)>,
+    /// Whether any variable has a finite position limit.
+    limited: bool,
 }
 
 impl Model {
@@ -297,6 +302,19 @@ impl Model {
                 joint_length: jt.length,
             });
         }
+        let dof = first_variable[aim.joint_count()];
+        let mut limits = vec![(f64::NEG_INFINITY, f64::INFINITY); dof];
+        for (j, name) in aim.joint_types().iter().enumerate() {
+            let l = &catalog.joint(name)?.limits;
+            // The catalog refuses limits on C joints (two motions), so a joint with
+            // limits has one variable.
+            for v in &mut limits[first_variable[j]..first_variable[j + 1]] {
+                *v = (l.lower, l.upper);
+            }
+        }
+        let limited = limits
+            .iter()
+            .any(|&(lo, hi)| lo.is_finite() || hi.is_finite());
         let mut dyad_of_joint = vec![0usize; aim.joint_count()];
         let mut parent = vec![None; m];
         let mut children = vec![Vec::new(); m];
@@ -342,8 +360,33 @@ impl Model {
             parent,
             support,
             children,
-            dof: first_variable[aim.joint_count()],
+            dof,
+            limits,
+            limited,
         })
+    }
+
+    /// The position limits `(lower, upper)` of every joint variable (rad or length
+    /// units), from the catalog's `lower`/`upper` of each joint type; infinite where
+    /// the catalog gives none (the thesis' modules have none).
+    pub fn position_limits(&self) -> &[(f64, f64)] {
+        &self.limits
+    }
+
+    /// Whether any joint variable has a finite position limit.
+    pub fn has_limits(&self) -> bool {
+        self.limited
+    }
+
+    /// The joint values of `q` outside their position limits: (0-based variable,
+    /// value, lower, upper). Values are compared as given (no wrapping of angles).
+    pub fn limit_violations(&self, q: &[f64]) -> Vec<(usize, f64, f64, f64)> {
+        q.iter()
+            .zip(&self.limits)
+            .enumerate()
+            .filter(|(_, (x, &(lo, hi)))| **x < lo || **x > hi)
+            .map(|(i, (x, &(lo, hi)))| (i, *x, lo, hi))
+            .collect()
     }
 
     /// The 0-based base link.
@@ -434,14 +477,25 @@ impl Model {
     }
 
     /// A variable vector's natural range for sampling: `[−π, π]` for rotations,
-    /// `[−JointLength, JointLength]` for translations.
+    /// `[−JointLength, JointLength]` for translations, each cut to the variable's
+    /// position limits where the catalog gives them.
     pub fn variable_ranges(&self) -> Vec<(f64, f64)> {
         let mut r = vec![(0.0, 0.0); self.dof];
         for d in &self.dyads {
             for (k, mo) in d.motions.iter().enumerate() {
-                r[d.first_variable + k] = match mo {
+                let v = d.first_variable + k;
+                let (lo, hi) = match mo {
                     Motion::Prismatic => (-d.joint_length.max(1.0), d.joint_length.max(1.0)),
                     _ => (-std::f64::consts::PI, std::f64::consts::PI),
+                };
+                let (l, u) = self.limits[v];
+                // Limits outside the natural range: a range as wide inside them.
+                r[v] = if l > hi {
+                    (l, u.min(l + (hi - lo)))
+                } else if u < lo {
+                    (l.max(u - (hi - lo)), u)
+                } else {
+                    (lo.max(l), hi.min(u))
                 };
             }
         }

@@ -60,7 +60,9 @@ fn vector(flag: &str, values: &[f64], n: usize) -> Result<Vec<f64>, String> {
 
 /// `modrob dynamics --aim F [--catalog C] | --catalog modules.json --assembly a.json
 /// --q Q --qd QD --qdd QDD [--gravity gx,gy,gz] [--json]`: prints
-/// `{"tau", "gravity", "mass_matrix"}` (JSON) or the same as text.
+/// `{"tau", "gravity", "mass_matrix", "limit_violations"}` (JSON; each violation
+/// `{"joint", "kind": "position"|"velocity"|"torque", "value", "limit"}`, also warned
+/// on stderr) or the same as text.
 pub fn run(args: &Args) -> Result<(), String> {
     let model = load(&args.robot)?;
     let n = model.dof();
@@ -87,9 +89,25 @@ pub fn run(args: &Args) -> Result<(), String> {
     let mass_matrix: Vec<Vec<f64>> = (0..n)
         .map(|i| (0..n).map(|j| m[(i, j)] + 0.0).collect())
         .collect();
+    // #22 item 2: positions, speeds and joint forces outside the joints' limits, each
+    // with a warning on stderr.
+    let violations: Vec<serde_json::Value> = model
+        .limit_violations(&q, &qd, &tau)
+        .into_iter()
+        .map(|v| {
+            eprintln!(
+                "warning: joint {}: {} {} is beyond its limit {}",
+                v.variable + 1,
+                v.kind,
+                v.value,
+                v.limit
+            );
+            serde_json::json!({"joint": v.variable + 1, "kind": v.kind, "value": v.value, "limit": v.limit})
+        })
+        .collect();
     if args.robot.common.json {
         return print_json(
-            &serde_json::json!({"tau": tau, "gravity": gravity, "mass_matrix": mass_matrix}),
+            &serde_json::json!({"tau": tau, "gravity": gravity, "mass_matrix": mass_matrix, "limit_violations": violations}),
         );
     }
     let line = |v: &[f64]| rows(&[v]);

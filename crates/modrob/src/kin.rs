@@ -124,6 +124,7 @@ pub fn run_fk(args: &AnglesArgs) -> Result<(), String> {
     }
     let mut data = Data::new(&model);
     forward_kinematics(&model, &mut data, &args.angles).map_err(|e| e.to_string())?;
+    let violations = limit_violations(&model, &args.angles);
     if args.robot.common.json {
         let links: Vec<serde_json::Value> = data
             .poses
@@ -131,7 +132,7 @@ pub fn run_fk(args: &AnglesArgs) -> Result<(), String> {
             .enumerate()
             .map(|(i, p)| serde_json::json!({"link": i + 1, "transform": homogeneous_rows(p)}))
             .collect();
-        print_json(&serde_json::json!({ "links": links }))
+        print_json(&serde_json::json!({ "links": links, "limit_violations": violations }))
     } else {
         for (i, p) in data.poses.iter().enumerate() {
             emit(&format!(
@@ -143,6 +144,29 @@ pub fn run_fk(args: &AnglesArgs) -> Result<(), String> {
         }
         Ok(())
     }
+}
+
+/// The joint values of `q` outside the position limits of the catalog's joint types,
+/// each with a warning on stderr: JSON `{"joint", "variable", "type", "value", "lower",
+/// "upper"}` (`joint` the 1-based AIM column, `variable` the 1-based place in
+/// `--angles`).
+fn limit_violations(model: &Model, q: &[f64]) -> Vec<serde_json::Value> {
+    model
+        .limit_violations(q)
+        .into_iter()
+        .map(|(v, x, lo, hi)| {
+            let d = model
+                .dyads()
+                .iter()
+                .find(|d| (d.first_variable..d.first_variable + d.motions.len()).contains(&v));
+            let (joint, name) = d.map_or((0, ""), |d| (d.joint + 1, d.joint_type.as_str()));
+            eprintln!(
+                "warning: joint {joint} (`{name}`, angle {}) at {x} is outside its limits [{lo}, {hi}]",
+                v + 1
+            );
+            serde_json::json!({"joint": joint, "variable": v + 1, "type": name, "value": x, "lower": lo, "upper": hi})
+        })
+        .collect()
 }
 
 /// `modrob jacobian --aim FILE --angles …`: the spatial (5.26) and end-link (5.71)

@@ -139,3 +139,73 @@ fn aim_dynamics_at_rest_is_gravity() {
         assert!(text.contains(part), "{part} missing from:\n{text}");
     }
 }
+
+/// Joint limits (#22 item 2) are reported: `fk` lists positions outside the catalog's
+/// limits, `dynamics` positions, speeds and joint forces beyond them, each with a
+/// warning on stderr; a robot without limits reports none.
+#[test]
+fn limits_beyond_the_catalog_are_reported() {
+    let catalog = path("fixtures/catalogs/thesis-masses.toml");
+    let text = std::fs::read_to_string(path("fixtures/aims/arm-6r.aim")).unwrap();
+    // The first joint prismatic: P's limits are [−0.5, 0.5], speed 0.25, force 200.
+    let aim = std::env::temp_dir().join(format!("modrob-limits-{}.aim", std::process::id()));
+    std::fs::write(&aim, text.replace("R R R R R R 0", "P R R R R R 0")).unwrap();
+    let aim = aim.to_str().unwrap().to_string();
+    let fk = json(&[
+        "fk",
+        "--aim",
+        &aim,
+        "--catalog",
+        &catalog,
+        "--angles",
+        "0.7,0,0,0,0,0",
+        "--json",
+    ]);
+    let v = fk["limit_violations"].as_array().unwrap();
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert_eq!(v[0]["joint"], 1);
+    assert_eq!(v[0]["type"], "P");
+    assert_eq!(v[0]["upper"], 0.5);
+    let (ok, _, err) = modrob(&[
+        "fk",
+        "--aim",
+        &aim,
+        "--catalog",
+        &catalog,
+        "--angles",
+        "0.7,0,0,0,0,0",
+    ]);
+    assert!(ok && err.contains("warning: joint 1"), "{err}");
+    let dy = json(&[
+        "dynamics",
+        "--aim",
+        &aim,
+        "--catalog",
+        &catalog,
+        "--q",
+        "-0.6,0,0,0,0,0",
+        "--qd",
+        "0.3,0,0,0,0,0",
+        "--json",
+    ]);
+    let kinds: Vec<&str> = dy["limit_violations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(kinds, ["position", "velocity"]);
+    // Within the limits: nothing.
+    let fine = json(&[
+        "dynamics",
+        "--aim",
+        &aim,
+        "--catalog",
+        &catalog,
+        "--q",
+        "0.2,0,0,0,0,0",
+        "--json",
+    ]);
+    assert_eq!(fine["limit_violations"], serde_json::json!([]));
+    let _ = std::fs::remove_file(&aim);
+}
