@@ -48,6 +48,26 @@ pub enum KinematicsError {
         /// The value.
         value: f64,
     },
+    /// A posture of a batch that cannot be evaluated
+    /// ([`crate::batch::forward_kinematics_many`]).
+    #[error("row {row}: {error}")]
+    Row {
+        /// 0-based row of the batch, as an array indexes it.
+        row: usize,
+        /// What is wrong with it.
+        error: Box<KinematicsError>,
+    },
+    /// A batch of postures whose joint values do not fill its rows
+    /// ([`crate::batch::forward_kinematics_many`]).
+    #[error("{values} joint values given for {rows} postures of {dof} degrees of freedom")]
+    BatchLength {
+        /// Joint values given.
+        values: usize,
+        /// Postures the output holds.
+        rows: usize,
+        /// Degrees of freedom.
+        dof: usize,
+    },
     /// A joint whose two ports cannot be put face to face.
     #[error("joint e{joint}: {problem}")]
     Joint {

@@ -14,6 +14,8 @@
 //!   base-frame twist, Jacobians, scratch), as Pinocchio separates them;
 //!   [`forward_kinematics`] is `TreeRobotKinematics` (5.1.3) and allocates nothing;
 //!   [`end_link_kinematics`] evaluates one link's path only (the IK's inner loop).
+//! - [`batch`]: [`forward_kinematics_many`], the poses of many postures at once,
+//!   several postures to a SIMD register, the same to the bit as posture by posture.
 //! - [`jacobian`]: spatial (5.25)–(5.27), body (5.62) and end-link (5.69)–(5.71)
 //!   Jacobians of any link of a tree.
 //! - [`ik`]: Newton–Raphson IK with the singularity-robust inverse (5.60), position or
@@ -54,6 +56,7 @@
 //! ```
 
 pub mod assembly;
+pub mod batch;
 pub mod dynamics;
 pub mod equivalence;
 pub mod error;
@@ -69,6 +72,7 @@ pub mod tolerance;
 pub mod trig;
 pub mod urdf;
 
+pub use batch::{forward_kinematics_many, BatchData};
 pub use dynamics::{crba, generalized_gravity, rnea, DynamicsData, DynamicsModel};
 pub use equivalence::{
     kinematic_classes, kinematically_equivalent, tree_equivalent, Equivalence, TreeEquivalence,

@@ -92,6 +92,13 @@ impl Fixed {
         Fixed { pose, permutation }
     }
 
+    /// The signed permutation of the rotation's columns, when it is one: for every
+    /// column, the column of the left factor it takes and its sign.
+    #[inline(always)]
+    pub(crate) fn permutation(&self) -> Option<&[(usize, f64); 3]> {
+        self.permutation.as_ref()
+    }
+
     /// `g ← g · self`.
     #[inline(always)]
     fn apply(&self, g: &mut Pose) {
@@ -394,6 +401,12 @@ impl Model {
     /// The successors of 0-based link `i`.
     pub fn children(&self, i: usize) -> &[usize] {
         self.children.get(i).map_or(&[], Vec::as_slice)
+    }
+
+    /// The dyads (indices into [`Model::dyads`]) on the path from the base to 0-based
+    /// link `i`, base first. Panics when `i ≥ link_count()`.
+    pub(crate) fn path(&self, i: usize) -> &[usize] {
+        &self.path[i]
     }
 
     /// The joint variables on the path from the base to 0-based link `i`.

@@ -77,6 +77,111 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// [`sin_cos`] of every lane of `x`: the same reduction and kernels lane by lane,
+/// branch-free (each lane's branch of [`sin_cos`] taken by selection), so that the
+/// compiler evaluates the lanes in SIMD registers, for the batch forward kinematics
+/// ([`crate::batch`]). Every lane's result is [`sin_cos`]'s to the bit: the same
+/// operations in the same order (no fused multiply-adds).
+///
+/// ```
+/// use modrob_kinematics::trig::{sin_cos, sin_cos_lanes};
+/// let x = [0.3, -2.0, 1e-300, 7.5e5];
+/// let (s, c) = sin_cos_lanes(&x);
+/// for i in 0..4 {
+///     assert_eq!((s[i].to_bits(), c[i].to_bits()), (sin_cos(x[i]).0.to_bits(), sin_cos(x[i]).1.to_bits()));
+/// }
+/// ```
+// Index loops over the lanes of several arrays at once are what the compiler
+// vectorises; `!(|x| < 1e5)` counts NaN as out of range, as `sin_cos` does.
+#[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+#[inline(always)]
+pub fn sin_cos_lanes<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
+    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
+    const TOINT: f64 = 1.5 / f64::EPSILON;
+    let pio2_1 = f64::from_bits(0x3FF9_21FB_5440_0000);
+    let pio2_1t = f64::from_bits(0x3DD0_B461_1A62_6331);
+    let pio2_2 = f64::from_bits(0x3DD0_B461_1A60_0000);
+    let pio2_2t = f64::from_bits(0x3BA3_198A_2E03_7073);
+    let pio2_3 = f64::from_bits(0x3BA3_198A_2E00_0000);
+    let pio2_3t = f64::from_bits(0x397B_839A_2520_49C1);
+    // `ex - exponent(y) > k` of `sin_cos` as `|y| < 2^(ex - 1023 - k)`: the binade
+    // of `x` (its exponent bits) scaled by `2^-k`, a comparison of floats.
+    let two_m16 = f64::from_bits((1023 - 16) << 52);
+    let two_m49 = f64::from_bits((1023 - 49) << 52);
+    let binade = |v: f64| f64::from_bits(v.to_bits() & 0x7FF0_0000_0000_0000);
+    let mut n = [0.0; L];
+    let (mut r, mut w, mut y0) = ([0.0; L], [0.0; L], [0.0; L]);
+    let mut limit = [0.0; L];
+    // Non-short-circuit `|` and selections of values, no branches: the loops
+    // vectorise.
+    let mut any_cancel = false;
+    let mut any_large = false;
+    for i in 0..L {
+        let ax = x[i].abs();
+        // |x| ≤ π/4 takes the kernels directly: with n = 0 the reduction below is
+        // the identity (r = y0 = x, y1 = 0) and no cancellation test passes.
+        let k = (x[i] * INV_PIO2 + TOINT) - TOINT;
+        n[i] = if ax <= std::f64::consts::FRAC_PI_4 {
+            0.0
+        } else {
+            k
+        };
+        r[i] = x[i] - n[i] * pio2_1;
+        w[i] = n[i] * pio2_1t;
+        y0[i] = r[i] - w[i];
+        limit[i] = binade(x[i]);
+        any_cancel |= y0[i].abs() < limit[i] * two_m16;
+        any_large |= !(ax < 1e5);
+    }
+    if any_cancel {
+        // Near a multiple of π/2 (rare): lane by lane, as `sin_cos` refines.
+        for i in 0..L {
+            if y0[i].abs() < limit[i] * two_m16 {
+                let t = r[i];
+                w[i] = n[i] * pio2_2;
+                r[i] = t - w[i];
+                w[i] = n[i] * pio2_2t - ((t - r[i]) - w[i]);
+                y0[i] = r[i] - w[i];
+                if y0[i].abs() < limit[i] * two_m49 {
+                    let t = r[i];
+                    w[i] = n[i] * pio2_3;
+                    r[i] = t - w[i];
+                    w[i] = n[i] * pio2_3t - ((t - r[i]) - w[i]);
+                    y0[i] = r[i] - w[i];
+                }
+            }
+        }
+    }
+    let (mut ks, mut kc) = ([0.0; L], [0.0; L]);
+    for i in 0..L {
+        let y1 = (r[i] - y0[i]) - w[i];
+        ks[i] = kernel_sin(y0[i], y1);
+        kc[i] = kernel_cos(y0[i], y1);
+    }
+    let (mut s, mut c) = ([0.0; L], [0.0; L]);
+    for i in 0..L {
+        // The quadrant n mod 4 in floats: d = n − 4·round(n/4) ∈ {−2, …, 2}, then
+        // q = d mod 4 ∈ {0, 1, 2, 3}.
+        let d = n[i] - 4.0 * ((n[i] * 0.25 + TOINT) - TOINT);
+        let q = d + if d < 0.0 { 4.0 } else { 0.0 };
+        // Odd quadrants swap sine and cosine; 2 and 3 negate the sine, 1 and 2 the
+        // cosine (a product by −1 is the negation, to the bit).
+        let odd = (q - 2.0).abs() == 1.0;
+        let a = if odd { kc[i] } else { ks[i] };
+        let b = if odd { ks[i] } else { kc[i] };
+        s[i] = a * if q >= 2.0 { -1.0 } else { 1.0 };
+        c[i] = b * if (q - 1.5).abs() < 1.0 { -1.0 } else { 1.0 };
+    }
+    if any_large {
+        for i in 0..L {
+            if !(x[i].abs() < 1e5) {
+                (s[i], c[i]) = x[i].sin_cos();
+            }
+        }
+    }
+    (s, c)
+}
+
 /// `sin(x + y)` for `|x + y| ≤ π/4`, `y` the tail of `x` (msun's `__kernel_sin`).
 #[inline(always)]
 fn kernel_sin(x: f64, y: f64) -> f64 {
