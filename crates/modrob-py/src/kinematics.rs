@@ -5,11 +5,12 @@
 
 use crate::aim::Aim;
 use crate::catalog::Catalog;
-use crate::convert::{matrix_array, pose_array, pose_from, poses_array, write_pose};
+use crate::convert::{matrix_array, pose_array, pose_from, poses_array};
 use crate::errors;
+use modrob_kinematics::batch::{forward_kinematics_many, BatchData, Links};
 use modrob_kinematics::{
     body_jacobian, end_link_jacobian_6, end_link_kinematics, forward_kinematics, solve_ik,
-    spatial_jacobian, Data, IkOptions, IkTarget,
+    spatial_jacobian, Data, IkOptions, IkTarget, KinematicsError,
 };
 use numpy::{
     AllowTypeChange, PyArray2, PyArray3, PyArray4, PyArrayLike1, PyArrayLike2, PyArrayMethods,
@@ -234,34 +235,27 @@ impl Model {
             None => Written::Four(out.cast::<PyArray4<f64>>().expect("4-D").readwrite()),
         };
         let slice = rw.slice()?;
+        let links = only.map_or(Links::All, Links::One);
         py.detach(|| {
             use rayon::prelude::*;
-            let chunk = 256;
+            // Rows a task: enough to amortise a task and its workspace, few enough to
+            // share out over the cores.
+            let chunk = 1024;
             slice
                 .par_chunks_mut(chunk * per * 16)
                 .enumerate()
                 .try_for_each_init(
-                    || Data::new(model),
+                    || BatchData::new(model),
                     |data, (k, out)| {
-                        for (r, o) in out.chunks_exact_mut(per * 16).enumerate() {
-                            let row = k * chunk + r;
-                            let q = &flat[row * cols..(row + 1) * cols];
-                            match only {
-                                Some(l) => {
-                                    end_link_kinematics(model, data, q, l)
-                                        .map_err(|e| format!("row {row}: {e}"))?;
-                                    write_pose(&data.poses[l], o);
-                                }
-                                None => {
-                                    forward_kinematics(model, data, q)
-                                        .map_err(|e| format!("row {row}: {e}"))?;
-                                    for (g, o) in data.poses.iter().zip(o.chunks_exact_mut(16)) {
-                                        write_pose(g, o);
-                                    }
-                                }
-                            }
-                        }
-                        Ok::<(), String>(())
+                        let first = k * chunk;
+                        let q = &flat[first * cols..(first + out.len() / (per * 16)) * cols];
+                        forward_kinematics_many(model, data, q, links, out).map_err(|e| match e {
+                            KinematicsError::Row { row, error } => KinematicsError::Row {
+                                row: first + row,
+                                error,
+                            },
+                            e => e,
+                        })
                     },
                 )
         })
