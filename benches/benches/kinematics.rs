@@ -3,7 +3,8 @@
 //! (5.25)–(5.26), FK + the end-link Jacobian `J^E` of (5.69) (the quantity `k::jacobian`
 //! computes), and numerical IK (5.3) for a position and a full pose reached from FK
 //! of seeded random postures; and the stacked IK of the 18-DOF hexapod and the 60-DOF
-//! snake (`many_joints`).
+//! snake (`many_joints`); and the batch FK of 1024 postures (`batch::forward_kinematics_many`)
+//! against the loop of one-posture FK it replaces.
 //!
 //! `k` loads the URDF that modrob exports for the same arm (`modrob_kinematics::to_urdf`,
 //! written to a temporary file and read by `k::Chain::from_urdf_file`); before any
@@ -17,9 +18,10 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use modrob_benches::kin::{arm_6r, samples};
+use modrob_kinematics::batch::{forward_kinematics_many, BatchData, Links};
 use modrob_kinematics::{
-    end_link_jacobian_6, forward_kinematics, solve_ik, solve_ik_many, spatial_jacobian, to_urdf,
-    Data, IkOptions, IkTarget, Model,
+    end_link_jacobian_6, end_link_kinematics, forward_kinematics, solve_ik, solve_ik_many,
+    spatial_jacobian, to_urdf, Data, IkOptions, IkTarget, Model,
 };
 use std::hint::black_box;
 
@@ -71,6 +73,17 @@ fn agreement(
     (pose, jac)
 }
 
+/// `g` as a row-major homogeneous 4 × 4 matrix into `out[..16]`, negative zeros
+/// positive (what the batch FK writes).
+fn write_rows(g: &modrob_kinematics::Pose, out: &mut [f64]) {
+    let m = g.to_homogeneous();
+    for i in 0..4 {
+        for j in 0..4 {
+            out[4 * i + j] = m[(i, j)] + 0.0;
+        }
+    }
+}
+
 fn kinematics(c: &mut Criterion) {
     let (catalog, model) = arm_6r().expect("the bench arm is valid");
     let mut data = Data::new(&model);
@@ -93,6 +106,64 @@ fn kinematics(c: &mut Criterion) {
             i = (i + 1) % qs.len();
             forward_kinematics(&model, &mut data, black_box(&qs[i])).expect("finite angles");
             black_box(data.poses[6].translation.vector.x)
+        })
+    });
+    // A batch of 1024 postures on one thread, written as row-major 4 × 4 matrices
+    // (what `Model.fk_many` hands numpy): the batch FK, and the loop of one-posture
+    // FK it replaces, for every link and for the end link v7 alone.
+    let batch_q: Vec<f64> = samples(&model.variable_ranges(), 1024, 8).concat();
+    let mut batch = BatchData::new(&model);
+    let mut out = vec![0.0; 1024 * model.link_count() * 16];
+    c.bench_function("kinematics/fk_many_6dof_1024", |b| {
+        b.iter(|| {
+            forward_kinematics_many(
+                &model,
+                &mut batch,
+                black_box(&batch_q),
+                Links::All,
+                &mut out,
+            )
+            .expect("finite angles");
+            black_box(out[16 * 7 - 5])
+        })
+    });
+    c.bench_function("kinematics/fk_loop_6dof_1024", |b| {
+        b.iter(|| {
+            for (q, o) in black_box(&batch_q)
+                .chunks_exact(6)
+                .zip(out.chunks_exact_mut(7 * 16))
+            {
+                forward_kinematics(&model, &mut data, q).expect("finite angles");
+                for (g, o) in data.poses.iter().zip(o.chunks_exact_mut(16)) {
+                    write_rows(g, o);
+                }
+            }
+            black_box(out[16 * 7 - 5])
+        })
+    });
+    c.bench_function("kinematics/fk_many_end_6dof_1024", |b| {
+        b.iter(|| {
+            forward_kinematics_many(
+                &model,
+                &mut batch,
+                black_box(&batch_q),
+                Links::One(6),
+                &mut out[..1024 * 16],
+            )
+            .expect("finite angles");
+            black_box(out[11])
+        })
+    });
+    c.bench_function("kinematics/fk_loop_end_6dof_1024", |b| {
+        b.iter(|| {
+            for (q, o) in black_box(&batch_q)
+                .chunks_exact(6)
+                .zip(out.chunks_exact_mut(16))
+            {
+                end_link_kinematics(&model, &mut data, q, 6).expect("finite angles");
+                write_rows(&data.poses[6], o);
+            }
+            black_box(out[11])
         })
     });
     c.bench_function("kinematics/k/fk_6dof", |b| {

@@ -106,6 +106,8 @@ const KNOWN: &[Known] = &[
     Known { id: "canonical_form/prism_chain/50", work: "canonical form, chain of 50 prisms", reference: None },
     Known { id: "canonical_form/prism_chain/200", work: "canonical form, chain of 200 prisms", reference: None },
     Known { id: "kinematics/fk_6dof", work: "FK of the 6-DOF arm `arm-6r.aim`", reference: Some(("kinematics/k/fk_6dof", "`k` 0.32 `update_transforms`")) },
+    Known { id: "kinematics/fk_many_6dof_1024", work: "batch FK of 1024 postures, every link's pose into 4 × 4 rows, 1 thread", reference: Some(("kinematics/fk_loop_6dof_1024", "loop of `forward_kinematics` + the same writes")) },
+    Known { id: "kinematics/fk_many_end_6dof_1024", work: "batch FK of 1024 postures, link v7's pose alone, 1 thread", reference: Some(("kinematics/fk_loop_end_6dof_1024", "loop of `end_link_kinematics` + the same writes")) },
     Known { id: "kinematics/fk_spatial_jacobian_6dof", work: "FK + spatial Jacobian (5.26)", reference: Some(("kinematics/k/fk_jacobian_6dof", "`k` 0.32 `k::jacobian` (J^E)")) },
     Known { id: "kinematics/fk_end_link_jacobian_6dof", work: "FK + end-link Jacobian J^E (5.69)", reference: Some(("kinematics/k/fk_jacobian_6dof", "`k` 0.32 `k::jacobian` (J^E)")) },
     Known { id: "kinematics/ik_position_6dof", work: "IK, a position, from the mid-range posture (tolerance 1e-5)", reference: None },
