@@ -11,7 +11,8 @@ usage: python py_overhead.py ARM.aim [CALLS]
    Model.fk(q, link=7) (a (4, 4) array), pinocchio.forwardKinematics(model, data, q)
    (fills data.oMi, returns nothing).
 3. Batch: Model.fk_many(Q) over 10^5 seeded postures against the Python loop
-   [m.fk(q) for q in Q] (and the same with link=7): median of 5 interleaved rounds.
+   [m.fk(q) for q in Q] (and the same with link=7): median of 5 interleaved rounds,
+   wall and process CPU time (every thread of fk_many counted).
 """
 
 import json
@@ -88,13 +89,20 @@ def main():
         "loop1": lambda: [m.fk(q, link=7) for q in big],
     }
     secs = {k: [] for k in batch}
+    csecs = {k: [] for k in batch}
     for _ in range(5):
         for k, f in batch.items():
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             f()
             secs[k].append(time.perf_counter() - t)
+            csecs[k].append(time.process_time() - c)
     s_many, s_loop, s_many1, s_loop1 = (med(secs[k]) for k in ("many", "loop", "many1", "loop1"))
+    # Process CPU time counts every thread of fk_many: the loop's CPU time over it is
+    # the work saved, whatever the share of the cores the run had.
+    c_many, c_loop, c_many1, c_loop1 = (med(csecs[k]) for k in ("many", "loop", "many1", "loop1"))
+    # fk_many is fk row by row, to the bit (crates/modrob-kinematics/src/batch.rs).
     assert np.array_equal(m.fk_many(big[:3]), np.stack([m.fk(q) for q in big[:3]]))
+    assert np.array_equal(m.fk_many(big[:9], link=7), np.stack([m.fk(q, link=7) for q in big[:9]]))
 
     print()
     print(f"{'per call from Python (median of 7 rounds)':<48} {'wall ns':>8} {'cpu ns':>8}  time vs Pinocchio (wall, cpu)")
@@ -103,11 +111,11 @@ def main():
     print(f"{'modrob.Model.fk(q, link=7): (4, 4) array':<48} {t_fk1:>8.0f} {c_fk1:>8.0f}  {t_fk1 / t_pin:.2f}x, {c_fk1 / c_pin:.2f}x")
     print(f"(cpu share of wall time: {cpu:.2f})")
     print()
-    print(f"{'10^5 postures (median of 5 rounds)':<48} {'s':>8}")
-    print(f"{'Model.fk_many(Q)':<48} {s_many:>8.3f}  {s_loop / s_many:.1f}x faster than the loop")
-    print(f"{'[m.fk(q) for q in Q]':<48} {s_loop:>8.3f}")
-    print(f"{'Model.fk_many(Q, link=7)':<48} {s_many1:>8.3f}  {s_loop1 / s_many1:.1f}x faster than the loop")
-    print(f"{'[m.fk(q, link=7) for q in Q]':<48} {s_loop1:>8.3f}")
+    print(f"{'10^5 postures (median of 5 rounds)':<48} {'wall s':>8} {'cpu s':>8}  loop / fk_many (wall, cpu)")
+    print(f"{'Model.fk_many(Q)':<48} {s_many:>8.3f} {c_many:>8.3f}  {s_loop / s_many:.1f}x, {c_loop / c_many:.1f}x")
+    print(f"{'[m.fk(q) for q in Q]':<48} {s_loop:>8.3f} {c_loop:>8.3f}")
+    print(f"{'Model.fk_many(Q, link=7)':<48} {s_many1:>8.3f} {c_many1:>8.3f}  {s_loop1 / s_many1:.1f}x, {c_loop1 / c_many1:.1f}x")
+    print(f"{'[m.fk(q, link=7) for q in Q]':<48} {s_loop1:>8.3f} {c_loop1:>8.3f}")
     if os.environ.get("BENCH_JSON"):
         with open(os.environ["BENCH_JSON"], "w") as f:
             json.dump({
@@ -117,6 +125,8 @@ def main():
                 "cpu_fraction": cpu,
                 "seconds_1e5": {"fk_many": s_many, "fk_loop": s_loop,
                                 "fk_many_link": s_many1, "fk_loop_link": s_loop1},
+                "cpu_seconds_1e5": {"fk_many": c_many, "fk_loop": c_loop,
+                                    "fk_many_link": c_many1, "fk_loop_link": c_loop1},
             }, f)
 
 
