@@ -21,7 +21,7 @@ use std::time::SystemTime;
 
 /// The usage line of `cargo xtask bench`.
 pub const USAGE: &str = "usage: cargo xtask bench [--quick | --no-run] [--side-by-side] [AREA...]
-  AREA: orbits enumerate canon kinematics task fc2d fc3d (default: all)
+  AREA: orbits enumerate canon kinematics dynamics collision task fc2d fc3d (default: all)
   --quick         short criterion runs of a subset; report drift against docs/benchmarks.md, write nothing
   --no-run        run nothing: write the tables from the criterion results already under target/criterion
                   (from an earlier `cargo bench`; date from the files, load not recorded)
@@ -60,6 +60,11 @@ const AREAS: &[Area] = &[
     },
     Area {
         name: "dynamics",
+        quick_filter: None,
+        script: None,
+    },
+    Area {
+        name: "collision",
         quick_filter: None,
         script: None,
     },
@@ -116,6 +121,8 @@ const KNOWN: &[Known] = &[
     Known { id: "dynamics/rnea_improv_6dof", work: "RNEA of the 6-DOF IMPROV assembly `improv-6dof.json`", reference: None },
     Known { id: "dynamics/gravity_improv_6dof", work: "generalized gravity, the same assembly", reference: None },
     Known { id: "dynamics/crba_improv_6dof", work: "CRBA, the same assembly", reference: None },
+    Known { id: "collision/self_arm_6dof", work: "FK + self-collision check of the 6-DOF arm `arm-6r.aim` (13 bodies, 60 pairs, signed distances)", reference: None },
+    Known { id: "collision/self_improv_6dof", work: "FK + self-collision check of the 6-DOF IMPROV assembly (meshes as convex hulls)", reference: None },
     Known { id: "task_optimal/exhaustive_acef_4802_5dof_table_6_2_thesis_cap_first", work: "exhaustive ACEF, 4802 5-DOF configurations × Table 6.2, `thesis-cap`, first branch", reference: None },
     Known { id: "task_optimal/exhaustive_acef_4802_5dof_table_6_2_decided_best", work: "the same, `decided`, best branch (the default)", reference: None },
     Known { id: "task_optimal/exhaustive_example_6_6", work: "Example 6.6 exhaustive (72 configurations, decided, best)", reference: None },
@@ -502,6 +509,7 @@ fn bench_of(group: &str) -> Option<&'static str> {
         "canonical_form" => "canon",
         "kinematics" => "kinematics",
         "dynamics" => "dynamics",
+        "collision" => "collision",
         "task_optimal" => "task",
         "planar_force_closure" | "planar_c3_grid" => "fc2d",
         "fc3d" => "fc3d",

@@ -110,6 +110,12 @@ pub fn draw_assembly(
             }
             Role::Link | Role::EndEffector => (colour::LINK, "body".to_string()),
         };
+        let name = modrob_kinematics::assembly::urdf_body_name(db, model, module, body);
+        let (colour, class) = if options.colliding.contains(&name) {
+            (colour::COLLIDING, class + " colliding")
+        } else {
+            (colour, class)
+        };
         let index = drawn.len();
         drawn.push(Drawn {
             colour,
@@ -139,16 +145,14 @@ pub fn draw_assembly(
                     resolved, scale, ..
                 } => {
                     if !meshes.contains_key(resolved) {
-                        let mesh = read_stl(resolved).map_err(|e| match e {
-                            DrawError::Mesh { path, problem } => DrawError::Mesh {
-                                path: format!(
-                                    "{path} (mesh of module `{}`, body `{}`)",
-                                    m.id(),
-                                    b.id
-                                ),
-                                problem,
-                            },
-                            e => e,
+                        let mesh = read_stl(resolved).map_err(|e| DrawError::Mesh {
+                            path: format!(
+                                "{} (mesh of module `{}`, body `{}`)",
+                                e.path,
+                                m.id(),
+                                b.id
+                            ),
+                            problem: e.problem,
                         })?;
                         meshes.insert(resolved.clone(), mesh);
                     }

@@ -33,6 +33,9 @@ pub const INK: Rgb = Rgb(0x22, 0x22, 0x22);
 pub const LINK: Rgb = Rgb(0xd5, 0xd8, 0xdc);
 /// The base link (the reference frame of Chapter 5; a fixed base of 4.3 or link 1).
 pub const BASE: Rgb = Rgb(0x5d, 0x6d, 0x7e);
+/// A body that collides with another ([`crate::DrawOptions::colliding`]): pure red,
+/// brighter than the R joints' red.
+pub const COLLIDING: Rgb = Rgb(0xff, 0x00, 0x00);
 /// Paper.
 pub const PAPER: Rgb = Rgb(0xff, 0xff, 0xff);
 

@@ -48,6 +48,7 @@ pub enum DrawError {
     /// An assembly that cannot be drawn (the wrong number of joint values, …).
     #[error("{0}")]
     Assembly(String),
+
     /// The PNG encoder failed.
     #[error("cannot encode the PNG: {0}")]
     Encode(String),
@@ -77,6 +78,15 @@ impl DrawError {
         DrawError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
+        }
+    }
+}
+
+impl From<modrob_kinematics::mesh::MeshError> for DrawError {
+    fn from(e: modrob_kinematics::mesh::MeshError) -> Self {
+        DrawError::Mesh {
+            path: e.path,
+            problem: e.problem,
         }
     }
 }

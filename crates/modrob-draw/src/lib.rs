@@ -56,12 +56,15 @@ pub mod font;
 pub mod gallery;
 pub mod graph;
 pub mod grasp;
-pub mod mesh;
+/// STL meshes (moved to modrob-kinematics, which reads them for collision checks too).
+pub use modrob_kinematics::mesh;
 pub mod picture;
 mod raster;
 pub mod robot;
 pub mod search;
-pub mod solid;
+/// Convex solids of modules (moved to modrob-kinematics, whose collision checks use
+/// the same shapes).
+pub use modrob_kinematics::solid;
 pub mod tolerance;
 pub mod view;
 

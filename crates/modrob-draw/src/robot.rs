@@ -30,7 +30,7 @@
 use crate::colour::{self, Rgb, INK};
 use crate::error::DrawError;
 use crate::picture::{Anchor, Item, Picture, Text};
-use crate::solid::{cylinder, link_solid, Solid};
+use crate::solid::{cylinder, joint_radius, link_solid, JointEnds, JointSpan, Solid};
 use crate::tolerance;
 use crate::view::View;
 use modrob_aim::{Aim, Catalog, JointKind, SymmetrySource};
@@ -63,6 +63,10 @@ pub struct DrawOptions {
     pub margin: f64,
     /// Outline width, pixels.
     pub stroke_width: f64,
+    /// Bodies drawn in [`colour::COLLIDING`] red, named as
+    /// `modrob_kinematics::collision` names them (`v1…`, `e1…` of an AIM;
+    /// `m{i}.{module}.{body}` of an assembly): the colliding pairs' bodies.
+    pub colliding: Vec<String>,
 }
 
 impl Default for DrawOptions {
@@ -75,10 +79,11 @@ impl Default for DrawOptions {
             port_labels: false,
             legend: true,
             caption: None,
-            joint_radius: 0.35,
+            joint_radius: crate::solid::JOINT_RADIUS,
             cylinder_sides: 16,
             margin: 12.0,
             stroke_width: 0.6,
+            colliding: Vec::new(),
         }
     }
 }
@@ -149,8 +154,7 @@ fn parts(
     data: &Data,
     options: &DrawOptions,
 ) -> Result<Vec<Part>, DrawError> {
-    let d = &catalog.dimensions;
-    let radius = options.joint_radius * d.link_width.min(d.link_height).max(f64::MIN_POSITIVE);
+    let radius = joint_radius(catalog, options.joint_radius);
     let mut parts = Vec::with_capacity(aim.link_count() + aim.joint_count());
     for (i, name) in aim.link_types().iter().enumerate() {
         let lt = catalog.link(name)?;
@@ -172,7 +176,17 @@ fn parts(
         parts.push(Part {
             solid: link_solid(lt, radius).transformed(pose),
             kind: PartKind::Link { base },
-            colour: if base { colour::BASE } else { colour::LINK },
+            colour: if options
+                .colliding
+                .iter()
+                .any(|c| *c == format!("v{}", i + 1))
+            {
+                colour::COLLIDING
+            } else if base {
+                colour::BASE
+            } else {
+                colour::LINK
+            },
             title: format!(
                 "v{}: {name}{}",
                 i + 1,
@@ -187,44 +201,36 @@ fn parts(
             smooth: 0,
         });
     }
-    for (j, name) in aim.joint_types().iter().enumerate() {
+    for (ends, name) in JointEnds::of(model, catalog)?.iter().zip(aim.joint_types()) {
         let jt = catalog.joint(name)?;
+        let j = ends.joint;
+        let JointSpan {
+            from,
+            axis,
+            key,
+            length,
+        } = ends.span(&data.poses);
         let dyad = model.dyad_of_joint(j);
-        let ends = aim.ends(j).ok_or(DrawError::Kinematics(
-            modrob_kinematics::KinematicsError::Joint {
-                joint: j + 1,
-                problem: "missing from the AIM".into(),
-            },
-        ))?;
-        let end_on = |link: usize| ends.iter().find(|e| e.link == link).copied();
-        let (Some(pe), Some(se)) = (end_on(dyad.predecessor), end_on(dyad.successor)) else {
-            continue;
-        };
-        let world_port = |link: usize, port: usize| -> Result<_, DrawError> {
-            let lt = catalog.link(&aim.link_types()[link])?;
-            let p = &lt.ports[port];
-            let pose = &data.poses[link];
-            Ok((
-                (pose * Point3::from(p.position)).coords,
-                pose.rotation * p.normal,
-                pose.rotation * p.key.unwrap_or_else(Vector3::z),
-            ))
-        };
-        let (from, axis, key) = world_port(dyad.predecessor, pe.entry.port)?;
-        let (to, _, _) = world_port(dyad.successor, se.entry.port)?;
-        let length = (to - from).dot(&axis);
         parts.push(Part {
             solid: cylinder(&from, &axis, length, radius, options.cylinder_sides, &key),
             kind: PartKind::Joint(jt.kind),
-            colour: colour::joint(jt.kind),
+            colour: if options
+                .colliding
+                .iter()
+                .any(|c| *c == format!("e{}", j + 1))
+            {
+                colour::COLLIDING
+            } else {
+                colour::joint(jt.kind)
+            },
             title: format!(
                 "e{}: {name} ({}), v{} port {} – v{} port {}",
                 j + 1,
                 jt.kind.as_str(),
                 dyad.predecessor + 1,
-                pe.entry.port + 1,
+                ends.predecessor.1 + 1,
                 dyad.successor + 1,
-                se.entry.port + 1
+                ends.successor.1 + 1
             ),
             label: format!("e{}", j + 1),
             ports: Vec::new(),
@@ -400,11 +406,14 @@ fn paint(parts: &[Part], o: &DrawOptions) -> Picture {
             });
             labels.push(text(at, &p.label, label_size, INK));
         }
-        let class = match &p.kind {
+        let mut class = match &p.kind {
             PartKind::Link { base: true } => "link base".to_string(),
             PartKind::Link { base: false } => "link".to_string(),
             PartKind::Joint(kind) => format!("joint {}", kind.as_str()),
         };
+        if p.colour == colour::COLLIDING {
+            class += " colliding";
+        }
         items.push(Item::Group {
             class,
             title: p.title.clone(),

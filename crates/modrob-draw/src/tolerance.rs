@@ -13,14 +13,6 @@ pub const FACING: f64 = 1e-9;
 /// counts as outside the link.
 pub const SEPARATION: f64 = 1e-6;
 
-/// A point lies on a clipping plane when its distance is below this; clipped
-/// polygons with fewer than three points this far apart are dropped.
-pub const CLIP: f64 = 1e-9;
-
-/// A joint shorter than this (JointLength 0 in a catalog, or a prismatic joint
-/// pushed in) is drawn as a disc this thick.
-pub const MIN_JOINT_LENGTH: f64 = 1e-3;
-
 /// The longest edge of a triangle painted in an assembly drawing, as a fraction of
 /// the robot's extent (the diagonal of its bounding box): faces are cut finer so
 /// that ordering triangles by the depth of their centroids hides surfaces right

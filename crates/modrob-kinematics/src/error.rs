@@ -96,6 +96,13 @@ pub enum KinematicsError {
         /// What is wrong.
         problem: String,
     },
+    /// A collision model that cannot be built or checked (a shape with a
+    /// non-positive size, a mesh with no solid hull, too few frame poses).
+    #[error("collision check: {problem}")]
+    Collision {
+        /// What is wrong.
+        problem: String,
+    },
     /// The URDF writer failed.
     #[error("cannot write the URDF: {problem}")]
     Urdf {

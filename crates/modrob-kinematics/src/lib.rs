@@ -54,17 +54,20 @@
 //! ```
 
 pub mod assembly;
+pub mod collision;
 pub mod dynamics;
 pub mod equivalence;
 pub mod error;
 pub mod ik;
 pub mod jacobian;
 mod ldl;
+pub mod mesh;
 pub mod mjcf;
 pub mod model;
 pub mod ports;
 pub mod sample;
 pub mod se3;
+pub mod solid;
 pub mod tolerance;
 pub mod trig;
 pub mod urdf;

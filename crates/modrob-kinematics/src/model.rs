@@ -24,6 +24,8 @@ pub struct Dyad {
     pub predecessor: usize,
     /// 0-based successor link `j`.
     pub successor: usize,
+    /// The 0-based ports the joint takes on the predecessor and on the successor.
+    pub ports: (usize, usize),
     /// The joint type's name.
     pub joint_type: TypeName,
     /// The joint type's kind.
@@ -286,6 +288,7 @@ impl Model {
                 joint: dv.joint,
                 predecessor: dv.predecessor.link,
                 successor: dv.successor.link,
+                ports: (ei.port, ej.port),
                 joint_type: dv.joint_type.clone(),
                 kind: jt.kind,
                 line,

@@ -80,3 +80,22 @@ pub const FINITE_DIFFERENCE_STEP: f64 = 1e-6;
 /// `fixtures/dynamics/pinocchio-reference.json`): the URDF's roll–pitch–yaw angles
 /// and decimal numbers round each placement by a few ulps.
 pub const DYNAMICS_REFERENCE: f64 = 1e-9;
+
+/// A point lies on a clipping plane of a link solid ([`crate::solid`]) when its
+/// distance is below this; clipped polygons with fewer than three points this far
+/// apart are dropped.
+pub const SOLID_CLIP: f64 = 1e-9;
+
+/// A port bounds a link solid's box along an axis when its normal and position
+/// agree with that side to this ([`crate::solid::link_solid`]); also the smallest
+/// length of a cylinder's reference direction off its axis.
+pub const SOLID_SEPARATION: f64 = 1e-6;
+
+/// A joint shorter than this (JointLength 0 in a catalog, or a prismatic joint
+/// pushed in) is a disc this thick, in drawings and collision checks.
+pub const MIN_JOINT_LENGTH: f64 = 1e-3;
+
+/// Two bodies collide when the distance between them is at most this (length units):
+/// touching counts as colliding (the verdict of Pinocchio + coal's
+/// `computeCollisions` at distance zero, up to rounding).
+pub const COLLISION: f64 = 1e-9;

@@ -27,6 +27,13 @@
 //! replace the default range of R_l and P joints; its `velocity` and `torque` become
 //! the `<limit>`'s `velocity` and `effort`. A catalog without these fields gives the
 //! file it gave before they existed.
+//!
+//! Collision geometry is that of [`crate::collision`] (the shapes of
+//! [`crate::solid`]): every link carries its box (the link solid's box, which is the
+//! solid for every module no port face cuts), and the link before each rotary joint
+//! (R, R_l, H) carries that joint's cylinder, named `e_k`, from its port's centre
+//! along the port's normal for the joint's length. A P or C joint's cylinder changes
+//! length with the joint and is not in the file.
 
 use crate::error::KinematicsError;
 use crate::model::Model;
@@ -98,6 +105,45 @@ fn limit(lower: f64, upper: f64) -> urdf_rs::JointLimit {
     }
 }
 
+/// Link `i`'s collision geometry: its box, and the cylinder of every rotary joint
+/// that has it as predecessor (see the module documentation).
+fn link_collision(
+    model: &Model,
+    catalog: &Catalog,
+    i: usize,
+    radius: f64,
+    ends: &[crate::solid::JointEnds],
+) -> Vec<urdf_rs::Collision> {
+    let Ok(lt) = catalog.link(&model.link_types()[i]) else {
+        return Vec::new();
+    };
+    let h = crate::solid::link_half_extents(lt, radius);
+    let mut out = vec![urdf_rs::Collision {
+        name: Some(format!("v{}", i + 1)),
+        origin: urdf_rs::Pose::default(),
+        geometry: urdf_rs::Geometry::Box {
+            size: vec3(&(2.0 * h)),
+        },
+    }];
+    for e in ends.iter().filter(|e| e.predecessor.0 == i) {
+        let d = model.dyad_of_joint(e.joint);
+        if d.motions.iter().any(|m| *m == Motion::Prismatic) {
+            continue;
+        }
+        let length = e.zero_length(model).max(crate::tolerance::MIN_JOINT_LENGTH);
+        let centre = e.from + e.axis * (length / 2.0);
+        let r = Rotation3::rotation_between(&Vector3::z(), &e.axis).unwrap_or_else(|| {
+            Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+        });
+        out.push(urdf_rs::Collision {
+            name: Some(format!("e{}", e.joint + 1)),
+            origin: origin(&Pose::from_parts(Translation3::from(centre), r)),
+            geometry: urdf_rs::Geometry::Cylinder { radius, length },
+        });
+    }
+    out
+}
+
 /// The robot of `model` as `urdf-rs` types (links `v1…`, joints `e1…`, see the
 /// module documentation), named `name`. Link boxes come from `catalog`'s port
 /// geometry (Section 2.3); joint origins are `T_ij(0)` (5.16)–(5.21) moved onto the
@@ -106,6 +152,8 @@ fn limit(lower: f64, upper: f64) -> urdf_rs::JointLimit {
 pub fn urdf_robot(model: &Model, catalog: &Catalog, name: &str) -> urdf_rs::Robot {
     let mut links = Vec::new();
     let mut joints = Vec::new();
+    let radius = crate::solid::joint_radius(catalog, crate::solid::JOINT_RADIUS);
+    let ends = crate::solid::JointEnds::of(model, catalog).unwrap_or_default();
     for (i, t) in model.link_types().iter().enumerate() {
         let size = catalog.link(t).map_or(Vector3::repeat(0.1), |l| {
             l.port_half_extents().map(|x| (2.0 * x).max(1e-3))
@@ -124,7 +172,7 @@ pub fn urdf_robot(model: &Model, catalog: &Catalog, name: &str) -> urdf_rs::Robo
                 geometry: urdf_rs::Geometry::Box { size: vec3(&size) },
                 material: None,
             }],
-            collision: Vec::new(),
+            collision: link_collision(model, catalog, i, radius, &ends),
         });
     }
     for d in model.dyads() {

@@ -39,6 +39,7 @@
 pub mod acef;
 pub mod error;
 pub mod escalate;
+pub mod obstacle;
 pub mod preference;
 pub mod reach;
 pub mod search;

@@ -44,7 +44,18 @@
 //! objectives = ["worst-manipulability", "mean-conditioning-index"]   # nsga2
 //! ```
 //!
-//! Every section and key is optional; a missing one takes Example 6.6's value.
+//!
+//! [[obstacle]]                     # workcell obstacles for collision checks (crate::obstacle), any number
+//! name = "table"                   # optional (default obstacle1, obstacle2, …)
+//! shape = "box"                    # box | cylinder | sphere
+//! size = [4.0, 4.0, 0.1]           # box: its sides
+//! radius = 0.5                     # cylinder, sphere
+//! length = 1.0                     # cylinder: along the obstacle's z
+//! pose = [0, 0, -0.6, 0, 0, 0]     # in the world frame, as base_pose (default: identity)
+//! ```
+//!
+//! Every section and key is optional; a missing one takes Example 6.6's value (no
+//! obstacles).
 
 use crate::acef::{Acef, Branch, CheckMode, WorkspaceCheck};
 use crate::error::TaskError;
@@ -70,6 +81,7 @@ struct RawFile {
     task: Option<Spanned<RawTask>>,
     workspace_check: Option<Spanned<RawCheck>>,
     search: Option<Spanned<RawSearch>>,
+    obstacle: Option<Vec<Spanned<crate::obstacle::RawObstacle>>>,
 }
 
 /// A section's value and the line it starts on (0 when the file leaves it out).
@@ -102,29 +114,29 @@ struct RawStructure {
 /// with the rotation `Rz(yaw)·Ry(pitch)·Rx(roll)`.
 #[derive(Deserialize)]
 #[serde(untagged)]
-enum RawPose {
+pub(crate) enum RawPose {
     Xyzrpy([f64; 6]),
     Matrix([[f64; 4]; 4]),
 }
 
 impl RawPose {
     /// The pose, checked: finite, a proper rotation, a last row `0 0 0 1`.
-    fn pose(&self) -> Result<Pose, String> {
+    pub(crate) fn pose(&self, key: &str) -> Result<Pose, String> {
         match self {
             RawPose::Xyzrpy(v) => {
                 if v.iter().any(|x| !x.is_finite()) {
-                    return Err(format!("base_pose {v:?}: every number must be finite"));
+                    return Err(format!("{key} {v:?}: every number must be finite"));
                 }
                 let r = Rotation3::from_euler_angles(v[3], v[4], v[5]);
                 Ok(Pose::from_parts(Translation3::new(v[0], v[1], v[2]), r))
             }
             RawPose::Matrix(m) => {
                 if m.iter().flatten().any(|x| !x.is_finite()) {
-                    return Err("base_pose: every number of the matrix must be finite".into());
+                    return Err(format!("{key}: every number of the matrix must be finite"));
                 }
                 if m[3] != [0.0, 0.0, 0.0, 1.0] {
                     return Err(format!(
-                        "base_pose: the last row is {:?}, not [0, 0, 0, 1]",
+                        "{key}: the last row is {:?}, not [0, 0, 0, 1]",
                         m[3]
                     ));
                 }
@@ -132,7 +144,7 @@ impl RawPose {
                 let off = (r.transpose() * r - Matrix3::identity()).abs().max();
                 if off > tolerance::POSE_ROTATION || r.determinant() < 0.0 {
                     return Err(format!(
-                        "base_pose: the upper-left 3×3 block is not a rotation (|RᵀR − I| = {off:.1e}, det = {:.6})",
+                        "{key}: the upper-left 3×3 block is not a rotation (|RᵀR − I| = {off:.1e}, det = {:.6})",
                         r.determinant()
                     ));
                 }
@@ -240,6 +252,9 @@ pub struct TaskFile {
     pub check: WorkspaceCheck,
     /// The search.
     pub search: SearchSpec,
+    /// Workcell obstacles (`[[obstacle]]`), poses in the world frame of the task
+    /// points; see [`crate::obstacle`].
+    pub obstacles: Vec<modrob_kinematics::collision::Obstacle>,
     raw_search: RawSearch,
 }
 
@@ -301,6 +316,8 @@ impl TaskFile {
         let check = Self::check(ck).map_err(within("workspace_check", ck_line))?;
         let method = rs.method.clone().unwrap_or_else(|| "exhaustive".into());
         let search = build_search(&method, &rs, None).map_err(within("search", rs_line))?;
+        let obstacles =
+            crate::obstacle::obstacles(&lines, raw.obstacle.unwrap_or_default()).map_err(err)?;
         Ok(TaskFile {
             structure,
             rules,
@@ -310,6 +327,7 @@ impl TaskFile {
             criterion,
             check,
             search,
+            obstacles,
             raw_search: rs,
         })
     }
@@ -345,7 +363,7 @@ impl TaskFile {
         };
         let base_pose = match &st.base_pose {
             None => Pose::identity(),
-            Some(p) => p.pose().map_err(err)?,
+            Some(p) => p.pose("base_pose").map_err(err)?,
         };
         if let Some(m) = st.max_dof {
             if m > tolerance::MAX_DOF {

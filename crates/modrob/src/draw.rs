@@ -40,6 +40,44 @@ pub struct Args {
     /// Height in pixels (robot drawings).
     #[arg(long, default_value_t = 520)]
     pub height: u32,
+    /// Check self-collision at --angles and draw the colliding bodies in red (as
+    /// `modrob collide` finds them), naming the pairs in the caption.
+    #[arg(long)]
+    pub collisions: bool,
+}
+
+/// The bodies of the colliding pairs of `report` (named as the collision model
+/// names them) and a caption naming the pairs.
+fn colliding(
+    cm: &modrob_kinematics::collision::CollisionModel,
+    report: &modrob_kinematics::collision::CollisionReport,
+) -> (Vec<String>, Option<String>) {
+    let names = cm.body_names();
+    let mut bodies: Vec<String> = Vec::new();
+    for &(a, b) in &report.pairs {
+        for k in [a, b] {
+            if !bodies.contains(&names[k]) {
+                bodies.push(names[k].clone());
+            }
+        }
+    }
+    let caption = if report.pairs.is_empty() {
+        format!(
+            "no self-collision (minimum distance {:.3})",
+            report.min_distance
+        )
+    } else {
+        format!(
+            "colliding: {}",
+            report
+                .pairs
+                .iter()
+                .map(|&(a, b)| format!("{}–{}", names[a], names[b]))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    (bodies, Some(caption))
 }
 
 /// Runs `modrob draw`.
@@ -55,12 +93,20 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
         let (db, _, model) = crate::modules::load(&args.robot)?;
         let q = crate::modules::angles(&model, &args.angles);
-        let options = DrawOptions {
+        let mut options = DrawOptions {
             view,
             width: args.width,
             height: args.height,
             ..DrawOptions::default()
         };
+        if args.collisions {
+            use modrob_kinematics::collision::{check, CollisionData, CollisionModel};
+            let cm = CollisionModel::from_assembly(&db, &model).map_err(|e| e.to_string())?;
+            let poses = model.forward(&q).map_err(|e| e.to_string())?;
+            let mut cd = CollisionData::new(&cm);
+            let r = check(&cm, &mut cd, &poses).map_err(|e| e.to_string())?;
+            (options.colliding, options.caption) = colliding(&cm, r);
+        }
         modrob_draw::assembly::draw_assembly(&db, &model, &q, &options)
             .map_err(|e| e.to_string())?
     } else {
@@ -122,7 +168,7 @@ fn draw_aim(
         } else {
             args.angles.clone()
         };
-        let options = DrawOptions {
+        let mut options = DrawOptions {
             view,
             width: args.width,
             height: args.height,
@@ -130,6 +176,18 @@ fn draw_aim(
             port_labels: args.port_labels,
             ..DrawOptions::default()
         };
+        if args.collisions {
+            use modrob_kinematics::collision::{check, CollisionData, CollisionModel};
+            let model =
+                modrob_kinematics::Model::new(aim, catalog, base).map_err(|e| e.to_string())?;
+            let cm = CollisionModel::from_aim(aim, catalog, &model).map_err(|e| e.to_string())?;
+            let mut data = modrob_kinematics::Data::new(&model);
+            modrob_kinematics::forward_kinematics(&model, &mut data, &q)
+                .map_err(|e| e.to_string())?;
+            let mut cd = CollisionData::new(&cm);
+            let r = check(&cm, &mut cd, &data.poses).map_err(|e| e.to_string())?;
+            (options.colliding, options.caption) = colliding(&cm, r);
+        }
         draw_robot(aim, catalog, base, &q, &options).map_err(|e| e.to_string())?
     })
 }

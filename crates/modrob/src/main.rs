@@ -4,6 +4,7 @@
 //! text for people, or JSON with `--json`. Errors go to stderr with a non-zero exit.
 
 mod aim;
+mod collide;
 mod common;
 mod dist;
 mod draw;
@@ -54,6 +55,8 @@ enum Command {
     Urdf(kin::UrdfArgs),
     /// Inverse dynamics of an AIM (a catalog with masses) or an assembly: RNEA τ, gravity torques, mass matrix.
     Dynamics(dynamics::Args),
+    /// Self-collision (and, with --task, workcell obstacles) of an AIM's robot or an assembly in a posture: colliding pairs, minimum distance.
+    Collide(collide::Args),
     /// MuJoCo MJCF export of an AIM (the URDF's frames, axes, limits and boxes).
     Mjcf(kin::UrdfArgs),
     /// A drawing of an AIM's robot in a posture (SVG or PNG), or with --graph its kinematic graph.
@@ -78,6 +81,7 @@ fn main() -> ExitCode {
         Command::Urdf(args) => kin::run_urdf(&args),
         Command::Mjcf(args) => kin::run_mjcf(&args),
         Command::Dynamics(args) => dynamics::run(&args),
+        Command::Collide(args) => collide::run(&args),
         Command::Draw(args) => draw::run(&args),
         Command::Optimize(args) => optimize::run(&args),
         Command::Evaluate(args) => evaluate::run(&args),

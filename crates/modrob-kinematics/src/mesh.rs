@@ -1,4 +1,5 @@
-//! Triangle meshes of module databases: STL files, binary or ASCII, read with
+//! Triangle meshes of module databases (drawn by modrob-draw, checked for collisions
+//! by [`crate::collision`]): STL files, binary or ASCII, read with
 //! `stl_io`, checked before and after (size against the binary header's triangle
 //! count, finite coordinates), every error naming the file.
 //!
@@ -7,7 +8,6 @@
 //! file whose length is exactly `84 + 50 n` for the `n` its header gives is read as
 //! binary whatever its header says, as most STL readers do.
 
-use crate::error::DrawError;
 use nalgebra::Vector3;
 use std::path::Path;
 
@@ -26,8 +26,19 @@ pub struct Mesh {
     pub oriented: bool,
 }
 
-fn mesh_error(path: &str, problem: impl Into<String>) -> DrawError {
-    DrawError::Mesh {
+/// A mesh file that cannot be read (missing, truncated, not STL).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{path}: {problem}")]
+pub struct MeshError {
+    /// The file, as resolved against its module database (and, where used, the
+    /// module and body that use it).
+    pub path: String,
+    /// What is wrong.
+    pub problem: String,
+}
+
+fn mesh_error(path: &str, problem: impl Into<String>) -> MeshError {
+    MeshError {
         path: path.to_string(),
         problem: problem.into(),
     }
@@ -36,11 +47,11 @@ fn mesh_error(path: &str, problem: impl Into<String>) -> DrawError {
 /// Reads the STL file at `path`.
 ///
 /// ```
-/// use modrob_draw::mesh::read_stl;
+/// use modrob_kinematics::mesh::read_stl;
 /// let e = read_stl(std::path::Path::new("no/such/mesh.stl")).unwrap_err();
 /// assert!(e.to_string().contains("no/such/mesh.stl"));
 /// ```
-pub fn read_stl(path: &Path) -> Result<Mesh, DrawError> {
+pub fn read_stl(path: &Path) -> Result<Mesh, MeshError> {
     let name = path.display().to_string();
     let meta = std::fs::metadata(path)
         .map_err(|e| mesh_error(&name, format!("cannot read the mesh file: {e}")))?;
@@ -61,7 +72,7 @@ pub fn read_stl(path: &Path) -> Result<Mesh, DrawError> {
 /// Reads an STL file's bytes; `name` names it in errors.
 ///
 /// ```
-/// use modrob_draw::mesh::parse_stl;
+/// use modrob_kinematics::mesh::parse_stl;
 /// let ascii = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
 /// let mesh = parse_stl(ascii, "t.stl").unwrap();
 /// assert_eq!(mesh.triangles.len(), 1);
@@ -72,7 +83,7 @@ pub fn read_stl(path: &Path) -> Result<Mesh, DrawError> {
 /// let e = parse_stl(&binary, "cut.stl").unwrap_err().to_string();
 /// assert!(e.starts_with("cut.stl") && e.contains("truncated"), "{e}");
 /// ```
-pub fn parse_stl(bytes: &[u8], name: &str) -> Result<Mesh, DrawError> {
+pub fn parse_stl(bytes: &[u8], name: &str) -> Result<Mesh, MeshError> {
     let binary_count = (bytes.len() >= 84)
         .then(|| u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as u64);
     let binary_fits = binary_count.is_some_and(|n| 84 + 50 * n == bytes.len() as u64);
@@ -154,7 +165,7 @@ pub fn parse_stl(bytes: &[u8], name: &str) -> Result<Mesh, DrawError> {
 
 /// An ASCII STL; a first line `solid` without a name is given one, as `stl_io`
 /// wants `solid ` and a space.
-fn read_ascii(bytes: &[u8], name: &str) -> Result<Vec<stl_io::Triangle>, DrawError> {
+fn read_ascii(bytes: &[u8], name: &str) -> Result<Vec<stl_io::Triangle>, MeshError> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
         mesh_error(
             name,
@@ -179,7 +190,7 @@ fn read_with_stl_io(
     bytes: &[u8],
     name: &str,
     binary: bool,
-) -> Result<Vec<stl_io::Triangle>, DrawError> {
+) -> Result<Vec<stl_io::Triangle>, MeshError> {
     let mut copy;
     let bytes = if binary && bytes.starts_with(b"solid") {
         // The header is free text; keep stl_io from probing it as ASCII.

@@ -8,11 +8,122 @@
 //! is widened by the joint radius so that ports do not sit on an edge. A joint
 //! module is a cylinder (a prism over a regular polygon) along its axis from one
 //! port centre to the other.
+//!
+//! This is the one derivation of an AIM robot's body shapes: modrob-draw paints
+//! these solids, [`crate::collision`] checks them (a link as its box when no port
+//! face cuts it, else as the convex hull of the solid; a joint as an exact cylinder
+//! between the same two port centres, [`JointEnds`]), and the URDF export writes
+//! the same boxes and cylinders as collision geometry.
 
+use crate::error::KinematicsError;
+use crate::model::Model;
+use crate::se3::Pose;
 use crate::tolerance;
-use modrob_aim::LinkType;
-use modrob_kinematics::Pose;
+use modrob_aim::{Catalog, LinkType};
 use nalgebra::{Point3, Vector3};
+
+/// A joint module's radius as a fraction of the smaller of LinkWidth and
+/// LinkHeight (Section 2.3 gives joints a length but no radius): the drawings'
+/// default and the collision checks' radius.
+pub const JOINT_RADIUS: f64 = 0.35;
+
+/// The joint radius of `catalog`'s modules at the fraction `fraction` (default
+/// [`JOINT_RADIUS`]) of the smaller of LinkWidth and LinkHeight.
+pub fn joint_radius(catalog: &Catalog, fraction: f64) -> f64 {
+    let d = &catalog.dimensions;
+    fraction * d.link_width.min(d.link_height).max(f64::MIN_POSITIVE)
+}
+
+/// Where joint `joint` (0-based) of an AIM sits: the centre and outward normal of
+/// its port on the predecessor (in the predecessor's frame, with the port's key)
+/// and the centre of its port on the successor (in the successor's frame). Both
+/// centres lie on the joint axis in every posture, so the joint module is the
+/// cylinder from the first along the normal to the second ([`JointEnds::span`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointEnds {
+    /// 0-based joint (AIM column).
+    pub joint: usize,
+    /// 0-based predecessor link and port.
+    pub predecessor: (usize, usize),
+    /// 0-based successor link and port.
+    pub successor: (usize, usize),
+    /// The predecessor port's centre, in its link's frame.
+    pub from: Vector3<f64>,
+    /// The predecessor port's outward unit normal, in its link's frame.
+    pub axis: Vector3<f64>,
+    /// The predecessor port's key (or `z` for a keyless port), in its link's frame.
+    pub key: Vector3<f64>,
+    /// The successor port's centre, in its link's frame.
+    pub to: Vector3<f64>,
+}
+
+/// A joint module in a posture, in the base frame: from `from` along the unit
+/// `axis` for `length`, `key` fixing the cylinder's seam.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointSpan {
+    /// The predecessor port's centre.
+    pub from: Vector3<f64>,
+    /// The predecessor port's outward normal (the joint axis).
+    pub axis: Vector3<f64>,
+    /// The predecessor port's key.
+    pub key: Vector3<f64>,
+    /// The distance along `axis` to the successor port's centre (JointLength for
+    /// a rotary joint; it varies with a prismatic one).
+    pub length: f64,
+}
+
+impl JointEnds {
+    /// The ends of every joint of `model` (built over `catalog`), in AIM column
+    /// order.
+    pub fn of(model: &Model, catalog: &Catalog) -> Result<Vec<JointEnds>, KinematicsError> {
+        let mut out = Vec::with_capacity(model.joint_count());
+        for j in 0..model.joint_count() {
+            let dyad = model.dyad_of_joint(j);
+            let port = |link: usize, port: usize| {
+                let lt = catalog.link(&model.link_types()[link])?;
+                lt.ports.get(port).cloned().ok_or(KinematicsError::Joint {
+                    joint: j + 1,
+                    problem: format!("link v{} has no port {}", link + 1, port + 1),
+                })
+            };
+            let p = port(dyad.predecessor, dyad.ports.0)?;
+            let s = port(dyad.successor, dyad.ports.1)?;
+            out.push(JointEnds {
+                joint: j,
+                predecessor: (dyad.predecessor, dyad.ports.0),
+                successor: (dyad.successor, dyad.ports.1),
+                from: p.position,
+                axis: p.normal,
+                key: p.key.unwrap_or_else(Vector3::z),
+                to: s.position,
+            });
+        }
+        Ok(out)
+    }
+
+    /// The joint's length in the zero posture (JointLength for the thesis' joints):
+    /// the distance from its predecessor port's centre along the axis to its
+    /// successor port's centre at `T_ij(0)`.
+    pub fn zero_length(&self, model: &Model) -> f64 {
+        let d = model.dyad_of_joint(self.joint);
+        let to = (d.initial * Point3::from(self.to)).coords;
+        (to - self.from).dot(&self.axis)
+    }
+
+    /// The joint in the posture whose link poses are `poses` (base frame).
+    pub fn span(&self, poses: &[Pose]) -> JointSpan {
+        let (gp, gs) = (&poses[self.predecessor.0], &poses[self.successor.0]);
+        let from = (gp * Point3::from(self.from)).coords;
+        let axis = gp.rotation * self.axis;
+        let to = (gs * Point3::from(self.to)).coords;
+        JointSpan {
+            from,
+            axis,
+            key: gp.rotation * self.key,
+            length: (to - from).dot(&axis),
+        }
+    }
+}
 
 /// A planar convex face: its corners in order (counter-clockwise seen from outside)
 /// and its outward unit normal.
@@ -120,7 +231,7 @@ impl Solid {
             .faces
             .iter()
             .flat_map(|f| &f.vertices)
-            .all(|v| s(v) <= tolerance::CLIP)
+            .all(|v| s(v) <= tolerance::SOLID_CLIP)
         {
             return self.clone();
         }
@@ -132,14 +243,14 @@ impl Solid {
             for k in 0..n {
                 let (a, b) = (f.vertices[k], f.vertices[(k + 1) % n]);
                 let (sa, sb) = (s(&a), s(&b));
-                if sa <= tolerance::CLIP {
+                if sa <= tolerance::SOLID_CLIP {
                     out.push(a);
-                    if sa.abs() <= tolerance::CLIP {
+                    if sa.abs() <= tolerance::SOLID_CLIP {
                         on_plane.push(a);
                     }
                 }
-                if (sa < -tolerance::CLIP && sb > tolerance::CLIP)
-                    || (sa > tolerance::CLIP && sb < -tolerance::CLIP)
+                if (sa < -tolerance::SOLID_CLIP && sb > tolerance::SOLID_CLIP)
+                    || (sa > tolerance::SOLID_CLIP && sb < -tolerance::SOLID_CLIP)
                 {
                     let p = a + (b - a) * (sa / (sa - sb));
                     out.push(p);
@@ -196,7 +307,7 @@ fn convex_polygon(mut points: Vec<Vector3<f64>>, normal: &Vector3<f64>) -> Optio
     for p in points.drain(..) {
         if unique
             .iter()
-            .all(|q| (q - p).norm() > tolerance::CLIP * 1e3)
+            .all(|q| (q - p).norm() > tolerance::SOLID_CLIP * 1e3)
         {
             unique.push(p);
         }
@@ -224,7 +335,7 @@ fn convex_polygon(mut points: Vec<Vector3<f64>>, normal: &Vector3<f64>) -> Optio
 ///
 /// ```
 /// use modrob_aim::Catalog;
-/// use modrob_draw::solid::link_solid;
+/// use modrob_kinematics::solid::link_solid;
 /// // The thesis prism L: a 1 × 1 × 4 box (LinkWidth, LinkLength of Section 2.3).
 /// let prism = link_solid(Catalog::thesis().link("L").unwrap(), 0.35);
 /// assert_eq!(prism.faces.len(), 6);
@@ -232,12 +343,23 @@ fn convex_polygon(mut points: Vec<Vector3<f64>>, normal: &Vector3<f64>) -> Optio
 /// assert!((zmax - 2.0).abs() < 1e-12);
 /// ```
 pub fn link_solid(link: &LinkType, pad: f64) -> Solid {
+    let mut solid = Solid::cuboid(&link_half_extents(link, pad));
+    for p in &link.ports {
+        solid = solid.clipped(&p.normal, p.normal.dot(&p.position));
+    }
+    solid
+}
+
+/// Half the sides of the box [`link_solid`] cuts: [`LinkType::port_half_extents`]
+/// widened by `pad` along every axis that no pair of opposite port faces bounds (and
+/// at least `pad`). For the thesis modules this is their box.
+pub fn link_half_extents(link: &LinkType, pad: f64) -> Vector3<f64> {
     let mut h = link.port_half_extents();
     for axis in 0..3 {
         let bounded = |sign: f64| {
             link.ports.iter().any(|p| {
-                sign * p.normal[axis] > 1.0 - tolerance::SEPARATION
-                    && (sign * p.position[axis] - h[axis]).abs() <= tolerance::SEPARATION
+                sign * p.normal[axis] > 1.0 - tolerance::SOLID_SEPARATION
+                    && (sign * p.position[axis] - h[axis]).abs() <= tolerance::SOLID_SEPARATION
             })
         };
         if !(bounded(1.0) && bounded(-1.0)) {
@@ -245,11 +367,7 @@ pub fn link_solid(link: &LinkType, pad: f64) -> Solid {
         }
         h[axis] = h[axis].max(pad);
     }
-    let mut solid = Solid::cuboid(&h);
-    for p in &link.ports {
-        solid = solid.clipped(&p.normal, p.normal.dot(&p.position));
-    }
-    solid
+    h
 }
 
 /// A cylinder of radius `radius` with `sides` flat sides, its axis from `from`
@@ -267,7 +385,7 @@ pub fn cylinder(
     let sides = sides.max(3);
     let length = length.max(tolerance::MIN_JOINT_LENGTH);
     let mut u = reference - axis * axis.dot(reference);
-    if u.norm() < tolerance::SEPARATION {
+    if u.norm() < tolerance::SOLID_SEPARATION {
         u = if axis.x.abs() < 0.9 {
             Vector3::x()
         } else {
