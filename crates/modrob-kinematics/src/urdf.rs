@@ -127,7 +127,7 @@ fn link_collision(
     }];
     for e in ends.iter().filter(|e| e.predecessor.0 == i) {
         let d = model.dyad_of_joint(e.joint);
-        if d.motions.iter().any(|m| *m == Motion::Prismatic) {
+        if d.motions.contains(&Motion::Prismatic) {
             continue;
         }
         let length = e.zero_length(model).max(crate::tolerance::MIN_JOINT_LENGTH);

@@ -100,7 +100,7 @@ impl Robot {
     }
 }
 
-fn postures(path: &PathBuf, dof: usize) -> Result<Vec<Vec<f64>>, String> {
+fn postures(path: &std::path::Path, dof: usize) -> Result<Vec<Vec<f64>>, String> {
     let text = read_input(path)?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
