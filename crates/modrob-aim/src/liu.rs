@@ -630,14 +630,7 @@ impl LiuSpace<'_> {
     /// database with identical modules merged, which is the same number when every
     /// module's rotation group fixes its connectors (checked; `None` otherwise).
     pub fn distinct_robots(&self, limit: u128) -> Result<Option<(u128, DistinctMethod)>, String> {
-        let classes = hardware_classes(self.db);
-        let mut groups = Vec::with_capacity(self.db.modules.len());
-        for m in &self.db.modules {
-            let g = m
-                .rotation_group()
-                .map_err(|e| format!("module `{}`: {e}", m.id()))?;
-            groups.push(g.port_group().clone());
-        }
+        let (classes, groups) = self.symmetry()?;
         if self.count()? <= limit {
             let mut forms: HashSet<Vec<CanonicalModule>> = HashSet::new();
             let mut failure = None;
@@ -664,6 +657,58 @@ impl LiuSpace<'_> {
             return Ok(Some((n, DistinctMethod::MergedModules)));
         }
         Ok(None)
+    }
+}
+
+impl LiuSpace<'_> {
+    /// Per database module, its hardware class ([`hardware_classes`]) and its rotation
+    /// group's permutations of its connectors: what [`LiuSpace::canonical_form`] reads.
+    fn symmetry(&self) -> Result<(Vec<usize>, Vec<modrob_groups::PermGroup>), String> {
+        let classes = hardware_classes(self.db);
+        let mut groups = Vec::with_capacity(self.db.modules.len());
+        for m in &self.db.modules {
+            let g = m
+                .rotation_group()
+                .map_err(|e| format!("module `{}`: {e}", m.id()))?;
+            groups.push(g.port_group().clone());
+        }
+        Ok((classes, groups))
+    }
+
+    /// One chain per robot distinct up to module symmetry: of the assemblies in
+    /// Timor's order ([`LiuSpace::for_each`]), those whose canonical form
+    /// ([`LiuSpace::canonical_form`]) no earlier one has, in that order — the first
+    /// of each class, so the same representatives whatever else is asked. Refused
+    /// when the space has more than `limit` assemblies.
+    pub fn distinct_chains(&self, limit: u128) -> Result<Vec<Vec<usize>>, String> {
+        let total = self.count()?;
+        if total > limit {
+            return Err(format!(
+                "{total} assemblies by Liu's rules; at most {limit} are listed to find the distinct robots (narrow the rules or the modules)"
+            ));
+        }
+        let (classes, groups) = self.symmetry()?;
+        let mut forms: HashSet<Vec<CanonicalModule>> = HashSet::new();
+        let mut chains = Vec::new();
+        let mut failure = None;
+        self.for_each(
+            |chain| match self.canonical_form(chain, &classes, &groups) {
+                Ok(f) => {
+                    if forms.insert(f) {
+                        chains.push(chain.to_vec());
+                    }
+                    true
+                }
+                Err(e) => {
+                    failure = Some(e);
+                    false
+                }
+            },
+        );
+        match failure {
+            Some(e) => Err(e),
+            None => Ok(chains),
+        }
     }
 }
 

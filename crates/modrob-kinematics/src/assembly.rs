@@ -333,6 +333,24 @@ impl AssemblyModel {
         Ok(j)
     }
 
+    /// Eq. (5.69) for the TCP at `q`: `J^E = [[I, −S(p_tcp)], [0, I]] J^s`, rows 1–3
+    /// the velocity of the TCP's origin, rows 4–6 its angular velocity, both in the
+    /// world frame (zero columns for joints not between the base and the TCP). Written
+    /// into `data.jacobian` after the forward kinematics at `q`.
+    pub fn tcp_jacobian_6<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d nalgebra::Matrix6xX<f64>, KinematicsError> {
+        self.forward_data(data, q)?;
+        let p = data.poses[self.tcp].translation.vector;
+        data.jacobian.fill(0.0);
+        for &c in &self.support[self.tcp] {
+            crate::jacobian::end_link_column(data, c, &p);
+        }
+        Ok(&data.jacobian)
+    }
+
     /// The NIK of 5.3 for the TCP, within the joints' position limits: the Newton
     /// scheme of [`crate::solve_ik`] (singularity-robust inverse (5.60),
     /// Levenberg–Marquardt safeguard, seeded restarts), each trial step projected

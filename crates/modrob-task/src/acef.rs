@@ -14,12 +14,12 @@
 use crate::error::TaskError;
 use crate::preference::Preference;
 use crate::reach::ReachBound;
+use crate::robot::{AimRobot, TaskRobot};
 use crate::task::{measures, total_performance, Criterion, JacobianMeasures, TaskPoint, TaskSpec};
 use crate::tolerance;
 use modrob_aim::{Aim, Catalog};
-use modrob_kinematics::{
-    end_link_jacobian_6, solve_ik_from, Data, IkOptions, IkTarget, Model, Pose, Starts,
-};
+use modrob_kinematics::ik::IkModel;
+use modrob_kinematics::{Data, IkOptions, IkTarget, Model, Pose, Starts};
 use nalgebra::{DMatrix, Point3, Vector3};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -339,6 +339,16 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
+    /// The evaluation before the workspace check: Φ alone.
+    fn structural(phi: u8) -> Self {
+        Evaluation {
+            phi,
+            points: Vec::new(),
+            mu: 0.0,
+            psi: 0.0,
+        }
+    }
+
     /// Whether Ψ = 0 only because some point is undecided (none is unreachable).
     pub fn undecided(&self) -> bool {
         self.points
@@ -440,6 +450,23 @@ impl<'c> Acef<'c> {
         Ok(self.walk(aim, false)?.psi)
     }
 
+    /// Def. 6.5 in detail for a robot that is not an AIM over the catalog (an
+    /// assembly of real modules, [`crate::robot::TaskRobot`]): Φ = 1, as the MAP's
+    /// rules (6.3.3) are predicates on the thesis' joint patterns; the workspace
+    /// check and the TEC at every task point, μ and Ψ = μ, by the same walk as
+    /// [`Acef::evaluate`]. The robot's base frame is the one `base_pose` places.
+    pub fn evaluate_robot<R: TaskRobot>(&self, robot: &R) -> Result<Evaluation, TaskError> {
+        self.walk_robot(robot, Evaluation::structural(1), true)
+    }
+
+    /// Ψ of a robot that is not an AIM ([`Acef::evaluate_robot`] stopped at the first
+    /// point proved out of reach: the same Ψ).
+    pub fn psi_robot<R: TaskRobot>(&self, robot: &R) -> Result<f64, TaskError> {
+        Ok(self
+            .walk_robot(robot, Evaluation::structural(1), false)?
+            .psi)
+    }
+
     /// The task point `p` as the NIK's target in the base frame.
     fn target(&self, p: &TaskPoint) -> IkTarget {
         match p.ik_target() {
@@ -463,20 +490,25 @@ impl<'c> Acef<'c> {
     /// Ψ is the same either way.
     fn walk(&self, aim: &Aim, all: bool) -> Result<Evaluation, TaskError> {
         let phi = self.preference.structural_preference(self.catalog, aim)?;
-        let mut e = Evaluation {
-            phi,
-            points: Vec::new(),
-            mu: 0.0,
-            psi: 0.0,
-        };
+        let e = Evaluation::structural(phi);
         if phi == 0 {
             return Ok(e);
         }
-        let model = Model::new(aim, self.catalog, 0)?;
-        let end = end_link(&model)?;
+        let robot = AimRobot::new(Model::new(aim, self.catalog, 0)?)?;
+        self.walk_robot(&robot, e, all)
+    }
+
+    /// [`Acef::walk`] on a robot, from its Φ on (`e`, with Φ = `e.phi` > 0).
+    fn walk_robot<R: TaskRobot>(
+        &self,
+        robot: &R,
+        mut e: Evaluation,
+        all: bool,
+    ) -> Result<Evaluation, TaskError> {
+        let phi = e.phi;
         let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
         let bound = if self.check.prune {
-            ReachBound::new(&model, end)
+            robot.reach_bound()
         } else {
             None
         };
@@ -500,21 +532,14 @@ impl<'c> Acef<'c> {
             })
             .collect();
         let unreachable = |f: &[Found]| f.iter().any(|x| matches!(x, Found::Unreachable));
-        let mut data = Data::new(&model);
+        let mut data = Data::new(robot.ik());
         let rounds = self.check.rounds();
         'passes: for pass in 0..2 {
             if !all && unreachable(&found) {
                 break;
             }
             if pass == 1 && !all {
-                self.escalate_for_psi(
-                    &model,
-                    &mut data,
-                    end,
-                    &targets,
-                    bound.as_ref(),
-                    &mut found,
-                )?;
+                self.escalate_for_psi(robot, &mut data, &targets, bound.as_ref(), &mut found)?;
                 break;
             }
             let (from, to) = if pass == 0 { (0, 1) } else { (1, rounds) };
@@ -522,8 +547,7 @@ impl<'c> Acef<'c> {
                 if !matches!(found[i], Found::Open) {
                     continue;
                 }
-                found[i] =
-                    self.decide(&model, &mut data, end, t, bound.as_ref(), from..to, true)?;
+                found[i] = self.decide(robot, &mut data, t, bound.as_ref(), from..to, true)?;
                 if !all && matches!(found[i], Found::Unreachable) {
                     break 'passes;
                 }
@@ -531,7 +555,7 @@ impl<'c> Acef<'c> {
         }
         let reached_all = found.iter().all(|f| matches!(f, Found::Reached { .. }));
         if reached_all && !all && self.check.branch == Branch::Best {
-            e.points = self.best_for_psi(&model, &mut data, end, &targets, &found)?;
+            e.points = self.best_for_psi(robot, &mut data, &targets, &found)?;
         } else {
             for (i, f) in found.iter().enumerate() {
                 let status = match f {
@@ -548,7 +572,7 @@ impl<'c> Acef<'c> {
                 }
                 let p = &self.task.points()[i];
                 e.points
-                    .push(self.branches(&model, &mut data, end, p, &targets[i], f)?);
+                    .push(self.branches(robot, &mut data, p, &targets[i], f)?);
             }
         }
         if reached_all {
@@ -579,11 +603,10 @@ impl<'c> Acef<'c> {
     ///
     /// Returns the points refined, in the order refined: the least of their μ is Ψ
     /// (every point left out has μ at least that).
-    fn best_for_psi(
+    fn best_for_psi<R: TaskRobot>(
         &self,
-        model: &Model,
+        robot: &R,
         data: &mut Data,
-        end: usize,
         targets: &[IkTarget],
         found: &[Found],
     ) -> Result<Vec<PointEvaluation>, TaskError> {
@@ -598,7 +621,7 @@ impl<'c> Acef<'c> {
             };
             key.push(
                 self.criterion
-                    .of(&self.measures_at(model, data, end, &points[i], first)?),
+                    .of(&self.measures_at(robot, data, &points[i], first)?),
             );
         }
         let mut candidates: Vec<Option<Candidates>> = vec![None; n];
@@ -614,13 +637,13 @@ impl<'c> Acef<'c> {
                 break;
             }
             let Some(c) = candidates[i].take() else {
-                let c = self.candidates(model, data, end, &points[i], &targets[i], &found[i])?;
+                let c = self.candidates(robot, data, &points[i], &targets[i], &found[i])?;
                 key[i] = c.first().map_or(0.0, |x| x.0);
                 candidates[i] = Some(c);
                 continue;
             };
             done[i] = true;
-            let pe = self.settle(model, data, end, &points[i], &targets[i], c, true, least)?;
+            let pe = self.settle(robot, data, &points[i], &targets[i], c, true, least)?;
             least = least.min(pe.value);
             settled.push(pe);
         }
@@ -638,11 +661,10 @@ impl<'c> Acef<'c> {
     /// and the bound never proves a point the NIK reaches, so every point reached is
     /// reached from the same start, and Ψ and the undecided count are those of the
     /// detailed evaluation; a point left unvisited after an open one stays open.
-    fn escalate_for_psi(
+    fn escalate_for_psi<R: TaskRobot>(
         &self,
-        model: &Model,
+        robot: &R,
         data: &mut Data,
-        end: usize,
         targets: &[IkTarget],
         bound: Option<&ReachBound>,
         found: &mut [Found],
@@ -660,7 +682,7 @@ impl<'c> Acef<'c> {
             }
         }
         for &i in &open {
-            found[i] = self.decide(model, data, end, &targets[i], bound, 1..rounds, false)?;
+            found[i] = self.decide(robot, data, &targets[i], bound, 1..rounds, false)?;
             if matches!(found[i], Found::Open) {
                 return Ok(());
             }
@@ -673,18 +695,17 @@ impl<'c> Acef<'c> {
     /// ([`Acef::nik_round`]), then, where none did and `with_bounds`, the reach bound
     /// with the round's budget ([`Acef::round_bound_proves`]).
     #[allow(clippy::too_many_arguments)]
-    fn decide(
+    fn decide<R: TaskRobot>(
         &self,
-        model: &Model,
+        robot: &R,
         data: &mut Data,
-        end: usize,
         target: &IkTarget,
         bound: Option<&ReachBound>,
         rounds: std::ops::Range<u32>,
         with_bounds: bool,
     ) -> Result<Found, TaskError> {
         for round in rounds {
-            if let Some(f) = self.nik_round(model, data, end, target, bound, round)? {
+            if let Some(f) = self.nik_round(robot, data, target, bound, round)? {
                 return Ok(f);
             }
             if with_bounds && self.round_bound_proves(bound, target, round) {
@@ -699,11 +720,10 @@ impl<'c> Acef<'c> {
     /// the reach bound with the small budget [`tolerance::PRUNE_BUDGET`] first (most
     /// such points are out of reach: `Some(Found::Unreachable)`). `None` when no start
     /// converged.
-    fn nik_round(
+    fn nik_round<R: TaskRobot>(
         &self,
-        model: &Model,
+        robot: &R,
         data: &mut Data,
-        end: usize,
         target: &IkTarget,
         bound: Option<&ReachBound>,
         round: u32,
@@ -711,11 +731,11 @@ impl<'c> Acef<'c> {
         let threshold = self.check.tolerance + tolerance::REACH_MARGIN;
         let (iterations, starts, seed) = self.check.round(round);
         let once = self.once(iterations, seed);
-        let mut from = Starts::new(model, None, seed);
-        let mut q = vec![0.0; model.dof()];
+        let mut from = Starts::new(robot.ik(), None, seed);
+        let mut q = vec![0.0; robot.ik().dof()];
         for k in 0..starts {
             from.next_into(&mut q);
-            let s = solve_ik_from(model, data, end, target, &q, &once)?;
+            let s = robot.solve_from(data, target, &q, &once)?;
             if s.converged {
                 return Ok(Some(Found::Reached {
                     round,
@@ -780,27 +800,25 @@ impl<'c> Acef<'c> {
     /// of the round that reached it — for a redundant robot the most extreme few
     /// moved to a local extremum of the TEC on the self-motion manifold —,
     /// deduplicated, and the best or worst of them.
-    fn branches(
+    fn branches<R: TaskRobot>(
         &self,
-        model: &Model,
+        robot: &R,
         data: &mut Data,
-        end: usize,
         p: &TaskPoint,
         target: &IkTarget,
         found: &Found,
     ) -> Result<PointEvaluation, TaskError> {
-        let candidates = self.candidates(model, data, end, p, target, found)?;
-        self.settle(model, data, end, p, target, candidates, true, f64::INFINITY)
+        let candidates = self.candidates(robot, data, p, target, found)?;
+        self.settle(robot, data, p, target, candidates, true, f64::INFINITY)
     }
 
     /// The solutions of a reached point from every start of the round that reached
     /// it (the first alone for [`Branch::First`]), with their TECs, the most
     /// extreme by the policy first.
-    fn candidates(
+    fn candidates<R: TaskRobot>(
         &self,
-        model: &Model,
+        robot: &R,
         data: &mut Data,
-        end: usize,
         p: &TaskPoint,
         target: &IkTarget,
         found: &Found,
@@ -818,15 +836,15 @@ impl<'c> Acef<'c> {
         if sign != 0.0 {
             let (iterations, starts, seed) = self.check.round(*round);
             let once = self.once(iterations, seed);
-            let mut from = Starts::new(model, None, seed);
-            let mut q = vec![0.0; model.dof()];
+            let mut from = Starts::new(robot.ik(), None, seed);
+            let mut q = vec![0.0; robot.ik().dof()];
             // The starts up to the first converged one have been solved already.
             for _ in 0..=*start {
                 from.next_into(&mut q);
             }
             for _ in start + 1..starts {
                 from.next_into(&mut q);
-                let s = solve_ik_from(model, data, end, target, &q, &once)?;
+                let s = robot.solve_from(data, target, &q, &once)?;
                 if s.converged {
                     solutions.push(s.angles);
                 }
@@ -836,7 +854,7 @@ impl<'c> Acef<'c> {
         for angles in solutions {
             let tec = self
                 .criterion
-                .of(&self.measures_at(model, data, end, p, &angles)?);
+                .of(&self.measures_at(robot, data, p, &angles)?);
             scored.push((tec, angles));
         }
         if sign != 0.0 {
@@ -859,11 +877,10 @@ impl<'c> Acef<'c> {
     /// determinant the refinement climbs and the singular values μ is read from; a
     /// branch that still came out below `above` is refined in full instead).
     #[allow(clippy::too_many_arguments)]
-    fn settle(
+    fn settle<R: TaskRobot>(
         &self,
-        model: &Model,
+        robot: &R,
         data: &mut Data,
-        end: usize,
         p: &TaskPoint,
         target: &IkTarget,
         mut scored: Vec<(f64, Vec<f64>)>,
@@ -874,13 +891,13 @@ impl<'c> Acef<'c> {
             return Ok(PointEvaluation::not_reached(PointStatus::Undecided));
         }
         let sign = self.check.branch.sign();
-        let redundant = refine && sign != 0.0 && model.dof() > p.rows();
+        let redundant = refine && sign != 0.0 && robot.ik().dof() > p.rows();
         if redundant {
             scored.truncate(tolerance::REFINE_BRANCHES);
         }
         // Only several solutions need comparing.
         let periodic = if scored.len() > 1 {
-            periodic_variables(model)
+            periodic_variables(robot.ik())
         } else {
             Vec::new()
         };
@@ -890,9 +907,9 @@ impl<'c> Acef<'c> {
             let angles = if redundant {
                 if branches.is_empty() && stop.is_finite() {
                     let (q, stopped) =
-                        self.refine(model, data, end, p, target, angles.clone(), sign, stop)?;
+                        self.refine(robot, data, p, target, angles.clone(), sign, stop)?;
                     if stopped {
-                        let m = self.measures_at(model, data, end, p, &q)?;
+                        let m = self.measures_at(robot, data, p, &q)?;
                         let tec = self.criterion.of(&m);
                         if tec >= above {
                             return Ok(PointEvaluation {
@@ -903,13 +920,13 @@ impl<'c> Acef<'c> {
                                 branches: vec![BranchEvaluation { tec, angles: q }],
                             });
                         }
-                        self.refine(model, data, end, p, target, angles, sign, f64::INFINITY)?
+                        self.refine(robot, data, p, target, angles, sign, f64::INFINITY)?
                             .0
                     } else {
                         q
                     }
                 } else {
-                    self.refine(model, data, end, p, target, angles, sign, f64::INFINITY)?
+                    self.refine(robot, data, p, target, angles, sign, f64::INFINITY)?
                         .0
                 }
             } else {
@@ -921,7 +938,7 @@ impl<'c> Acef<'c> {
             {
                 continue;
             }
-            let m = self.measures_at(model, data, end, p, &angles)?;
+            let m = self.measures_at(robot, data, p, &angles)?;
             let tec = self.criterion.of(&m);
             branches.push((m, BranchEvaluation { tec, angles }));
         }
@@ -942,33 +959,29 @@ impl<'c> Acef<'c> {
 
     /// The measures of 6.2.2 of the end-link Jacobian (5.71) at `q`, on the rows the
     /// task point constrains.
-    fn measures_at(
+    fn measures_at<R: TaskRobot>(
         &self,
-        model: &Model,
+        robot: &R,
         data: &mut Data,
-        end: usize,
         p: &TaskPoint,
         q: &[f64],
     ) -> Result<JacobianMeasures, TaskError> {
-        Ok(measures(&task_jacobian(model, data, q, end, p.rows())?))
+        Ok(measures(&task_jacobian(robot, data, q, p.rows())?))
     }
 
     /// The TEC at `q`: for the manipulability `√det(J Jᵀ)` (6.2.2) from a
     /// determinant, for the other criteria from the singular values.
-    fn tec_at(
+    fn tec_at<R: TaskRobot>(
         &self,
-        model: &Model,
+        robot: &R,
         data: &mut Data,
-        end: usize,
         p: &TaskPoint,
         q: &[f64],
     ) -> Result<f64, TaskError> {
         if self.criterion != Criterion::Manipulability {
-            return Ok(self
-                .criterion
-                .of(&self.measures_at(model, data, end, p, q)?));
+            return Ok(self.criterion.of(&self.measures_at(robot, data, p, q)?));
         }
-        let j = task_jacobian(model, data, q, end, p.rows())?;
+        let j = task_jacobian(robot, data, q, p.rows())?;
         Ok((&j * j.transpose()).determinant().max(0.0).sqrt())
     }
 
@@ -981,11 +994,10 @@ impl<'c> Acef<'c> {
     /// [`tolerance::REFINE_GRADIENT`]) or [`tolerance::REFINE_ITERATIONS`] steps, or
     /// (then with `true`) as soon as `sign` times the TEC reaches `stop`.
     #[allow(clippy::too_many_arguments)]
-    fn refine(
+    fn refine<R: TaskRobot>(
         &self,
-        model: &Model,
+        robot: &R,
         data: &mut Data,
-        end: usize,
         p: &TaskPoint,
         target: &IkTarget,
         mut q: Vec<f64>,
@@ -993,16 +1005,16 @@ impl<'c> Acef<'c> {
         stop: f64,
     ) -> Result<(Vec<f64>, bool), TaskError> {
         let pull = self.once(tolerance::REFINE_PULL_ITERATIONS, self.check.seed);
-        let n = model.dof();
+        let n = robot.ik().dof();
         let rows = p.rows();
         let tec = |data: &mut Data, q: &[f64]| -> Result<f64, TaskError> {
-            Ok(sign * self.tec_at(model, data, end, p, q)?)
+            Ok(sign * self.tec_at(robot, data, p, q)?)
         };
         let mut f = tec(data, &q)?;
         let mut step = tolerance::REFINE_FIRST_STEP;
         let mut probe = q.clone();
         for _ in 0..tolerance::REFINE_ITERATIONS {
-            let j = task_jacobian(model, data, &q, end, rows)?;
+            let j = task_jacobian(robot, data, &q, rows)?;
             let eig = (j.transpose() * &j).symmetric_eigen();
             let mut order: Vec<usize> = (0..n).collect();
             order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
@@ -1032,7 +1044,7 @@ impl<'c> Acef<'c> {
                 for c in 0..n {
                     probe[c] = q[c] + step * g[c] / norm;
                 }
-                let s = solve_ik_from(model, data, end, target, &probe, &pull)?;
+                let s = robot.solve_from(data, target, &probe, &pull)?;
                 if s.converged {
                     let f2 = tec(data, &s.angles)?;
                     if f2 > f {
@@ -1094,14 +1106,13 @@ enum Found {
 
 /// The end-link Jacobian (5.71) at `q` on the first `rows` rows: the ones a task
 /// point constrains (3 for a position, 6 for a pose).
-fn task_jacobian(
-    model: &Model,
+fn task_jacobian<R: TaskRobot>(
+    robot: &R,
     data: &mut Data,
     q: &[f64],
-    end: usize,
     rows: usize,
 ) -> Result<DMatrix<f64>, TaskError> {
-    let j6 = end_link_jacobian_6(model, data, q, end)?;
+    let j6 = robot.end_jacobian_6(data, q)?;
     Ok(DMatrix::from_fn(rows, j6.ncols(), |r, c| j6[(r, c)]))
 }
 
@@ -1115,9 +1126,9 @@ fn target_position(t: &IkTarget) -> Vector3<f64> {
 
 /// Which joint variables are angles that wrap (revolute: their sampling range is
 /// one turn).
-fn periodic_variables(model: &Model) -> Vec<bool> {
+fn periodic_variables<M: IkModel>(model: &M) -> Vec<bool> {
     model
-        .variable_ranges()
+        .start_ranges()
         .iter()
         .map(|&(lo, hi)| ((hi - lo) - std::f64::consts::TAU).abs() < 1e-9)
         .collect()
@@ -1151,22 +1162,6 @@ fn arg_extreme(
         }
     }
     k
-}
-
-/// The one end link of a serial chain from the base.
-fn end_link(model: &Model) -> Result<usize, TaskError> {
-    let ends: Vec<usize> = model
-        .end_links()
-        .into_iter()
-        .filter(|&e| e != model.base())
-        .collect();
-    match ends[..] {
-        [end] => Ok(end),
-        _ => Err(TaskError::Structure(format!(
-            "the robot has {} end links; a serial chain from the base has one",
-            ends.len()
-        ))),
-    }
 }
 
 /// Whether the points of `task` are all positions (the thesis' case).

@@ -8,11 +8,15 @@
 //! - [`task`]: task specifications (6.2): working points or poses, the task
 //!   evaluation criteria of 6.2.2 (manipulability `√det(JJᵀ)`, condition number,
 //!   minimum singular value, conditioning index) and the total performance μ (6.1).
+//! - [`modules`]: task optimisation over a CoBRA/Timor module database: Liu's
+//!   assemblies of the named modules, distinct up to module symmetry, by the ACEF.
 //! - [`preference`]: module assembly preferences (Def. 6.2) as rules on joint
 //!   patterns and the structural preference Φ (Def. 6.3).
 //! - [`acef`]: the ACEF `Ψ = Φ·μ` (Def. 6.5) with the workspace check by NIK with an
 //!   iteration cap and restarts (6.4.1).
 //! - [`reach`]: a sound reach bound that rules out task points before the NIK runs.
+//! - [`robot`]: what the ACEF needs of a robot ([`robot::TaskRobot`]): an AIM's
+//!   serial chain or an assembly of real modules from a module database.
 //! - [`space`]: the structure specification (6.3), the RobotEnumerate space and the
 //!   assembly strings of 6.5.1.
 //! - [`search`]: search strategies behind one trait [`search::Search`]:
@@ -39,8 +43,10 @@
 pub mod acef;
 pub mod error;
 pub mod escalate;
+pub mod modules;
 pub mod preference;
 pub mod reach;
+pub mod robot;
 pub mod search;
 pub mod space;
 pub mod spec;

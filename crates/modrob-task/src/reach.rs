@@ -38,8 +38,10 @@
 //! reach bound ([`ReachBound::new`] returns `None`).
 
 use crate::tolerance;
+use modrob_aim::JointKind;
+use modrob_kinematics::assembly::{AssemblyModel, NodeKind};
 use modrob_kinematics::ports::Motion;
-use modrob_kinematics::Model;
+use modrob_kinematics::{Model, Pose};
 use nalgebra::{Matrix3, Vector3};
 
 /// One revolute dyad of the chain, as the bound uses it.
@@ -61,6 +63,25 @@ struct Joint {
     centre: Vector3<f64>,
     /// Its radius.
     radius: f64,
+}
+
+impl Joint {
+    /// The dyad of the axis through `q0` (its point nearest the predecessor's
+    /// origin) along the unit `w`, with `T(0)` = `initial` (predecessor frame).
+    fn new(q0: Vector3<f64>, w: Vector3<f64>, initial: &Pose) -> Self {
+        Joint {
+            q0,
+            w,
+            r0t: initial.rotation.matrix().transpose(),
+            t0: initial.translation.vector,
+            cyl: AxisBox {
+                a: (0.0, 0.0),
+                r: (0.0, 0.0),
+            },
+            centre: Vector3::zeros(),
+            radius: 0.0,
+        }
+    }
 }
 
 /// Bounds on a set of points symmetric about an axis (the positions the end link's
@@ -266,21 +287,58 @@ impl ReachBound {
             at = d.predecessor;
         }
         path.reverse();
-        let mut joints: Vec<Joint> = path
+        let joints: Vec<Joint> = path
             .iter()
-            .map(|d| Joint {
-                q0: d.line.nearest_point(),
-                w: d.line.direction,
-                r0t: d.initial.rotation.matrix().transpose(),
-                t0: d.initial.translation.vector,
-                cyl: AxisBox {
-                    a: (0.0, 0.0),
-                    r: (0.0, 0.0),
-                },
-                centre: Vector3::zeros(),
-                radius: 0.0,
-            })
+            .map(|d| Joint::new(d.line.nearest_point(), d.line.direction, &d.initial))
             .collect();
+        Some(Self::from_joints(joints))
+    }
+
+    /// The bound of an assembly of real modules from its base to its TCP
+    /// ([`AssemblyModel`]): the dyads read off the zero posture — joint `k`'s
+    /// predecessor frame is joint `k − 1`'s frame (the world's for the first), its
+    /// successor joint `k`'s own frame (the TCP's for the last), its axis the `z` of
+    /// its frame — with the joints' position limits left out (a larger set, so the
+    /// bound stays sound). `None` when a joint on the way is not revolute or the
+    /// TCP moves with no joint.
+    pub fn of_assembly(model: &AssemblyModel) -> Option<Self> {
+        let zero = vec![0.0; model.dof()];
+        let poses = model.forward(&zero).ok()?;
+        let mut path = Vec::new();
+        let mut at = Some(model.tcp);
+        while let Some(i) = at {
+            if let NodeKind::Joint { kind, .. } = model.nodes[i].kind {
+                if kind != JointKind::Revolute {
+                    return None;
+                }
+                path.push(i);
+            }
+            at = model.nodes[i].parent;
+        }
+        path.reverse();
+        if path.is_empty() {
+            return None;
+        }
+        let mut before = Pose::identity();
+        let mut joints = Vec::with_capacity(path.len());
+        for (k, &i) in path.iter().enumerate() {
+            let axis = before.inverse() * poses[i];
+            let w = axis.rotation * Vector3::z();
+            let p = axis.translation.vector;
+            let successor = if k + 1 == path.len() {
+                poses[model.tcp]
+            } else {
+                poses[i]
+            };
+            let initial = before.inverse() * successor;
+            joints.push(Joint::new(p - w * p.dot(&w), w, &initial));
+            before = poses[i];
+        }
+        Some(Self::from_joints(joints))
+    }
+
+    /// The bound from the chain's revolute dyads in order from the base.
+    fn from_joints(mut joints: Vec<Joint>) -> Self {
         // Consecutive coaxial joints turn the chain as one joint does:
         // `e^{ξ̂θ}T(0)e^{ξ̂'φ} = e^{ξ̂(θ ± φ)}T(0)` when `T(0)` maps the second axis onto
         // the first, so the pair is one joint with `T(0)T'(0)`.
@@ -322,14 +380,14 @@ impl ReachBound {
             outer[i] = far + outer[i + 1];
             inner[i] = (near - outer[i + 1]).max(inner[i + 1] - far).max(0.0);
         }
-        Some(ReachBound {
+        ReachBound {
             joints,
             outer,
             inner,
             budget: REACH_BUDGET,
             give_up: GIVE_UP,
             arcs: ArcTable::new(),
-        })
+        }
     }
 
     /// The same bound with another budget of arc evaluations per point, and another

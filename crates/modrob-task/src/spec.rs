@@ -48,6 +48,7 @@
 
 use crate::acef::{Acef, Branch, CheckMode, WorkspaceCheck};
 use crate::error::TaskError;
+use crate::modules::ModuleStructure;
 use crate::preference::Preference;
 use crate::search::{
     Exhaustive, Ga, GaParams, Nsga2, Nsga2Params, Objective, Sa, SaParams, Search,
@@ -57,6 +58,7 @@ use crate::task::{Criterion, TaskPoint, TaskSpec, TABLE_6_2};
 use crate::tolerance;
 use modrob_aim::catalog::Lines;
 use modrob_aim::enumerate::Inventory;
+use modrob_aim::liu::LiuRules;
 use modrob_aim::Catalog;
 use modrob_kinematics::Pose;
 use nalgebra::{Matrix3, Rotation3, Translation3};
@@ -96,6 +98,84 @@ struct RawStructure {
     max_dof: Option<usize>,
     base_port: Option<usize>,
     base_pose: Option<RawPose>,
+    end_effectors: Option<Vec<String>>,
+    liu: Option<RawLiu>,
+}
+
+/// `[structure.liu]`: Liu's serial rules over a module database.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawLiu {
+    min_dof: Option<usize>,
+    max_dof: Option<usize>,
+    min_links_between_joints: Option<usize>,
+    max_links_between_joints: Option<usize>,
+    max_links_before_first_joint: Option<usize>,
+    max_links_after_last_joint: Option<usize>,
+}
+
+impl RawStructure {
+    /// The structure over a module database: the modules named, Liu's rules (the
+    /// defaults of [`ModuleStructure`], `dof` as `min_dof` = `max_dof`), and the
+    /// keys given that only the thesis' catalogs read.
+    fn modules(&self) -> Result<(ModuleStructure, Vec<&'static str>), String> {
+        let d = ModuleStructure::default().rules;
+        let l = self.liu.as_ref();
+        let get = |f: fn(&RawLiu) -> Option<usize>| l.and_then(f);
+        let (min_dof, max_dof) = match (self.dof, get(|l| l.min_dof), get(|l| l.max_dof)) {
+            (Some(n), None, None) => (n, n),
+            (Some(_), _, _) => {
+                return Err(
+                    "dof and [structure.liu] min_dof/max_dof both given: give one of them".into(),
+                )
+            }
+            (None, lo, hi) => (lo.unwrap_or(d.min_dof), hi.unwrap_or(d.max_dof)),
+        };
+        let rules = LiuRules {
+            min_dof,
+            max_dof,
+            min_links_between_joints: get(|l| l.min_links_between_joints)
+                .unwrap_or(d.min_links_between_joints),
+            max_links_between_joints: get(|l| l.max_links_between_joints)
+                .unwrap_or(d.max_links_between_joints),
+            max_links_before_first_joint: get(|l| l.max_links_before_first_joint)
+                .unwrap_or(d.max_links_before_first_joint),
+            max_links_after_last_joint: get(|l| l.max_links_after_last_joint)
+                .unwrap_or(d.max_links_after_last_joint),
+        };
+        let thesis_only: Vec<&'static str> = [
+            ("rules", self.rules.is_some()),
+            ("prune", self.prune.is_some()),
+            ("max_dof", self.max_dof.is_some()),
+            ("base_port", self.base_port.is_some()),
+        ]
+        .into_iter()
+        .filter(|x| x.1)
+        .map(|x| x.0)
+        .collect();
+        Ok((
+            ModuleStructure {
+                base: self.base.clone(),
+                joints: self.joints.clone(),
+                links: self.links.clone(),
+                end_effectors: self.end_effectors.clone(),
+                rules,
+            },
+            thesis_only,
+        ))
+    }
+
+    /// The keys given that only module databases read.
+    fn database_keys(&self) -> Vec<&'static str> {
+        [
+            ("end_effectors", self.end_effectors.is_some()),
+            ("liu", self.liu.is_some()),
+        ]
+        .into_iter()
+        .filter(|x| x.1)
+        .map(|x| x.0)
+        .collect()
+    }
 }
 
 /// `base_pose`: a 4×4 homogeneous matrix (rows), or `[x, y, z, roll, pitch, yaw]`
@@ -240,6 +320,16 @@ pub struct TaskFile {
     pub check: WorkspaceCheck,
     /// The search.
     pub search: SearchSpec,
+    /// The structure over a module database (`--catalog modules.json`): the same
+    /// section's `base`, `joints`, `links` as module IDs, `end_effectors`, and
+    /// `[structure.liu]` ([`crate::modules`]).
+    pub modules: ModuleStructure,
+    /// `[structure]` keys given that only the thesis' catalogs read (refused over a
+    /// module database by [`TaskFile::module_structure`]).
+    thesis_keys: Vec<&'static str>,
+    /// `[structure]` keys given that only module databases read (refused over a
+    /// catalog by [`TaskFile::acef`]).
+    database_keys: Vec<&'static str>,
     raw_search: RawSearch,
 }
 
@@ -295,6 +385,10 @@ impl TaskFile {
         let (tk, tk_line) = section(&lines, raw.task);
         let (ck, ck_line) = section(&lines, raw.workspace_check);
         let (rs, rs_line) = section(&lines, raw.search);
+        let (modules, thesis_keys) = st
+            .modules()
+            .map_err(|m| within("structure", st_line)(err(m)))?;
+        let database_keys = st.database_keys();
         let (structure, rules, base_pose, max_dof) =
             Self::structure(st, &err).map_err(within("structure", st_line))?;
         let (criterion, task) = Self::task(tk).map_err(within("task", tk_line))?;
@@ -310,6 +404,9 @@ impl TaskFile {
             criterion,
             check,
             search,
+            modules,
+            thesis_keys,
+            database_keys,
             raw_search: rs,
         })
     }
@@ -473,8 +570,43 @@ impl TaskFile {
         Ok((outcome, escalation))
     }
 
-    /// The ACEF on `catalog`.
+    /// The ACEF on `catalog`; refuses the keys only module databases read
+    /// (`end_effectors`, `[structure.liu]`).
     pub fn acef<'c>(&self, catalog: &'c Catalog) -> Result<Acef<'c>, TaskError> {
+        if let Some(key) = self.database_keys.first() {
+            return Err(TaskError::Structure(format!(
+                "[structure] {key}: a key of tasks over a module database (--catalog modules.json); this catalog is the thesis' kind"
+            )));
+        }
+        self.acef_any(catalog)
+    }
+
+    /// The structure over a module database; refuses the `[structure]` keys only the
+    /// thesis' catalogs read (the MAP's `rules`, `prune`, `max_dof`, `base_port`) and
+    /// a search other than exhaustive.
+    pub fn module_structure(&self) -> Result<&ModuleStructure, TaskError> {
+        if let Some(key) = self.thesis_keys.first() {
+            return Err(TaskError::Structure(format!(
+                "[structure] {key}: a key of the thesis' catalogs; a task over a module database takes base, joints, links, end_effectors, dof, base_pose and [structure.liu]"
+            )));
+        }
+        if self.search != SearchSpec::Exhaustive {
+            return Err(TaskError::Structure(format!(
+                "[search] method = \"{}\": a task over a module database is searched exhaustively (its candidates are listed); use \"exhaustive\"",
+                self.search.name()
+            )));
+        }
+        Ok(&self.modules)
+    }
+
+    /// The ACEF of a task over a module database ([`crate::modules`]): Φ = 1, the
+    /// base at `base_pose`; `catalog` is read only for AIMs, so any will do.
+    pub fn module_acef<'c>(&self, catalog: &'c Catalog) -> Result<Acef<'c>, TaskError> {
+        self.module_structure()?;
+        self.acef_any(catalog)
+    }
+
+    fn acef_any<'c>(&self, catalog: &'c Catalog) -> Result<Acef<'c>, TaskError> {
         Acef::new(
             catalog,
             self.task.clone(),

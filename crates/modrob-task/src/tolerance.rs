@@ -131,3 +131,9 @@ pub const MAX_EXHAUSTIVE_CONFIGURATIONS: u64 = 1_000_000;
 
 /// The largest population of the GA and NSGA-II.
 pub const MAX_POPULATION: usize = 100_000;
+
+/// The most assemblies Liu's rules may list for a task optimisation over a module
+/// database (`modrob_task::modules`): each is listed once to find the distinct robots
+/// (canonical forms) before any is evaluated, as `enumerate --liu` lists up to its own
+/// limit for `distinct`.
+pub const MAX_MODULE_ASSEMBLIES: u128 = 100_000;

@@ -18,6 +18,7 @@ mod group;
 mod kin;
 mod modules;
 mod optimize;
+mod optimize_modules;
 mod patterns;
 mod progress;
 

@@ -38,6 +38,11 @@ pub struct Args {
     /// How many configurations the gallery shows.
     #[arg(long, default_value_t = 24)]
     pub gallery_top: usize,
+    /// With --catalog modules.json: write the best assembly found to this file as
+    /// CoBRA assembly JSON (its base at the task's base_pose), which fk, ik, urdf
+    /// and draw take with --assembly.
+    #[arg(long, value_name = "FILE")]
+    pub best_assembly: Option<PathBuf>,
     #[command(flatten)]
     pub dist: crate::dist::DistArgs,
     #[command(flatten)]
@@ -46,6 +51,14 @@ pub struct Args {
 
 /// Runs `modrob optimize`.
 pub fn run(args: &Args) -> Result<(), String> {
+    if let Some(p) = &args.common.catalog {
+        if crate::common::is_module_db(p, &crate::common::read_input(p)?) {
+            return crate::optimize_modules::run(args);
+        }
+    }
+    if args.best_assembly.is_some() {
+        return Err("--best-assembly writes the best assembly of a module database: give --catalog modules.json".into());
+    }
     let catalog = args.common.load_catalog()?;
     if let Some(p) = &args.plot {
         picture_format(p).map_err(|e| format!("--plot {e}"))?;

@@ -1,0 +1,141 @@
+//! What the ACEF (6.4) needs of a robot, behind one small trait, so that one ACEF
+//! evaluates both the thesis' robots (an AIM's serial chain over a catalog,
+//! [`AimRobot`]) and assemblies of real modules from a CoBRA/Timor module database
+//! ([`AssemblyModel`]): the joint variables and their starting box (the kinematics
+//! crate's [`IkModel`]), the NIK of one end frame from one start, that frame's
+//! Jacobian (5.69) and, where one is known, a sound reach bound ([`ReachBound`]).
+
+use crate::error::TaskError;
+use crate::reach::ReachBound;
+use modrob_kinematics::assembly::AssemblyModel;
+use modrob_kinematics::ik::IkModel;
+use modrob_kinematics::{
+    end_link_jacobian_6, solve_ik_from, Data, IkOptions, IkSolution, IkTarget, KinematicsError,
+    Model,
+};
+use nalgebra::Matrix6xX;
+
+/// A serial robot as the ACEF evaluates it: one end frame whose origin (or pose)
+/// the task points constrain, in the frame of the robot's base.
+pub trait TaskRobot {
+    /// The forward model the NIK iterates on (joint variables, start box, limits).
+    type Ik: IkModel;
+    /// The forward model.
+    fn ik(&self) -> &Self::Ik;
+    /// The NIK (5.3) of the end frame from `start` alone (`options.restarts` is not
+    /// read), as [`solve_ik_from`] for an AIM.
+    fn solve_from(
+        &self,
+        data: &mut Data,
+        target: &IkTarget,
+        start: &[f64],
+        options: &IkOptions,
+    ) -> Result<IkSolution, KinematicsError>;
+    /// Eq. (5.69) of the end frame at `q`: rows 1–3 the velocity of its origin, rows
+    /// 4–6 its angular velocity, both in the base frame.
+    fn end_jacobian_6<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d Matrix6xX<f64>, KinematicsError>;
+    /// A sound reach bound of the end frame's origin, if the robot has one (a chain
+    /// of revolute joints); `None` turns the bound off.
+    fn reach_bound(&self) -> Option<ReachBound>;
+}
+
+/// A serial chain from an AIM's base (link 1) to its one end link, the robot of
+/// Chapter 6.
+#[derive(Debug)]
+pub struct AimRobot {
+    model: Model,
+    end: usize,
+}
+
+impl AimRobot {
+    /// The chain of `model` from its base to its one end link; errors when the model
+    /// has several end links (not a serial chain from the base).
+    pub fn new(model: Model) -> Result<Self, TaskError> {
+        let ends: Vec<usize> = model
+            .end_links()
+            .into_iter()
+            .filter(|&e| e != model.base())
+            .collect();
+        match ends[..] {
+            [end] => Ok(AimRobot { model, end }),
+            _ => Err(TaskError::Structure(format!(
+                "the robot has {} end links; a serial chain from the base has one",
+                ends.len()
+            ))),
+        }
+    }
+
+    /// The kinematic model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The end link (0-based).
+    pub fn end(&self) -> usize {
+        self.end
+    }
+}
+
+impl TaskRobot for AimRobot {
+    type Ik = Model;
+    fn ik(&self) -> &Model {
+        &self.model
+    }
+    fn solve_from(
+        &self,
+        data: &mut Data,
+        target: &IkTarget,
+        start: &[f64],
+        options: &IkOptions,
+    ) -> Result<IkSolution, KinematicsError> {
+        solve_ik_from(&self.model, data, self.end, target, start, options)
+    }
+    fn end_jacobian_6<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d Matrix6xX<f64>, KinematicsError> {
+        end_link_jacobian_6(&self.model, data, q, self.end)
+    }
+    fn reach_bound(&self) -> Option<ReachBound> {
+        ReachBound::new(&self.model, self.end)
+    }
+}
+
+/// An assembly of real modules: its end frame is the TCP (the last module's free
+/// connector), its NIK keeps the joints within their position limits
+/// ([`AssemblyModel::solve_ik`]), and its reach bound ignores the limits (so it
+/// only rules out points no joint values reach).
+impl TaskRobot for AssemblyModel {
+    type Ik = AssemblyModel;
+    fn ik(&self) -> &AssemblyModel {
+        self
+    }
+    fn solve_from(
+        &self,
+        data: &mut Data,
+        target: &IkTarget,
+        start: &[f64],
+        options: &IkOptions,
+    ) -> Result<IkSolution, KinematicsError> {
+        let once = IkOptions {
+            restarts: 0,
+            ..options.clone()
+        };
+        self.solve_ik(data, target, Some(start), &once)
+    }
+    fn end_jacobian_6<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d Matrix6xX<f64>, KinematicsError> {
+        self.tcp_jacobian_6(data, q)
+    }
+    fn reach_bound(&self) -> Option<ReachBound> {
+        ReachBound::of_assembly(self)
+    }
+}
