@@ -271,3 +271,68 @@ pub fn point_tally(
     }
     Ok(tally)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::TaskRobot;
+    use modrob_kinematics::Data;
+
+    fn improv() -> ModuleDb {
+        let p = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/modules/IMPROV/modules.json"
+        );
+        ModuleDb::from_file(std::path::Path::new(p)).expect("the IMPROV fixture")
+    }
+
+    /// The reach bound of an assembly never proves a point out of reach that its FK
+    /// puts the TCP at (at joint values within and beyond the limits), and does prove
+    /// a point 5 m away out of reach; the TCP Jacobian (5.69) is FK's derivative.
+    #[test]
+    fn assembly_reach_bound_is_sound_and_jacobian_is_fk_derivative() {
+        let db = improv();
+        let structure = ModuleStructure {
+            rules: LiuRules {
+                min_dof: 2,
+                max_dof: 4,
+                max_links_between_joints: 1,
+                ..LiuRules::default()
+            },
+            ..ModuleStructure::default()
+        };
+        let space = structure.candidates(&db).unwrap();
+        assert!(space.assemblies.len() > 50);
+        let mut state = 7u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 8.0 - 4.0
+        };
+        for a in &space.assemblies {
+            let model = candidate_model(&db, a).unwrap();
+            let bound = model.reach_bound().expect("a revolute chain");
+            let far = nalgebra::Vector3::new(5.0, 0.0, 0.0);
+            assert!(bound.proves_unreachable(&far, 1e-6));
+            let mut data = Data::new(&model);
+            for _ in 0..20 {
+                let q: Vec<f64> = (0..model.dof()).map(|_| next()).collect();
+                let poses = model.forward(&q).unwrap();
+                let p = poses[model.tcp].translation.vector;
+                assert!(!bound.proves_unreachable(&p, 1e-6), "{a:?} at {q:?}");
+                let j = model.end_jacobian_6(&mut data, &q).unwrap().clone();
+                let h = 1e-6;
+                for c in 0..model.dof() {
+                    let mut qp = q.clone();
+                    qp[c] += h;
+                    let pp = model.forward(&qp).unwrap()[model.tcp].translation.vector;
+                    let d = (pp - p) / h;
+                    for r in 0..3 {
+                        assert!((d[r] - j[(r, c)]).abs() < 1e-4, "column {c} row {r}");
+                    }
+                }
+            }
+        }
+    }
+}

@@ -448,3 +448,222 @@ fn liu_kinematic_classes_are_null_with_a_reason_above_the_limit() {
         .contains("more than the 2000"));
     assert!(v["distinct"].as_u64().unwrap() <= v["liu"].as_u64().unwrap());
 }
+
+/// The task points of `fixtures/tasks/improv-points.toml`.
+fn improv_task_points() -> Vec<[f64; 3]> {
+    let src = std::fs::read_to_string(path("fixtures/tasks/improv-points.toml")).unwrap();
+    let t: toml::Value = toml::from_str(&src).unwrap();
+    t["task"]["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            let v: Vec<f64> = p
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_float().unwrap())
+                .collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect()
+}
+
+/// `optimize --catalog IMPROV --task improv-points.toml`: the same answer twice, and
+/// the assembly it writes reaches every task point at the joint values it reports
+/// (checked by `fk` of the written assembly, not by the optimiser's word), within the
+/// joints' limits.
+#[test]
+fn optimize_over_improv_is_reproducible_and_its_best_reaches_the_points() {
+    let dir = std::env::temp_dir().join(format!("modrob-opt-improv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("best.json");
+    let out_s = out.to_str().unwrap();
+    let (db, task) = (improv(), path("fixtures/tasks/improv-points.toml"));
+    let args = [
+        "optimize",
+        "--catalog",
+        &db,
+        "--task",
+        &task,
+        "--best-assembly",
+        out_s,
+        "--json",
+    ];
+    let mut first = json(&args);
+    let mut second = json(&args);
+    first["seconds"] = serde_json::Value::Null;
+    second["seconds"] = serde_json::Value::Null;
+    assert_eq!(first, second, "the same answer twice");
+    assert_eq!(first["liu"], 96);
+    assert_eq!(first["space"], 54, "PB22 and PB24 are one robot");
+    assert_eq!(first["evaluations"], 54);
+    let best = &first["best"];
+    let psi = best["fitness"].as_f64().unwrap();
+    assert!(psi > 0.0);
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(written, best["assembly"]);
+    let points = best["points"].as_array().unwrap();
+    let targets = improv_task_points();
+    assert_eq!(points.len(), targets.len());
+    let mut least = f64::INFINITY;
+    for (p, target) in points.iter().zip(&targets) {
+        assert_eq!(p["status"], "reached");
+        let q: Vec<String> = p["angles"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| format!("{:.17e}", x.as_f64().unwrap()))
+            .collect();
+        let q = q.join(",");
+        let (ok, fk_out, err) = modrob(&[
+            "fk",
+            "--catalog",
+            &db,
+            "--assembly",
+            out_s,
+            &format!("--angles={q}"),
+            "--json",
+        ]);
+        assert!(ok, "{err}");
+        let fk: serde_json::Value = serde_json::from_str(&fk_out).unwrap();
+        assert!(
+            fk.get("limit_violations")
+                .is_none_or(|v| v.as_array().unwrap().is_empty()),
+            "joint values within the limits: {fk}"
+        );
+        let tcp = fk["tcp"].as_array().unwrap();
+        let d: f64 = (0..3)
+            .map(|i| (tcp[i][3].as_f64().unwrap() - target[i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(d < 1e-5, "the TCP is {d} from the task point");
+        least = least.min(p["value"].as_f64().unwrap());
+    }
+    assert_eq!(least, psi, "Ψ = min μ_i (6.1)");
+    // The text form names the same robot.
+    let (ok, text, err) = modrob(&["optimize", "--catalog", &db, "--task", &task]);
+    assert!(ok, "{err}");
+    assert!(text.contains("54 distinct robots (up to module symmetry) of 96 assemblies"));
+    let modules: Vec<&str> = best["modules"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_str().unwrap())
+        .collect();
+    assert_eq!(modules, ["1", "21", "14", "21", "16"], "{text}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A task point far out of every assembly's reach is reported as proved out of
+/// reach of every assembly, and no assembly is chosen.
+#[test]
+fn optimize_over_improv_reports_a_point_out_of_every_reach() {
+    let src = std::fs::read_to_string(path("fixtures/tasks/improv-points.toml")).unwrap();
+    let src = src.replace("[-0.1429, -0.2808, 0.2488]", "[3.0, 0.0, 0.5]");
+    let dir = std::env::temp_dir().join(format!("modrob-opt-far-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let task = dir.join("far.toml");
+    std::fs::write(&task, src).unwrap();
+    let db = improv();
+    let v = json(&[
+        "optimize",
+        "--catalog",
+        &db,
+        "--task",
+        task.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(v["best"].is_null(), "{v}");
+    let tally = v["point_tally"].as_array().unwrap();
+    assert_eq!(tally[2]["unreachable"], 54, "{v}");
+    assert_eq!(tally[2]["reached"], 0);
+    let (ok, text, _) = modrob(&[
+        "optimize",
+        "--catalog",
+        &db,
+        "--task",
+        task.to_str().unwrap(),
+    ]);
+    assert!(ok);
+    assert!(
+        text.contains("point 3: out of reach of every assembly (54, proved)"),
+        "{text}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Bad structure keys over a module database name the key and the module.
+#[test]
+fn optimize_over_improv_names_bad_structure_keys() {
+    let dir = std::env::temp_dir().join(format!("modrob-opt-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let db = improv();
+    let cases = [
+        (
+            "joints = [\"21\"]",
+            "joints = [\"99\"]",
+            "joints: no module `99`",
+        ),
+        (
+            "links = [\"14\", \"15\"]",
+            "links = [\"21\"]",
+            "links: module `21` (PB21) is a joint module, not a link module",
+        ),
+        (
+            "base = \"1\"",
+            "base = \"14\"",
+            "base: module `14` (L8) is a link module, not a base module",
+        ),
+        (
+            "end_effectors = [\"16\", \"101\"]",
+            "end_effectors = [\"14\"]",
+            "end_effectors: module `14` (L8) is a link module",
+        ),
+        (
+            "\n[structure.liu]\n",
+            "\nrules = [\"no-collinear\"]\n[structure.liu]\n",
+            "[structure] rules: a key of the thesis' catalogs",
+        ),
+        (
+            "min_dof = 4",
+            "min_dof = 4\nmax_doff = 4",
+            "unknown field `max_doff`",
+        ),
+        (
+            "min_dof = 4 ",
+            "min_dof = 6 ",
+            "min-dof 6 is above --max-dof 4",
+        ),
+    ];
+    let src = std::fs::read_to_string(path("fixtures/tasks/improv-points.toml")).unwrap();
+    let src = src.replace(
+        "joints = [\"21\", \"22\", \"23\", \"29\"]",
+        "joints = [\"21\"]",
+    );
+    for (k, (from, to, expect)) in cases.iter().enumerate() {
+        assert!(src.contains(from), "{from}");
+        let task = dir.join(format!("bad{k}.toml"));
+        std::fs::write(&task, src.replacen(from, to, 1)).unwrap();
+        let (ok, _, err) = modrob(&[
+            "optimize",
+            "--catalog",
+            &db,
+            "--task",
+            task.to_str().unwrap(),
+        ]);
+        assert!(!ok, "{to}");
+        assert!(err.contains(expect), "{to}: {err}");
+    }
+    // the database's keys over the thesis' catalog
+    let task = dir.join("thesis.toml");
+    std::fs::write(&task, "[structure]\nend_effectors = [\"16\"]\n").unwrap();
+    let (ok, _, err) = modrob(&["optimize", "--task", task.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(
+        err.contains("end_effectors: a key of tasks over a module database"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
