@@ -109,7 +109,9 @@ impl TaskRobot for AimRobot {
 /// An assembly of real modules: its end frame is the TCP (the last module's free
 /// connector), its NIK keeps the joints within their position limits
 /// ([`AssemblyModel::solve_ik`]), and its reach bound ignores the limits (so it
-/// only rules out points no joint values reach).
+/// only rules out points no joint values reach). Its base frame is the world frame
+/// of its `basePose`: build it at the identity (as [`crate::modules`] does) and let
+/// the ACEF's `base_pose` place it among the task points.
 impl TaskRobot for AssemblyModel {
     type Ik = AssemblyModel;
     fn ik(&self) -> &AssemblyModel {
