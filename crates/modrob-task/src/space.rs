@@ -54,7 +54,9 @@ impl Structure {
 
 /// One assembly configuration: specialised tree `tree` and the distinct-pattern
 /// index of every vertex (the tuple of RobotEnumerate).
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[derive(
+    Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub struct Configuration {
     /// Index of the specialised tree.
     pub tree: usize,

@@ -1,7 +1,8 @@
 //! Exhaustive search (6.5): Ψ of every distinct configuration RobotEnumerate
 //! lists — the ground truth the other searches are measured against.
 
-use super::{pick_best, scored, stats, Observer, Progress, Quiet, Scored, Search, SearchOutcome};
+use super::summary::{Summary, SummaryShape};
+use super::{scored, Observer, Progress, Quiet, Scored, Search, SearchOutcome};
 use crate::error::TaskError;
 use crate::space::{Configuration, Problem};
 use crate::tolerance::MAX_EXHAUSTIVE_CONFIGURATIONS;
@@ -92,15 +93,25 @@ impl Search for Exhaustive {
 /// The outcome of an exhaustive search from Ψ of every configuration of `problem` in
 /// RobotEnumerate's order (as [`exhaustive_all`] returns them): the configuration of
 /// largest Ψ (the least among equals, within [`crate::tolerance::FITNESS_EQUAL`]),
-/// the count and the one history entry (mean and largest Ψ). [`Exhaustive`] and a
-/// search sharded over many workers (`modrob-dist`), which gathers the same values
-/// in the same order, both finish here, so their outcomes are equal bit for bit.
+/// the count and the one history entry (the exact mean, rounded once, and the largest
+/// Ψ): [`exhaustive_outcome_of`] their [`Summary`].
 pub fn exhaustive_outcome(
     problem: &Problem,
     all: &[(Configuration, f64)],
 ) -> Result<SearchOutcome, TaskError> {
-    let values: Vec<f64> = all.iter().map(|x| x.1).collect();
-    let best: Option<Scored> = match pick_best(all.iter().map(|(c, v)| (c, *v))) {
+    let summary = Summary::of(SummaryShape::default(), all.iter().map(|(c, v)| (c, *v)));
+    exhaustive_outcome_of(problem, &summary)
+}
+
+/// The outcome of an exhaustive search from the [`Summary`] of Ψ over its space: the
+/// one-process search ([`Exhaustive`]) and a search sharded over many workers
+/// (`modrob-dist`), which merges the summaries of its ranges in any order, both
+/// finish here, so their outcomes are equal bit for bit.
+pub fn exhaustive_outcome_of(
+    problem: &Problem,
+    summary: &Summary,
+) -> Result<SearchOutcome, TaskError> {
+    let best: Option<Scored> = match summary.best.best() {
         Some((c, v)) => Some(scored(problem, c, v)?),
         None => None,
     };
@@ -108,9 +119,22 @@ pub fn exhaustive_outcome(
         search: "exhaustive",
         final_best: best.clone(),
         best,
-        evaluations: all.len() as u64,
-        history: vec![stats(0, &values)],
+        evaluations: summary.count,
+        history: vec![summary.stats(0)],
         population: Vec::new(),
         front: Vec::new(),
     })
+}
+
+/// The exhaustive search of `problem` on one process with its [`Summary`] of the
+/// `shape` asked for (the top `K`, a histogram of Ψ): the same outcome as
+/// [`Exhaustive`], and the summary a sharded search merges from its ranges.
+pub fn exhaustive_summary(
+    problem: &Problem,
+    observer: &dyn Observer,
+    shape: SummaryShape,
+) -> Result<(SearchOutcome, Summary), TaskError> {
+    let all = exhaustive_all_observed(problem, observer)?;
+    let summary = Summary::of(shape, all.iter().map(|(c, v)| (c, *v)));
+    Ok((exhaustive_outcome_of(problem, &summary)?, summary))
 }

@@ -18,9 +18,11 @@ mod ga;
 mod nsga2;
 mod ranked;
 mod sa;
+pub mod summary;
 
 pub use exhaustive::{
-    exhaustive_all, exhaustive_all_observed, exhaustive_outcome, exhaustive_size, Exhaustive,
+    exhaustive_all, exhaustive_all_observed, exhaustive_outcome, exhaustive_outcome_of,
+    exhaustive_size, exhaustive_summary, Exhaustive,
 };
 pub use ga::{Ga, GaParams};
 pub use nsga2::{dominates as nsga2_dominates, Nsga2, Nsga2Params, Objective};
