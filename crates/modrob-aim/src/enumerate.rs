@@ -955,6 +955,14 @@ impl<'c> Enumeration<'c> {
         })
     }
 
+    /// The shape of specialised tree `k` as a level sequence (vertex 0 the root or
+    /// the centre): its key in [`EnumerationCount::by_tree`]. `None` past the last.
+    pub fn tree_shape(&self, k: usize) -> Option<Vec<usize>> {
+        self.specialised
+            .get(k)
+            .map(|s| level_sequence_of(&s.tree, 0))
+    }
+
     /// Counts without building AIMs: per specialised tree, the product of per-link
     /// pattern counts when `H(G̃)` is trivial, else Burnside's lemma over `H(G̃)`
     /// acting on tuples of patterns, with one fixed-tuple count per

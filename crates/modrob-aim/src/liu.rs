@@ -100,6 +100,19 @@ impl Default for LiuRules {
     }
 }
 
+/// One block of the listing ([`LiuSpace::blocks`]): an augmented base, an augmented
+/// end-effector (indices into the space's lists of them) and the joint modules between
+/// them (database indices), with every choice of links between the joints.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LiuBlock {
+    /// Index of the augmented base (the base and the links after it).
+    pub base: usize,
+    /// Index of the augmented end-effector (the links before it and the end-effector).
+    pub eef: usize,
+    /// The joint modules in order.
+    pub joints: Vec<usize>,
+}
+
 /// The prepared rules over one database: Timor's tables, by module index.
 #[derive(Clone, Debug)]
 pub struct LiuSpace<'d> {
@@ -492,45 +505,81 @@ impl LiuSpace<'_> {
     /// Calls `f` with every assembly's chain of module indices, in Timor's order;
     /// stops early when `f` returns `false`.
     pub fn for_each(&self, mut f: impl FnMut(&[usize]) -> bool) {
-        for base in &self.bases {
-            for eef in &self.eefs {
+        for base in 0..self.bases.len() {
+            for eef in 0..self.eefs.len() {
                 let mut seqs = Vec::new();
-                self.joint_sequences(base, eef, &mut seqs);
-                for seq in seqs {
-                    let choices: Vec<&Vec<Vec<usize>>> = seq
-                        .windows(2)
-                        .map(|w| &self.between[&(w[0], w[1])])
-                        .collect();
-                    let mut idx = vec![0usize; choices.len()];
-                    loop {
-                        let mut chain = base.clone();
-                        for (k, &j) in seq.iter().enumerate() {
-                            chain.push(j);
-                            if k < choices.len() {
-                                chain.extend(&choices[k][idx[k]]);
-                            }
-                        }
-                        chain.extend(eef);
-                        if !f(&chain) {
-                            return;
-                        }
-                        // links fastest, the last gap first
-                        let mut done = true;
-                        let mut k = choices.len();
-                        while k > 0 {
-                            k -= 1;
-                            idx[k] += 1;
-                            if idx[k] < choices[k].len() {
-                                done = false;
-                                break;
-                            }
-                            idx[k] = 0;
-                        }
-                        if done {
-                            break;
-                        }
+                self.joint_sequences(&self.bases[base], &self.eefs[eef], &mut seqs);
+                for joints in seqs {
+                    if !self.for_each_in_block(&LiuBlock { base, eef, joints }, &mut f) {
+                        return;
                     }
                 }
+            }
+        }
+    }
+
+    /// The blocks of the listing in Timor's order: one per augmented base,
+    /// augmented end-effector and joint-module sequence between them, each holding
+    /// the assemblies that differ in their links between joints
+    /// ([`LiuSpace::for_each_in_block`]). [`LiuSpace::for_each`] is the blocks'
+    /// listings one after the other; a sharded listing (`modrob-dist`) ranks them.
+    pub fn blocks(&self) -> Vec<LiuBlock> {
+        let mut out = Vec::new();
+        for base in 0..self.bases.len() {
+            for eef in 0..self.eefs.len() {
+                let mut seqs = Vec::new();
+                self.joint_sequences(&self.bases[base], &self.eefs[eef], &mut seqs);
+                out.extend(
+                    seqs.into_iter()
+                        .map(|joints| LiuBlock { base, eef, joints }),
+                );
+            }
+        }
+        out
+    }
+
+    /// Calls `f` with the chain of every assembly of `block`, in Timor's order (links
+    /// fastest, the last gap first); returns `false` as soon as `f` does, or when the
+    /// block is not one of [`LiuSpace::blocks`].
+    pub fn for_each_in_block(&self, block: &LiuBlock, mut f: impl FnMut(&[usize]) -> bool) -> bool {
+        let (Some(base), Some(eef)) = (self.bases.get(block.base), self.eefs.get(block.eef)) else {
+            return false;
+        };
+        let seq = &block.joints;
+        let choices: Option<Vec<&Vec<Vec<usize>>>> = seq
+            .windows(2)
+            .map(|w| self.between.get(&(w[0], w[1])))
+            .collect();
+        let Some(choices) = choices else {
+            return false;
+        };
+        let mut idx = vec![0usize; choices.len()];
+        loop {
+            let mut chain = base.clone();
+            for (k, &j) in seq.iter().enumerate() {
+                chain.push(j);
+                if k < choices.len() {
+                    chain.extend(&choices[k][idx[k]]);
+                }
+            }
+            chain.extend(eef);
+            if !f(&chain) {
+                return false;
+            }
+            // links fastest, the last gap first
+            let mut done = true;
+            let mut k = choices.len();
+            while k > 0 {
+                k -= 1;
+                idx[k] += 1;
+                if idx[k] < choices[k].len() {
+                    done = false;
+                    break;
+                }
+                idx[k] = 0;
+            }
+            if done {
+                return true;
             }
         }
     }
