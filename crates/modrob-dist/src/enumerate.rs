@@ -7,7 +7,7 @@
 
 use crate::cluster::Cluster;
 use crate::error::DistError;
-use crate::shard::{run, Job, Plan, Share};
+use crate::shard::{run, Job, Plan, RangeItem, Share};
 use modrob_aim::enumerate::{EnumerateError, Enumeration, TupleBlock};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
@@ -80,7 +80,8 @@ struct State {
 
 impl<M: MakeEnumeration, P: Predicate> Job for EnumerationJob<M, P> {
     type State = State;
-    type Item = BlockTally;
+    type Unit = BlockTally;
+    type Item = Vec<BlockTally>;
 
     fn describe(&self) -> String {
         self.run.clone()
@@ -126,6 +127,16 @@ impl<M: MakeEnumeration, P: Predicate> Job for EnumerationJob<M, P> {
         });
         Ok(tally)
     }
+
+    fn summarise(&self, _: &mut State, units: Vec<BlockTally>) -> Vec<BlockTally> {
+        units
+    }
+}
+
+impl RangeItem for Vec<BlockTally> {
+    fn units(&self) -> u64 {
+        self.len() as u64
+    }
 }
 
 /// Counts the configurations of the enumeration `make` builds that `predicate`
@@ -148,7 +159,7 @@ pub fn enumerate(
         limit,
         run: run_name.to_string(),
     };
-    let on_range = move |share: Share, _: &[BlockTally]| progress(share);
+    let on_range = move |share: Share, _: Option<&Vec<BlockTally>>| progress(share);
     let Some(blocks) = run(cluster, job, plan, Arc::new(on_range))? else {
         return Ok(None);
     };
@@ -158,7 +169,7 @@ pub fn enumerate(
         matched_by_tree: Vec::new(),
         listed: Vec::new(),
     };
-    for b in blocks {
+    for b in blocks.into_iter().flatten() {
         if tally.matched_by_tree.len() <= b.tree {
             tally.matched_by_tree.resize(b.tree + 1, 0);
         }

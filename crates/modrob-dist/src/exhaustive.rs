@@ -2,15 +2,21 @@
 //! is the `i`-th configuration of RobotEnumerate's order, the order of
 //! [`modrob_task::search::exhaustive_all`]. Every worker builds its own [`Problem`],
 //! evaluates Ψ (eq. 6.5) of the configurations of its ranges with
-//! [`Problem::fitness`], and sends the values to worker 0; process 0 puts them back
-//! in rank order and finishes with [`modrob_task::search::exhaustive_outcome`], the
-//! same function the one-process search finishes with, so the outcome is the same bit
-//! for bit whatever the workers and processes.
+//! [`Problem::fitness`], and sums each range up into a [`Summary`] (the exact sum of
+//! Ψ, the largest, the best configuration's candidates, the top `K`, a histogram):
+//! only the summaries travel to worker 0, which merges them — merging is exact and
+//! order-free — and process 0 finishes with
+//! [`modrob_task::search::exhaustive_outcome_of`], the same function the one-process
+//! search finishes with, so the outcome, the top `K` and the histogram are the same
+//! bit for bit whatever the workers and processes.
 
 use crate::cluster::Cluster;
 use crate::error::DistError;
-use crate::shard::{run, Job, Plan, Share};
-use modrob_task::search::{exhaustive_outcome, exhaustive_size, Observer, Progress, SearchOutcome};
+use crate::shard::{run, Job, Plan, RangeItem, Share};
+use modrob_task::search::summary::{Summary, SummaryShape};
+use modrob_task::search::{
+    exhaustive_outcome_of, exhaustive_size, Observer, Progress, SearchOutcome,
+};
 use modrob_task::space::{Configuration, Problem};
 use modrob_task::TaskError;
 use serde::{Deserialize, Serialize};
@@ -23,14 +29,21 @@ use std::sync::{Arc, Mutex};
 pub trait MakeProblem: Fn() -> Result<Problem<'static>, TaskError> + Send + Sync + 'static {}
 impl<F: Fn() -> Result<Problem<'static>, TaskError> + Send + Sync + 'static> MakeProblem for F {}
 
-/// One configuration's result: Ψ (its bits, so that it travels and is stored exactly)
-/// and whether a task point was left undecided.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Evaluated {
-    /// `f64::to_bits` of Ψ.
-    pub psi: u64,
-    /// Whether the evaluation left a task point undecided (Ψ = 0 then).
-    pub undecided: bool,
+/// One range's result: the [`Summary`] of Ψ over its configurations and how many of
+/// their evaluations left a task point undecided.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RangeSummary {
+    /// The summary of Ψ over the range.
+    pub summary: Summary,
+    /// Evaluations that left a task point undecided (Ψ = 0 then).
+    pub undecided: u64,
+}
+
+impl RangeItem for RangeSummary {
+    fn units(&self) -> u64 {
+        self.summary.count
+    }
 }
 
 /// What a sharded exhaustive search returns on process 0.
@@ -41,11 +54,15 @@ pub struct Sharded {
     /// Evaluations, over every worker, that left a task point undecided (what
     /// `Acef::undecided_evaluations` counts on one process).
     pub undecided: u64,
+    /// The summary of Ψ over the whole space, of the shape asked for (equal to
+    /// [`modrob_task::search::exhaustive_summary`]'s on one process).
+    pub summary: Summary,
 }
 
 struct ExhaustiveJob<F> {
     make: F,
     run: String,
+    shape: SummaryShape,
 }
 
 struct State {
@@ -55,7 +72,8 @@ struct State {
 
 impl<F: MakeProblem> Job for ExhaustiveJob<F> {
     type State = State;
-    type Item = Evaluated;
+    type Unit = (Configuration, f64, bool);
+    type Item = RangeSummary;
 
     fn describe(&self) -> String {
         self.run.clone()
@@ -99,25 +117,31 @@ impl<F: MakeProblem> Job for ExhaustiveJob<F> {
         Ok(())
     }
 
-    fn evaluate(&self, state: &mut State, rank: u64) -> Result<Evaluated, String> {
+    fn evaluate(&self, state: &mut State, rank: u64) -> Result<Self::Unit, String> {
         let c = state
             .selected
-            .get(&rank)
+            .remove(&rank)
             .ok_or_else(|| format!("configuration rank {rank} is not in this worker's ranges"))?;
         let before = state.problem.acef().undecided_evaluations();
-        let psi = state.problem.fitness(c).map_err(|e| e.to_string())?;
+        let psi = state.problem.fitness(&c).map_err(|e| e.to_string())?;
         let undecided = state.problem.acef().undecided_evaluations() > before;
-        Ok(Evaluated {
-            psi: psi.to_bits(),
-            undecided,
-        })
+        Ok((c, psi, undecided))
+    }
+
+    fn summarise(&self, _: &mut State, units: Vec<Self::Unit>) -> RangeSummary {
+        let summary = Summary::of(self.shape, units.iter().map(|(c, v, _)| (c, *v)));
+        RangeSummary {
+            summary,
+            undecided: units.iter().filter(|u| u.2).count() as u64,
+        }
     }
 }
 
-/// The exhaustive search of the problem `make` builds, on `cluster`, cut by `plan`.
-/// `run` names the run in the resume file (a resume file of another run is refused);
-/// `observer` sees, on worker 0, the configurations done by all workers together.
-/// Returns the outcome on process 0 and `None` on the others.
+/// The exhaustive search of the problem `make` builds, on `cluster`, cut by `plan`,
+/// summarised with the top `K` and histogram of `shape`. `run` names the run in the
+/// resume file (a resume file of another run is refused; the shape belongs in the
+/// name); `observer` sees, on worker 0, the configurations done by all workers
+/// together. Returns the outcome on process 0 and `None` on the others.
 ///
 /// Errors: the problem's (an empty space, a space past
 /// `MAX_EXHAUSTIVE_CONFIGURATIONS`), the cluster's, the resume file's, and
@@ -126,6 +150,7 @@ pub fn exhaustive(
     cluster: &Cluster,
     make: impl MakeProblem,
     run_name: &str,
+    shape: SummaryShape,
     plan: &Plan,
     observer: Arc<dyn Observer + Send + Sync>,
 ) -> Result<Option<Sharded>, DistError> {
@@ -136,12 +161,13 @@ pub fn exhaustive(
             move || make()
         },
         run: run_name.to_string(),
+        shape,
     };
     let best = Arc::new(Mutex::new(0.0f64));
-    let progress = move |share: Share, items: &[Evaluated]| {
+    let progress = move |share: Share, item: Option<&RangeSummary>| {
         let mut b = best.lock().map(|b| *b).unwrap_or(0.0);
-        for i in items {
-            b = b.max(f64::from_bits(i.psi));
+        if let Some(i) = item {
+            b = b.max(i.summary.maximum());
         }
         if let Ok(mut x) = best.lock() {
             *x = b;
@@ -158,19 +184,24 @@ pub fn exhaustive(
         return Ok(None);
     };
     let problem = make().map_err(|e| DistError::Work(e.to_string()))?;
-    let configurations = problem.configurations();
-    if configurations.len() != items.len() {
+    let mut summary = Summary::new(shape);
+    let mut undecided = 0;
+    for i in &items {
+        summary.merge(&i.summary).map_err(DistError::Work)?;
+        undecided += i.undecided;
+    }
+    let size = exhaustive_size(&problem).map_err(|e| DistError::Work(e.to_string()))?;
+    if summary.count != size {
         return Err(DistError::Work(format!(
-            "{} results for {} configurations",
-            items.len(),
-            configurations.len()
+            "{} results for {size} configurations",
+            summary.count
         )));
     }
-    let undecided = items.iter().filter(|i| i.undecided).count() as u64;
-    let all: Vec<(Configuration, f64)> = configurations
-        .into_iter()
-        .zip(items.iter().map(|i| f64::from_bits(i.psi)))
-        .collect();
-    let outcome = exhaustive_outcome(&problem, &all).map_err(|e| DistError::Work(e.to_string()))?;
-    Ok(Some(Sharded { outcome, undecided }))
+    let outcome =
+        exhaustive_outcome_of(&problem, &summary).map_err(|e| DistError::Work(e.to_string()))?;
+    Ok(Some(Sharded {
+        outcome,
+        undecided,
+        summary,
+    }))
 }

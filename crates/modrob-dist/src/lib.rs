@@ -9,6 +9,8 @@
 //! - [`exhaustive`]: the exhaustive ACEF search (thesis 6.5) by configuration rank.
 //! - [`mod@enumerate`]: RobotEnumerate (thesis 4.3) counted and listed with a
 //!   predicate, by block.
+//! - [`mod@liu`]: Liu's serial rules over a module database listed and counted, by
+//!   block.
 //! - [`resume`]: the resume file's format.
 //! - [`tolerance`]: limits and time-outs.
 
@@ -16,6 +18,7 @@ pub mod cluster;
 pub mod enumerate;
 pub mod error;
 pub mod exhaustive;
+pub mod liu;
 pub mod resume;
 pub mod shard;
 pub mod tolerance;
@@ -23,5 +26,6 @@ pub mod tolerance;
 pub use cluster::{execute, fingerprint, parse_hosts, quiet_timely_panics, Cluster};
 pub use enumerate::{enumerate, Listed, Tally};
 pub use error::DistError;
-pub use exhaustive::{exhaustive, Evaluated, Sharded};
-pub use shard::{Plan, Share};
+pub use exhaustive::{exhaustive, RangeSummary, Sharded};
+pub use liu::{liu, LiuBlockTally, LiuTally};
+pub use shard::{Plan, RangeItem, Share};

@@ -1,17 +1,18 @@
 //! The resume file process 0 keeps: one JSON line naming the run, then one JSON line
-//! per completed range with every unit's result, appended (and flushed) as each range
-//! comes back. A run started again with the same file evaluates only the ranges not
+//! per completed range with its result (the summary of its units), appended (and
+//! flushed) as each range comes back. A run started again with the same file evaluates only the ranges not
 //! in it, so a run that stops loses at most the ranges that were in progress.
 //!
 //! ```text
-//! {"modrob_resume":1,"run":"exhaustive ACEF …","range":64}
-//! {"range":3,"items":[…]}
+//! {"modrob_resume":2,"run":"exhaustive ACEF …","range":64}
+//! {"range":3,"item":{…}}
 //! ```
 //!
 //! A last line without its newline (the process stopped while writing it) is
 //! dropped; anything else that does not parse is refused with its line number.
 
 use crate::error::DistError;
+use crate::shard::RangeItem;
 use crate::tolerance::{MAX_LINE, MAX_RESUME_BYTES};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -20,8 +21,9 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// The format's version, the header's `modrob_resume`.
-const VERSION: u64 = 1;
+/// The format's version, the header's `modrob_resume` (1: a list of every unit's
+/// result per range; 2: one summary per range).
+const VERSION: u64 = 2;
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -35,14 +37,14 @@ struct Header {
 #[serde(deny_unknown_fields)]
 struct Line<I> {
     range: u64,
-    items: Vec<I>,
+    item: I,
 }
 
 /// The completed ranges of a resume file, as read.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Resumed<I> {
     /// Completed ranges with their items, by range.
-    pub ranges: BTreeMap<u64, Vec<I>>,
+    pub ranges: BTreeMap<u64, I>,
     /// Whether a last, incomplete line was dropped.
     pub dropped_partial_line: bool,
 }
@@ -52,8 +54,8 @@ pub struct Resumed<I> {
 ///
 /// Errors (with the line): a header that is missing, of another version, of another
 /// run or of another range size; a line that is not a range's JSON; a range beyond
-/// the space, twice, or with the wrong number of items.
-pub fn parse<I: DeserializeOwned>(
+/// the space, twice, or whose item stands for another number of units.
+pub fn parse<I: DeserializeOwned + RangeItem>(
     text: &str,
     run: &str,
     range: u64,
@@ -144,17 +146,17 @@ pub fn parse<I: DeserializeOwned>(
         }
         let start = parsed.range * range;
         let len = (start + range).min(units) - start;
-        if parsed.items.len() as u64 != len {
+        if parsed.item.units() != len {
             return Err(err(
                 n,
                 format!(
                     "range {} has {} results; it has {len} units",
                     parsed.range,
-                    parsed.items.len()
+                    parsed.item.units()
                 ),
             ));
         }
-        if ranges.insert(parsed.range, parsed.items).is_some() {
+        if ranges.insert(parsed.range, parsed.item).is_some() {
             return Err(err(n, format!("range {} a second time", parsed.range)));
         }
     }
@@ -182,19 +184,19 @@ pub fn header(run: &str, range: u64) -> String {
 }
 
 /// The line of a completed range.
-pub fn range_line<I: Serialize>(range: u64, items: &[I]) -> Result<String, String> {
+pub fn range_line<I: Serialize>(range: u64, item: &I) -> Result<String, String> {
     #[derive(Serialize)]
     struct Out<'a, I> {
         range: u64,
-        items: &'a [I],
+        item: &'a I,
     }
-    serde_json::to_string(&Out { range, items })
+    serde_json::to_string(&Out { range, item })
         .map(|s| s + "\n")
         .map_err(|e| e.to_string())
 }
 
 /// Completed ranges with their items, by range.
-pub(crate) type Completed<I> = Vec<(u64, Vec<I>)>;
+pub(crate) type Completed<I> = Vec<(u64, I)>;
 
 /// Process 0's resume file before the run knows the size of its space.
 pub(crate) struct ResumeState<I> {
@@ -218,7 +220,7 @@ fn io(path: &Path, e: std::io::Error) -> DistError {
     }
 }
 
-impl<I: Serialize + DeserializeOwned> ResumeState<I> {
+impl<I: RangeItem> ResumeState<I> {
     /// Reads `path` if it exists (a missing file is a fresh start).
     pub(crate) fn open(path: &Path, run: &str, range: u64) -> Result<Self, DistError> {
         if let Ok(meta) = std::fs::metadata(path) {
@@ -263,8 +265,8 @@ impl<I: Serialize + DeserializeOwned> ResumeState<I> {
             },
         };
         let mut text = header(&self.run, self.range);
-        for (r, items) in &resumed.ranges {
-            text += &range_line(*r, items).map_err(|message| DistError::Io {
+        for (r, item) in &resumed.ranges {
+            text += &range_line(*r, item).map_err(|message| DistError::Io {
                 file: self.path.clone(),
                 message,
             })?;
@@ -288,12 +290,8 @@ impl<I: Serialize + DeserializeOwned> ResumeState<I> {
 
 impl ResumeLog {
     /// Appends one completed range and flushes it to the file.
-    pub(crate) fn append<I: Serialize>(
-        &mut self,
-        range: u64,
-        items: &[I],
-    ) -> Result<(), DistError> {
-        let line = range_line(range, items).map_err(|e| DistError::Io {
+    pub(crate) fn append<I: Serialize>(&mut self, range: u64, item: &I) -> Result<(), DistError> {
+        let line = range_line(range, item).map_err(|e| DistError::Io {
             file: self.path.clone(),
             message: e,
         })?;

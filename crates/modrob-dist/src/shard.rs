@@ -28,13 +28,22 @@ use timely::dataflow::operators::vec::Broadcast;
 use timely::dataflow::operators::{Exchange, Input, Inspect, Probe};
 use timely::dataflow::{InputHandleVec, ProbeHandle};
 
+/// What one range yields: sent to worker 0 and written to the resume file.
+pub trait RangeItem: Serialize + DeserializeOwned + Clone + Send + 'static {
+    /// How many units it stands for (checked against the range's length).
+    fn units(&self) -> u64;
+}
+
 /// Work that is sharded by rank: each worker opens its own state, learns the size of
-/// the space, and evaluates the units of its ranges one at a time.
+/// the space, evaluates the units of its ranges one at a time and sums each range up
+/// into the one item it sends.
 pub trait Job: Send + Sync + 'static {
     /// A worker's own state (its `Problem`, its `Enumeration`).
     type State;
-    /// What one unit yields; sent to worker 0 and written to the resume file.
-    type Item: Serialize + DeserializeOwned + Clone + Send + 'static;
+    /// What one unit yields, kept on the worker until its range is summed up.
+    type Unit;
+    /// What one range yields (its units' summary).
+    type Item: RangeItem;
     /// A description of the space that every process must agree on (checked when
     /// the processes connect and against the resume file).
     fn describe(&self) -> String;
@@ -46,7 +55,9 @@ pub trait Job: Send + Sync + 'static {
     /// order), before the first [`Job::evaluate`].
     fn select(&self, state: &mut Self::State, ranks: &[Range<u64>]) -> Result<(), String>;
     /// Evaluates unit `rank`.
-    fn evaluate(&self, state: &mut Self::State, rank: u64) -> Result<Self::Item, String>;
+    fn evaluate(&self, state: &mut Self::State, rank: u64) -> Result<Self::Unit, String>;
+    /// Sums up the units of one range (in rank order) into the item sent to worker 0.
+    fn summarise(&self, state: &mut Self::State, units: Vec<Self::Unit>) -> Self::Item;
 }
 
 /// How a sharded run is cut and where process 0 keeps its completed ranges.
@@ -70,30 +81,31 @@ pub struct Share {
     pub total: u64,
 }
 
-/// What worker 0 calls as a range completes: the share done and that range's items.
-pub type OnRange<I> = Arc<dyn Fn(Share, &[I]) + Send + Sync>;
+/// What worker 0 calls as a range completes: the share done and that range's item
+/// (`None` for the call at the start, after the resume file's ranges).
+pub type OnRange<I> = Arc<dyn Fn(Share, Option<&I>) + Send + Sync>;
 
 /// One range's results on their way to worker 0.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct RangeResult<I> {
     range: u64,
-    items: Result<Vec<I>, String>,
+    item: Result<I, String>,
 }
 
-/// What worker 0 holds at the end: every unit's item in rank order.
+/// What worker 0 holds at the end: every range's item in rank order.
 struct Collector<I> {
     range: u64,
     total: u64,
-    ranges: BTreeMap<u64, Vec<I>>,
+    ranges: BTreeMap<u64, I>,
     done: u64,
     error: Option<(u64, String)>,
     log: Option<ResumeLog>,
 }
 
 /// Runs `job` on `cluster`, cut by `plan`; `progress` is called on worker 0 whenever
-/// a range completes, with that range's items (and once at the start with the items
-/// read from the resume file). Returns every unit's item in rank order on process 0 and
-/// `None` on the others.
+/// a range completes, with that range's item (and at the start with each range read
+/// from the resume file and then with `None`, all with the share of those ranges). Returns every range's
+/// item in rank order on process 0 and `None` on the others.
 pub fn run<J: Job>(
     cluster: &Cluster,
     job: J,
@@ -160,14 +172,15 @@ pub fn run<J: Job>(
                     .inspect(move |r: &RangeResult<J::Item>| {
                         let mut c = collector.borrow_mut();
                         c.take(r.clone());
-                        let items = r.items.as_deref().unwrap_or(&[]);
-                        progress(
-                            Share {
-                                done: c.done,
-                                total: c.total,
-                            },
-                            items,
-                        );
+                        if let Ok(item) = &r.item {
+                            progress(
+                                Share {
+                                    done: c.done,
+                                    total: c.total,
+                                },
+                                Some(item),
+                            );
+                        }
                     })
                     .probe_with(&results_probe);
             });
@@ -182,21 +195,19 @@ pub fn run<J: Job>(
         collector.borrow_mut().total = units;
         if let Some((log, done)) = resumed {
             let mut c = collector.borrow_mut();
-            let mut all = Vec::new();
-            for (r, items) in done {
+            c.done += done.iter().map(|(_, item)| item.units()).sum::<u64>();
+            let share = Share {
+                done: c.done,
+                total: c.total,
+            };
+            // Every resumed range is reported with the share of them all.
+            for (r, item) in done {
                 completed_in.send(r);
-                c.done += items.len() as u64;
-                all.extend(items.iter().cloned());
-                c.ranges.insert(r, items);
+                progress(share, Some(&item));
+                c.ranges.insert(r, item);
             }
             c.log = Some(log);
-            progress(
-                Share {
-                    done: c.done,
-                    total: c.total,
-                },
-                &all,
-            );
+            progress(share, None);
         }
         completed_in.close();
         while !skip_probe.done() {
@@ -213,7 +224,7 @@ pub fn run<J: Job>(
                 // Range 0 stands for the whole space in the error.
                 results_in.send(RangeResult {
                     range: 0,
-                    items: Err(e),
+                    item: Err(e),
                 });
                 None
             }
@@ -224,16 +235,17 @@ pub fn run<J: Job>(
         };
         if let (Some(st), Ok(())) = (&mut state, &selected) {
             for (&r, s) in mine.iter().zip(&spans) {
-                let items: Result<Vec<J::Item>, String> = s
+                let units: Result<Vec<J::Unit>, String> = s
                     .clone()
                     .map(|rank| {
-                        let item = job.evaluate(st, rank);
+                        let unit = job.evaluate(st, rank);
                         worker.step();
-                        item
+                        unit
                     })
                     .collect();
-                let failed = items.is_err();
-                results_in.send(RangeResult { range: r, items });
+                let failed = units.is_err();
+                let item = units.map(|u| job.summarise(st, u));
+                results_in.send(RangeResult { range: r, item });
                 worker.step();
                 if failed {
                     break;
@@ -242,7 +254,7 @@ pub fn run<J: Job>(
         } else if let (Some(_), Err(e)) = (&state, selected) {
             results_in.send(RangeResult {
                 range: 0,
-                items: Err(e),
+                item: Err(e),
             });
         }
         results_in.close();
@@ -268,26 +280,26 @@ pub fn run<J: Job>(
     Ok(out)
 }
 
-impl<I: Serialize + Clone> Collector<I> {
-    /// Takes one range's results (the first error, by range, is kept).
+impl<I: RangeItem> Collector<I> {
+    /// Takes one range's result (the first error, by range, is kept).
     fn take(&mut self, r: RangeResult<I>) {
         let span = r.range * self.range..((r.range + 1) * self.range).min(self.total);
-        match r.items {
-            Ok(items) if items.len() as u64 == span.end - span.start => {
+        match r.item {
+            Ok(item) if item.units() == span.end - span.start => {
                 if let Some(log) = &mut self.log {
-                    if let Err(e) = log.append(r.range, &items) {
+                    if let Err(e) = log.append(r.range, &item) {
                         self.fail(r.range, e.to_string());
                     }
                 }
-                self.done += items.len() as u64;
-                self.ranges.insert(r.range, items);
+                self.done += item.units();
+                self.ranges.insert(r.range, item);
             }
-            Ok(items) => self.fail(
+            Ok(item) => self.fail(
                 r.range,
                 format!(
                     "range {} came back with {} results for {} units",
                     r.range,
-                    items.len(),
+                    item.units(),
                     span.end - span.start
                 ),
             ),
@@ -301,7 +313,7 @@ impl<I: Serialize + Clone> Collector<I> {
         }
     }
 
-    /// Every item in rank order, or the first error.
+    /// Every range's item in rank order, or the first error.
     fn finish(self, ranges: u64) -> Result<Vec<I>, String> {
         if let Some((_, e)) = self.error {
             return Err(e);
@@ -312,6 +324,6 @@ impl<I: Serialize + Clone> Collector<I> {
                 self.ranges.len()
             ));
         }
-        Ok(self.ranges.into_values().flatten().collect())
+        Ok(self.ranges.into_values().collect())
     }
 }

@@ -2,9 +2,32 @@
 //! What is written reads back; any bytes are refused with a line, never a panic.
 
 use modrob_dist::resume::{header, parse, range_line};
-use modrob_dist::{parse_hosts, DistError, Evaluated};
+use modrob_dist::{parse_hosts, DistError, RangeSummary};
+use modrob_task::search::summary::{Summary, SummaryShape};
+use modrob_task::space::Configuration;
 use proptest::prelude::*;
 use std::path::Path;
+
+/// The summary of a range of `len` configurations from rank `start`, with Ψ drawn
+/// from `seed` (positive, finite).
+fn range_summary(start: u64, len: u64, seed: u64) -> RangeSummary {
+    let all: Vec<(Configuration, f64)> = (start..start + len)
+        .map(|i| {
+            let c = Configuration {
+                tree: (i % 3) as usize,
+                patterns: vec![i as usize, 7],
+            };
+            (c, f64::from_bits(seed.wrapping_mul(i + 1) >> 2))
+        })
+        .collect();
+    RangeSummary {
+        summary: Summary::of(
+            SummaryShape { top: 2, bins: 4 },
+            all.iter().map(|(c, v)| (c, *v)),
+        ),
+        undecided: seed % (len + 1),
+    }
+}
 
 fn host() -> impl Strategy<Value = String> {
     prop_oneof![
@@ -58,22 +81,20 @@ proptest! {
                 continue;
             }
             let len = (r * range + range).min(units) - r * range;
-            let items: Vec<Evaluated> = (0..len)
-                .map(|i| Evaluated { psi: seed.wrapping_mul(r * range + i + 1), undecided: (seed >> (i % 64)) & 1 == 1 })
-                .collect();
-            text += &range_line(r, &items).unwrap();
-            expected.insert(r, items);
+            let item = range_summary(r * range, len, seed);
+            text += &range_line(r, &item).unwrap();
+            expected.insert(r, item);
         }
-        let got = parse::<Evaluated>(&text, "run A", range, units, Path::new("f")).unwrap();
+        let got = parse::<RangeSummary>(&text, "run A", range, units, Path::new("f")).unwrap();
         prop_assert_eq!(got.ranges, expected);
         prop_assert!(!got.dropped_partial_line);
     }
 
     #[test]
     fn any_resume_text_is_read_or_refused_with_its_line(body in "\\PC{0,300}", cut in 0usize..400) {
-        let mut text = header("run A", 4) + &range_line(0, &[Evaluated { psi: 1, undecided: false }; 4]).unwrap() + &body;
+        let mut text = header("run A", 4) + &range_line(0, &range_summary(0, 4, 1)).unwrap() + &body;
         text.truncate(text.char_indices().map(|(i, _)| i).find(|&i| i >= cut).unwrap_or(text.len()));
-        match parse::<Evaluated>(&text, "run A", 4, 20, Path::new("f")) {
+        match parse::<RangeSummary>(&text, "run A", 4, 20, Path::new("f")) {
             Ok(r) => prop_assert!(r.ranges.len() <= 5),
             Err(DistError::Resume { line, message, .. }) => {
                 prop_assert!(line >= 1 && line <= text.lines().count().max(1));
@@ -112,44 +133,21 @@ fn bad_hosts_name_the_line_and_the_fault() {
 #[test]
 fn bad_resume_lines_are_refused_by_line() {
     let h = header("run A", 4);
-    let ok = range_line(
-        1,
-        &[Evaluated {
-            psi: 0,
-            undecided: false,
-        }; 4],
-    )
-    .unwrap();
+    let ok = range_line(1, &range_summary(4, 4, 3)).unwrap();
     let cases = [
         (
-            "{\"modrob_resume\":2,\"run\":\"run A\",\"range\":4}\n".to_string(),
+            "{\"modrob_resume\":1,\"run\":\"run A\",\"range\":4}\n".to_string(),
             1,
-            "version 2",
+            "version 1",
         ),
         (h.clone() + &ok + &ok, 3, "a second time"),
         (
-            h.clone()
-                + &range_line(
-                    9,
-                    &[Evaluated {
-                        psi: 0,
-                        undecided: false,
-                    }; 4],
-                )
-                .unwrap(),
+            h.clone() + &range_line(9, &range_summary(36, 4, 3)).unwrap(),
             2,
             "beyond the space",
         ),
         (
-            h.clone()
-                + &range_line(
-                    1,
-                    &[Evaluated {
-                        psi: 0,
-                        undecided: false,
-                    }; 3],
-                )
-                .unwrap(),
+            h.clone() + &range_line(1, &range_summary(4, 3, 3)).unwrap(),
             2,
             "has 3 results",
         ),
@@ -158,7 +156,7 @@ fn bad_resume_lines_are_refused_by_line() {
         ("hello\n".to_string(), 1, "not the header"),
     ];
     for (text, line, words) in cases {
-        match parse::<Evaluated>(&text, "run A", 4, 20, Path::new("f")) {
+        match parse::<RangeSummary>(&text, "run A", 4, 20, Path::new("f")) {
             Err(DistError::Resume {
                 line: l, message, ..
             }) => {

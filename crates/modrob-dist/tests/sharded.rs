@@ -7,7 +7,8 @@ use modrob_aim::enumerate::{Enumeration, Inventory, Topology};
 use modrob_aim::rules::builtin_rule;
 use modrob_aim::Catalog;
 use modrob_dist::{enumerate, exhaustive, Cluster, Plan, Share};
-use modrob_task::search::{Exhaustive, Quiet, Search};
+use modrob_task::search::summary::SummaryShape;
+use modrob_task::search::{exhaustive_summary, Exhaustive, Quiet, Search};
 use modrob_task::space::Problem;
 use modrob_task::spec::TaskFile;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -38,6 +39,7 @@ fn any_worker_count_gives_the_one_process_outcome() {
             &Cluster::local(workers),
             example_6_6(),
             "example 6.6",
+            SummaryShape::default(),
             &plan,
             Arc::new(Quiet),
         )
@@ -50,6 +52,39 @@ fn any_worker_count_gives_the_one_process_outcome() {
             got.outcome.history[0].average.to_bits(),
             one.history[0].average.to_bits()
         );
+    }
+}
+
+#[test]
+fn top_k_and_histogram_are_the_one_process_ones() {
+    let make = example_6_6();
+    let problem = make().unwrap();
+    let shape = SummaryShape { top: 7, bins: 6 };
+    let (outcome, one) = exhaustive_summary(&problem, &Quiet, shape).unwrap();
+    assert_eq!(one.top.entries().count(), 7);
+    assert_eq!(
+        one.histogram.counts.iter().sum::<u64>() + one.histogram.zero,
+        72
+    );
+    for (workers, range) in [(4, 3), (2, 64)] {
+        let plan = Plan {
+            range,
+            resume: None,
+        };
+        let got = exhaustive(
+            &Cluster::local(workers),
+            example_6_6(),
+            "example 6.6",
+            shape,
+            &plan,
+            Arc::new(Quiet),
+        )
+        .unwrap()
+        .unwrap();
+        assert_eq!(got.outcome, outcome);
+        assert_eq!(got.summary.top, one.top);
+        assert_eq!(got.summary.histogram, one.histogram);
+        assert_eq!(got.summary.sum, one.sum);
     }
 }
 
@@ -142,6 +177,7 @@ fn a_resumed_run_evaluates_only_the_missing_ranges() {
         &Cluster::local(2),
         example_6_6(),
         "example 6.6",
+        SummaryShape::default(),
         &plan,
         Arc::new(Quiet),
     )
@@ -165,6 +201,7 @@ fn a_resumed_run_evaluates_only_the_missing_ranges() {
         &Cluster::local(3),
         example_6_6(),
         "example 6.6",
+        SummaryShape::default(),
         &plan,
         observer,
     )
@@ -180,6 +217,7 @@ fn a_resumed_run_evaluates_only_the_missing_ranges() {
         &Cluster::local(1),
         example_6_6(),
         "example 6.6",
+        SummaryShape::default(),
         &plan,
         Arc::new(Quiet),
     )
@@ -192,6 +230,7 @@ fn a_resumed_run_evaluates_only_the_missing_ranges() {
         &Cluster::local(1),
         example_6_6(),
         "another run",
+        SummaryShape::default(),
         &plan,
         Arc::new(Quiet),
     )
@@ -209,6 +248,7 @@ fn a_resumed_run_evaluates_only_the_missing_ranges() {
         &Cluster::local(1),
         example_6_6(),
         "example 6.6",
+        SummaryShape::default(),
         &other,
         Arc::new(Quiet),
     )
@@ -225,9 +265,16 @@ fn bad_clusters_and_plans_are_refused_by_name() {
         resume: None,
     };
     let err = |c: Cluster, p: &Plan| {
-        exhaustive(&c, example_6_6(), "x", p, Arc::new(Quiet))
-            .unwrap_err()
-            .to_string()
+        exhaustive(
+            &c,
+            example_6_6(),
+            "x",
+            SummaryShape::default(),
+            p,
+            Arc::new(Quiet),
+        )
+        .unwrap_err()
+        .to_string()
     };
     assert!(err(Cluster::local(0), &plan).contains("--workers = 0"));
     let mut c = Cluster::local(1);
@@ -266,9 +313,16 @@ fn a_missing_partner_is_an_error_after_the_timeout() {
         range: 8,
         resume: None,
     };
-    let err = exhaustive(&cluster, example_6_6(), "x", &plan, Arc::new(Quiet))
-        .unwrap_err()
-        .to_string();
+    let err = exhaustive(
+        &cluster,
+        example_6_6(),
+        "x",
+        SummaryShape::default(),
+        &plan,
+        Arc::new(Quiet),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(start.elapsed() < std::time::Duration::from_secs(10));
     assert!(err.contains("process 0") && err.contains(&a), "{err}");
 }

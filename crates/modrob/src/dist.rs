@@ -6,6 +6,7 @@
 use crate::common::read_input;
 use modrob_aim::Catalog;
 use modrob_dist::{Cluster, Plan, Sharded};
+use modrob_task::search::summary::SummaryShape;
 use modrob_task::search::Observer;
 use modrob_task::space::Problem;
 use modrob_task::spec::TaskFile;
@@ -47,13 +48,9 @@ impl DistArgs {
     }
 }
 
-/// The exhaustive search of `args`' task, sharded as its flags say; `None` on every
-/// process but process 0.
-pub fn exhaustive(
-    args: &crate::optimize::Args,
-    observer: Arc<dyn Observer + Send + Sync>,
-) -> Result<Option<Sharded>, String> {
-    let d = &args.dist;
+/// The cluster the flags describe, for a run that every process describes by
+/// `description` (its fingerprint is checked when the processes connect).
+pub fn cluster(d: &DistArgs, description: &[u8]) -> Result<Cluster, String> {
     let processes = d.processes.unwrap_or(1);
     let process = d.process.unwrap_or(0);
     let workers = d.workers.unwrap_or(1);
@@ -65,6 +62,26 @@ pub fn exhaustive(
         }
         _ => Vec::new(),
     };
+    let cluster = Cluster {
+        workers,
+        processes,
+        process,
+        hosts,
+        fingerprint: modrob_dist::fingerprint(description),
+        connect_timeout: std::time::Duration::from_secs(d.connect_timeout),
+    };
+    cluster.validate().map_err(|e| e.to_string())?;
+    Ok(cluster)
+}
+
+/// The exhaustive search of `args`' task, sharded as its flags say; `None` on every
+/// process but process 0.
+pub fn exhaustive(
+    args: &crate::optimize::Args,
+    shape: SummaryShape,
+    observer: Arc<dyn Observer + Send + Sync>,
+) -> Result<Option<Sharded>, String> {
+    let d = &args.dist;
     // What every process must agree on: the task file's and the catalog's bytes,
     // the search and the cut.
     let mut description = Vec::new();
@@ -77,17 +94,15 @@ pub fn exhaustive(
         Some(p) => description.extend(read_input(p)?.into_bytes()),
         None => description.extend(b"thesis catalog"),
     }
-    description.extend(format!("\0{:?}\0{:?}\0{}", args.search, args.seed, d.range).bytes());
-    let fingerprint = modrob_dist::fingerprint(&description);
-    let cluster = Cluster {
-        workers,
-        processes,
-        process,
-        hosts,
-        fingerprint,
-        connect_timeout: std::time::Duration::from_secs(d.connect_timeout),
-    };
-    cluster.validate().map_err(|e| e.to_string())?;
+    description.extend(
+        format!(
+            "\0{:?}\0{:?}\0{}\0{}\0{}",
+            args.search, args.seed, d.range, shape.top, shape.bins
+        )
+        .bytes(),
+    );
+    let cluster = cluster(d, &description)?;
+    let fingerprint = cluster.fingerprint;
     modrob_dist::quiet_timely_panics();
     // Every worker builds its own problem from one copy of the task and catalog
     // that lives as long as the process (the workers are threads of it).
@@ -102,5 +117,5 @@ pub fn exhaustive(
         range: d.range,
         resume: d.resume.clone(),
     };
-    modrob_dist::exhaustive(&cluster, make, &run, &plan, observer).map_err(|e| e.to_string())
+    modrob_dist::exhaustive(&cluster, make, &run, shape, &plan, observer).map_err(|e| e.to_string())
 }

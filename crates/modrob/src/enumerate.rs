@@ -83,6 +83,8 @@ pub struct Args {
     #[arg(long, default_value_t = crate::gallery::DEFAULT_LIMIT)]
     pub gallery_max: usize,
     #[command(flatten)]
+    pub dist: crate::dist::DistArgs,
+    #[command(flatten)]
     pub common: CommonArgs,
 }
 
@@ -137,6 +139,9 @@ pub fn run(args: &Args) -> Result<(), String> {
         },
     };
     let topology = Topology::parse(&args.topology).map_err(|e| e.to_string())?;
+    if args.dist.sharded() {
+        return run_sharded(args, catalog, inventory, topology);
+    }
     let listing = args.list || args.gallery.is_some() || args.kinematic_classes;
     // a bar while the trees are prepared (Steps 1–5a), when someone is watching
     let bar = std::io::stderr()
@@ -284,6 +289,9 @@ fn run_liu(args: &Args) -> Result<(), String> {
         max_links_before_first_joint: args.max_links_before_first_joint,
         max_links_after_last_joint: args.max_links_after_last_joint,
     };
+    if args.dist.sharded() {
+        return run_liu_sharded(args, db, rules);
+    }
     let space = rules.space(&db)?;
     let liu = space.count()?;
     if args.list {
@@ -312,8 +320,20 @@ fn run_liu(args: &Args) -> Result<(), String> {
         });
         return failure.map_or(Ok(()), Err);
     }
+    print_liu_count(args, &db, &rules, &space, liu)
+}
+
+/// Prints Liu's counts: `liu` (the number of assemblies), and, computed on this
+/// process, the distinct robots and the kinematic classes.
+fn print_liu_count(
+    args: &Args,
+    db: &modrob_aim::ModuleDb,
+    rules: &modrob_aim::liu::LiuRules,
+    space: &modrob_aim::liu::LiuSpace<'_>,
+    liu: u128,
+) -> Result<(), String> {
     let distinct = space.distinct_robots(modrob_aim::liu::DISTINCT_LISTING_LIMIT)?;
-    let classes = liu_kinematic_classes(&space, liu);
+    let classes = liu_kinematic_classes(space, liu);
     let (classes_json, classes_text) = match &classes {
         Ok(n) => (serde_json::json!(n), n.to_string()),
         Err(reason) => (serde_json::Value::Null, format!("not computed ({reason})")),
@@ -387,4 +407,218 @@ fn liu_kinematic_classes(
         return Err(e);
     }
     Ok(chain_classes(&chains).len())
+}
+
+/// What every process of a sharded enumeration must agree on: the catalog's (or
+/// module database's) bytes and every flag that shapes the output.
+fn description(args: &Args) -> Result<Vec<u8>, String> {
+    let mut d = match &args.common.catalog {
+        Some(p) => crate::common::read_input(p)?.into_bytes(),
+        None => b"thesis catalog".to_vec(),
+    };
+    d.extend(
+        format!(
+            "\0{:?}",
+            (
+                &args.links,
+                &args.joints,
+                &args.base,
+                &args.base_port,
+                &args.topology,
+                &args.rule,
+                args.keyed_p,
+                args.list,
+                args.max,
+                args.common.json,
+                args.dist.range,
+            )
+        )
+        .bytes(),
+    );
+    d.extend(
+        format!(
+            "\0{:?}",
+            (
+                args.liu,
+                args.min_dof,
+                args.max_dof,
+                args.min_links_between_joints,
+                args.max_links_between_joints,
+                args.max_links_before_first_joint,
+                args.max_links_after_last_joint,
+            )
+        )
+        .bytes(),
+    );
+    Ok(d)
+}
+
+/// `enumerate --count | --list` sharded (`--workers`, `--processes`, `--resume`):
+/// the configurations visited by block on every worker (`modrob_dist::enumerate`),
+/// the counts per tree shape and the listing put together on process 0, which
+/// prints what one process prints. The others print nothing.
+fn run_sharded(
+    args: &Args,
+    catalog: modrob_aim::Catalog,
+    inventory: Inventory,
+    topology: Topology,
+) -> Result<(), String> {
+    if args.gallery.is_some() || args.kinematic_classes {
+        return Err("--gallery and --kinematic-classes are not available with --workers, --processes or --resume: they need every AIM on one process".into());
+    }
+    let cluster = crate::dist::cluster(&args.dist, &description(args)?)?;
+    modrob_dist::quiet_timely_panics();
+    let catalog: &'static modrob_aim::Catalog = Box::leak(Box::new(catalog));
+    let names = args.rule.clone();
+    let keyed = args.keyed_p;
+    let (inv, top) = (inventory.clone(), topology.clone());
+    let make = move || {
+        let rules = builtin_rules(&names)?;
+        Enumeration::new(catalog, &inv, &top, &rules, keyed)
+    };
+    // Refused on every process alike before they connect, as one process refuses.
+    let e = make().map_err(|e| e.to_string())?;
+    let count = e.count();
+    if args.list && count.distinct > BigUint::from(args.max) {
+        return Err(format!(
+            "{} configurations exceed --max {}; use --count, or raise --max",
+            count.distinct, args.max
+        ));
+    }
+    let limit = if args.list {
+        usize::try_from(&count.distinct).map_err(|_| "too many configurations to list")?
+    } else {
+        0
+    };
+    let run = format!("modrob enumerate, run {:016x}", cluster.fingerprint);
+    let plan = modrob_dist::Plan {
+        range: args.dist.range,
+        resume: args.dist.resume.clone(),
+    };
+    let Some(tally) = modrob_dist::enumerate(
+        &cluster,
+        make,
+        |_, _, _| true,
+        limit,
+        &run,
+        &plan,
+        std::sync::Arc::new(|_| {}),
+    )
+    .map_err(|e| e.to_string())?
+    else {
+        return Ok(());
+    };
+    if args.list {
+        for (i, l) in tally.listed.iter().enumerate() {
+            let aim = e.aim(l.tree, &l.tuple).map_err(|e| e.to_string())?;
+            if args.common.json {
+                let line = json!({"links": aim.link_types(), "joints": aim.joint_types(), "matrix": aim.matrix()});
+                crate::out!("{line}")?;
+            } else {
+                if i > 0 {
+                    crate::out!("")?;
+                }
+                crate::out!("{}", aim.to_text().trim_end())?;
+            }
+        }
+        return Ok(());
+    }
+    // The one-process count, for its order of tree shapes and its count with
+    // symmetry ignored; the distinct counts are the sharded listing's, which must
+    // agree with it shape by shape.
+    let rules = builtin_rules(&args.rule).map_err(|e| e.to_string())?;
+    let one = count_configurations(
+        catalog,
+        &inventory,
+        &topology,
+        &rules,
+        args.keyed_p,
+        &|_, _| {},
+    )
+    .map_err(|e| e.to_string())?;
+    let mut by_tree: Vec<(Vec<usize>, BigUint)> = one
+        .by_tree
+        .iter()
+        .map(|(levels, _)| (levels.clone(), BigUint::from(0u8)))
+        .collect();
+    for (k, n) in tally.matched_by_tree.iter().enumerate() {
+        let shape = e
+            .tree_shape(k)
+            .ok_or("a specialised tree beyond the enumeration's")?;
+        match by_tree.iter_mut().find(|(t, _)| *t == shape) {
+            Some((_, c)) => *c += *n,
+            None => by_tree.push((shape, BigUint::from(*n))),
+        }
+    }
+    let sharded = ShapeCount {
+        distinct: BigUint::from(tally.tuples),
+        by_tree,
+        brute_force: one.brute_force.clone(),
+    };
+    if sharded.distinct != one.distinct || sharded.by_tree != one.by_tree {
+        return Err(format!(
+            "the sharded listing counts {} configurations, the one-process count {}: please report this",
+            sharded.distinct, one.distinct
+        ));
+    }
+    print_count(args, &sharded, None)
+}
+
+/// `enumerate --liu --count | --list` sharded: the assemblies listed by block on
+/// every worker (`modrob_dist::liu`), the CoBRA lines rendered there, put back in
+/// Timor's order on process 0, which prints what one process prints (the distinct
+/// robots and kinematic classes of `--count` computed there, as on one process).
+fn run_liu_sharded(
+    args: &Args,
+    db: modrob_aim::ModuleDb,
+    rules: modrob_aim::liu::LiuRules,
+) -> Result<(), String> {
+    let cluster = crate::dist::cluster(&args.dist, &description(args)?)?;
+    modrob_dist::quiet_timely_panics();
+    let db: &'static modrob_aim::ModuleDb = Box::leak(Box::new(db));
+    let space = rules.space(db)?;
+    let liu = space.count()?;
+    if args.list && liu > u128::from(args.max) {
+        return Err(format!(
+            "{liu} assemblies; --max {} refuses to list more (raise --max, or --count)",
+            args.max
+        ));
+    }
+    let limit = if args.list {
+        usize::try_from(liu).map_err(|_| "too many assemblies to list")?
+    } else {
+        0
+    };
+    let r = rules.clone();
+    let make = move || r.space(db);
+    let run = format!("modrob enumerate --liu, run {:016x}", cluster.fingerprint);
+    let plan = modrob_dist::Plan {
+        range: args.dist.range,
+        resume: args.dist.resume.clone(),
+    };
+    let Some(tally) = modrob_dist::liu(
+        &cluster,
+        make,
+        limit,
+        &run,
+        &plan,
+        std::sync::Arc::new(|_| {}),
+    )
+    .map_err(|e| e.to_string())?
+    else {
+        return Ok(());
+    };
+    if tally.assemblies != liu {
+        return Err(format!(
+            "the sharded listing has {} assemblies, the count {liu}: please report this",
+            tally.assemblies
+        ));
+    }
+    if args.list {
+        for l in &tally.lines {
+            emit(l)?;
+        }
+        return Ok(());
+    }
+    print_liu_count(args, db, &rules, &space, tally.assemblies)
 }

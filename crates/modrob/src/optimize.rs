@@ -6,7 +6,8 @@
 use crate::common::{emit, picture_format, print_json, write_picture, CommonArgs};
 use modrob_draw::search::fitness_curve;
 use modrob_task::escalate::Tally;
-use modrob_task::search::{Observer, Quiet};
+use modrob_task::search::summary::{Summary, SummaryShape};
+use modrob_task::search::{Observer, Quiet, Scored};
 use modrob_task::space::Problem;
 use serde_json::json;
 use std::io::IsTerminal;
@@ -38,6 +39,14 @@ pub struct Args {
     /// How many configurations the gallery shows.
     #[arg(long, default_value_t = 24)]
     pub gallery_top: usize,
+    /// The exhaustive search: also report the K best configurations (larger Ψ first,
+    /// equal Ψ by the least configuration, as a gallery orders them).
+    #[arg(long, value_name = "K")]
+    pub top: Option<usize>,
+    /// The exhaustive search: also report a histogram of Ψ in BINS bins (Ψ = 0 apart;
+    /// the width the least power of two that holds the largest Ψ).
+    #[arg(long, value_name = "BINS")]
+    pub histogram: Option<usize>,
     #[command(flatten)]
     pub dist: crate::dist::DistArgs,
     #[command(flatten)]
@@ -64,6 +73,24 @@ pub fn run(args: &Args) -> Result<(), String> {
     .map_err(|e| e.to_string())?;
     let space = problem.size();
     let dof: usize = file.structure.inventory.joints.len();
+    let shape = summary_shape(args)?;
+    let summarised = args.top.is_some() || args.histogram.is_some();
+    if summarised && file.search.name() != "exhaustive" {
+        return Err(format!(
+            "--top and --histogram summarise the exhaustive search; this task's search is {} (give --search exhaustive)",
+            file.search.name()
+        ));
+    }
+    let unsolved_escalation = |outcome: &modrob_task::search::SearchOutcome, why: &str| {
+        let solved = outcome.best.as_ref().is_some_and(|b| b.fitness > 0.0);
+        match file.max_dof.filter(|&m| !solved && m > dof) {
+            Some(max) => Err(format!(
+                "no configuration reaches every task point at {dof} DOF, and DOF escalation to max_dof = {max} (6.3.1) is not {why}; run it without them, or set max_dof = {dof}"
+            )),
+            None => Ok(()),
+        }
+    };
+    let mut summary = None;
     let (outcome, undecided, escalation) = if args.dist.sharded() {
         if args.gallery.is_some() {
             return Err("--gallery is not available with --workers, --processes or --resume: it evaluates the whole space again on one process".into());
@@ -80,7 +107,7 @@ pub fn run(args: &Args) -> Result<(), String> {
         } else {
             std::sync::Arc::new(Quiet)
         };
-        let sharded = crate::dist::exhaustive(args, observer)?;
+        let sharded = crate::dist::exhaustive(args, shape, observer)?;
         if show {
             bar.finish();
         }
@@ -88,17 +115,15 @@ pub fn run(args: &Args) -> Result<(), String> {
             // Another process prints the result.
             return Ok(());
         };
-        let solved = sharded
-            .outcome
-            .best
-            .as_ref()
-            .is_some_and(|b| b.fitness > 0.0);
-        if let Some(max) = file.max_dof.filter(|&m| !solved && m > dof) {
-            return Err(format!(
-                "no configuration reaches every task point at {dof} DOF, and DOF escalation to max_dof = {max} (6.3.1) is not sharded; run it without --workers/--processes, or set max_dof = {dof}"
-            ));
-        }
+        unsolved_escalation(&sharded.outcome, "sharded (--workers, --processes)")?;
+        summary = Some(sharded.summary);
         (sharded.outcome, sharded.undecided, None)
+    } else if summarised {
+        let (outcome, s) = modrob_task::search::exhaustive_summary(&problem, observer, shape)
+            .map_err(|e| e.to_string())?;
+        unsolved_escalation(&outcome, "summarised (--top, --histogram)")?;
+        summary = Some(s);
+        (outcome, problem.acef().undecided_evaluations(), None)
     } else {
         let (outcome, escalation) = file
             .search_and_escalate(&catalog, &problem, observer, |d| {
@@ -136,8 +161,12 @@ pub fn run(args: &Args) -> Result<(), String> {
         .mounting_port(&catalog)
         .map_err(|e| e.to_string())?
         .map_or(1, |p| p + 1);
+    let (top, histogram) = match &summary {
+        Some(s) => summary_parts(args, &problem, s)?,
+        None => (None, None),
+    };
     if args.common.json {
-        let v = json!({
+        let mut v = json!({
             "best": best.as_ref().map(|b| json!({"aim": b.aim, "fitness": b.fitness})),
             "evaluations": evaluations,
             "search": search,
@@ -153,6 +182,12 @@ pub fn run(args: &Args) -> Result<(), String> {
             "base_port": base_port,
             "undecided_evaluations": undecided,
         });
+        if let Some(t) = &top {
+            v["top"] = json!(t);
+        }
+        if let Some(h) = &histogram {
+            v["histogram"] = h.clone();
+        }
         return print_json(&v);
     }
     emit(&format!(
@@ -183,6 +218,38 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
         _ => {
             emit("no configuration reaches every task point (Ψ = 0 everywhere)")?;
+        }
+    }
+    if let Some(t) = &top {
+        emit(&format!("top {} (larger Ψ first):", t.len()))?;
+        for (i, e) in t.iter().enumerate() {
+            emit(&format!(
+                "  {:>3}. Ψ = {:.6}  tree {} patterns {:?}",
+                i + 1,
+                e.fitness,
+                e.configuration.tree,
+                e.configuration.patterns
+            ))?;
+        }
+    }
+    if let Some(h) = &summary
+        .as_ref()
+        .map(|s| &s.histogram)
+        .filter(|_| histogram.is_some())
+    {
+        emit(&format!(
+            "histogram of Ψ: {} at Ψ = 0, {} other; bins of width {}:",
+            h.zero,
+            h.other,
+            h.width()
+        ))?;
+        for (i, c) in h.counts.iter().enumerate() {
+            let w = h.width();
+            emit(&format!(
+                "  [{}, {}): {c}",
+                i as f64 * w,
+                (i + 1) as f64 * w
+            ))?;
         }
     }
     if let Some(fb) = &outcome.final_best {
@@ -223,4 +290,43 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// The summary `--top` and `--histogram` ask for.
+fn summary_shape(args: &Args) -> Result<SummaryShape, String> {
+    SummaryShape::new(args.top.unwrap_or(0), args.histogram.unwrap_or(0))
+}
+
+/// The `--top` entries (with their AIMs) and the `--histogram` as JSON, as asked for.
+fn summary_parts(
+    args: &Args,
+    problem: &Problem,
+    s: &Summary,
+) -> Result<(Option<Vec<Scored>>, Option<serde_json::Value>), String> {
+    let top = match args.top {
+        Some(_) => Some(
+            s.top
+                .entries()
+                .map(|(c, v)| {
+                    Ok(Scored {
+                        aim: problem.aim(c).map_err(|e| e.to_string())?.to_text(),
+                        configuration: c.clone(),
+                        fitness: v,
+                    })
+                })
+                .collect::<Result<Vec<_>, String>>()?,
+        ),
+        None => None,
+    };
+    let histogram = args.histogram.map(|_| {
+        let h = &s.histogram;
+        json!({
+            "zero": h.zero,
+            "other": h.other,
+            "width": h.width(),
+            "width_log2": h.width_log2,
+            "counts": if h.counts.is_empty() { vec![0; h.bins()] } else { h.counts.clone() },
+        })
+    });
+    Ok((top, histogram))
 }

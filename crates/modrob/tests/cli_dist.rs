@@ -94,21 +94,25 @@ fn untimed_json(out: &str) -> serde_json::Value {
     v
 }
 
-/// Runs process 0 and 1 of a two-process run with `args`; their outputs.
+/// Runs process 0 (drawing its progress) and 1 of a two-process `optimize` run with
+/// `args`; their outputs.
 fn two_processes(args: &[&str], hosts: &str) -> [(bool, String, String, Duration); 2] {
+    two_processes_with(args, hosts, &["--progress"])
+}
+
+/// Runs process 0 and 1 of a two-process run with `args` (and `extra0` on process 0
+/// only); their outputs.
+fn two_processes_with(
+    args: &[&str],
+    hosts: &str,
+    extra0: &[&str],
+) -> [(bool, String, String, Duration); 2] {
     let mut a1 = args.to_vec();
     a1.extend(["--processes", "2", "--process", "1", "--hosts", hosts]);
     let p1 = spawn(&a1);
     let mut a0 = args.to_vec();
-    a0.extend([
-        "--processes",
-        "2",
-        "--process",
-        "0",
-        "--hosts",
-        hosts,
-        "--progress",
-    ]);
+    a0.extend(["--processes", "2", "--process", "0", "--hosts", hosts]);
+    a0.extend(extra0);
     let p0 = spawn(&a0);
     let r0 = wait(p0, Duration::from_secs(300), "process 0");
     let r1 = wait(p1, Duration::from_secs(30), "process 1");
@@ -138,13 +142,110 @@ fn one_process_four_workers_and_two_processes_print_the_same() {
     // Process 0's progress counts every worker's configurations.
     assert!(err0.contains("4802/4802 configurations"), "{err0}");
 
+    // The top K and the histogram, reduced in the dataflow, are the one-process ones.
     let mut json = base.to_vec();
-    json.push("--json");
+    json.extend(["--json", "--top", "5", "--histogram", "8"]);
     let (ok, one_json, err) = modrob(&json);
     assert!(ok, "{err}");
+    let one_json = untimed_json(&one_json);
+    assert_eq!(one_json["top"].as_array().map(Vec::len), Some(5));
+    let h = &one_json["histogram"];
+    let binned: u64 = h["counts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_u64().unwrap())
+        .sum();
+    assert_eq!(binned + h["zero"].as_u64().unwrap(), 4802);
+    let mut four = json.clone();
+    four.extend(["--workers", "4", "--range", "16"]);
+    let (ok, out, err) = modrob(&four);
+    assert!(ok, "{err}");
+    assert_eq!(untimed_json(&out), one_json);
     let [(ok0, out0, err0, _), (ok1, _, err1, _)] = two_processes(&json, &hosts);
     assert!(ok0 && ok1, "{err0}\n{err1}");
-    assert_eq!(untimed_json(&out0), untimed_json(&one_json));
+    assert_eq!(untimed_json(&out0), one_json);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `enumerate` sharded prints what one process prints: RobotEnumerate's counts and
+/// listing, and Liu's counts and CoBRA listing over the IMPROV modules.
+#[test]
+fn sharded_enumerations_print_the_one_process_output() {
+    let dir = scratch("enumerate");
+    let improv = format!(
+        "{}/../../fixtures/modules/IMPROV/modules.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let robot_count = [
+        "enumerate",
+        "--links",
+        "L,L,L,L",
+        "--joints",
+        "R,R,R,R",
+        "--base",
+        "FB",
+        "--rule",
+        "different-ends",
+        "--count",
+        "--json",
+    ];
+    let robot_list = [
+        "enumerate",
+        "--links",
+        "L,L,L",
+        "--joints",
+        "R,R,R",
+        "--base",
+        "FB",
+        "--topology",
+        "serial",
+        "--rule",
+        "different-ends",
+        "--list",
+    ];
+    let liu_count = [
+        "enumerate",
+        "--catalog",
+        improv.as_str(),
+        "--liu",
+        "--max-dof",
+        "3",
+        "--count",
+        "--json",
+    ];
+    let liu_list = [
+        "enumerate",
+        "--catalog",
+        improv.as_str(),
+        "--liu",
+        "--max-dof",
+        "3",
+        "--list",
+    ];
+    for (args, two) in [
+        (&robot_count[..], true),
+        (&robot_list[..], false),
+        (&liu_count[..], false),
+        (&liu_list[..], true),
+    ] {
+        let (ok, one, err) = modrob(args);
+        assert!(ok, "{args:?}: {err}");
+        assert!(one.len() > 100, "{args:?}: {one}");
+        let mut four = args.to_vec();
+        four.extend(["--workers", "4", "--range", "3"]);
+        let (ok, out, err) = modrob(&four);
+        assert!(ok, "{four:?}: {err}");
+        assert_eq!(out, one, "{four:?}");
+        if two {
+            let hosts = hosts(&dir, 2);
+            let [(ok0, out0, err0, _), (ok1, out1, err1, _)] =
+                two_processes_with(args, &hosts, &[]);
+            assert!(ok0 && ok1, "{err0}\n{err1}");
+            assert_eq!(out0, one, "{args:?} on two processes");
+            assert_eq!(out1, "");
+        }
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -303,6 +404,11 @@ fn bad_sharding_flags_are_refused_by_name() {
         ),
         (vec!["--workers", "2", "--gallery", "x"], "--gallery"),
         (vec!["--workers", "2", "--range", "0"], "--range = 0"),
+        (
+            vec!["--search", "ga", "--top", "3"],
+            "summarise the exhaustive search",
+        ),
+        (vec!["--top", "1000000"], "MAX_TOP"),
     ] {
         let mut all = vec!["optimize", "--task", task.as_str()];
         all.extend(args.iter().copied());
