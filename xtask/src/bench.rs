@@ -21,7 +21,7 @@ use std::time::SystemTime;
 
 /// The usage line of `cargo xtask bench`.
 pub const USAGE: &str = "usage: cargo xtask bench [--quick | --no-run] [--side-by-side] [AREA...]
-  AREA: orbits enumerate canon kinematics task fc2d fc3d (default: all)
+  AREA: orbits enumerate canon kinematics dynamics task dist fc2d fc3d (default: all)
   --quick         short criterion runs of a subset; report drift against docs/benchmarks.md, write nothing
   --no-run        run nothing: write the tables from the criterion results already under target/criterion
                   (from an earlier `cargo bench`; date from the files, load not recorded)
@@ -66,6 +66,11 @@ const AREAS: &[Area] = &[
     Area {
         name: "task",
         quick_filter: Some("thesis_cap|example_6_6"),
+        script: None,
+    },
+    Area {
+        name: "dist",
+        quick_filter: Some("1_workers"),
         script: None,
     },
     Area {
@@ -118,6 +123,9 @@ const KNOWN: &[Known] = &[
     Known { id: "dynamics/crba_improv_6dof", work: "CRBA, the same assembly", reference: None },
     Known { id: "task_optimal/exhaustive_acef_4802_5dof_table_6_2_thesis_cap_first", work: "exhaustive ACEF, 4802 5-DOF configurations × Table 6.2, `thesis-cap`, first branch", reference: None },
     Known { id: "task_optimal/exhaustive_acef_4802_5dof_table_6_2_decided_best", work: "the same, `decided`, best branch (the default)", reference: None },
+    Known { id: "dist/exhaustive_4802_5dof_1_workers", work: "sharded exhaustive ACEF, 4802 5-DOF configurations × Table 6.2, `thesis-cap`, first branch, top 10 and a 16-bin histogram, 1 timely worker", reference: None },
+    Known { id: "dist/exhaustive_4802_5dof_2_workers", work: "the same, 2 timely workers", reference: None },
+    Known { id: "dist/exhaustive_4802_5dof_one_process_rayon", work: "the same space, the one-process search (rayon)", reference: None },
     Known { id: "task_optimal/exhaustive_example_6_6", work: "Example 6.6 exhaustive (72 configurations, decided, best)", reference: None },
     Known { id: "task_optimal/ga_example_6_6_seed_1", work: "Example 6.6, one GA run with the thesis' settings (seed 1)", reference: None },
     Known { id: "fc3d/dense_4x100", work: "3-D force closure, whole test, dense simplex (4 contacts × 100 wrenches)", reference: Some(("fc3d/clarabel_lp_4x100", "the same LP by clarabel")) },
