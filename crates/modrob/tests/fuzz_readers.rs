@@ -127,6 +127,33 @@ fn readers() -> Vec<Reader> {
             },
         },
         Reader {
+            name: "hosts",
+            read: |s| {
+                modrob_dist::parse_hosts(s, 2, "fuzz.txt")
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            },
+        },
+        Reader {
+            name: "resume",
+            read: |s| {
+                let file = std::path::Path::new("fuzz.resume");
+                // a resume file of either kind of range: exhaustive or enumeration
+                match modrob_dist::resume::parse::<modrob_dist::RangeSummary>(
+                    s, "fuzz", 4, 10, file,
+                ) {
+                    Ok(_) => Ok(()),
+                    Err(e) => {
+                        modrob_dist::resume::parse::<Vec<modrob_dist::enumerate::BlockTally>>(
+                            s, "fuzz", 4, 10, file,
+                        )
+                        .map(|_| ())
+                        .map_err(|f| format!("{e}; {f}"))
+                    }
+                }
+            },
+        },
+        Reader {
             name: "object",
             read: |s| {
                 // Object specs name files only through `bspline:`; leave file reads
