@@ -32,6 +32,8 @@ pub const MAX_RANGE: u64 = 1 << 20;
 /// The longest line of a hosts file or of a resume file that is read.
 pub const MAX_LINE: usize = 1 << 24;
 
-/// The largest resume file that is read: about 45 bytes per configuration, so the
-/// file of a search at `MAX_EXHAUSTIVE_CONFIGURATIONS` (10⁶) is about 45 MiB.
+/// The largest resume file that is read: one summary per range, about 0.4 kB plus
+/// 60 bytes per `--top` configuration and 8 per `--histogram` bin (1.2 kB per range
+/// of 64 with `--top 10 --histogram 16`, 16 bytes per configuration), so the file of
+/// a search at `MAX_EXHAUSTIVE_CONFIGURATIONS` (10⁶) is a few MiB to tens of MiB.
 pub const MAX_RESUME_BYTES: u64 = 512 << 20;
