@@ -294,6 +294,9 @@ pub fn run(args: &Args) -> Result<(), String> {
 
 /// The summary `--top` and `--histogram` ask for.
 fn summary_shape(args: &Args) -> Result<SummaryShape, String> {
+    if args.histogram == Some(0) {
+        return Err("--histogram 0: a histogram needs at least one bin".into());
+    }
     SummaryShape::new(args.top.unwrap_or(0), args.histogram.unwrap_or(0))
 }
 

@@ -409,6 +409,7 @@ fn bad_sharding_flags_are_refused_by_name() {
             "summarise the exhaustive search",
         ),
         (vec!["--top", "1000000"], "MAX_TOP"),
+        (vec!["--histogram", "0"], "at least one bin"),
     ] {
         let mut all = vec!["optimize", "--task", task.as_str()];
         all.extend(args.iter().copied());
