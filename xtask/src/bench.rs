@@ -21,8 +21,8 @@ use std::time::SystemTime;
 
 /// The usage line of `cargo xtask bench`.
 pub const USAGE: &str = "usage: cargo xtask bench [--quick | --no-run] [--side-by-side] [AREA...]
-  AREA: orbits enumerate canon kinematics dynamics collision task fc2d fc3d modules python (default: all;
-        modules and python have side-by-side figures only)
+  AREA: orbits enumerate canon kinematics dynamics collision task dist fc2d fc3d modules python
+        (default: all; modules and python have side-by-side figures only)
   --quick         short criterion runs of a subset; report drift against docs/benchmarks.md, write nothing
   --no-run        run nothing: write the tables from the criterion results already under target/criterion
                   (from an earlier `cargo bench`; date from the files, load not recorded)
@@ -83,6 +83,12 @@ const AREAS: &[Area] = &[
         name: "task",
         criterion: true,
         quick_filter: Some("thesis_cap|example_6_6"),
+        scripts: &[],
+    },
+    Area {
+        name: "dist",
+        criterion: true,
+        quick_filter: Some("1_workers"),
         scripts: &[],
     },
     Area {
@@ -153,6 +159,9 @@ const KNOWN: &[Known] = &[
     Known { id: "collision/self_improv_6dof", work: "FK + self-collision check of the 6-DOF IMPROV assembly (meshes as convex hulls)", reference: None },
     Known { id: "task_optimal/exhaustive_acef_4802_5dof_table_6_2_thesis_cap_first", work: "exhaustive ACEF, 4802 5-DOF configurations × Table 6.2, `thesis-cap`, first branch", reference: None },
     Known { id: "task_optimal/exhaustive_acef_4802_5dof_table_6_2_decided_best", work: "the same, `decided`, best branch (the default)", reference: None },
+    Known { id: "dist/exhaustive_4802_5dof_1_workers", work: "sharded exhaustive ACEF, 4802 5-DOF configurations × Table 6.2, `thesis-cap`, first branch, top 10 and a 16-bin histogram, 1 timely worker", reference: None },
+    Known { id: "dist/exhaustive_4802_5dof_2_workers", work: "the same, 2 timely workers", reference: None },
+    Known { id: "dist/exhaustive_4802_5dof_one_process_rayon", work: "the same space, the one-process search (rayon)", reference: None },
     Known { id: "task_optimal/exhaustive_example_6_6", work: "Example 6.6 exhaustive (72 configurations, decided, best)", reference: None },
     Known { id: "task_optimal/ga_example_6_6_seed_1", work: "Example 6.6, one GA run with the thesis' settings (seed 1)", reference: None },
     Known { id: "fc3d/dense_4x100", work: "3-D force closure, whole test, dense simplex (4 contacts × 100 wrenches)", reference: Some(("fc3d/clarabel_lp_4x100", "the same LP by clarabel")) },
