@@ -43,8 +43,8 @@
 pub mod acef;
 pub mod error;
 pub mod escalate;
-pub mod obstacle;
 pub mod modules;
+pub mod obstacle;
 pub mod preference;
 pub mod reach;
 pub mod robot;

@@ -42,8 +42,6 @@
 //! t_start = 0.3                    # sa
 //! t_end = 0.003                    # sa
 //! objectives = ["worst-manipulability", "mean-conditioning-index"]   # nsga2
-//! ```
-//!
 //!
 //! [[obstacle]]                     # workcell obstacles for collision checks (crate::obstacle), any number
 //! name = "table"                   # optional (default obstacle1, obstacle2, …)
