@@ -1398,6 +1398,18 @@ pub fn solve_ik_many(
     initial: Option<&[f64]>,
     options: &IkOptions,
 ) -> Result<IkSolution, KinematicsError> {
+    checked_stacked(model, data, targets, None, initial, options)
+}
+
+/// [`solve_stacked`] after the checks of [`solve_ik_many`] (targets, initial posture).
+fn checked_stacked(
+    model: &Model,
+    data: &mut Data,
+    targets: &[(usize, IkTarget)],
+    weights: Option<&[f64]>,
+    initial: Option<&[f64]>,
+    options: &IkOptions,
+) -> Result<IkSolution, KinematicsError> {
     if targets.is_empty() {
         return Err(KinematicsError::NoTargets);
     }
@@ -1407,7 +1419,9 @@ pub fn solve_ik_many(
     if let Some(q0) = initial {
         model.check_variables(q0)?;
     }
-    Ok(solve_stacked(model, data, targets, None, initial, options))
+    Ok(solve_stacked(
+        model, data, targets, weights, initial, options,
+    ))
 }
 
 /// [`solve_ik_many`] with a weight per target (#22 item 3: weights between tasks):
@@ -1448,23 +1462,7 @@ pub fn solve_ik_weighted(
             ),
         });
     }
-    if targets.is_empty() {
-        return Err(KinematicsError::NoTargets);
-    }
-    for (end, t) in targets {
-        check_target(model, *end, t)?;
-    }
-    if let Some(q0) = initial {
-        model.check_variables(q0)?;
-    }
-    Ok(solve_stacked(
-        model,
-        data,
-        targets,
-        Some(weights),
-        initial,
-        options,
-    ))
+    checked_stacked(model, data, targets, Some(weights), initial, options)
 }
 
 /// The stacked NIK of [`solve_ik_many`] on any [`IkModel`] (target weights as
