@@ -277,12 +277,7 @@ impl AssemblyModel {
     /// The joint values of `q` outside their position limits: (variable, value,
     /// lower, upper).
     pub fn limit_violations(&self, q: &[f64]) -> Vec<(usize, f64, f64, f64)> {
-        q.iter()
-            .zip(&self.variables)
-            .enumerate()
-            .filter(|(_, (x, &(_, _, lo, hi)))| **x < lo || **x > hi)
-            .map(|(i, (x, &(_, _, lo, hi)))| (i, *x, lo, hi))
-            .collect()
+        crate::model::outside_limits(q, self.variables.iter().map(|&(_, _, lo, hi)| (lo, hi)))
     }
 
     /// The world pose of every node at joint positions `q`.
@@ -410,25 +405,12 @@ impl IkModel for AssemblyModel {
             .collect()
     }
     fn project(&self, q: &mut [f64]) -> bool {
-        let mut moved = false;
-        for (x, &(_, _, lo, hi)) in q.iter_mut().zip(&self.variables) {
-            let y = x.clamp(lo, hi);
-            moved |= y != *x;
-            *x = y;
-        }
-        moved
+        crate::model::clamp_into(q, self.variables.iter().map(|&(_, _, lo, hi)| (lo, hi)))
     }
     fn wrap(&self, q: &mut [f64]) {
-        use std::f64::consts::PI;
         for (v, x) in q.iter_mut().enumerate() {
-            if self.kinds[v] == JointKind::Prismatic {
-                continue;
-            }
-            let (lo, hi) = (self.variables[v].2, self.variables[v].3);
-            let y = (*x + PI).rem_euclid(2.0 * PI) - PI;
-            let y = if y <= -PI { y + 2.0 * PI } else { y };
-            if (lo..=hi).contains(&y) {
-                *x = y;
+            if self.kinds[v] != JointKind::Prismatic {
+                crate::model::wrap_within(x, self.variables[v].2, self.variables[v].3);
             }
         }
     }

@@ -164,16 +164,7 @@ impl IkModel for Model {
         self.variable_ranges()
     }
     fn project(&self, q: &mut [f64]) -> bool {
-        if !self.has_limits() {
-            return false;
-        }
-        let mut moved = false;
-        for (x, &(lo, hi)) in q.iter_mut().zip(self.position_limits()) {
-            let y = x.clamp(lo, hi);
-            moved |= y != *x;
-            *x = y;
-        }
-        moved
+        self.has_limits() && crate::model::clamp_into(q, self.position_limits().iter().copied())
     }
     fn wrap(&self, q: &mut [f64]) {
         wrap_rotations(self, q);
@@ -1234,21 +1225,12 @@ fn newton<M: IkModel + ?Sized, S: Linearisation<M>>(
 /// Wraps the values of revolute degrees of freedom (R, R_l, the rotation of C) into
 /// (−π, π]; helical values are left alone (their translation depends on the turn).
 fn wrap_rotations(model: &Model, q: &mut [f64]) {
-    use std::f64::consts::PI;
     let limits = model.position_limits();
     for d in model.dyads() {
         for (k, mo) in d.motions.iter().enumerate() {
             if matches!(mo, crate::ports::Motion::Revolute) {
                 let v = d.first_variable + k;
-                let x = &mut q[v];
-                let y = (*x + PI).rem_euclid(2.0 * PI) - PI;
-                let y = if y <= -PI { y + 2.0 * PI } else { y };
-                // Only where the wrapped value keeps within the joint's limits (always,
-                // without limits).
-                let (lo, hi) = limits[v];
-                if (lo..=hi).contains(&y) {
-                    *x = y;
-                }
+                crate::model::wrap_within(&mut q[v], limits[v].0, limits[v].1);
             }
         }
     }

@@ -391,12 +391,7 @@ impl Model {
     /// The joint values of `q` outside their position limits: (0-based variable,
     /// value, lower, upper). Values are compared as given (no wrapping of angles).
     pub fn limit_violations(&self, q: &[f64]) -> Vec<(usize, f64, f64, f64)> {
-        q.iter()
-            .zip(&self.limits)
-            .enumerate()
-            .filter(|(_, (x, &(lo, hi)))| **x < lo || **x > hi)
-            .map(|(i, (x, &(lo, hi)))| (i, *x, lo, hi))
-            .collect()
+        outside_limits(q, self.limits.iter().copied())
     }
 
     /// The 0-based base link.
@@ -516,6 +511,43 @@ impl Model {
             }
         }
         r
+    }
+}
+
+/// The values of `q` outside their `(lower, upper)` limits: (0-based variable, value,
+/// lower, upper). One check for AIM models and assemblies.
+pub(crate) fn outside_limits(
+    q: &[f64],
+    limits: impl Iterator<Item = (f64, f64)>,
+) -> Vec<(usize, f64, f64, f64)> {
+    q.iter()
+        .zip(limits)
+        .enumerate()
+        .filter(|(_, (x, (lo, hi)))| **x < *lo || **x > *hi)
+        .map(|(i, (x, (lo, hi)))| (i, *x, lo, hi))
+        .collect()
+}
+
+/// Moves every value of `q` into its `(lower, upper)` limits (the nearest point of
+/// the box); whether any moved. The projection of [`crate::ik::IkModel::project`].
+pub(crate) fn clamp_into(q: &mut [f64], limits: impl Iterator<Item = (f64, f64)>) -> bool {
+    let mut moved = false;
+    for (x, (lo, hi)) in q.iter_mut().zip(limits) {
+        let y = x.clamp(lo, hi);
+        moved |= y != *x;
+        *x = y;
+    }
+    moved
+}
+
+/// The angle `x` wrapped into (−π, π] where the wrapped value lies within
+/// `[lo, hi]` (always, without limits); else `x` unchanged.
+pub(crate) fn wrap_within(x: &mut f64, lo: f64, hi: f64) {
+    use std::f64::consts::PI;
+    let y = (*x + PI).rem_euclid(2.0 * PI) - PI;
+    let y = if y <= -PI { y + 2.0 * PI } else { y };
+    if (lo..=hi).contains(&y) {
+        *x = y;
     }
 }
 
