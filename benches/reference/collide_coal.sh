@@ -18,4 +18,4 @@ target="$(cd "$root" && cargo metadata --format-version 1 --no-deps | sed -n 's/
 "$venv/bin/python" -c 'import coal' 2>/dev/null || "$venv/bin/pip" install --quiet coal
 echo "== building modrob (debug)"
 (cd "$root" && cargo build -q --bin modrob)
-"$venv/bin/python" "$here/collide_coal.py" "$target/debug/modrob" "$root" "$root/fixtures/collision/coal-reference.json"
+"$venv/bin/python" "$here/collide_coal.py" "$root" "$root/fixtures/collision/coal-reference.json" "$target/debug/modrob"

@@ -27,6 +27,10 @@
 //!   one it is skipped, and said so. The script is seeded: `--check` regenerates it
 //!   into a scratch file and compares, where the venv is at hand.
 //!
+//! - `fixtures/collision/coal-reference.json` (self-collision verdicts of Pinocchio +
+//!   coal on 1,000 seeded postures of six robots, with an independent verdict where
+//!   coal and modrob differ), by `benches/reference/collide_coal.py`, the same way.
+//!
 //! The two module databases under
 //! `fixtures/modules/` are Timor-python's, copied with their licence; the
 //! assemblies `improv-6dof.json` and `primitives-3dof.json` under
@@ -110,7 +114,25 @@ fn timor_fixture(root: &Path, out: &Path) -> Result<bool, String> {
 }
 
 /// The Pinocchio-derived dynamics reference (relative to the workspace root).
-const DYNAMICS_FIXTURE: &str = "fixtures/dynamics/pinocchio-reference.json";
+/// A fixture written by a script of the Pinocchio venv, called as
+/// `python SCRIPT ROOT OUT MODROB` over a debug `modrob` built here.
+struct PinocchioFixture {
+    /// Path relative to the workspace root.
+    path: &'static str,
+    /// The script under `benches/reference/`.
+    script: &'static str,
+}
+
+const PINOCCHIO_FIXTURES: &[PinocchioFixture] = &[
+    PinocchioFixture {
+        path: "fixtures/dynamics/pinocchio-reference.json",
+        script: "dynamics_pinocchio.py",
+    },
+    PinocchioFixture {
+        path: "fixtures/collision/coal-reference.json",
+        script: "collide_coal.py",
+    },
+];
 
 /// The Python of the Pinocchio venv (`PINOCCHIO_VENV`, default
 /// `benches/reference/.venv`) if it imports `pinocchio`.
@@ -120,18 +142,15 @@ fn pinocchio_python(root: &Path) -> Option<std::path::PathBuf> {
     let python = venv.join("bin/python");
     let ok = std::process::Command::new(&python)
         .args(["-c", "import pinocchio"])
+        .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .status()
         .is_ok_and(|s| s.success());
     ok.then_some(python)
 }
 
-/// Regenerates [`DYNAMICS_FIXTURE`] into `out` with Pinocchio, over a debug `modrob`
-/// built for it; `Ok(false)` when no Pinocchio venv is at hand.
-fn dynamics_fixture(root: &Path, out: &Path) -> Result<bool, String> {
-    let Some(python) = pinocchio_python(root) else {
-        return Ok(false);
-    };
+/// Builds the debug `modrob` the Pinocchio scripts call; its path.
+fn debug_modrob(root: &Path) -> Result<std::path::PathBuf, String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let built = std::process::Command::new(&cargo)
         .args(["build", "-q", "-p", "modrob", "--bin", "modrob"])
@@ -143,51 +162,72 @@ fn dynamics_fixture(root: &Path, out: &Path) -> Result<bool, String> {
     }
     let target =
         std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), Into::into);
-    let modrob = target.join("debug/modrob");
+    Ok(target.join("debug/modrob"))
+}
+
+/// Regenerates `f` into `out`.
+fn pinocchio_fixture(
+    root: &Path,
+    python: &Path,
+    modrob: &Path,
+    f: &PinocchioFixture,
+    out: &Path,
+) -> Result<(), String> {
     let status = std::process::Command::new(python)
-        .arg(root.join("benches/reference/dynamics_pinocchio.py"))
+        .arg(root.join("benches/reference").join(f.script))
         .arg(root)
         .arg(out)
-        .arg(&modrob)
+        .arg(modrob)
         .status()
-        .map_err(|e| format!("dynamics_pinocchio.py: {e}"))?;
+        .map_err(|e| format!("{}: {e}", f.script))?;
     if status.success() {
-        Ok(true)
+        Ok(())
     } else {
-        Err(format!("dynamics_pinocchio.py failed ({status})"))
+        Err(format!("{} failed ({status})", f.script))
     }
 }
 
-/// Regenerates or checks [`DYNAMICS_FIXTURE`]; pushes onto `stale` when a check
-/// finds it differs. `Err` when the script fails.
-fn dynamics(root: &Path, check: bool, stale: &mut Vec<String>) -> Result<(), String> {
-    let path = root.join(DYNAMICS_FIXTURE);
-    let skipped =
-        "no Pinocchio venv; make one with `bash benches/reference/venv.sh` or set PINOCCHIO_VENV";
-    if !check {
-        if dynamics_fixture(root, &path)? {
-            println!("wrote {DYNAMICS_FIXTURE}");
-        } else {
-            println!("xtask fixtures: {DYNAMICS_FIXTURE} skipped ({skipped})");
+/// Regenerates or checks every [`PINOCCHIO_FIXTURES`] entry where the Pinocchio venv
+/// is at hand (the scripts are seeded: a check regenerates into a scratch file and
+/// compares bytes); pushes onto `stale` what a check finds different. `Err` when a
+/// script fails.
+fn pinocchio_fixtures(root: &Path, check: bool, stale: &mut Vec<String>) -> Result<(), String> {
+    let Some(python) = pinocchio_python(root) else {
+        for f in PINOCCHIO_FIXTURES {
+            println!(
+                "xtask fixtures{}: {} skipped (no Pinocchio venv; make one with `bash benches/reference/venv.sh` or set PINOCCHIO_VENV)",
+                if check { " --check" } else { "" },
+                f.path
+            );
         }
         return Ok(());
-    }
-    let scratch = std::env::temp_dir().join(format!("modrob-dynamics-{}.json", std::process::id()));
-    let made = dynamics_fixture(root, &scratch)?;
-    if !made {
-        println!("xtask fixtures --check: {DYNAMICS_FIXTURE} not checked ({skipped})");
-        return Ok(());
-    }
-    let fresh = std::fs::read_to_string(&scratch).map_err(|e| e.to_string())?;
-    let _ = std::fs::remove_file(&scratch);
-    match std::fs::read_to_string(&path) {
-        Ok(old) if old == fresh => {
-            println!("xtask fixtures --check: {DYNAMICS_FIXTURE} up to date")
+    };
+    let modrob = debug_modrob(root)?;
+    for f in PINOCCHIO_FIXTURES {
+        let path = root.join(f.path);
+        if !check {
+            pinocchio_fixture(root, &python, &modrob, f, &path)
+                .map_err(|e| format!("{}: {e}", f.path))?;
+            println!("wrote {}", f.path);
+            continue;
         }
-        Ok(_) => stale.push(format!(
-            "{DYNAMICS_FIXTURE} differs from what dynamics_pinocchio.py computes"
-        )),
-        Err(e) => stale.push(format!("{DYNAMICS_FIXTURE}: {e}")),
+        let scratch = std::env::temp_dir().join(format!(
+            "modrob-{}-{}.json",
+            f.script.trim_end_matches(".py"),
+            std::process::id()
+        ));
+        pinocchio_fixture(root, &python, &modrob, f, &scratch)
+            .map_err(|e| format!("{}: {e}", f.path))?;
+        let fresh = std::fs::read_to_string(&scratch).map_err(|e| e.to_string())?;
+        let _ = std::fs::remove_file(&scratch);
+        match std::fs::read_to_string(&path) {
+            Ok(old) if old == fresh => println!("xtask fixtures --check: {} up to date", f.path),
+            Ok(_) => stale.push(format!(
+                "{} differs from what {} computes",
+                f.path, f.script
+            )),
+            Err(e) => stale.push(format!("{}: {e}", f.path)),
+        }
     }
     Ok(())
 }
@@ -195,8 +235,8 @@ fn dynamics(root: &Path, check: bool, stale: &mut Vec<String>) -> Result<(), Str
 /// Writes every generated fixture (or, with `check`, compares it with what is committed).
 pub fn run(root: &Path, check: bool) -> ExitCode {
     let mut stale = Vec::new();
-    if let Err(e) = dynamics(root, check, &mut stale) {
-        eprintln!("xtask fixtures: {DYNAMICS_FIXTURE}: {e}");
+    if let Err(e) = pinocchio_fixtures(root, check, &mut stale) {
+        eprintln!("xtask fixtures: {e}");
         return ExitCode::FAILURE;
     }
     // the Timor-derived reference numbers, where Timor-python is at hand: the

@@ -12,10 +12,10 @@
 //! [`solid::joint_radius`] from its predecessor port's centre to its successor port's
 //! centre ([`JointEnds`]; its length changes with a prismatic joint). An assembly's
 //! bodies are its module database's collision geometry: boxes, cylinders (along
-//! `z`), spheres, and STL meshes taken as their **convex hulls** (a body whose
-//! collision meshes are in another format, such as IMPROV's VRML convex
-//! decompositions, is checked with its visual geometry, [`checked_geometry`]) — a solid, as the
-//! modules are, where a triangle soup would miss a body wholly inside another and
+//! `z`), spheres, STL meshes taken as their **convex hulls**, and convex
+//! decompositions in VRML (`.wrl`, as IMPROV's `convexDecompose/` files: one hull per
+//! piece; a body whose collision meshes are in another format is checked with its
+//! visual geometry, [`checked_geometry`]) — a solid, as the modules are, where a triangle soup would miss a body wholly inside another and
 //! makes every query a traversal of its triangles; a module's shell is close to
 //! convex, and a hull over-approximates it, so a posture found collision-free is.
 //!
@@ -51,7 +51,7 @@
 
 use crate::assembly::{urdf_body_name, AssemblyModel, NodeKind};
 use crate::error::KinematicsError;
-use crate::mesh::read_stl;
+use crate::mesh::{read_convex_pieces, read_stl};
 use crate::model::Model;
 use crate::se3::Pose;
 use crate::solid::{self, JointEnds};
@@ -195,7 +195,9 @@ fn shape_error(what: &str, problem: impl std::fmt::Display) -> KinematicsError {
 }
 
 /// The parry shape of `g` and its placement in its frame; `what` names it in errors.
-fn geometry_shape(g: &Geometry, what: &str) -> Result<(SharedShape, Pose), KinematicsError> {
+/// The parry shapes of one geometry and their placements in the body frame: one
+/// shape, or, for a convex decomposition (a VRML `.wrl` mesh), one hull per piece.
+fn geometry_shapes(g: &Geometry, what: &str) -> Result<Vec<(SharedShape, Pose)>, KinematicsError> {
     let positive = |x: f64, name: &str| {
         if x.is_finite() && x > 0.0 {
             Ok(x)
@@ -206,7 +208,7 @@ fn geometry_shape(g: &Geometry, what: &str) -> Result<(SharedShape, Pose), Kinem
             ))
         }
     };
-    Ok(match &g.shape {
+    Ok(vec![match &g.shape {
         Shape::Box { size } => {
             for k in 0..3 {
                 positive(size[k], "box side")?;
@@ -225,8 +227,33 @@ fn geometry_shape(g: &Geometry, what: &str) -> Result<(SharedShape, Pose), Kinem
             g.pose,
         ),
         Shape::Mesh {
-            resolved, scale, ..
+            file,
+            resolved,
+            scale,
         } => {
+            let hull = |points: &[PVector], piece: &str| {
+                SharedShape::convex_hull(points).ok_or_else(|| {
+                    shape_error(
+                        what,
+                        format!(
+                            "the mesh {}{piece} has no solid convex hull",
+                            resolved.display()
+                        ),
+                    )
+                })
+            };
+            if is_convex_decomposition(file) {
+                let pieces = read_convex_pieces(resolved).map_err(|e| shape_error(what, e))?;
+                return pieces
+                    .iter()
+                    .enumerate()
+                    .map(|(k, piece)| {
+                        let points: Vec<PVector> =
+                            piece.iter().map(|v| pv(&v.component_mul(scale))).collect();
+                        Ok((hull(&points, &format!(" (piece {})", k + 1))?, g.pose))
+                    })
+                    .collect();
+            }
             let mesh = read_stl(resolved).map_err(|e| shape_error(what, e))?;
             let points: Vec<PVector> = mesh
                 .triangles
@@ -234,15 +261,15 @@ fn geometry_shape(g: &Geometry, what: &str) -> Result<(SharedShape, Pose), Kinem
                 .flatten()
                 .map(|v| pv(&v.component_mul(scale)))
                 .collect();
-            let hull = SharedShape::convex_hull(&points).ok_or_else(|| {
-                shape_error(
-                    what,
-                    format!("the mesh {} has no solid convex hull", resolved.display()),
-                )
-            })?;
-            (hull, g.pose)
+            (hull(&points, "")?, g.pose)
         }
-    })
+    }])
+}
+
+/// Whether a mesh file is a convex decomposition in VRML (`.wrl`), read as one
+/// convex piece per shape ([`read_convex_pieces`]).
+fn is_convex_decomposition(file: &str) -> bool {
+    file.to_ascii_lowercase().ends_with(".wrl")
 }
 
 /// The geometry of `body` that is checked: its collision geometry, or, when that
@@ -250,7 +277,9 @@ fn geometry_shape(g: &Geometry, what: &str) -> Result<(SharedShape, Pose), Kinem
 /// files), its visual geometry.
 pub fn checked_geometry(body: &modrob_aim::module::Body) -> &[Geometry] {
     let readable = body.collision.iter().all(|g| match &g.shape {
-        Shape::Mesh { file, .. } => file.to_ascii_lowercase().ends_with(".stl"),
+        Shape::Mesh { file, .. } => {
+            file.to_ascii_lowercase().ends_with(".stl") || is_convex_decomposition(file)
+        }
         _ => true,
     });
     if readable || body.visual.is_empty() {
@@ -394,18 +423,19 @@ impl CollisionModel {
             let name = urdf_body_name(db, model, module, body);
             let k = names.len();
             for (g, geometry) in checked_geometry(b).iter().enumerate() {
-                let (shape, placement) = geometry_shape(
+                for (shape, placement) in geometry_shapes(
                     geometry,
                     &format!("body {name}, collision geometry {}", g + 1),
-                )?;
-                colliders.push(Collider {
-                    body: k,
-                    attach: Attach::Frame {
-                        frame: i,
-                        placement,
-                    },
-                    shape,
-                });
+                )? {
+                    colliders.push(Collider {
+                        body: k,
+                        attach: Attach::Frame {
+                            frame: i,
+                            placement,
+                        },
+                        shape,
+                    });
+                }
             }
             names.push(name);
             bodies.push((i, module, body));
@@ -453,20 +483,23 @@ impl CollisionModel {
     pub fn with_obstacles(mut self, obstacles: &[Obstacle]) -> Result<Self, KinematicsError> {
         for o in obstacles {
             let k = self.names.len();
-            let (shape, placement) = geometry_shape(
+            let shapes = geometry_shapes(
                 &Geometry {
                     shape: o.geometry.shape.clone(),
                     pose: Pose::identity(),
                 },
                 &format!("obstacle `{}`", o.name),
             )?;
-            self.colliders.push(Collider {
-                body: k,
-                attach: Attach::World(o.geometry.pose * placement),
-                shape,
-            });
+            let first = self.colliders.len();
+            for (shape, placement) in shapes {
+                self.colliders.push(Collider {
+                    body: k,
+                    attach: Attach::World(o.geometry.pose * placement),
+                    shape,
+                });
+            }
             self.names.push(o.name.clone());
-            self.of_body.push(vec![self.colliders.len() - 1]);
+            self.of_body.push((first..self.colliders.len()).collect());
             for b in 0..self.robot_bodies {
                 self.obstacle_pairs.push((b, k));
             }

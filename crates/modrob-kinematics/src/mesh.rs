@@ -1,7 +1,8 @@
 //! Triangle meshes of module databases (drawn by modrob-draw, checked for collisions
 //! by [`crate::collision`]): STL files, binary or ASCII, read with
 //! `stl_io`, checked before and after (size against the binary header's triangle
-//! count, finite coordinates), every error naming the file.
+//! count, finite coordinates), every error naming the file; and convex
+//! decompositions in VRML 2.0 ([`read_convex_pieces`]), one point set per piece.
 //!
 //! A binary STL's 80-byte header is free text and some exporters begin it with
 //! `solid` (IMPROV's `L11.stl` does), which `stl_io` would take for an ASCII file: a
@@ -214,6 +215,147 @@ fn read_with_stl_io(
         })?);
     }
     Ok(triangles)
+}
+
+/// The largest VRML file read for a convex decomposition: 64 MiB.
+pub const MAX_VRML_BYTES: u64 = 64 << 20;
+
+/// Reads a convex decomposition in VRML 2.0 (`.wrl`, as boundingmesh and V-HACD
+/// write them and IMPROV's `convexDecompose/` files are): the points of every
+/// `Shape`'s `IndexedFaceSet`, one point set per convex piece, in the file's frame.
+/// See [`parse_vrml_pieces`].
+pub fn read_convex_pieces(path: &Path) -> Result<Vec<Vec<Vector3<f64>>>, MeshError> {
+    let name = path.display().to_string();
+    let meta = std::fs::metadata(path)
+        .map_err(|e| mesh_error(&name, format!("cannot read the VRML file: {e}")))?;
+    if meta.len() > MAX_VRML_BYTES {
+        return Err(mesh_error(
+            &name,
+            format!(
+                "{} bytes is more than the {MAX_VRML_BYTES} bytes a VRML file may have here",
+                meta.len()
+            ),
+        ));
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| mesh_error(&name, format!("cannot read the VRML file as text: {e}")))?;
+    parse_vrml_pieces(&text, &name)
+}
+
+/// The convex pieces of a VRML 2.0 text (`name` names it in errors): each
+/// `Coordinate { point [ x y z, … ] }` is one piece. Only the flat subset that
+/// convex-decomposition tools write is read — `Shape`s side by side, no
+/// `Transform`, `DEF`/`USE`, `Inline` or `PROTO` (which would move or repeat
+/// pieces; refused, by name, rather than read wrong); appearance and face indices
+/// are skipped (a piece is the hull of its points).
+///
+/// ```
+/// use modrob_kinematics::mesh::parse_vrml_pieces;
+/// let wrl = "#VRML V2.0 utf8\nShape { geometry IndexedFaceSet { coord Coordinate {\n\
+///            point [ 0 0 0, 1 0 0, 0 1 0, 0 0 1 ] } coordIndex [ 0, 1, 2, -1 ] } }\n";
+/// let pieces = parse_vrml_pieces(wrl, "p.wrl").unwrap();
+/// assert_eq!(pieces.len(), 1);
+/// assert_eq!(pieces[0].len(), 4);
+/// let e = parse_vrml_pieces("#VRML V2.0 utf8\nTransform { }", "t.wrl").unwrap_err();
+/// assert!(e.to_string().contains("t.wrl") && e.to_string().contains("Transform"), "{e}");
+/// ```
+pub fn parse_vrml_pieces(text: &str, name: &str) -> Result<Vec<Vec<Vector3<f64>>>, MeshError> {
+    if !text.starts_with("#VRML V2.0") {
+        return Err(mesh_error(
+            name,
+            "not a VRML 2.0 file (its first line is not `#VRML V2.0 …`)",
+        ));
+    }
+    // tokens with their line numbers; comments run from `#` to the end of the line
+    let mut tokens: Vec<(&str, usize)> = Vec::new();
+    for (l, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("");
+        let mut rest = line;
+        while !rest.is_empty() {
+            let rest_trim = rest.trim_start_matches(|c: char| c.is_whitespace() || c == ',');
+            if rest_trim.is_empty() {
+                break;
+            }
+            let (tok, after) = match rest_trim.chars().next() {
+                Some(c @ ('[' | ']' | '{' | '}')) => rest_trim.split_at(c.len_utf8()),
+                _ => {
+                    let end = rest_trim
+                        .find(|c: char| {
+                            c.is_whitespace() || matches!(c, ',' | '[' | ']' | '{' | '}')
+                        })
+                        .unwrap_or(rest_trim.len());
+                    rest_trim.split_at(end)
+                }
+            };
+            tokens.push((tok, l + 1));
+            rest = after;
+        }
+    }
+    let mut pieces = Vec::new();
+    let mut i = 0;
+    while i < tokens.len() {
+        let (tok, line) = tokens[i];
+        match tok {
+            "Transform" | "DEF" | "USE" | "Inline" | "PROTO" | "EXTERNPROTO" => {
+                return Err(mesh_error(
+                    name,
+                    format!(
+                        "line {line}: `{tok}` is not read here (only flat convex decompositions: Shapes with IndexedFaceSet points)"
+                    ),
+                ));
+            }
+            "point" if tokens.get(i + 1).is_some_and(|t| t.0 == "[") => {
+                let mut coords = Vec::new();
+                i += 2;
+                loop {
+                    let Some(&(t, l)) = tokens.get(i) else {
+                        return Err(mesh_error(
+                            name,
+                            format!("line {line}: the point list is not closed by `]`"),
+                        ));
+                    };
+                    if t == "]" {
+                        break;
+                    }
+                    let x: f64 = t.parse().map_err(|_| {
+                        mesh_error(name, format!("line {l}: `{t}` is not a coordinate"))
+                    })?;
+                    if !x.is_finite() {
+                        return Err(mesh_error(
+                            name,
+                            format!("line {l}: coordinate `{t}` is not a finite number"),
+                        ));
+                    }
+                    coords.push(x);
+                    i += 1;
+                }
+                if coords.len() % 3 != 0 {
+                    return Err(mesh_error(
+                        name,
+                        format!(
+                            "line {line}: {} coordinates do not make whole points (x y z each)",
+                            coords.len()
+                        ),
+                    ));
+                }
+                pieces.push(
+                    coords
+                        .chunks_exact(3)
+                        .map(|c| Vector3::new(c[0], c[1], c[2]))
+                        .collect(),
+                );
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    if pieces.is_empty() {
+        return Err(mesh_error(
+            name,
+            "no convex piece: the file has no `point [ … ]` list",
+        ));
+    }
+    Ok(pieces)
 }
 
 #[cfg(test)]

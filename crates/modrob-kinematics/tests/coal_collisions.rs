@@ -5,12 +5,13 @@
 //! `benches/reference/collide_coal.sh` from the URDFs `modrob urdf` writes, over the
 //! pair set modrob checks (`modrob collide --list-pairs`); the postures are drawn by
 //! splitmix64 from the seed and ranges it records, here as there. Each posture's
-//! verdict and colliding pairs must equal coal's, but where the script recorded a
-//! disagreement (with coal's own distance of each pair the verdicts differ on); the
-//! least distance of postures apart must equal coal's to `1e-6` more than the largest
-//! difference the script recorded for that robot (8.7e-7 on the 6-DOF arm, 2e-11 on
-//! the primitives; larger, and not yet explained, on the 3-R arm, the hexapod and
-//! IMPROV).
+//! verdict and colliding pairs must equal coal's; where the script recorded a
+//! disagreement, they must equal the script's independent verdict of each pair the
+//! two differ on (a linear programme over the convex sets' vertices: see
+//! `collide_coal.py`). The least distance of postures apart must equal coal's to
+//! `1e-6` more than the largest difference the script recorded for that robot
+//! (2.7e-6 on the 3-R arm, 8.7e-7 on the 6-DOF arm, 6.9e-7 on IMPROV, 2.6e-10 on the
+//! hexapod, 2.3e-11 on the primitives).
 
 use modrob_aim::cobra::Assembly;
 use modrob_aim::{Aim, Catalog, ModuleDb};
@@ -123,14 +124,20 @@ fn self_collision_verdicts_equal_coals() {
             .collect();
         let rows = r["postures"].as_array().unwrap();
         let qs = postures(r["seed"].as_u64().unwrap(), &ranges, rows.len());
-        let excused: Vec<u64> = r["disagreements"]
+        // posture → the independent verdicts of the pairs coal and modrob differ on
+        let independent: Vec<(u64, &Vec<Value>)> = r["disagreements"]
             .as_array()
             .unwrap()
             .iter()
-            .map(|d| d["posture"].as_u64().unwrap())
+            .map(|d| {
+                (
+                    d["posture"].as_u64().unwrap(),
+                    d["independent"].as_array().unwrap(),
+                )
+            })
             .collect();
         // the least distances of postures apart differ from coal's by at most what
-        // the script recorded (not yet explained for every robot: see the report)
+        // the script recorded
         let recorded_gap = r["max_min_distance_difference"].as_f64().unwrap();
         let mut cd = CollisionData::new(&cm);
         let names = cm.body_names().to_vec();
@@ -142,14 +149,30 @@ fn self_collision_verdicts_equal_coals() {
                 .map(|&(a, b)| [names[a].as_str(), names[b].as_str()])
                 .collect();
             ours.sort();
-            let theirs: Vec<[&str; 2]> = row["pairs"]
+            let mut theirs: Vec<[&str; 2]> = row["pairs"]
                 .as_array()
                 .unwrap()
                 .iter()
                 .map(|p| [p[0].as_str().unwrap(), p[1].as_str().unwrap()])
                 .collect();
             colliding += usize::from(!theirs.is_empty());
-            if excused.contains(&(i as u64)) {
+            if let Some((_, verdicts)) = independent.iter().find(|(p, _)| *p == i as u64) {
+                // where coal and modrob differ, the independent test decides
+                for v in verdicts.iter() {
+                    let pair = [v[0].as_str().unwrap(), v[1].as_str().unwrap()];
+                    let meet = v[2]
+                        .as_bool()
+                        .unwrap_or_else(|| panic!("{name}, posture {i}: {pair:?} undecided"));
+                    theirs.retain(|p| *p != pair);
+                    if meet {
+                        theirs.push(pair);
+                    }
+                }
+                theirs.sort();
+                assert_eq!(
+                    ours, theirs,
+                    "{name}, posture {i} (independent verdict): {q:?}"
+                );
                 continue;
             }
             assert_eq!(ours, theirs, "{name}, posture {i}: {q:?}");

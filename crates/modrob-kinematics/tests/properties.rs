@@ -440,3 +440,49 @@ fn ik_full_pose_success_rate() {
     }
     assert!(ok >= 297, "{ok} of 300 converged");
 }
+
+/// A VRML convex decomposition as the tools write it: one `Shape` per piece.
+fn vrml_of(pieces: &[Vec<[f64; 3]>]) -> String {
+    let mut s = String::from("#VRML V2.0 utf8\n\n#Created by a test\n\n");
+    for piece in pieces {
+        s.push_str("Shape {\n\tappearance Appearance { material Material { diffuseColor 1 1 1 } }\ngeometry IndexedFaceSet {\n\tcoord Coordinate {\n\t\tpoint [\n");
+        for p in piece {
+            s.push_str(&format!("\t\t\t{:?} {:?} {:?}, \n", p[0], p[1], p[2]));
+        }
+        s.push_str("\t\t]\n\t}\n\tcoordIndex [ 0, 1, 2, -1, ]\n}\n}\n");
+    }
+    s
+}
+
+proptest! {
+    /// The convex pieces of a VRML decomposition read back as written.
+    #[test]
+    fn vrml_pieces_read_back(pieces in proptest::collection::vec(
+        proptest::collection::vec(proptest::array::uniform3(-10.0f64..10.0), 1..12), 1..5)) {
+        let read = modrob_kinematics::mesh::parse_vrml_pieces(&vrml_of(&pieces), "t.wrl").unwrap();
+        prop_assert_eq!(read.len(), pieces.len());
+        for (r, p) in read.iter().zip(&pieces) {
+            prop_assert_eq!(r.len(), p.len());
+            for (a, b) in r.iter().zip(p) {
+                prop_assert_eq!([a.x, a.y, a.z], *b);
+            }
+        }
+    }
+
+    /// Any text, and any cut or altered decomposition, is read or refused with an
+    /// error naming the file; never a panic.
+    #[test]
+    fn vrml_reader_never_panics(text in "\\PC{0,200}", cut in 0usize..400, junk in "[\\[\\]{},#a-z0-9. -]{0,12}") {
+        let _ = modrob_kinematics::mesh::parse_vrml_pieces(&text, "any.wrl");
+        let good = vrml_of(&[vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]]);
+        let mut at = cut.min(good.len());
+        while !good.is_char_boundary(at) {
+            at -= 1;
+        }
+        for t in [good[..at].to_string(), format!("{}{junk}{}", &good[..at], &good[at..])] {
+            if let Err(e) = modrob_kinematics::mesh::parse_vrml_pieces(&t, "cut.wrl") {
+                prop_assert!(e.to_string().starts_with("cut.wrl"), "{}", e);
+            }
+        }
+    }
+}
