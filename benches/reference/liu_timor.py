@@ -20,6 +20,6 @@ for c in cases:
         for _ in range(max(1, repeats // 3)):
             t = time.perf_counter(); m = sum(1 for _ in Science2019(db, **c["args"])); best_list = min(best_list, time.perf_counter() - t)
         assert n == m, (n, m)
-    out.append({"db": c["db"], "args": c["args"], "count": n, "count_s": best_count, "list_s": best_list,
+    out.append({"key": c["key"], "db": c["db"], "args": c["args"], "count": n, "count_s": best_count, "list_s": best_list,
                 "count_only": bool(c.get("count_only"))})
 print(json.dumps(out))

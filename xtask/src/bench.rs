@@ -557,6 +557,7 @@ fn bench_of(group: &str) -> Option<&'static str> {
         "task_optimal" => "task",
         "planar_force_closure" | "planar_c3_grid" => "fc2d",
         "fc3d" => "fc3d",
+        "liu_count" => "modules",
         _ => return None,
     })
 }
@@ -929,6 +930,16 @@ fn script_rows(script: &str, v: &Value, stamp: &Stamp) -> Result<Vec<Row>, Strin
                     "Timor-python `len(Science2019(...))`".into(),
                     f(&c["count_s"], "count_s")? * 1e9,
                 ));
+                if !c["modrob_count_in_process_s"].is_null() {
+                    rows.push(row(
+                        format!("liu/{db}_{slug}_count_in_process"),
+                        "the same count in-process: `LiuRules::space` + `LiuSpace::count` over the database already read (criterion bench `modules`, median)"
+                            .into(),
+                        f(&c["modrob_count_in_process_s"], "modrob_count_in_process_s")? * 1e9,
+                        "Timor-python `len(Science2019(...))`".into(),
+                        f(&c["count_s"], "count_s")? * 1e9,
+                    ));
+                }
                 if !c["list_s"].is_null() {
                     rows.push(row(
                         format!("liu/{db}_{slug}_list"),
@@ -1170,11 +1181,12 @@ mod tests {
                    {"db": "IMPROV", "args": {"min_dof": 1, "max_dof": 3}, "count": 16, "count_s": 0.018, "list_s": 0.02, "count_only": false,
                     "modrob_count_s": 0.0095, "modrob_list_s": 0.013},
                    {"db": "IMPROV", "args": {"min_dof": 0, "max_dof": 8}, "count": 65576985620, "count_s": 0.19, "list_s": null, "count_only": true,
-                    "modrob_count_s": 0.0168, "modrob_list_s": null}]}"#,
+                    "modrob_count_s": 0.0168, "modrob_count_in_process_s": 0.00002, "modrob_list_s": null}]}"#,
                 &[
                     "liu/IMPROV_maxd3_mind1_count",
                     "liu/IMPROV_maxd3_mind1_list",
                     "liu/IMPROV_maxd8_mind0_count",
+                    "liu/IMPROV_maxd8_mind0_count_in_process",
                 ],
             ),
             (
