@@ -24,6 +24,8 @@
 //!   and NSGA-II (Chapter 8's future work); all parallel (rayon) and deterministic
 //!   for a seed whatever the thread count.
 //! - [`escalate`]: DOF escalation (6.3.1).
+//! - [`interference`]: the MAP proxy for link interference (Example 6.4) beside
+//!   the self-collision check of the robot's bodies.
 //! - [`spec`]: the task file (TOML).
 //! - [`tolerance`]: every tolerance and default, in one place.
 //!
@@ -43,6 +45,7 @@
 pub mod acef;
 pub mod error;
 pub mod escalate;
+pub mod interference;
 pub mod modules;
 pub mod obstacle;
 pub mod preference;

@@ -369,8 +369,126 @@ pub fn pages() -> Result<Vec<Page>, String> {
         ));
     }
     let _ = writeln!(p, "Every number above is from `mode = \"{}\"`. The thesis' own ACEF — capped NIK, first solution, a miss scored 0 (`mode = \"thesis-cap\"`, `branch = \"first\"`) — on the prism spaces: {}.\n", CheckMode::Decided.name(), cap.join("; "));
-    Ok(vec![Page {
-        name: "chapter6-task-optimal.md".into(),
+    Ok(vec![
+        Page {
+            name: "chapter6-task-optimal.md".into(),
+            content: p,
+        },
+        interference_page()?,
+    ])
+}
+
+/// Postures sampled per configuration on the interference page, and their seed.
+const INTERFERENCE_SAMPLES: usize = 64;
+const INTERFERENCE_SEED: u64 = 1;
+
+/// Example 6.4's proxy for link interference (the `different-ends` MAP) beside the
+/// self-collision check, on the spaces of Examples 6.6 and 6.7/6.8 (issue #22, item 5).
+fn interference_page() -> Result<Page, String> {
+    use modrob_task::interference::{interference_rows, InterferenceSummary};
+    let c = Catalog::thesis();
+    let port = super::mounting_port(&c);
+    let mut p = String::new();
+    let _ = writeln!(
+        p,
+        "# Chapter 6: the MAP's link-interference proxy beside a collision check
+"
+    );
+    let _ = writeln!(
+        p,
+        "Chapter 6 has no geometry. Example 6.4 keeps link interference down by a module assembly preference (Def. 6.2): \"minimum link interference\" sets to zero the MAP of the joint patterns \"in which two joints are attached to the same end of the prism\" (the `different-ends` rule). Here that proxy's verdict on every configuration of a thesis space is put beside what the bodies do: the self-collision check of `modrob_kinematics::collision` (the link boxes and joint cylinders that the drawings and the URDF use; a joint with its two links, and the two links it joins, not checked) at the posture the ACEF chose for each task point (`decided` check, `best` branch), and over {INTERFERENCE_SAMPLES} postures per configuration drawn from the joint ranges (the NIK's seeded start generator, seed {INTERFERENCE_SEED}). The ACEF runs with the redundancy rule alone (`no-collinear`), so that the configurations the proxy refuses are evaluated too; robots stand on FB port {port}.\n"
+    );
+    let proxy = Preference::builtin(&["different-ends"]).map_err(|e| e.to_string())?;
+    for (title, task, links) in [
+        (
+            "Example 6.6: 3-DOF serial R robots of prisms, Table 6.2's points",
+            TaskSpec::table_6_2(),
+            3,
+        ),
+        (
+            "Examples 6.7/6.8: the same robots at Table 6.3's points",
+            TaskSpec::table_6_3(),
+            3,
+        ),
+    ] {
+        let acef = Acef::new(
+            &c,
+            task,
+            Criterion::Manipulability,
+            Preference::builtin(&["no-collinear"]).map_err(|e| e.to_string())?,
+            WorkspaceCheck::default(),
+        )
+        .map_err(|e| e.to_string())?;
+        // the redundancy rule prunes the enumeration; the proxy's refusals stay in
+        let sp = Problem::new(acef, &Structure::serial_r(links)).map_err(|e| e.to_string())?;
+        let rows = interference_rows(&sp, &proxy, INTERFERENCE_SAMPLES, INTERFERENCE_SEED)
+            .map_err(|e| e.to_string())?;
+        let sum = InterferenceSummary::of(&rows);
+        let _ = writeln!(p, "## {title}\n");
+        let _ = writeln!(p, "{} configurations (the distinct ones with no collinear joints, RobotEnumerate pruned by `no-collinear`).\n", rows.len());
+        let _ = writeln!(p, "| | no chosen task posture collides | some chosen task posture collides | no task point reached | mean share of sampled postures in collision |");
+        let _ = writeln!(p, "|---|---:|---:|---:|---:|");
+        let _ = writeln!(
+            p,
+            "| proxy allows (`different-ends` passes) | {} | {} | {} | {:.3} |",
+            sum.allows_free, sum.allows_colliding, sum.allows_unreached, sum.allows_sampled_share
+        );
+        let _ = writeln!(
+            p,
+            "| proxy refuses | {} | {} | {} | {:.3} |\n",
+            sum.refuses_free,
+            sum.refuses_colliding,
+            sum.refuses_unreached,
+            sum.refuses_sampled_share
+        );
+        let reaching = rows.iter().filter(|r| r.reached > 0).count();
+        let _ = writeln!(
+            p,
+            "On the {reaching} configurations that reach some task point the proxy and the check at the task disagree on {} ({} allowed that collide at a task posture, {} refused that do the task without interference).\n",
+            sum.disagreements(),
+            sum.allows_colliding,
+            sum.refuses_free
+        );
+        // the optimum under the proxy, and under the real check in its place
+        let best = |keep: &dyn Fn(&modrob_task::interference::InterferenceRow) -> bool| {
+            rows.iter()
+                .filter(|r| keep(r))
+                .max_by(|a, b| a.psi.total_cmp(&b.psi))
+                .map(|r| (r.psi, r.aim.clone()))
+        };
+        let by_proxy = best(&|r| r.proxy_allows);
+        let by_check = best(&|r| r.reached > 0 && !r.collides_at_task());
+        match (&by_proxy, &by_check) {
+            (Some((a, aa)), Some((b, ab))) => {
+                let same = if aa == ab {
+                    "the same configuration"
+                } else {
+                    "different configurations"
+                };
+                let _ = writeln!(
+                    p,
+                    "The optimum over the configurations the proxy allows, Ψ* = {a:.4}; over those whose chosen task postures are collision-free, Ψ* = {b:.4} ({same}).\n"
+                );
+                if aa != ab {
+                    let _ = writeln!(
+                        p,
+                        "Under the proxy:\n\n{}\nUnder the collision check:\n\n{}",
+                        code(aa),
+                        code(ab)
+                    );
+                }
+            }
+            _ => {
+                let _ = writeln!(p, "No optimum to compare (no configuration of one kind).\n");
+            }
+        }
+    }
+    let _ = writeln!(
+        p,
+        "The check is a verdict on the postures the ACEF chose, not a search for collision-free ones: a robot whose chosen posture collides may have another IK branch that does not."
+    );
+    Ok(Page {
+        name: "chapter6-interference.md".into(),
         content: p,
-    }])
+    })
 }
