@@ -18,6 +18,7 @@ use crate::robot::{AimRobot, TaskRobot};
 use crate::task::{measures, total_performance, Criterion, JacobianMeasures, TaskPoint, TaskSpec};
 use crate::tolerance;
 use modrob_aim::{Aim, Catalog};
+use modrob_kinematics::collision::{CollisionModel, Obstacle};
 use modrob_kinematics::ik::IkModel;
 use modrob_kinematics::{Data, IkOptions, IkTarget, Model, Pose, Starts};
 use nalgebra::{DMatrix, Point3, Vector3};
@@ -173,6 +174,15 @@ pub struct WorkspaceCheck {
     /// values come within the tolerance of it, so Ψ is the same without it; without
     /// it the decided mode cannot prove a point out of reach (it stays undecided).
     pub prune: bool,
+    /// Require collision-free postures (issue #22, item 5): an IK solution whose
+    /// posture collides with itself (the bodies of
+    /// `modrob_kinematics::collision`, pairs adjacent through a joint skipped) or
+    /// with the workcell's obstacles ([`Acef::with_obstacles`]) is rejected like one
+    /// that did not converge, so the NIK goes on to the next start, and a branch is
+    /// kept only when collision-free. A point reached only in collision is then
+    /// undecided (the reach bound knows no bodies). Off by default (the thesis' check
+    /// has no geometry).
+    pub collision_free: bool,
 }
 
 impl Default for WorkspaceCheck {
@@ -189,6 +199,7 @@ impl Default for WorkspaceCheck {
             branch: Branch::Best,
             mode: CheckMode::Decided,
             prune: true,
+            collision_free: false,
         }
     }
 }
@@ -372,6 +383,9 @@ pub struct Acef<'c> {
     check: WorkspaceCheck,
     /// The base module's frame in the world frame of the task points.
     base_pose: Pose,
+    /// Workcell obstacles, poses in the world frame of the task points (checked with
+    /// [`WorkspaceCheck::collision_free`]).
+    obstacles: Vec<Obstacle>,
     undecided: AtomicU64,
 }
 
@@ -393,8 +407,41 @@ impl<'c> Acef<'c> {
             preference,
             check,
             base_pose: Pose::identity(),
+            obstacles: Vec::new(),
             undecided: AtomicU64::new(0),
         })
+    }
+
+    /// The same ACEF with workcell `obstacles` (poses in the world frame of the task
+    /// points), which [`WorkspaceCheck::collision_free`] checks every posture against.
+    pub fn with_obstacles(mut self, obstacles: Vec<Obstacle>) -> Self {
+        self.obstacles = obstacles;
+        self
+    }
+
+    /// The obstacles in the frame of the robot's base (the base stands at
+    /// `base_pose` in the world frame of the task points).
+    fn obstacles_in_base(&self) -> Vec<Obstacle> {
+        let to_base = self.base_pose.inverse();
+        self.obstacles
+            .iter()
+            .map(|o| {
+                let mut o = o.clone();
+                o.geometry.pose = to_base * o.geometry.pose;
+                o
+            })
+            .collect()
+    }
+
+    /// Whether the posture `q` may serve a task point: always, unless
+    /// [`WorkspaceCheck::collision_free`] asks for a collision-free one.
+    fn admissible<R: TaskRobot>(
+        &self,
+        robot: &R,
+        data: &mut Data,
+        q: &[f64],
+    ) -> Result<bool, TaskError> {
+        Ok(!self.check.collision_free || robot.collision_free(data, q)?)
     }
 
     /// The same ACEF with the base module's frame at `pose` in the world frame of
@@ -494,7 +541,12 @@ impl<'c> Acef<'c> {
         if phi == 0 {
             return Ok(e);
         }
-        let robot = AimRobot::new(Model::new(aim, self.catalog, 0)?)?;
+        let mut robot = AimRobot::new(Model::new(aim, self.catalog, 0)?)?;
+        if self.check.collision_free {
+            let cm = CollisionModel::from_aim(aim, self.catalog, robot.model())?
+                .with_obstacles(&self.obstacles_in_base())?;
+            robot = robot.with_collisions(cm);
+        }
         self.walk_robot(&robot, e, all)
     }
 
@@ -736,7 +788,7 @@ impl<'c> Acef<'c> {
         for k in 0..starts {
             from.next_into(&mut q);
             let s = robot.solve_from(data, target, &q, &once)?;
-            if s.converged {
+            if s.converged && self.admissible(robot, data, &s.angles)? {
                 return Ok(Some(Found::Reached {
                     round,
                     start: k,
@@ -845,7 +897,7 @@ impl<'c> Acef<'c> {
             for _ in start + 1..starts {
                 from.next_into(&mut q);
                 let s = robot.solve_from(data, target, &q, &once)?;
-                if s.converged {
+                if s.converged && self.admissible(robot, data, &s.angles)? {
                     solutions.push(s.angles);
                 }
             }
@@ -911,7 +963,7 @@ impl<'c> Acef<'c> {
                     if stopped {
                         let m = self.measures_at(robot, data, p, &q)?;
                         let tec = self.criterion.of(&m);
-                        if tec >= above {
+                        if tec >= above && self.admissible(robot, data, &q)? {
                             return Ok(PointEvaluation {
                                 status: PointStatus::Reached,
                                 angles: q.clone(),
@@ -935,12 +987,17 @@ impl<'c> Acef<'c> {
             if branches
                 .iter()
                 .any(|(_, b)| same_posture(&periodic, &b.angles, &angles))
+                || !self.admissible(robot, data, &angles)?
             {
                 continue;
             }
             let m = self.measures_at(robot, data, p, &angles)?;
             let tec = self.criterion.of(&m);
             branches.push((m, BranchEvaluation { tec, angles }));
+        }
+        if branches.is_empty() {
+            // every branch collides (refinement moved them into collision)
+            return Ok(PointEvaluation::not_reached(PointStatus::Undecided));
         }
         let pick = match self.check.branch {
             Branch::First => 0,

@@ -3,11 +3,13 @@
 //! [`AimRobot`]) and assemblies of real modules from a CoBRA/Timor module database
 //! ([`AssemblyModel`]): the joint variables and their starting box (the kinematics
 //! crate's [`IkModel`]), the NIK of one end frame from one start, that frame's
-//! Jacobian (5.69) and, where one is known, a sound reach bound ([`ReachBound`]).
+//! Jacobian (5.69), where one is known, a sound reach bound ([`ReachBound`]), and,
+//! where the task asks for it, whether a posture is collision-free.
 
 use crate::error::TaskError;
 use crate::reach::ReachBound;
 use modrob_kinematics::assembly::AssemblyModel;
+use modrob_kinematics::collision::{aim_clearance, CollisionData, CollisionModel};
 use modrob_kinematics::ik::IkModel;
 use modrob_kinematics::{
     end_link_jacobian_6, solve_ik_from, Data, IkOptions, IkSolution, IkTarget, KinematicsError,
@@ -41,6 +43,13 @@ pub trait TaskRobot {
     /// A sound reach bound of the end frame's origin, if the robot has one (a chain
     /// of revolute joints); `None` turns the bound off.
     fn reach_bound(&self) -> Option<ReachBound>;
+    /// Whether the posture `q` is free of self-collision and of the workcell's
+    /// obstacles, by the robot's collision model; `true` for a robot that carries
+    /// none (the ACEF asks only with `collision_free = true`, issue #22 item 5).
+    fn collision_free(&self, data: &mut Data, q: &[f64]) -> Result<bool, KinematicsError> {
+        let _ = (data, q);
+        Ok(true)
+    }
 }
 
 /// A serial chain from an AIM's base (link 1) to its one end link, the robot of
@@ -49,6 +58,8 @@ pub trait TaskRobot {
 pub struct AimRobot {
     model: Model,
     end: usize,
+    /// The bodies checked by [`TaskRobot::collision_free`], if any.
+    collision: Option<CollisionModel>,
 }
 
 impl AimRobot {
@@ -61,7 +72,11 @@ impl AimRobot {
             .filter(|&e| e != model.base())
             .collect();
         match ends[..] {
-            [end] => Ok(AimRobot { model, end }),
+            [end] => Ok(AimRobot {
+                model,
+                end,
+                collision: None,
+            }),
             _ => Err(TaskError::Structure(format!(
                 "the robot has {} end links; a serial chain from the base has one",
                 ends.len()
@@ -77,6 +92,14 @@ impl AimRobot {
     /// The end link (0-based).
     pub fn end(&self) -> usize {
         self.end
+    }
+
+    /// The same robot with `collision` (built from its AIM and model, with the
+    /// workcell's obstacles in its base frame) checked by
+    /// [`TaskRobot::collision_free`].
+    pub fn with_collisions(mut self, collision: CollisionModel) -> Self {
+        self.collision = Some(collision);
+        self
     }
 }
 
@@ -103,6 +126,13 @@ impl TaskRobot for AimRobot {
     }
     fn reach_bound(&self) -> Option<ReachBound> {
         ReachBound::new(&self.model, self.end)
+    }
+    fn collision_free(&self, data: &mut Data, q: &[f64]) -> Result<bool, KinematicsError> {
+        let Some(cm) = &self.collision else {
+            return Ok(true);
+        };
+        let mut cdata = CollisionData::new(cm);
+        Ok(aim_clearance(&self.model, data, cm, &mut cdata, q)?.collision_free)
     }
 }
 

@@ -29,6 +29,7 @@
 //! prune = true                     # use the reach bound to prove points out of reach (same Ψ)
 //! lambda_max = 0.1                 # the NIK's damping at a singularity (5.60)
 //! max_step = 2.0                   # the NIK's longest joint step per iteration
+//! collision_free = false           # require postures free of self-collision and of the [[obstacle]]s
 //!
 //! [search]
 //! method = "exhaustive"            # exhaustive | ga | sa | nsga2
@@ -255,6 +256,7 @@ struct RawCheck {
     prune: Option<bool>,
     lambda_max: Option<f64>,
     max_step: Option<f64>,
+    collision_free: Option<bool>,
 }
 
 /// The `[search]` table as written; kept in [`TaskFile`] so that `--search` can
@@ -513,6 +515,7 @@ impl TaskFile {
                 Some(m) => CheckMode::parse(m)?,
             },
             prune: ck.prune.unwrap_or(d.prune),
+            collision_free: ck.collision_free.unwrap_or(d.collision_free),
             damping: (
                 ck.lambda_max.unwrap_or(d.damping.0),
                 ck.max_step.unwrap_or(d.damping.1),
@@ -618,6 +621,11 @@ impl TaskFile {
     /// The ACEF of a task over a module database ([`crate::modules`]): Φ = 1, the
     /// base at `base_pose`; `catalog` is read only for AIMs, so any will do.
     pub fn module_acef<'c>(&self, catalog: &'c Catalog) -> Result<Acef<'c>, TaskError> {
+        if self.check.collision_free {
+            return Err(TaskError::Structure(
+                "[workspace_check] collision_free = true is checked for AIM robots over the thesis' catalogs; over a module database it is not yet".into(),
+            ));
+        }
         self.module_structure()?;
         self.acef_any(catalog)
     }
@@ -630,7 +638,10 @@ impl TaskFile {
             self.preference()?,
             self.check.clone(),
         )
-        .map(|a| a.with_base_pose(self.base_pose))
+        .map(|a| {
+            a.with_base_pose(self.base_pose)
+                .with_obstacles(self.obstacles.clone())
+        })
     }
 }
 
