@@ -969,20 +969,23 @@ impl<'c> Acef<'c> {
         Ok(measures(&task_jacobian(robot, data, q, p.rows())?))
     }
 
-    /// The TEC at `q`: for the manipulability `√det(J Jᵀ)` (6.2.2) from a
-    /// determinant, for the other criteria from the singular values.
+    /// The TEC at `q` and the task Jacobian it was read from: for the
+    /// manipulability `√det(J Jᵀ)` (6.2.2) from a determinant, for the other
+    /// criteria from the singular values.
     fn tec_at<R: TaskRobot>(
         &self,
         robot: &R,
         data: &mut Data,
         p: &TaskPoint,
         q: &[f64],
-    ) -> Result<f64, TaskError> {
-        if self.criterion != Criterion::Manipulability {
-            return Ok(self.criterion.of(&self.measures_at(robot, data, p, q)?));
-        }
+    ) -> Result<(f64, DMatrix<f64>), TaskError> {
         let j = task_jacobian(robot, data, q, p.rows())?;
-        Ok((&j * j.transpose()).determinant().max(0.0).sqrt())
+        let tec = if self.criterion == Criterion::Manipulability {
+            (&j * j.transpose()).determinant().max(0.0).sqrt()
+        } else {
+            self.criterion.of(&measures(&j))
+        };
+        Ok((tec, j))
     }
 
     /// Moves a solution of a redundant robot along its self-motion manifold to a
@@ -1007,29 +1010,34 @@ impl<'c> Acef<'c> {
         let pull = self.once(tolerance::REFINE_PULL_ITERATIONS, self.check.seed);
         let n = robot.ik().dof();
         let rows = p.rows();
-        let tec = |data: &mut Data, q: &[f64]| -> Result<f64, TaskError> {
-            Ok(sign * self.tec_at(robot, data, p, q)?)
+        // `sign` times the TEC at `q`, and the task Jacobian there (the Jacobian at
+        // the current solution is the one its TEC was read from: computed once).
+        let tec = |data: &mut Data, q: &[f64]| -> Result<(f64, DMatrix<f64>), TaskError> {
+            let (v, j) = self.tec_at(robot, data, p, q)?;
+            Ok((sign * v, j))
         };
-        let mut f = tec(data, &q)?;
+        let (mut f, mut j) = tec(data, &q)?;
         let mut step = tolerance::REFINE_FIRST_STEP;
         let mut probe = q.clone();
+        let mut order: Vec<usize> = Vec::with_capacity(n);
+        let mut g = vec![0.0; n];
         for _ in 0..tolerance::REFINE_ITERATIONS {
-            let j = task_jacobian(robot, data, &q, rows)?;
             let eig = (j.transpose() * &j).symmetric_eigen();
-            let mut order: Vec<usize> = (0..n).collect();
+            order.clear();
+            order.extend(0..n);
             order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
-            let mut g = vec![0.0; n];
+            g.fill(0.0);
             for &k in &order[..n - rows.min(n)] {
                 let v = eig.eigenvectors.column(k);
                 let h = tolerance::REFINE_DIFFERENCE;
                 for c in 0..n {
                     probe[c] = q[c] + h * v[c];
                 }
-                let up = tec(data, &probe)?;
+                let up = tec(data, &probe)?.0;
                 for c in 0..n {
                     probe[c] = q[c] - h * v[c];
                 }
-                let down = tec(data, &probe)?;
+                let down = tec(data, &probe)?.0;
                 let d = (up - down) / (2.0 * h);
                 for c in 0..n {
                     g[c] += d * v[c];
@@ -1046,10 +1054,11 @@ impl<'c> Acef<'c> {
                 }
                 let s = robot.solve_from(data, target, &probe, &pull)?;
                 if s.converged {
-                    let f2 = tec(data, &s.angles)?;
+                    let (f2, j2) = tec(data, &s.angles)?;
                     if f2 > f {
                         q = s.angles;
                         f = f2;
+                        j = j2;
                         if f >= stop {
                             return Ok((q, true));
                         }
