@@ -418,6 +418,15 @@ impl Aim {
         &self,
         catalog: &Catalog,
     ) -> Result<(Vec<usize>, Vec<usize>), AimError> {
+        self.validate_indexed_loops(catalog, 0)
+    }
+
+    /// [`Aim::validate_loops`], returning the catalog indices of the types.
+    pub(crate) fn validate_indexed_loops(
+        &self,
+        catalog: &Catalog,
+        loops: usize,
+    ) -> Result<(Vec<usize>, Vec<usize>), AimError> {
         let (m, n) = (self.links.len(), self.joints.len());
         // Neighbouring rows and columns mostly repeat a type: one remembered lookup.
         fn lookup<T>(
@@ -544,29 +553,43 @@ impl Aim {
                 }
             }
         }
-        self.check_tree()?;
+        self.check_graph(loops)?;
         Ok((link_index, joint_index))
     }
 
     /// Checks that the kinematic graph is a tree (Section 4.3): the first joint that
     /// closes a cycle, or else the first link not reached from link 1, is an error.
     pub fn check_tree(&self) -> Result<(), AimError> {
+        self.check_graph(0)
+    }
+
+    /// Checks that the kinematic graph is connected with at most `loops`
+    /// independent cycles: the joint that closes cycle `loops + 1` (in column
+    /// order), or else the first link not reached from link 1, is an error.
+    pub fn check_graph(&self, loops: usize) -> Result<(), AimError> {
         let m = self.links.len();
         let mut parent: Vec<usize> = (0..m).collect();
-        fn find(parent: &mut [usize], mut x: usize) -> usize {
-            while parent[x] != x {
-                parent[x] = parent[parent[x]];
-                x = parent[x];
-            }
-            x
-        }
+        let mut closed = 0;
         for (j, pair) in self.ends.iter().enumerate() {
             let (a, b) = (pair[0].link, pair[1].link);
             let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
             if ra == rb {
-                return Err(AimError::Cycle {
-                    column: j + 1,
-                    rows: self.path(a, b, j).iter().map(|v| v + 1).collect(),
+                if closed < loops {
+                    closed += 1;
+                    continue;
+                }
+                let rows = self.path(a, b, j).iter().map(|v| v + 1).collect();
+                return Err(if loops == 0 {
+                    AimError::Cycle {
+                        column: j + 1,
+                        rows,
+                    }
+                } else {
+                    AimError::TooManyLoops {
+                        column: j + 1,
+                        rows,
+                        allowed: loops,
+                    }
                 });
             }
             parent[ra] = rb;
@@ -578,6 +601,82 @@ impl Aim {
             }
         }
         Ok(())
+    }
+
+    /// The number of independent cycles of the kinematic graph, its cycle rank
+    /// `n − m + c` (`m` links, `n` joints, `c` connected parts): 0 for a tree, 1 for
+    /// a single loop (4.4).
+    pub fn loop_count(&self) -> usize {
+        let m = self.links.len();
+        let mut parent: Vec<usize> = (0..m).collect();
+        let mut parts = m;
+        for pair in &self.ends {
+            let (a, b) = (
+                find(&mut parent, pair[0].link),
+                find(&mut parent, pair[1].link),
+            );
+            if a != b {
+                parent[a] = b;
+                parts -= 1;
+            }
+        }
+        self.ends.len() + parts - m
+    }
+
+    /// [`Aim::validate`] with up to `loops` independent cycles allowed in the
+    /// kinematic graph (closed-loop sub-assemblies, 4.4 and Example 4.19): every
+    /// check of `validate` but the tree shape; the graph must be connected, and the
+    /// joint that closes cycle `loops + 1` (in column order) is the error.
+    /// `validate_loops(c, 0)` is `validate(c)`.
+    pub fn validate_loops(&self, catalog: &Catalog, loops: usize) -> Result<(), AimError> {
+        self.validate_indexed_loops(catalog, loops).map(|_| ())
+    }
+
+    /// Cuts every cycle of the kinematic graph: each joint that closes a cycle (in
+    /// column order) has its end on the higher row moved to a new link of the same
+    /// type, a copy appended after the AIM's links. The result is a tree (when the
+    /// AIM is connected) with the same joints in the same columns; a loop closes
+    /// when every copy is at the pose of its original (the closure of
+    /// `modrob_kinematics::closure`).
+    ///
+    /// ```
+    /// use modrob_aim::Aim;
+    /// // A triangle of prisms: e3 closes the cycle v1–v2–v3.
+    /// let a = Aim::homogeneous(&[vec![1, 0, 3], vec![2, 1, 0], vec![0, 2, 4]], "L", "R").unwrap();
+    /// let (tree, cuts) = a.cut_loops();
+    /// assert_eq!((tree.link_count(), cuts.len()), (4, 1));
+    /// assert_eq!((cuts[0].joint, cuts[0].original, cuts[0].copy), (2, 2, 3));
+    /// assert_eq!(tree.loop_count(), 0);
+    /// ```
+    pub fn cut_loops(&self) -> (Aim, Vec<LoopCut>) {
+        let m = self.links.len();
+        let mut parent: Vec<usize> = (0..m).collect();
+        let mut links = self.links.clone();
+        let mut ends = self.ends.clone();
+        let mut cuts = Vec::new();
+        for (j, pair) in ends.iter_mut().enumerate() {
+            let (a, b) = (
+                find(&mut parent, pair[0].link),
+                find(&mut parent, pair[1].link),
+            );
+            if a == b {
+                let original = pair[1].link;
+                let copy = links.len();
+                links.push(self.links[original].clone());
+                pair[1].link = copy;
+                cuts.push(LoopCut {
+                    joint: j,
+                    original,
+                    copy,
+                });
+            } else {
+                parent[a] = b;
+            }
+        }
+        (
+            Aim::from_checked_parts(links, self.joints.clone(), ends),
+            cuts,
+        )
     }
 
     /// A path of links from `a` to `b` using the joints before column `before`.
@@ -608,6 +707,27 @@ impl Aim {
         path.reverse();
         path
     }
+}
+
+/// One cycle cut by [`Aim::cut_loops`]: the joint that closed it now ends on
+/// `copy`, a new link of the type of `original` (0-based joint and links).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LoopCut {
+    /// The joint (column) that closed the cycle.
+    pub joint: usize,
+    /// The link it closed on.
+    pub original: usize,
+    /// The copy of that link it now ends on.
+    pub copy: usize,
+}
+
+/// The root of `x` in a union–find forest, halving paths.
+fn find(parent: &mut [usize], mut x: usize) -> usize {
+    while parent[x] != x {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    x
 }
 
 #[cfg(test)]

@@ -319,6 +319,17 @@ pub enum AimError {
         /// 1-based rows of the links on the cycle.
         rows: Vec<usize>,
     },
+    /// The kinematic graph has more independent cycles than allowed
+    /// ([`crate::Aim::validate_loops`]).
+    #[error("column {column} (joint e{column}) closes a cycle through rows {} beyond the {allowed} loop(s) allowed", join(rows))]
+    TooManyLoops {
+        /// 1-based column of the joint that closes the extra cycle.
+        column: usize,
+        /// 1-based rows of the links on that cycle.
+        rows: Vec<usize>,
+        /// The loops allowed.
+        allowed: usize,
+    },
     /// A hashed AIM entry that does not decode, or decodes inconsistently (Def. 4.15).
     #[error("hashed AIM row {row}, column {column}: entry {value}: {problem}")]
     Hashed {

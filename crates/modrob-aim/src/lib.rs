@@ -28,6 +28,10 @@
 //! - [`name`]: [`TypeName`], the shared name of a link or joint type in an AIM.
 //! - [`canon`]: canonical forms and equivalence of tree-structured AIMs
 //!   (Defs. 4.10, 4.12).
+//! - [`loops`]: single-loop assembly configurations (4.4, Example 4.19): their
+//!   canonical forms, listed and counted (Burnside over the dihedral group); an AIM
+//!   with cycles is validated by [`Aim::validate_loops`] and cut into a tree by
+//!   [`Aim::cut_loops`].
 //!
 //! ```
 //! use modrob_aim::{Catalog, patterns::{PatternRequest, Labelling}};
@@ -50,6 +54,7 @@ pub mod error;
 pub mod formula;
 pub mod hashed;
 pub mod liu;
+pub mod loops;
 pub mod module;
 pub mod name;
 pub mod patterns;
@@ -60,7 +65,7 @@ pub mod text;
 pub mod tolerance;
 pub mod trees;
 
-pub use aim::{Aim, End, Entry};
+pub use aim::{Aim, End, Entry, LoopCut};
 pub use name::TypeName;
 
 pub use catalog::{Catalog, Dimensions, JointKind, JointType, LinkType, Port, SymmetrySource};

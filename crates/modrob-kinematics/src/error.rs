@@ -116,6 +116,12 @@ pub enum KinematicsError {
         /// Degrees of freedom.
         expected: usize,
     },
+    /// An AIM whose loop cannot be closed as asked (a tree where a loop was meant).
+    #[error("loop closure: {problem}")]
+    Loop {
+        /// What is wrong.
+        problem: String,
+    },
     /// A dynamics model that cannot be built (no masses, a malformed body list).
     #[error("dynamics: {problem}")]
     Dynamics {

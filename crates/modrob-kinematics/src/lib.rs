@@ -16,6 +16,10 @@
 //!   [`end_link_kinematics`] evaluates one link's path only (the IK's inner loop).
 //! - [`batch`]: [`forward_kinematics_many`], the poses of many postures at once,
 //!   several postures to a SIMD register, the same to the bit as posture by posture.
+//! - [`closure`]: closed-loop sub-assemblies (4.4, Example 4.19): a loop AIM cut
+//!   into a tree [`Model`], closed by the NIK from seeded starts (the loop's product
+//!   of exponentials equal to the identity), its mobility as `N − rank` of the
+//!   closure Jacobian checked by continuation, beside the Grübler–Kutzbach counts.
 //! - [`jacobian`]: spatial (5.25)–(5.27), body (5.62) and end-link (5.69)–(5.71)
 //!   Jacobians of any link of a tree.
 //! - [`ik`]: Newton–Raphson IK with the singularity-robust inverse (5.60), position or
@@ -57,6 +61,7 @@
 
 pub mod assembly;
 pub mod batch;
+pub mod closure;
 pub mod collision;
 pub mod dynamics;
 pub mod equivalence;
@@ -76,6 +81,9 @@ pub mod trig;
 pub mod urdf;
 
 pub use batch::{forward_kinematics_many, BatchData};
+pub use closure::{
+    close_loop, close_loops, ClosureOptions, LoopClosure, LoopKind, LoopModel, LoopTally,
+};
 pub use dynamics::{crba, generalized_gravity, rnea, DynamicsData, DynamicsModel};
 pub use equivalence::{
     kinematic_classes, kinematically_equivalent, tree_equivalent, Equivalence, TreeEquivalence,

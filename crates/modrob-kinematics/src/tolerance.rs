@@ -99,3 +99,31 @@ pub const MIN_JOINT_LENGTH: f64 = 1e-3;
 /// touching counts as colliding (the verdict of Pinocchio + coal's
 /// `computeCollisions` at distance zero, up to rounding).
 pub const COLLISION: f64 = 1e-9;
+
+/// Closure residual (the NIK's pose residual of the loop's product of exponentials
+/// against the identity, `modrob_kinematics::closure`) below which a loop counts as
+/// closed.
+pub const CLOSURE_TOLERANCE: f64 = 1e-10;
+
+/// NIK iterations per start of the loop-closure solve.
+pub const CLOSURE_ITERATIONS: usize = 200;
+
+/// Seeded starts of the loop-closure solve (the zero posture first): a loop none
+/// of whose starts closes is reported as not assemblable.
+pub const CLOSURE_STARTS: usize = 24;
+
+/// Singular values of the closure Jacobian below this, relative to the largest
+/// (or to 1 if that is smaller), count as zero in its rank.
+pub const CLOSURE_RANK: f64 = 1e-7;
+
+/// Two closed postures are the same when no joint value differs by more than this
+/// (rotations modulo 2π).
+pub const CLOSURE_DISTINCT: f64 = 1e-5;
+
+/// Length of the continuation step along a null direction of the closure Jacobian
+/// that checks the measured mobility.
+pub const CLOSURE_STEP: f64 = 1e-2;
+
+/// Parallel axes, concurrent axes and zero screw parts in the classification of a
+/// loop as planar or spherical.
+pub const CLOSURE_GEOMETRY: f64 = 1e-6;

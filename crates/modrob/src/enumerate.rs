@@ -62,6 +62,18 @@ pub struct Args {
     /// Attach P joints in keyed orientations (Remark of 4.2).
     #[arg(long)]
     pub keyed_p: bool,
+    /// Closed loops instead of trees: `--loops 1` enumerates the pure single loops
+    /// of the inventory (every link and joint on one cycle, as many joints as
+    /// links; 4.4, Example 4.19), closes each numerically and reports its mobility
+    /// beside the Grübler–Kutzbach count.
+    #[arg(long, value_name = "N", conflicts_with_all = ["liu", "base", "base_port", "rule", "keyed_p", "kinematic_classes", "gallery"])]
+    pub loops: Option<usize>,
+    /// --loops: seeded starts of each loop's closure solve.
+    #[arg(long, requires = "loops", default_value_t = modrob_kinematics::tolerance::CLOSURE_STARTS)]
+    pub closure_starts: usize,
+    /// --loops: seed of the closure starts.
+    #[arg(long, requires = "loops", default_value_t = 0)]
+    pub seed: u64,
     /// With --count: also partition the configurations into kinematic equivalence
     /// classes (Def. 5.12; serial robots, rooted at link 1) and report their number.
     #[arg(long)]
@@ -126,6 +138,9 @@ fn print_count(args: &Args, c: &ShapeCount, classes: Option<usize>) -> Result<()
 pub fn run(args: &Args) -> Result<(), String> {
     if args.liu {
         return run_liu(args);
+    }
+    if let Some(loops) = args.loops {
+        return run_loops(args, loops);
     }
     let catalog = args.common.load_catalog()?;
     let rules = builtin_rules(&args.rule).map_err(|e| e.to_string())?;
@@ -621,4 +636,152 @@ fn run_liu_sharded(
         return Ok(());
     }
     print_liu_count(args, db, &rules, &space, tally.assemblies)
+}
+
+/// `modrob enumerate --links L,L,L,L --joints R,R,R,R --loops 1`: the distinct pure
+/// loops (`modrob_aim::loops`), each closed and its mobility measured
+/// (`modrob_kinematics::closure`). Counts `{distinct, labelled, assemblable,
+/// not_assemblable, by_mobility, overconstrained, unverified}`, or with --list one
+/// loop per entry: its AIM, mobility, the Grübler–Kutzbach counts and a closed
+/// posture.
+fn run_loops(args: &Args, loops: usize) -> Result<(), String> {
+    use modrob_kinematics::closure::{close_loops, ClosureOptions, LoopTally};
+    if loops != 1 {
+        return Err(format!(
+            "--loops {loops}: only single loops are enumerated (--loops 1); trees are the default"
+        ));
+    }
+    if args.topology != "all" {
+        return Err("--topology chooses tree shapes; a loop is one cycle (drop --topology)".into());
+    }
+    if args.dist.sharded() {
+        return Err("--loops runs on one process; drop --workers/--processes".into());
+    }
+    if args.closure_starts == 0 {
+        return Err("--closure-starts 0: a loop needs one start at least to be closed".into());
+    }
+    let catalog = args.common.load_catalog()?;
+    let links: Vec<String> = args.links.iter().map(|s| s.trim().to_string()).collect();
+    let joints: Vec<String> = args.joints.iter().map(|s| s.trim().to_string()).collect();
+    let e = modrob_aim::loops::LoopEnumeration::new(&catalog, &links, &joints, None)
+        .map_err(|e| e.to_string())?;
+    let count = e.count();
+    if count.distinct > BigUint::from(args.max) {
+        return Err(format!(
+            "{} distinct loops exceed --max {}; every loop is closed numerically: raise --max or take a smaller inventory",
+            count.distinct, args.max
+        ));
+    }
+    let aims: Vec<modrob_aim::Aim> = e.iter().collect();
+    let options = ClosureOptions {
+        starts: args.closure_starts,
+        seed: args.seed,
+        ..ClosureOptions::default()
+    };
+    let closures = close_loops(&aims, &catalog, &options).map_err(|e| e.to_string())?;
+    if args.list {
+        for (k, (aim, c)) in aims.iter().zip(&closures).enumerate() {
+            let posture = c.postures.first().map(|p| p.angles.clone());
+            if args.common.json {
+                let line = json!({
+                    "links": aim.link_types(),
+                    "joints": aim.joint_types(),
+                    "matrix": aim.matrix(),
+                    "closes": c.closes(),
+                    "mobility": c.mobility,
+                    "first_order_mobility": c.first_order_mobility,
+                    "mobility_verified": c.mobility_verified,
+                    "rank": c.rank,
+                    "kind": c.kind.map(|k| k.as_str()),
+                    "gruebler_spatial": c.gruebler_spatial,
+                    "gruebler_planar": c.gruebler_planar,
+                    "posture": posture,
+                    "residual": c.postures.first().map(|p| p.residual),
+                    "postures_found": c.postures.len(),
+                });
+                crate::out!("{line}")?;
+            } else {
+                if k > 0 {
+                    crate::out!("")?;
+                }
+                crate::out!("# loop {}: {}", k + 1, describe(c))?;
+                crate::out!("{}", aim.to_text().trim_end())?;
+            }
+        }
+        return Ok(());
+    }
+    let t = LoopTally::of(&closures);
+    if args.common.json {
+        let by: Vec<_> = t
+            .by_mobility
+            .iter()
+            .map(|((m, kind), n)| json!({"mobility": m, "kind": kind, "loops": n}))
+            .collect();
+        return print_json(&json!({
+            "distinct": big_json(&count.distinct),
+            "labelled": big_json(&count.labelled),
+            "assemblable": t.loops - t.not_assemblable,
+            "not_assemblable": t.not_assemblable,
+            "mobile": t.mobile(),
+            "by_mobility": by,
+            "overconstrained": t.overconstrained,
+            "unverified": t.unverified,
+            "gruebler_spatial": closures.first().map(|c| c.gruebler_spatial),
+        }));
+    }
+    crate::out!(
+        "{} distinct single loops ({} with symmetry ignored)",
+        count.distinct,
+        count.labelled
+    )?;
+    crate::out!(
+        "  {} close ({} mobile), {} have no closed posture from {} starts",
+        t.loops - t.not_assemblable,
+        t.mobile(),
+        t.not_assemblable,
+        args.closure_starts
+    )?;
+    for ((m, kind), n) in &t.by_mobility {
+        crate::out!("  mobility {m}, {kind:<9} {n}")?;
+    }
+    if let Some(c) = closures.first() {
+        crate::out!(
+            "  Grübler–Kutzbach: spatial 6(m − 1 − n) + Σf = {}, planar/spherical 3(m − 1 − n) + Σf = {}; {} closing loops are more mobile than the spatial count",
+            c.gruebler_spatial,
+            c.gruebler_planar,
+            t.overconstrained
+        )?;
+    }
+    if t.unverified > 0 {
+        crate::out!(
+            "  {} closing loops are shaky: more mobile to first order than by continuation",
+            t.unverified
+        )?;
+    }
+    Ok(())
+}
+
+/// One line on a loop's closure for the text listing.
+fn describe(c: &modrob_kinematics::LoopClosure) -> String {
+    match (c.mobility, c.kind, c.postures.first()) {
+        (Some(m), Some(k), Some(p)) => format!(
+            "{} loop, mobility {m}{} (Grübler–Kutzbach spatial {}, planar {}), closed at [{}]",
+            k.as_str(),
+            match c.first_order_mobility {
+                Some(f) if !c.mobility_verified => format!(" (first order {f}: shaky)"),
+                _ => String::new(),
+            },
+            c.gruebler_spatial,
+            c.gruebler_planar,
+            p.angles
+                .iter()
+                .map(|a| format!("{a:.6}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        _ => format!(
+            "not assemblable: no closed posture found (Grübler–Kutzbach spatial {})",
+            c.gruebler_spatial
+        ),
+    }
 }
