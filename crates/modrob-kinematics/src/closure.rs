@@ -509,6 +509,67 @@ mod tests {
         }
     }
 
+    /// A link whose two joint axes are `a = 2` apart along their common normal at
+    /// a twist of 60°, the feet of the common normal half a JointLength outside
+    /// the port faces so that consecutive links meet with no offset: four of them
+    /// in a ring satisfy Bennett's conditions (opposite links equal, `a / sin α`
+    /// equal, zero offsets).
+    pub(crate) const BENNETT: &str = r#"
+[[joint]]
+name = "R"
+kind = "revolute"
+length = 1.0
+
+[[link]]
+name = "BEN"
+ports = [
+  { position = [0.0, 0.0, 0.5], normal = [0.0, 0.0, -1.0] },
+  { position = [2.0, 0.4330127018922193, -0.25], normal = [0.0, -0.8660254037844386, 0.5] },
+]
+"#;
+
+    #[test]
+    fn bennett_loops_are_overconstrained_and_mobile() {
+        let c = Catalog::from_toml_str(BENNETT, "bennett.toml").unwrap();
+        let names = |s: &str| vec![s.to_string(); 4];
+        let e =
+            modrob_aim::loops::LoopEnumeration::new(&c, &names("BEN"), &names("R"), None).unwrap();
+        let aims: Vec<Aim> = e.iter().collect();
+        assert_eq!(aims.len(), 4);
+        let closures = close_loops(&aims, &c, &ClosureOptions::default()).unwrap();
+        for r in &closures {
+            // Spatial (neither planar nor spherical), one degree of freedom where
+            // Grübler–Kutzbach counts −2: Bennett's linkage.
+            assert_eq!(r.kind, Some(LoopKind::Spatial));
+            assert_eq!((r.mobility, r.first_order_mobility), (Some(1), Some(1)));
+            assert_eq!(r.gruebler_spatial, -2);
+            assert_eq!(r.rank, Some(3));
+        }
+        let t = LoopTally::of(&closures);
+        assert_eq!(
+            (t.mobile(), t.overconstrained, t.not_assemblable),
+            (4, 4, 0)
+        );
+    }
+
+    #[test]
+    fn a_square_of_turns_is_shaky_not_mobile() {
+        // Ports 1 and 3 (adjacent faces, one end): the loop closes at the zero
+        // posture only, where its Jacobian loses a rank that no motion follows.
+        let r = closure("3 0 0 1 L\n1 3 0 0 L\n0 1 3 0 L\n0 0 1 3 L\nR R R R 0");
+        assert!(r.closes());
+        assert_eq!((r.mobility, r.first_order_mobility), (Some(0), Some(1)));
+        assert!(!r.mobility_verified);
+    }
+
+    #[test]
+    fn most_prism_loops_do_not_close() {
+        // A triangle of prisms: spatial count −3, and no closed posture.
+        let r = closure("2 0 1 L\n1 2 0 L\n0 1 2 L\nR R R 0");
+        assert!(!r.closes());
+        assert_eq!((r.mobility, r.kind, r.gruebler()), (None, None, None));
+    }
+
     #[test]
     fn trees_have_no_loop() {
         let c = Catalog::thesis();

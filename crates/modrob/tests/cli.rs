@@ -107,3 +107,68 @@ fn enumerate_examples() {
     let (ok, _, err) = modrob(&["enumerate", "--links", "L,L", "--joints", "R,R"]);
     assert!(!ok && err.contains("need 1 joints"), "{err}");
 }
+
+#[test]
+fn enumerate_loops_example_4_19() {
+    // Example 4.19's inventory: four prisms, four R joints, as pure loops.
+    let args = [
+        "enumerate",
+        "--links",
+        "L,L,L,L",
+        "--joints",
+        "R,R,R,R",
+        "--loops",
+        "1",
+    ];
+    let mut count = args.to_vec();
+    count.push("--json");
+    let v = json(&count);
+    assert_eq!(v["distinct"], 2757);
+    assert_eq!(v["gruebler_spatial"], -2);
+    let closing = v["assemblable"].as_u64().unwrap();
+    assert_eq!(closing + v["not_assemblable"].as_u64().unwrap(), 2757);
+    let mut list = count.clone();
+    list.push("--list");
+    let (ok, out, err) = modrob(&list);
+    assert!(ok, "{err}");
+    let lines: Vec<serde_json::Value> = out
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2757);
+    let closed: Vec<_> = lines.iter().filter(|l| l["closes"] == true).collect();
+    assert_eq!(closed.len() as u64, closing);
+    // The rhombus: every prism on ports 1 and 2 of one face, a planar four-bar.
+    let rhombus = lines
+        .iter()
+        .find(|l| {
+            l["matrix"]
+                == serde_json::json!([[2, 0, 0, 1], [1, 2, 0, 0], [0, 1, 2, 0], [0, 0, 1, 2]])
+        })
+        .unwrap();
+    assert_eq!(rhombus["mobility"], 1);
+    assert_eq!(rhombus["kind"], "planar");
+    assert_eq!(rhombus["gruebler_planar"], 1);
+    assert_eq!(rhombus["posture"].as_array().unwrap().len(), 4);
+    // Every mobile loop's count differs from the spatial Grübler–Kutzbach count.
+    assert_eq!(
+        v["overconstrained"].as_u64().unwrap(),
+        closed
+            .iter()
+            .filter(|l| l["mobility"].as_u64().unwrap() > 0)
+            .count() as u64
+    );
+    // Text: one block per loop, each headed by its closure.
+    let (ok, out, _) = modrob(&[
+        "enumerate",
+        "--links",
+        "L,L",
+        "--joints",
+        "R,R",
+        "--loops",
+        "1",
+        "--list",
+    ]);
+    assert!(ok);
+    assert!(out.lines().filter(|l| l.starts_with("# loop")).count() > 0);
+}
