@@ -70,5 +70,5 @@ pub mod view;
 
 pub use error::DrawError;
 pub use picture::{Format, Item, Picture};
-pub use robot::{draw_posed, draw_robot, DrawOptions};
+pub use robot::{draw_loop, draw_posed, draw_robot, DrawOptions};
 pub use view::View;

@@ -34,7 +34,7 @@ use crate::solid::{cylinder, joint_radius, link_solid, JointEnds, JointSpan, Sol
 use crate::tolerance;
 use crate::view::View;
 use modrob_aim::{Aim, Catalog, JointKind, SymmetrySource};
-use modrob_kinematics::{forward_kinematics, Data, Model};
+use modrob_kinematics::{forward_kinematics, Data, LoopModel, Model};
 use nalgebra::{Matrix3, Point3, Vector3};
 
 /// How a robot is drawn.
@@ -123,6 +123,24 @@ pub fn draw_robot(
     let mut data = Data::new(&model);
     forward_kinematics(&model, &mut data, q)?;
     draw_posed(aim, catalog, &model, &data, options)
+}
+
+/// Draws a single-loop AIM (a closed-loop sub-assembly, thesis 4.4, Example 4.19)
+/// at joint values `q`, a closed posture (`modrob_kinematics::closure`): the loop
+/// cut at its closing joint ([`LoopModel`]) and posed by forward kinematics from
+/// the link the cut closes on, drawn as the base; the copy of that link, at the
+/// original's pose when `q` closes the loop, is not drawn again (the closing
+/// joint's tooltip names it as link `v(m+1)`).
+pub fn draw_loop(
+    aim: &Aim,
+    catalog: &Catalog,
+    q: &[f64],
+    options: &DrawOptions,
+) -> Result<Picture, DrawError> {
+    let lm = LoopModel::new(aim, catalog)?;
+    let mut data = Data::new(lm.model());
+    forward_kinematics(lm.model(), &mut data, q)?;
+    draw_posed(aim, catalog, lm.model(), &data, options)
 }
 
 /// Draws a robot already posed: `data` after [`forward_kinematics`] of `model`,

@@ -413,6 +413,26 @@ pub fn close_loop(
     })
 }
 
+/// A catalog (TOML) of one link type `BEN` whose two joint axes are `a = 2` apart
+/// along their common normal at a twist of 60°, the feet of the common normal half
+/// a JointLength outside the port faces so that consecutive links meet with no
+/// offset, and one R joint of length 1: four `BEN` in a ring satisfy Bennett's
+/// conditions (opposite links equal, `a / sin α` equal, zero offsets), a spatial
+/// 4R loop with one degree of freedom where Grübler–Kutzbach counts −2.
+pub const BENNETT_CATALOG: &str = r#"
+[[joint]]
+name = "R"
+kind = "revolute"
+length = 1.0
+
+[[link]]
+name = "BEN"
+ports = [
+  { position = [0.0, 0.0, 0.5], normal = [0.0, 0.0, -1.0] },
+  { position = [2.0, 0.4330127018922193, -0.25], normal = [0.0, -0.8660254037844386, 0.5] },
+]
+"#;
+
 /// [`close_loop`] for every AIM of `aims` (each a single loop), in parallel, in
 /// list order: the same answers as one by one.
 pub fn close_loops(
@@ -509,28 +529,9 @@ mod tests {
         }
     }
 
-    /// A link whose two joint axes are `a = 2` apart along their common normal at
-    /// a twist of 60°, the feet of the common normal half a JointLength outside
-    /// the port faces so that consecutive links meet with no offset: four of them
-    /// in a ring satisfy Bennett's conditions (opposite links equal, `a / sin α`
-    /// equal, zero offsets).
-    pub(crate) const BENNETT: &str = r#"
-[[joint]]
-name = "R"
-kind = "revolute"
-length = 1.0
-
-[[link]]
-name = "BEN"
-ports = [
-  { position = [0.0, 0.0, 0.5], normal = [0.0, 0.0, -1.0] },
-  { position = [2.0, 0.4330127018922193, -0.25], normal = [0.0, -0.8660254037844386, 0.5] },
-]
-"#;
-
     #[test]
     fn bennett_loops_are_overconstrained_and_mobile() {
-        let c = Catalog::from_toml_str(BENNETT, "bennett.toml").unwrap();
+        let c = Catalog::from_toml_str(BENNETT_CATALOG, "bennett.toml").unwrap();
         let names = |s: &str| vec![s.to_string(); 4];
         let e =
             modrob_aim::loops::LoopEnumeration::new(&c, &names("BEN"), &names("R"), None).unwrap();

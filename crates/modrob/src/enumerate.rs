@@ -1,5 +1,7 @@
 //! `modrob enumerate --links B,L,L --joints R,R`: every distinct tree-structured
-//! assembly configuration of an inventory (RobotEnumerate, thesis 4.3).
+//! assembly configuration of an inventory (RobotEnumerate, thesis 4.3); with
+//! `--loops 1`, every distinct pure single loop, closed and its mobility measured
+//! (4.4, Example 4.19).
 
 use crate::common::{big_json, emit, print_json, CommonArgs};
 use modrob_aim::enumerate::{count_configurations, Enumeration, Inventory, ShapeCount, Topology};

@@ -42,7 +42,7 @@ enum Command {
     Patterns(patterns::Args),
     /// Assembly incidence matrices (thesis 4.2): show, canonical form, equivalence.
     Aim(aim::Args),
-    /// Every distinct tree-structured configuration of an inventory (RobotEnumerate, thesis 4.3).
+    /// Every distinct tree-structured configuration of an inventory (RobotEnumerate, thesis 4.3), or with --loops 1 every closed single loop (4.4)
     Enumerate(enumerate::Args),
     /// Grasp planning: force closure, antipodal grasps (thesis Ch. 7; Zheng & Qian 2005).
     Grasp(grasp::Args),

@@ -14,6 +14,7 @@ mod chapter6;
 mod chapter7;
 mod figures;
 mod section4_3;
+mod section4_4;
 mod zheng_qian;
 
 /// The 1-based port of the fixed base FB that the thesis' robots stand on: the
@@ -40,6 +41,7 @@ fn all_pages() -> Result<Vec<Page>, String> {
     pages.extend(chapter3::pages()?);
     pages.extend(chapter4_aim::pages()?);
     pages.extend(section4_3::pages()?);
+    pages.extend(section4_4::pages()?);
     pages.extend(chapter5::pages()?);
     pages.extend(chapter6::pages()?);
     pages.extend(chapter7::pages()?);
