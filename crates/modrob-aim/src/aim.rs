@@ -888,6 +888,60 @@ mod tests {
     }
 
     #[test]
+    fn loops_are_validated_up_to_the_number_allowed() {
+        let c = Catalog::thesis();
+        let triangle = Aim::from_matrix(
+            &[vec![1, 0, 3], vec![2, 1, 0], vec![0, 2, 4]],
+            names(&["L", "L", "L"]),
+            names(&["R", "R", "R"]),
+        )
+        .unwrap();
+        assert_eq!(triangle.loop_count(), 1);
+        triangle.validate_loops(&c, 1).unwrap();
+        assert!(matches!(
+            triangle.validate_loops(&c, 0),
+            Err(AimError::Cycle { column: 3, .. })
+        ));
+        // Two triangles sharing link 1: the second cycle is beyond one loop.
+        let two = Aim::from_matrix(
+            &[
+                vec![1, 0, 3, 5, 0, 7],
+                vec![2, 1, 0, 0, 0, 0],
+                vec![0, 2, 4, 0, 0, 0],
+                vec![0, 0, 0, 1, 2, 0],
+                vec![0, 0, 0, 0, 1, 2],
+            ],
+            names(&["L"; 5]),
+            names(&["R"; 6]),
+        )
+        .unwrap();
+        assert_eq!(two.loop_count(), 2);
+        assert_eq!(
+            two.validate_loops(&c, 1),
+            Err(AimError::TooManyLoops {
+                column: 6,
+                rows: vec![1, 4, 5],
+                allowed: 1
+            })
+        );
+        two.validate_loops(&c, 2).unwrap();
+        let (tree, cuts) = two.cut_loops();
+        assert_eq!(cuts.len(), 2);
+        tree.validate(&c).unwrap();
+        // Cycles allowed, disconnection still refused.
+        let apart = Aim::from_matrix(
+            &[vec![1, 3], vec![2, 4], vec![0, 0]],
+            names(&["L", "L", "L"]),
+            names(&["R", "R"]),
+        )
+        .unwrap();
+        assert_eq!(
+            apart.validate_loops(&c, 1),
+            Err(AimError::Disconnected { row: 3 })
+        );
+    }
+
+    #[test]
     fn orientations_are_checked() {
         let c = Catalog::thesis();
         let mk = |j: &str, a: End, b: End| {

@@ -880,4 +880,55 @@ mod tests {
         let err = loop_canonical_form(&branch, &c).unwrap_err().to_string();
         assert!(err.contains("3 joints") || err.contains("carries"), "{err}");
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Random labelled loops of prisms and cubes: any relabelling of rows and
+        /// columns and any rotation of every link leaves the canonical form alone,
+        /// and the canonical form is equivalent to the loop (its own form).
+        #[test]
+        fn canonical_forms_ignore_labels_and_rotations(
+            n in 2usize..6,
+            seed in proptest::prelude::any::<u64>(),
+        ) {
+            use modrob_groups::Perm;
+            let c = Catalog::thesis();
+            let canon = LoopCanonizer::new(&c);
+            let mut x = seed;
+            let mut next = |k: usize| {
+                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                ((x >> 33) as usize) % k
+            };
+            let types: Vec<&str> = (0..n).map(|_| if next(2) == 0 { "L" } else { "B" }).collect();
+            let joints: Vec<&str> = (0..n).map(|_| ["R", "P", "H"][next(3)]).collect();
+            let pairs: Vec<(usize, usize)> = types
+                .iter()
+                .map(|t| {
+                    let p = c.link(t).unwrap().port_count();
+                    let a = next(p);
+                    (a, (a + 1 + next(p - 1)) % p)
+                })
+                .collect();
+            let ends = (0..n)
+                .map(|i| [End::new(i, pairs[i].1), End::new((i + 1) % n, pairs[(i + 1) % n].0)])
+                .collect();
+            let aim = Aim::new(types.clone(), joints.clone(), ends).unwrap();
+            let form = canon.canonical_form(&aim).unwrap();
+            proptest::prop_assert_eq!(&canon.canonical_form(&form).unwrap(), &form);
+            let mut rows: Vec<usize> = (0..n).collect();
+            let mut cols: Vec<usize> = (0..n).collect();
+            for i in (1..n).rev() {
+                rows.swap(i, next(i + 1));
+                cols.swap(i, next(i + 1));
+            }
+            let mut b = aim
+                .relabelled(&Perm::from_images(rows).unwrap(), &Perm::from_images(cols).unwrap())
+                .unwrap();
+            for i in 0..n {
+                let g = c.link(&b.link_types()[i]).unwrap().rotation_group();
+                b.rotate_link(i, &g.rotations()[next(g.order())]).unwrap();
+            }
+            proptest::prop_assert_eq!(canon.canonical_form(&b).unwrap(), form);
+        }
+    }
 }
