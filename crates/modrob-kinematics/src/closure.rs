@@ -239,17 +239,23 @@ impl LoopClosure {
     }
 }
 
-/// The singular values of `j` (6 × N) as the square roots of the eigenvalues of
-/// `jᵀj`, largest first, with the eigenvectors (the columns of the returned
-/// matrix, same order).
+/// The singular values of `j` (6 × N, by SVD, largest first; `min(6, N)` of
+/// them, padded with zeros to N) and the eigenvectors of `jᵀj` ordered by
+/// decreasing eigenvalue (the columns of the returned matrix): from column
+/// `rank` on, a basis of the null space.
 fn spectrum(j: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
+    let mut s: Vec<f64> = j
+        .clone()
+        .svd(false, false)
+        .singular_values
+        .iter()
+        .copied()
+        .collect();
+    s.sort_by(|a, b| b.total_cmp(a));
+    s.resize(j.ncols(), 0.0);
     let eig = (j.transpose() * j).symmetric_eigen();
     let mut idx: Vec<usize> = (0..eig.eigenvalues.len()).collect();
     idx.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
-    let s = idx
-        .iter()
-        .map(|&i| eig.eigenvalues[i].max(0.0).sqrt())
-        .collect();
     let v = DMatrix::from_fn(j.ncols(), idx.len(), |r, c| eig.eigenvectors[(r, idx[c])]);
     (s, v)
 }
