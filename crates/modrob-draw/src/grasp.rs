@@ -99,15 +99,36 @@ pub fn c2_regions<C: PlanarCurve + ?Sized>(
     title: &str,
     size: (u32, u32),
 ) -> Result<Picture, DrawError> {
+    let labels = ("u1".to_string(), "u2".to_string());
+    Ok(c2_chart(curve, mu, grid, title, labels, Vec::new(), size)?.finish())
+}
+
+/// The chart of [`c2_regions`] before it is finished, its axes titled `labels`
+/// and `extra` legend entries after its own, for pictures that draw over it
+/// ([`crate::manipulation::contact_paths`]).
+pub fn c2_chart<C: PlanarCurve + ?Sized>(
+    curve: &C,
+    mu: f64,
+    grid: &RegionGrid2,
+    title: &str,
+    labels: (String, String),
+    extra: Vec<(String, Swatch)>,
+    size: (u32, u32),
+) -> Result<Chart, DrawError> {
     let domain = curve.domain();
     let n = grid.size();
     let curves = fc_curves(curve, mu, n.min(CURVE_GRID), FcCurveFamily::TripleProducts)?;
-    let legend = vec![
+    let mut legend = vec![
         ("squeezing".to_string(), Swatch::Fill(SQUEEZE)),
         ("expanding".to_string(), Swatch::Fill(EXPAND)),
         ("FC-curves (7.6)–(7.9)".to_string(), Swatch::line(INK)),
     ];
-    let mut chart = Chart::new(size.0, size.1, param_axes(title, domain), legend);
+    legend.extend(extra);
+    let axes = Axes {
+        equal: true,
+        ..Axes::new(title, labels.0, labels.1, domain, domain)
+    };
+    let mut chart = Chart::new(size.0, size.1, axes, legend);
     fill_cells(&mut chart, domain, n, |i, j| match grid.cell(i, j) {
         TwoFingerGrasp::Squeezing => Some(SQUEEZE),
         TwoFingerGrasp::Expanding => Some(EXPAND),
@@ -122,7 +143,7 @@ pub fn c2_regions<C: PlanarCurve + ?Sized>(
         };
         chart.push(item);
     }
-    Ok(chart.finish())
+    Ok(chart)
 }
 
 /// Fig. 7.12: the slice `u₃ = slice.u3` of C₃ of `curve`: the FC-2 sets F¹², F¹³,

@@ -25,6 +25,9 @@
 //!   and the antipodal grasps of an object (Figs. 7.5, 7.6, 7.10, 7.12), from the
 //!   data modrob-grasp computes, and [`search`] the fitness per generation of a GA
 //!   (Fig. 6.10).
+//! - [`manipulation`]: a planned dextrous manipulation — snapshots of hand and
+//!   object (Fig. 7.16), contact trajectories over the FC-2 regions (Fig. 7.15),
+//!   and an HTML player of the snapshots.
 //! - [`picture`]: the flat [`Picture`] all of them produce, written as SVG
 //!   ([`Picture::to_svg`]) or PNG ([`Picture::to_png`], rasterised by tiny-skia,
 //!   text from the bundled DejaVu Sans Mono's outlines: no system font or graphics
@@ -56,6 +59,7 @@ pub mod font;
 pub mod gallery;
 pub mod graph;
 pub mod grasp;
+pub mod manipulation;
 /// STL meshes (moved to modrob-kinematics, which reads them for collision checks too).
 pub use modrob_kinematics::mesh;
 pub mod picture;

@@ -2,6 +2,7 @@
 
 use crate::grasp2d;
 use crate::grasp3d;
+use crate::manipulate;
 
 /// Flags of `modrob grasp`.
 #[derive(clap::Args, Debug, Clone)]
@@ -20,6 +21,8 @@ pub enum GraspCommand {
     Antipodal(grasp2d::AntipodalArgs),
     /// Pictures of the FC-regions of C₂ or of a θ₃-slice of C₃ (thesis Figs. 7.6, 7.10, 7.12).
     Regions(grasp2d::RegionsArgs),
+    /// Dextrous manipulation planned: rolling (7.52)–(7.53) and finger gaits with the fewest relocations (thesis 7.4.5).
+    Manipulate(manipulate::ManipulateArgs),
     /// 3-D frictional force closure by ray shooting (Zheng & Qian 2005, Thm. 2).
     Fc3d(grasp3d::Fc3dArgs),
     /// Antipodal two-finger grasps of a spherical-product surface (thesis 7.3.2).
@@ -32,6 +35,7 @@ pub fn run(args: &Args) -> Result<(), String> {
         GraspCommand::Planar(a) => grasp2d::run_planar(a),
         GraspCommand::Antipodal(a) => grasp2d::run_antipodal(a),
         GraspCommand::Regions(a) => grasp2d::run_regions(a),
+        GraspCommand::Manipulate(a) => manipulate::run(a),
         GraspCommand::Fc3d(a) => grasp3d::run_fc3d(a),
         GraspCommand::Antipodal3d(a) => grasp3d::run_antipodal3d(a),
     }

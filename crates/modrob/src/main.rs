@@ -17,6 +17,7 @@ mod grasp2d;
 mod grasp3d;
 mod group;
 mod kin;
+mod manipulate;
 mod modules;
 mod optimize;
 mod optimize_modules;

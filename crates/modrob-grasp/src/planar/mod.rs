@@ -14,6 +14,10 @@
 //!   (7.4.4) over grids of C_3;
 //! - [`antipodal`]: the grasping energy (7.17) and antipodal grasps (Def. 7.5,
 //!   Prop. 7.6) found by multistart constrained optimisation (7.22) with tunnelling;
+//! - [`hand`], [`rolling`], [`gaits`]: dextrous manipulation (7.4.5) — a hand of
+//!   planar 3R fingers with circular fingertips (Fig. 7.14), rolling by the contact
+//!   equations (7.52)–(7.53), and finger gaits planned by an exhaustive search that
+//!   proves the fewest relocations (Example of 7.4.5.3, Figs. 7.15–7.16);
 //!
 //! Pictures of all of the above are drawn by `modrob-draw` (its `grasp` module)
 //! from the data computed here ([`RegionGrid2`], [`ModeSlice`], [`AntipodalReport`]).
@@ -43,9 +47,12 @@ pub mod antipodal;
 pub mod bspline;
 pub mod curve;
 mod error;
+pub mod gaits;
 pub mod grasp_map;
+pub mod hand;
 pub mod modes;
 pub mod regions;
+pub mod rolling;
 pub mod spec;
 pub mod surfaces;
 pub mod tolerance;
@@ -58,9 +65,14 @@ pub use antipodal::{
 pub use bspline::BSpline;
 pub use curve::{check_friction, ContactSpace, Disk, Ellipse, PlanarCurve};
 pub use error::PlanarError;
+pub use gaits::{plan_manipulation, ManipulationPlan, Phase, PhaseKind, PlanOptions, SearchStats};
 pub use grasp_map::{force_closure, same_sign_q, EdgeWrenches, GraspMap};
+pub use hand::{Elbow, Finger, Hand, Violation};
 pub use modes::{fc_grasp_id, ModeGrid3, ModeShares, ModeSlice};
 pub use regions::{fc_curves, FcCurveFamily, FcCurveSegment, RegionGrid2};
+pub use rolling::{
+    contact_rates, HandState, Manipulation, ObjectMotion, RollEnd, RollOutcome, RollingChart,
+};
 pub use spec::Object;
 pub use surfaces::{fc_surface_count, fc_surfaces, FcSurface, FcSurfaceType};
 pub use two_finger::{two_finger_grasp, TwoFingerGrasp};

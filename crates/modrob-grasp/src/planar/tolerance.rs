@@ -59,3 +59,24 @@ pub const ANTIPODAL_NORMALS: f64 = 1e-6;
 /// grasp that needs a friction angle closer to 90° than that (two contacts less
 /// than ~2e-6 of the object's size apart) is not force closure for this test.
 pub const FRICTION_SATURATION: f64 = 1e6;
+
+/// A planar 3R finger reaches a wrist point only when the cosine of its elbow
+/// angle is at most `1 − REACH` in magnitude (the elbow at least ~2.6° from
+/// stretched out or folded back, where the IK is singular).
+pub const REACH: f64 = 1e-3;
+
+/// Points of a curve in the polygon of the interference checks
+/// ([`crate::planar::hand::Outline`]).
+pub const OUTLINE_POINTS: usize = 360;
+
+/// A fingertip cuts into the object when its centre is nearer than
+/// `r·(1 − TIP_CONTACT)` to the object's outline (the polygon's chords lie up to
+/// ~1e-4 of the size inside a smooth curve, and the fingertip touches it).
+pub const TIP_CONTACT: f64 = 1e-3;
+
+/// Intervals of the node table of the rolling coordinate
+/// ([`crate::planar::RollingChart`]), each integrated by five-point Gauss–Legendre.
+pub const ROLLING_CHART_NODES: usize = 2048;
+
+/// Newton steps of τ⁻¹ stop below this fraction of a node interval.
+pub const ROLLING_NEWTON: f64 = 1e-14;
