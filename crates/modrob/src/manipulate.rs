@@ -183,15 +183,15 @@ pub fn run(args: &ManipulateArgs) -> Result<(), String> {
     if let Some(dir) = &args.frames {
         let _ = writeln!(
             o,
-            "wrote the snapshots, contacts.svg and player.html to {}",
+            "wrote frame-NNN.svg, snapshots.svg|png, contacts.svg|png and player.html to {}",
             dir.display()
         );
     }
     emit(o.strip_suffix('\n').unwrap_or(&o))
 }
 
-/// Writes `frame-NNN.svg` (Fig. 7.16's snapshots), `snapshots.svg` (them on one
-/// sheet), `contacts.svg` (Fig. 7.15) and `player.html` into `dir`.
+/// Writes `frame-NNN.svg` (Fig. 7.16's snapshots), `snapshots.svg|png` (them on
+/// one sheet), `contacts.svg|png` (Fig. 7.15) and `player.html` into `dir`.
 fn write_frames(
     dir: &std::path::Path,
     object: &modrob_grasp::planar::Object,
@@ -204,10 +204,9 @@ fn write_frames(
     for (k, f) in frames.iter().enumerate() {
         write_picture(f, &dir.join(format!("frame-{:03}.svg", k + 1)))?;
     }
-    write_picture(
-        &sheet(&frames, 5, Some("snapshots (Fig. 7.16)")),
-        &dir.join("snapshots.svg"),
-    )?;
+    let snapshots = sheet(&frames, 5, Some("snapshots (Fig. 7.16)"));
+    write_picture(&snapshots, &dir.join("snapshots.svg"))?;
+    write_picture(&snapshots, &dir.join("snapshots.png"))?;
     let grid = RegionGrid2::compute(object, mu, 180).map_err(|e| e.to_string())?;
     let mut panels = Vec::new();
     for (a, b) in [(0, 1), (0, 2), (1, 2)] {
@@ -217,14 +216,13 @@ fn write_frames(
                 .map_err(|e| e.to_string())?,
         );
     }
-    write_picture(
-        &sheet(
-            &panels,
-            3,
-            Some("contact trajectories over the FC-2 regions (Fig. 7.15)"),
-        ),
-        &dir.join("contacts.svg"),
-    )?;
+    let contacts = sheet(
+        &panels,
+        3,
+        Some("contact trajectories over the FC-2 regions (Fig. 7.15)"),
+    );
+    write_picture(&contacts, &dir.join("contacts.svg"))?;
+    write_picture(&contacts, &dir.join("contacts.png"))?;
     let movie = plan_frames(object, hand, plan, Some(4), 560);
     let html = player_html(&movie, "modrob grasp manipulate", 120);
     std::fs::write(dir.join("player.html"), html)

@@ -74,6 +74,14 @@ fn readers() -> Vec<Reader> {
             },
         },
         Reader {
+            name: "hand",
+            read: |s| {
+                planar::Hand::from_toml(s)
+                    .map(|_| ())
+                    .map_err(|e| e.to_string())
+            },
+        },
+        Reader {
             name: "bspline",
             read: |s| {
                 planar::BSpline::from_toml(s)

@@ -13,6 +13,7 @@ mod chapter5;
 mod chapter6;
 mod chapter7;
 mod figures;
+mod manipulation;
 mod section4_3;
 mod zheng_qian;
 
@@ -43,6 +44,7 @@ fn all_pages() -> Result<Vec<Page>, String> {
     pages.extend(chapter5::pages()?);
     pages.extend(chapter6::pages()?);
     pages.extend(chapter7::pages()?);
+    pages.extend(manipulation::pages()?);
     pages.extend(zheng_qian::pages()?);
     pages.extend(figures::pages()?);
     Ok(pages)

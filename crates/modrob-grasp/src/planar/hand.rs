@@ -457,6 +457,30 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        /// Any values in the fields give a checked hand or an error naming a field.
+        #[test]
+        fn any_numbers_read_or_are_named(
+            r in proptest::num::f64::ANY, w in -1.0f64..1.0, arc in -10.0f64..400.0,
+            place in -200.0f64..200.0, l in proptest::num::f64::ANY, x in proptest::num::f64::ANY,
+        ) {
+            let text = HAND
+                .replacen("tip_radius = 0.7", &format!("tip_radius = {r:?}"), 1)
+                .replacen("link_width = 0.4", &format!("link_width = {w:?}"), 1)
+                .replacen("tip_arc_deg = 100.0", &format!("tip_arc_deg = {arc:?}"), 1)
+                .replacen("placement_tip_angle_deg = -60.0", &format!("placement_tip_angle_deg = {place:?}"), 1)
+                .replacen("links = [2.4, 2.4, 1.0]", &format!("links = [{l:?}, 2.4, 1.0]"), 1)
+                .replacen("base = [0.0, 7.0]", &format!("base = [{x:?}, 7.0]"), 1);
+            match Hand::from_toml(&text) {
+                Ok(h) => {
+                    proptest::prop_assert!(h.check().is_ok());
+                    proptest::prop_assert!(h.tip_radius > 0.0 && h.link_width > 0.0);
+                }
+                Err(e) => proptest::prop_assert!(e.to_string().starts_with("hand: "), "{}", e),
+            }
+        }
+    }
+
     #[test]
     fn segment_distances() {
         let v = |x, y| Vector2::new(x, y);
