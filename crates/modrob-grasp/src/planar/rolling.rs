@@ -215,6 +215,12 @@ pub struct ObjectMotion {
     /// The fingertips' angular velocity as a multiple of ψ̇ (`α̇_i = spin·ψ̇`; 0:
     /// the fingertips do not spin, the default).
     pub spin: f64,
+    /// One finger that slides (7.4.5.4): `(finger, v_t)`, 0-based, with the
+    /// sliding velocity `v_t` of (7.52)–(7.53). The others roll; the phase then
+    /// needs the other fingers to form a force-closure grasp by themselves (an
+    /// FC-2 region for three fingers), the sliding finger's friction being a
+    /// disturbance they balance.
+    pub sliding: Option<(usize, f64)>,
 }
 
 impl ObjectMotion {
@@ -225,6 +231,7 @@ impl ObjectMotion {
             omega: 1.0,
             velocity: [0.0, 0.0],
             spin: 0.0,
+            sliding: None,
         }
     }
 }
@@ -403,21 +410,22 @@ impl<'a, C: PlanarCurve + ?Sized> Manipulation<'a, C> {
         self.state(psi, Vector2::zeros(), u, &tip, alpha, None)
     }
 
-    /// The rates `(u̇_o, u̇_f, α̇)` of one finger without sliding, (7.52)–(7.53).
-    fn rates(&self, motion: &ObjectMotion, u: f64) -> (f64, f64, f64) {
+    /// The rates `(u̇_o, u̇_f, α̇)` of one finger sliding at `v_t`, (7.52)–(7.53).
+    fn rates(&self, motion: &ObjectMotion, u: f64, v_t: f64) -> (f64, f64, f64) {
         let r = self.hand.tip_radius;
         let alpha_dot = motion.spin * motion.omega;
         let theta_dot = alpha_dot - motion.omega;
         let m_o = self.curve.derivative(u).norm();
-        let (uo, uf) = contact_rates(self.curve.curvature(u), m_o, 1.0 / r, r, theta_dot, 0.0);
+        let (uo, uf) = contact_rates(self.curve.curvature(u), m_o, 1.0 / r, r, theta_dot, v_t);
         (uo, uf, alpha_dot)
     }
 
     /// Rolls the hand from `start` under `motion` for `duration`, in `steps` equal
-    /// fourth-order Runge–Kutta steps of (7.52)–(7.53) without sliding; every step
-    /// is checked by [`state`](Self::state) and the phase stops *before* the first
-    /// step that would lose force closure, reachability, the fingertip surface or
-    /// non-interference.
+    /// fourth-order Runge–Kutta steps of (7.52)–(7.53) (without sliding unless
+    /// `motion.sliding` names a finger); every step is checked by
+    /// [`state`](Self::state) and the phase stops *before* the first step that
+    /// would lose force closure (of the fingers that do not slide, when one
+    /// does), reachability, the fingertip surface or non-interference.
     pub fn roll(
         &self,
         start: &HandState,
@@ -440,9 +448,13 @@ impl<'a, C: PlanarCurve + ?Sized> Manipulation<'a, C> {
         let c0 = Vector2::new(start.centre[0], start.centre[1]);
         let v = Vector2::new(motion.velocity[0], motion.velocity[1]);
         for s in 1..=steps.max(1) {
-            for yi in y.iter_mut() {
+            for (i, yi) in y.iter_mut().enumerate() {
+                let v_t = match motion.sliding {
+                    Some((f, v)) if f == i => v,
+                    _ => 0.0,
+                };
                 let f = |u: f64| {
-                    let (a, b, c) = self.rates(motion, u);
+                    let (a, b, c) = self.rates(motion, u, v_t);
                     [a, b, c]
                 };
                 let k1 = f(yi[0]);
@@ -460,7 +472,20 @@ impl<'a, C: PlanarCurve + ?Sized> Manipulation<'a, C> {
             let alpha: Vec<f64> = y.iter().map(|x| x[2]).collect();
             let prev = &states[states.len() - 1].joints;
             match self.state(psi, c0 + v * t, &u, &tip, &alpha, Some(prev)) {
-                Ok(st) => states.push(st),
+                Ok(st) => {
+                    if let Some((f, _)) = motion.sliding {
+                        if !st.fc_sets.iter().any(|s| !s.contains(&f)) {
+                            return RollOutcome {
+                                states,
+                                end: RollEnd::Stopped {
+                                    violation: Violation::ForceClosureLost,
+                                    finger: Some(f),
+                                },
+                            };
+                        }
+                    }
+                    states.push(st)
+                }
                 Err((violation, finger)) => {
                     return RollOutcome {
                         states,
@@ -564,6 +589,39 @@ mod tests {
                 let u = chart.u_at(chart.tau(s0.contacts[i]) - (st.psi - s0.psi));
                 assert!(wrap_pi(u - st.contacts[i]).abs() < 1e-9);
             }
+        }
+    }
+
+    #[test]
+    fn a_sliding_finger_slips_by_its_sliding_velocity() {
+        // 7.4.5.4: finger 2 slides at v_t = 0.3 while 1 and 3 (an FC-2 contact) roll;
+        // (7.52)–(7.53) give M_o u̇_o + M_f u̇_f = v_t, so the slip is v_t·t.
+        let e = Ellipse::new(4.0, 2.5).unwrap();
+        let hand = Hand::from_toml(HAND).unwrap();
+        let m = Manipulation::new(&e, 0.3, &hand).unwrap();
+        let chart = RollingChart::new(&e, hand.tip_radius).unwrap();
+        let s0 = start(&m);
+        assert!(s0.fc_sets.contains(&vec![0, 2]));
+        let motion = ObjectMotion {
+            sliding: Some((1, 0.3)),
+            ..ObjectMotion::rotation()
+        };
+        let out = m.roll(&s0, &motion, 0.3, 60);
+        assert!(out.states.len() > 10, "{:?}", out.end);
+        for st in &out.states {
+            let t = st.psi - s0.psi;
+            for i in 0..3 {
+                let mut ds = chart.arc_length(st.contacts[i]) - chart.arc_length(s0.contacts[i]);
+                ds -= chart.perimeter() * (ds / chart.perimeter()).round();
+                let slip = ds + hand.tip_radius * (st.tip_contacts[i] - s0.tip_contacts[i]);
+                let expect = if i == 1 { 0.3 * t } else { 0.0 };
+                assert!(
+                    (slip - expect).abs() < 1e-9,
+                    "finger {i}: {slip} vs {expect}"
+                );
+            }
+            // The non-sliding fingers hold the object by themselves.
+            assert!(st.fc_sets.iter().any(|s| !s.contains(&1)));
         }
     }
 
