@@ -788,6 +788,89 @@ mod tests {
         assert_eq!(plan.stats.starts, starts);
     }
 
+    /// The fewest relocations by a plain 0-1 BFS over every triple of labels with
+    /// every edge listed (no layers, no line closure), on the same checks.
+    fn naive_fewest(m: &Manipulation<'_, Ellipse>, o: &PlanOptions) -> Option<u8> {
+        let chart = RollingChart::new(m.curve, m.hand.tip_radius).unwrap();
+        let steps = (o.turn / o.angle_step - 1e-9).ceil() as usize;
+        let dpsi = o.turn / steps as f64;
+        let psis: Vec<f64> = (0..=steps * o.sub_steps)
+            .map(|s| s as f64 * dpsi / o.sub_steps as f64)
+            .collect();
+        let fam: Vec<f64> = (0..o.families)
+            .map(|f| f as f64 * o.turn / o.families as f64)
+            .collect();
+        let t = build_tables(m, &chart, o.grid, &fam, &psis);
+        let nl = t.labels;
+        let id = |mm: usize, l: [usize; 3]| ((mm * nl + l[0]) * nl + l[1]) * nl + l[2];
+        let mut level = vec![u8::MAX; (steps + 1) * nl * nl * nl];
+        let mut q = VecDeque::new();
+        for a in 0..nl {
+            for b in 0..nl {
+                for c in 0..nl {
+                    if t.valid(0, [a, b, c]) {
+                        level[id(0, [a, b, c])] = 0;
+                        q.push_back((0, [a, b, c]));
+                    }
+                }
+            }
+        }
+        while let Some((mm, l)) = q.pop_front() {
+            let d = level[id(mm, l)];
+            if mm == steps {
+                return Some(d);
+            }
+            let s = mm * o.sub_steps;
+            if (1..=o.sub_steps).all(|k| t.valid(s + k, l)) && level[id(mm + 1, l)] > d {
+                level[id(mm + 1, l)] = d;
+                q.push_front((mm + 1, l));
+            }
+            for j in 0..3 {
+                let (a, b) = PAIRS[OTHERS[j]];
+                if !t.fc2(s, l[a], l[b]) {
+                    continue;
+                }
+                for x in 0..nl {
+                    let mut l2 = l;
+                    l2[j] = x;
+                    if x != l[j] && t.valid(s, l2) && level[id(mm, l2)] > d + 1 {
+                        level[id(mm, l2)] = d + 1;
+                        q.push_back((mm, l2));
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn the_search_agrees_with_a_plain_bfs() {
+        let e = Ellipse::new(4.0, 2.5).unwrap();
+        let hand = Hand::from_toml(HAND).unwrap();
+        let m = Manipulation::new(&e, 0.3, &hand).unwrap();
+        let mut found = 0;
+        for (grid, families, step) in [(12, 2, 8.0), (24, 1, 8.0), (36, 1, 6.0), (18, 2, 6.0)] {
+            let o = PlanOptions {
+                grid,
+                families,
+                angle_step: f64::to_radians(step),
+                ..PlanOptions::default()
+            };
+            let plain = naive_fewest(&m, &o);
+            match plan_manipulation(&m, &o) {
+                Ok(p) => {
+                    found += 1;
+                    assert_eq!(Some(p.relocations as u8), plain, "{o:?}");
+                }
+                Err(err) => {
+                    assert!(err.to_string().contains("no plan"), "{err}");
+                    assert_eq!(plain, None, "{o:?}");
+                }
+            }
+        }
+        assert!(found > 0);
+    }
+
     #[test]
     fn bad_options_are_errors() {
         let e = Ellipse::new(4.0, 2.5).unwrap();
