@@ -169,6 +169,9 @@ pub const MAX_FAMILIES: usize = 8;
 pub const MAX_ANGLES: usize = 720;
 /// The most nodes the search stores (two bytes each).
 pub const MAX_NODES: usize = 1 << 30;
+/// The most entries of the pair table (`3 · samples · (N F)²` flags, built before
+/// the search), 128 Mi.
+pub const MAX_PAIR_TABLE: usize = 1 << 27;
 
 /// The precomputed checks of the graph. A label `l = f·N + k` is family f with
 /// rolling label σ_k; samples `s` are the object angles `s·Δψ/S`.
@@ -422,6 +425,14 @@ pub fn plan_manipulation<C: PlanarCurve + ?Sized>(
     let psis: Vec<f64> = (0..=steps * sub)
         .map(|s| s as f64 * dpsi / sub as f64)
         .collect();
+    let pair_table = 3 * psis.len() * (n * opts.families).pow(2);
+    if pair_table > MAX_PAIR_TABLE {
+        return Err(plan_error(format!(
+            "{} angle samples and {} labels per finger need a pair table of {pair_table} entries, more than {MAX_PAIR_TABLE}; take fewer labels, families or sub-steps, or a larger step",
+            psis.len(),
+            n * opts.families
+        )));
+    }
     let families: Vec<f64> = (0..opts.families)
         .map(|f| f as f64 * opts.turn / opts.families as f64)
         .collect();
