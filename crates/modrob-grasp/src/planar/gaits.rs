@@ -168,7 +168,7 @@ pub const MAX_FAMILIES: usize = 8;
 /// The most object angles M.
 pub const MAX_ANGLES: usize = 720;
 /// The most nodes the search stores (two bytes each).
-pub const MAX_NODES: usize = 1 << 30;
+pub const MAX_NODES: usize = 1 << 28;
 /// The most entries of the pair table (`3 · samples · (N F)²` flags, built before
 /// the search), 128 Mi.
 pub const MAX_PAIR_TABLE: usize = 1 << 27;
