@@ -53,21 +53,28 @@ fn mesh_error(path: &str, problem: impl Into<String>) -> MeshError {
 /// assert!(e.to_string().contains("no/such/mesh.stl"));
 /// ```
 pub fn read_stl(path: &Path) -> Result<Mesh, MeshError> {
+    let (name, bytes) = read_bounded(path, MAX_STL_BYTES, "an STL file")?;
+    parse_stl(&bytes, &name)
+}
+
+/// The bytes of the file at `path` and its name, refused past `max` bytes (`what`
+/// the file is names the limit); every error names the file.
+fn read_bounded(path: &Path, max: u64, what: &str) -> Result<(String, Vec<u8>), MeshError> {
     let name = path.display().to_string();
     let meta = std::fs::metadata(path)
         .map_err(|e| mesh_error(&name, format!("cannot read the mesh file: {e}")))?;
-    if meta.len() > MAX_STL_BYTES {
+    if meta.len() > max {
         return Err(mesh_error(
             &name,
             format!(
-                "{} bytes is more than the {MAX_STL_BYTES} bytes an STL file may have here",
+                "{} bytes is more than the {max} bytes {what} may have here",
                 meta.len()
             ),
         ));
     }
     let bytes = std::fs::read(path)
         .map_err(|e| mesh_error(&name, format!("cannot read the mesh file: {e}")))?;
-    parse_stl(&bytes, &name)
+    Ok((name, bytes))
 }
 
 /// Reads an STL file's bytes; `name` names it in errors.
@@ -225,20 +232,16 @@ pub const MAX_VRML_BYTES: u64 = 64 << 20;
 /// `Shape`'s `IndexedFaceSet`, one point set per convex piece, in the file's frame.
 /// See [`parse_vrml_pieces`].
 pub fn read_convex_pieces(path: &Path) -> Result<Vec<Vec<Vector3<f64>>>, MeshError> {
-    let name = path.display().to_string();
-    let meta = std::fs::metadata(path)
-        .map_err(|e| mesh_error(&name, format!("cannot read the VRML file: {e}")))?;
-    if meta.len() > MAX_VRML_BYTES {
-        return Err(mesh_error(
+    let (name, bytes) = read_bounded(path, MAX_VRML_BYTES, "a VRML file")?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        mesh_error(
             &name,
             format!(
-                "{} bytes is more than the {MAX_VRML_BYTES} bytes a VRML file may have here",
-                meta.len()
+                "not a VRML 2.0 text file (byte {} is not UTF-8)",
+                e.utf8_error().valid_up_to() + 1
             ),
-        ));
-    }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| mesh_error(&name, format!("cannot read the VRML file as text: {e}")))?;
+        )
+    })?;
     parse_vrml_pieces(&text, &name)
 }
 
