@@ -32,8 +32,17 @@ criterion="${CRITERION_HOME:-$target/criterion}"
 bench_flags=()
 [ "$repeats" -ge 3 ] || bench_flags=(--warm-up-time 0.5 --measurement-time 1)
 cargo bench -q -p modrob-benches --bench modules -- "${bench_flags[@]}" > /dev/null
-in_process() { # median ns of liu_count/KEY, as seconds
-    python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['median']['point_estimate'] * 1e-9)" "$criterion/liu_count/$1/new/estimates.json"
+in_process() { # median of criterion's liu_count/KEY, in seconds (criterion names the
+    # directory after the id, shortened: find it by the full id it records)
+    python3 -c "
+import glob, json, os, sys
+for b in glob.glob(os.path.join(sys.argv[1], '*', 'new', 'benchmark.json')):
+    if json.load(open(b))['full_id'] == 'liu_count/' + sys.argv[2]:
+        print(json.load(open(os.path.join(os.path.dirname(b), 'estimates.json')))['median']['point_estimate'] * 1e-9)
+        break
+else:
+    sys.exit('liu_timor.sh: no criterion result for liu_count/' + sys.argv[2] + ' under ' + sys.argv[1])
+" "$criterion" "$1"
 }
 echo "== Liu side by side, $(date -u '+%Y-%m-%d %H:%M UTC'), nproc=$(nproc), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), load $(cut -d' ' -f1-3 /proc/loadavg)"
 best() { # best wall time in seconds of REPEATS runs of "$@"
