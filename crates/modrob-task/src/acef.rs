@@ -987,7 +987,8 @@ impl<'c> Acef<'c> {
             if branches
                 .iter()
                 .any(|(_, b)| same_posture(&periodic, &b.angles, &angles))
-                || !self.admissible(robot, data, &angles)?
+                // the candidates were checked when found; only a refined branch moved
+                || (redundant && !self.admissible(robot, data, &angles)?)
             {
                 continue;
             }
