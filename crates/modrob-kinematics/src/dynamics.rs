@@ -443,6 +443,31 @@ impl DynamicsModel {
         model: &Model,
         catalog: &modrob_aim::Catalog,
     ) -> Result<Self, KinematicsError> {
+        let (dynamics, massive) = Self::lower_model(model, catalog)?;
+        if !massive && model.dof() > 0 {
+            return Err(KinematicsError::Dynamics {
+                problem: "no moving link carries a mass: give the catalog's link types `mass`, `com` and `inertia`".into(),
+            });
+        }
+        Ok(dynamics)
+    }
+
+    /// [`DynamicsModel::from_model`], also when no link type carries a mass (then
+    /// every body is massless and only a [`Payload`] loads the joints): what a task
+    /// that holds a load needs of the thesis' massless catalog.
+    pub fn from_model_any_mass(
+        model: &Model,
+        catalog: &modrob_aim::Catalog,
+    ) -> Result<Self, KinematicsError> {
+        Ok(Self::lower_model(model, catalog)?.0)
+    }
+
+    /// The lowering of [`DynamicsModel::from_model`], and whether some moving link
+    /// has a mass.
+    fn lower_model(
+        model: &Model,
+        catalog: &modrob_aim::Catalog,
+    ) -> Result<(Self, bool), KinematicsError> {
         let mut bodies: Vec<DynamicsBody> = Vec::with_capacity(model.dof());
         // the body each link rides on (None: the world), by link
         let mut rides = vec![None; model.link_count()];
@@ -481,11 +506,6 @@ impl DynamicsModel {
             }
             rides[d.successor] = Some(last);
         }
-        if !massive && model.dof() > 0 {
-            return Err(KinematicsError::Dynamics {
-                problem: "no moving link carries a mass: give the catalog's link types `mass`, `com` and `inertia`".into(),
-            });
-        }
         let mut limits = vec![JointLimits::none(); model.dof()];
         for d in model.dyads() {
             let l = &catalog.joint(&d.joint_type)?.limits;
@@ -493,7 +513,7 @@ impl DynamicsModel {
                 *v = l.clone();
             }
         }
-        DynamicsModel::new(bodies)?.with_limits(limits)
+        Ok((DynamicsModel::new(bodies)?.with_limits(limits)?, massive))
     }
 
     /// The dynamics of an assembly of a module database (see the module
@@ -558,6 +578,30 @@ impl DynamicsModel {
             .map(|&(i, j, _, _)| db.modules[model.module_of(i)].joints[j].limits.clone())
             .collect();
         DynamicsModel::new(bodies)?.with_limits(limits)
+    }
+
+    /// The largest share of a joint's torque (or force) limit that `tau` uses:
+    /// `max_j |τ_j| / τ_max_j` over the joint variables (a joint without a torque
+    /// limit counts 0), the figure the torque margin of a task is read from (issue
+    /// #22 item 5): at most 1 when every joint is within its limit. `tau` must be
+    /// `dof()` long (a shorter one is read as far as it goes).
+    pub fn torque_ratio(&self, tau: &[f64]) -> f64 {
+        self.limits
+            .iter()
+            .zip(tau)
+            .map(|(l, t)| {
+                if l.torque.is_finite() {
+                    t.abs() / l.torque
+                } else {
+                    0.0
+                }
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Whether some joint variable has a finite torque (or force) limit.
+    pub fn has_torque_limits(&self) -> bool {
+        self.limits.iter().any(|l| l.torque.is_finite())
     }
 
     /// The moving bodies, parents before children.
@@ -719,6 +763,59 @@ pub fn generalized_gravity<'a>(
     Ok(&data.gravity)
 }
 
+/// A load held at a robot's end frame (the end link's frame of an AIM robot, the
+/// TCP of an assembly): a point mass, its centre given in the end frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Payload {
+    /// The mass (kg, or the catalog's mass unit).
+    pub mass: f64,
+    /// Its centre of mass in the end frame.
+    pub com: Vector3<f64>,
+}
+
+impl Payload {
+    /// No payload.
+    pub fn none() -> Self {
+        Payload {
+            mass: 0.0,
+            com: Vector3::zeros(),
+        }
+    }
+}
+
+/// The joint forces that hold `payload` still at the end frame under `gravity`,
+/// added into `tau`: the payload's weight `f = m g` is balanced by the joints with
+/// `τ = −J_cᵀ f`, where `J_c = J_v − S(r) J_ω` is the Jacobian of the payload's
+/// centre (`r = R c`, its offset from the end frame's origin in the base frame),
+/// from the end frame's Jacobian `j6` of (5.69) (rows 1–3 the velocity of its
+/// origin, rows 4–6 its angular velocity, base frame) and its orientation
+/// `end_rotation` in the base frame; `gravity` is in the base frame. The same as
+/// [`generalized_gravity`] of the robot with the payload's mass added to the end
+/// body.
+pub fn add_payload_torques(
+    j6: &nalgebra::Matrix6xX<f64>,
+    end_rotation: &nalgebra::Rotation3<f64>,
+    payload: &Payload,
+    gravity: &Vector3<f64>,
+    tau: &mut [f64],
+) {
+    if payload.mass == 0.0 {
+        return;
+    }
+    let f = -payload.mass * gravity;
+    let r = end_rotation * payload.com;
+    let moment = r.cross(&f);
+    for (c, t) in tau.iter_mut().enumerate().take(j6.ncols()) {
+        let col = j6.column(c);
+        *t += col[0] * f.x
+            + col[1] * f.y
+            + col[2] * f.z
+            + col[3] * moment.x
+            + col[4] * moment.y
+            + col[5] * moment.z;
+    }
+}
+
 /// The backward pass of the recursive Newton–Euler algorithm (Featherstone, Table
 /// 5.1): from the leaves, each body's net force (`forces`, in its own frame) is
 /// projected on its joint's axis into `out` and added, in its parent's frame, to the
@@ -865,6 +962,73 @@ mod tests {
                 "{power} {half}"
             );
         }
+    }
+
+    /// The payload's holding torques are the gradient of its potential energy
+    /// `−m gᵀ c(q)`, its centre `c` placed in the end link's frame by
+    /// [`crate::forward_kinematics`]; and the holding torques of a massless robot are
+    /// the payload's alone.
+    #[test]
+    fn payload_torques_are_the_gradient_of_its_potential_energy() {
+        let c = massive_catalog();
+        let (m, _) = model(ARM, &c);
+        let end = 3;
+        let payload = Payload {
+            mass: 2.5,
+            com: Vector3::new(0.3, -0.2, 0.7),
+        };
+        let g = Vector3::new(0.5, 1.0, -9.81);
+        let potential = |q: &[f64]| {
+            let mut k = crate::Data::new(&m);
+            crate::forward_kinematics(&m, &mut k, q).unwrap();
+            -payload.mass * g.dot(&(k.poses[end] * nalgebra::Point3::from(payload.com)).coords)
+        };
+        let q = [0.4, -1.1, 0.8];
+        let mut k = crate::Data::new(&m);
+        let j6 = crate::end_link_jacobian_6(&m, &mut k, &q, end)
+            .unwrap()
+            .clone();
+        let mut tau = vec![0.0; 3];
+        add_payload_torques(&j6, &k.poses[end].rotation, &payload, &g, &mut tau);
+        for (i, t) in tau.iter().enumerate() {
+            let h = 1e-6;
+            let (mut a, mut b) = (q, q);
+            a[i] += h;
+            b[i] -= h;
+            let fd = (potential(&a) - potential(&b)) / (2.0 * h);
+            assert!((fd - t).abs() < 1e-6, "joint {i}: {fd} {t}");
+        }
+        // The thesis' massless catalog: no self-weight, so from_model refuses it and
+        // from_model_any_mass gives zero gravity torques.
+        let bare = Catalog::thesis();
+        let mm = Model::new(&Aim::parse(ARM).unwrap(), &bare, 0).unwrap();
+        assert!(DynamicsModel::from_model(&mm, &bare).is_err());
+        let d = DynamicsModel::from_model_any_mass(&mm, &bare).unwrap();
+        let mut data = DynamicsData::new(&d);
+        let grav = generalized_gravity(&d, &mut data, &q, &g).unwrap();
+        assert!(grav.iter().all(|x| *x == 0.0));
+    }
+
+    #[test]
+    fn torque_ratio_reads_the_torque_limits() {
+        let (_, d) = model(ARM, &massive_catalog());
+        assert!(!d.has_torque_limits());
+        assert_eq!(d.torque_ratio(&[5.0, -3.0, 1.0]), 0.0);
+        let limits = vec![
+            JointLimits {
+                torque: 10.0,
+                ..JointLimits::none()
+            },
+            JointLimits::none(),
+            JointLimits {
+                torque: 0.5,
+                ..JointLimits::none()
+            },
+        ];
+        let d = d.with_limits(limits).unwrap();
+        assert!(d.has_torque_limits());
+        assert_eq!(d.torque_ratio(&[5.0, -300.0, -1.0]), 2.0);
+        assert_eq!(d.torque_ratio(&[-5.0, 3.0, 0.1]), 0.5);
     }
 
     /// The gravity torques are the gradient of the potential energy `−m gᵀ c(q)`

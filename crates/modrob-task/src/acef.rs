@@ -12,15 +12,16 @@
 //! rules out points no joint values reach, so Ψ is the same with and without it.
 
 use crate::error::TaskError;
+use crate::load::{Holding, Load};
 use crate::preference::Preference;
 use crate::reach::ReachBound;
-use crate::robot::{AimRobot, TaskRobot};
+use crate::robot::{AimRobot, ModuleRobot, TaskRobot};
 use crate::task::{measures, total_performance, Criterion, JacobianMeasures, TaskPoint, TaskSpec};
 use crate::tolerance;
 use modrob_aim::{Aim, Catalog};
 use modrob_kinematics::collision::{CollisionModel, Obstacle};
 use modrob_kinematics::ik::IkModel;
-use modrob_kinematics::{Data, IkOptions, IkTarget, Model, Pose, Starts};
+use modrob_kinematics::{Data, DynamicsModel, IkOptions, IkTarget, Model, Pose, Starts};
 use nalgebra::{DMatrix, Point3, Vector3};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -183,6 +184,13 @@ pub struct WorkspaceCheck {
     /// undecided (the reach bound knows no bodies). Off by default (the thesis' check
     /// has no geometry).
     pub collision_free: bool,
+    /// Require postures that hold the task's load ([`Acef::with_load`]; gravity
+    /// alone when the task gives none) within this share of every joint's torque
+    /// limit (issue #22, item 5): a posture whose torque ratio `max_j |τ_j| /
+    /// τ_max_j` ([`crate::load`]) exceeds it is rejected as a colliding one is (1 =
+    /// within the limits; 0.8 keeps a 20 % margin). `None` (the default) requires
+    /// nothing.
+    pub max_torque_ratio: Option<f64>,
 }
 
 impl Default for WorkspaceCheck {
@@ -200,6 +208,7 @@ impl Default for WorkspaceCheck {
             mode: CheckMode::Decided,
             prune: true,
             collision_free: false,
+            max_torque_ratio: None,
         }
     }
 }
@@ -240,6 +249,15 @@ impl WorkspaceCheck {
                 expected: "a positive finite λ and step",
             });
         }
+        if let Some(r) = self.max_torque_ratio {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(TaskError::Parameter {
+                    name: "max_torque_ratio",
+                    value: r.to_string(),
+                    expected: "a positive finite share of the torque limits (1 = within them)",
+                });
+            }
+        }
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
             return Err(TaskError::Parameter {
                 name: "tolerance",
@@ -248,6 +266,22 @@ impl WorkspaceCheck {
             });
         }
         Ok(())
+    }
+
+    /// What the check requires of a posture beyond reaching the point, as a
+    /// clause for the text reports (`; postures free of collisions; holding the
+    /// load within 0.8 of the torque limits`); empty for the thesis' check.
+    pub fn requirements(&self) -> String {
+        let mut out = String::new();
+        if self.collision_free {
+            out.push_str("; postures free of collisions");
+        }
+        if let Some(r) = self.max_torque_ratio {
+            out.push_str(&format!(
+                "; holding the load within {r} of the torque limits"
+            ));
+        }
+        out
     }
 
     /// Round `k` of the check: iteration cap, number of starts and their seed.
@@ -347,6 +381,12 @@ pub struct Evaluation {
     pub mu: f64,
     /// Ψ(A) = Φ(A)·μ(A), eq. (6.5).
     pub psi: f64,
+    /// With a load ([`Acef::with_load`]) and [`Acef::evaluate`]: for every point of
+    /// `points`, the torque ratio `max_j |τ_j| / τ_max_j` of holding the load at its
+    /// chosen posture ([`crate::load`]), `None` where the point is not reached;
+    /// empty without a load.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub torque_ratios: Vec<Option<f64>>,
 }
 
 impl Evaluation {
@@ -357,7 +397,18 @@ impl Evaluation {
             points: Vec::new(),
             mu: 0.0,
             psi: 0.0,
+            torque_ratios: Vec::new(),
         }
+    }
+
+    /// The worst torque ratio over the reached points (the task's torque margin is
+    /// its complement); `None` without a load or with no point reached.
+    pub fn worst_torque_ratio(&self) -> Option<f64> {
+        self.torque_ratios
+            .iter()
+            .flatten()
+            .copied()
+            .reduce(f64::max)
     }
 
     /// Whether Ψ = 0 only because some point is undecided (none is unreachable).
@@ -386,6 +437,9 @@ pub struct Acef<'c> {
     /// Workcell obstacles, poses in the world frame of the task points (checked with
     /// [`WorkspaceCheck::collision_free`]).
     obstacles: Vec<Obstacle>,
+    /// The load held at the task points, if the task has one (or asks for
+    /// [`WorkspaceCheck::max_torque_ratio`]).
+    load: Option<Load>,
     undecided: AtomicU64,
 }
 
@@ -408,6 +462,7 @@ impl<'c> Acef<'c> {
             check,
             base_pose: Pose::identity(),
             obstacles: Vec::new(),
+            load: None,
             undecided: AtomicU64::new(0),
         })
     }
@@ -417,6 +472,82 @@ impl<'c> Acef<'c> {
     pub fn with_obstacles(mut self, obstacles: Vec<Obstacle>) -> Self {
         self.obstacles = obstacles;
         self
+    }
+
+    /// The same ACEF holding `load` at the task points: [`Acef::evaluate`] reports
+    /// the torque ratio of every chosen posture and
+    /// [`WorkspaceCheck::max_torque_ratio`] bounds it. The robots' dynamics come
+    /// from the catalog's (or module database's) masses and torque limits.
+    pub fn with_load(mut self, load: Load) -> Self {
+        self.load = Some(load);
+        self
+    }
+
+    /// The load held at the task points: the one given, or gravity alone when only
+    /// [`WorkspaceCheck::max_torque_ratio`] asks for it.
+    pub fn load(&self) -> Option<Load> {
+        match (&self.load, self.check.max_torque_ratio) {
+            (Some(l), _) => Some(l.clone()),
+            (None, Some(_)) => Some(Load::default()),
+            (None, None) => None,
+        }
+    }
+
+    /// The robot of `aim`'s serial chain as the task asks for it: with its bodies'
+    /// collision model (obstacles in its base frame) under
+    /// [`WorkspaceCheck::collision_free`], and holding the task's load ([`Acef::load`]).
+    pub fn aim_robot(&self, aim: &Aim) -> Result<AimRobot, TaskError> {
+        let mut robot = AimRobot::new(Model::new(aim, self.catalog, 0)?)?;
+        if self.check.collision_free {
+            let cm = CollisionModel::from_aim(aim, self.catalog, robot.model())?
+                .with_obstacles(&self.obstacles_in_base())?;
+            robot = robot.with_collisions(cm);
+        }
+        if let Some(load) = self.load() {
+            let d = DynamicsModel::from_model_any_mass(robot.model(), self.catalog)?;
+            robot = robot.with_holding(Holding::new(d, &load, &self.base_pose));
+        }
+        Ok(robot)
+    }
+
+    /// The robot of assembly `a` over the module database `db` as the task asks for
+    /// it ([`Acef::aim_robot`]'s counterpart): built at the identity (the ACEF's
+    /// `base_pose` places it), with its collision model and dynamics where asked.
+    pub fn module_robot(
+        &self,
+        db: &modrob_aim::module::ModuleDb,
+        a: &modrob_aim::cobra::Assembly,
+    ) -> Result<ModuleRobot, TaskError> {
+        let model = crate::modules::candidate_model(db, a)?;
+        let collision = if self.check.collision_free {
+            Some(
+                CollisionModel::from_assembly(db, &model)?
+                    .with_obstacles(&self.obstacles_in_base())?,
+            )
+        } else {
+            None
+        };
+        let holding = match self.load() {
+            Some(load) => {
+                let d = DynamicsModel::from_assembly(&model, db)?;
+                if !d.has_torque_limits() {
+                    return Err(TaskError::Structure(format!(
+                        "[load] / max_torque_ratio: no joint of the assembly {} has a torque limit in the module database, so no torque ratio can be read",
+                        a.modules.join(", ")
+                    )));
+                }
+                Some(Holding::new(d, &load, &self.base_pose))
+            }
+            None => None,
+        };
+        let mut robot = ModuleRobot::new(model);
+        if let Some(cm) = collision {
+            robot = robot.with_collisions(cm);
+        }
+        if let Some(h) = holding {
+            robot = robot.with_holding(h);
+        }
+        Ok(robot)
     }
 
     /// The obstacles in the frame of the robot's base (the base stands at
@@ -434,14 +565,23 @@ impl<'c> Acef<'c> {
     }
 
     /// Whether the posture `q` may serve a task point: always, unless
-    /// [`WorkspaceCheck::collision_free`] asks for a collision-free one.
+    /// [`WorkspaceCheck::collision_free`] asks for a collision-free one or
+    /// [`WorkspaceCheck::max_torque_ratio`] bounds the torques that hold the load.
     fn admissible<R: TaskRobot>(
         &self,
         robot: &R,
         data: &mut Data,
         q: &[f64],
     ) -> Result<bool, TaskError> {
-        Ok(!self.check.collision_free || robot.collision_free(data, q)?)
+        if self.check.collision_free && !robot.collision_free(data, q)? {
+            return Ok(false);
+        }
+        if let Some(max) = self.check.max_torque_ratio {
+            if robot.torque_ratio(data, q)?.is_some_and(|r| r > max) {
+                return Ok(false);
+            }
+        }
+        Ok(true)
     }
 
     /// The same ACEF with the base module's frame at `pose` in the world frame of
@@ -541,12 +681,7 @@ impl<'c> Acef<'c> {
         if phi == 0 {
             return Ok(e);
         }
-        let mut robot = AimRobot::new(Model::new(aim, self.catalog, 0)?)?;
-        if self.check.collision_free {
-            let cm = CollisionModel::from_aim(aim, self.catalog, robot.model())?
-                .with_obstacles(&self.obstacles_in_base())?;
-            robot = robot.with_collisions(cm);
-        }
+        let robot = self.aim_robot(aim)?;
         self.walk_robot(&robot, e, all)
     }
 
@@ -625,6 +760,16 @@ impl<'c> Acef<'c> {
                 let p = &self.task.points()[i];
                 e.points
                     .push(self.branches(robot, &mut data, p, &targets[i], f)?);
+            }
+        }
+        if all && self.load().is_some() {
+            for p in &e.points {
+                let r = if p.reached() {
+                    robot.torque_ratio(&mut data, &p.angles)?
+                } else {
+                    None
+                };
+                e.torque_ratios.push(r);
             }
         }
         if reached_all {

@@ -26,6 +26,8 @@
 //! - [`escalate`]: DOF escalation (6.3.1).
 //! - [`interference`]: the MAP proxy for link interference (Example 6.4) beside
 //!   the self-collision check of the robot's bodies.
+//! - [`load`]: the load a task asks its robot to hold (gravity, a payload) and the
+//!   torque ratio `max |τ|/τ_max` of a posture (issue #22).
 //! - [`spec`]: the task file (TOML).
 //! - [`tolerance`]: every tolerance and default, in one place.
 //!
@@ -46,6 +48,7 @@ pub mod acef;
 pub mod error;
 pub mod escalate;
 pub mod interference;
+pub mod load;
 pub mod modules;
 pub mod obstacle;
 pub mod preference;

@@ -210,7 +210,7 @@ pub fn exhaustive(
     for chunk in space.assemblies.chunks(BATCH) {
         let psi: Vec<Result<f64, TaskError>> = chunk
             .par_iter()
-            .map(|a| acef.psi_robot(&candidate_model(db, a)?))
+            .map(|a| acef.psi_robot(&acef.module_robot(db, a)?))
             .collect();
         for v in psi {
             let v = v?;
@@ -255,7 +255,7 @@ pub fn point_tally(
         .assemblies
         .par_iter()
         .map(|a| {
-            let e = acef.evaluate_robot(&candidate_model(db, a)?)?;
+            let e = acef.evaluate_robot(&acef.module_robot(db, a)?)?;
             Ok(e.points.iter().map(|p| p.status).collect())
         })
         .collect();

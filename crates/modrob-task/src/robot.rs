@@ -4,12 +4,16 @@
 //! ([`AssemblyModel`]): the joint variables and their starting box (the kinematics
 //! crate's [`IkModel`]), the NIK of one end frame from one start, that frame's
 //! Jacobian (5.69), where one is known, a sound reach bound ([`ReachBound`]), and,
-//! where the task asks for it, whether a posture is collision-free.
+//! where the task asks for them, whether a posture is collision-free and what share
+//! of its joints' torque limits holding the task's load there takes
+//! ([`crate::load`]). [`ModuleRobot`] is an assembly carrying its collision model and
+//! dynamics.
 
 use crate::error::TaskError;
+use crate::load::Holding;
 use crate::reach::ReachBound;
 use modrob_kinematics::assembly::AssemblyModel;
-use modrob_kinematics::collision::{aim_clearance, CollisionData, CollisionModel};
+use modrob_kinematics::collision::{aim_clearance, check, CollisionData, CollisionModel};
 use modrob_kinematics::ik::IkModel;
 use modrob_kinematics::{
     end_link_jacobian_6, solve_ik_from, Data, IkOptions, IkSolution, IkTarget, KinematicsError,
@@ -50,6 +54,13 @@ pub trait TaskRobot {
         let _ = (data, q);
         Ok(true)
     }
+    /// The torque ratio `max_j |τ_j| / τ_max_j` of holding the task's load still at
+    /// `q` ([`Holding::ratio`]); `None` for a robot that carries no dynamics (the
+    /// ACEF asks only when the task has a `[load]` or `max_torque_ratio`).
+    fn torque_ratio(&self, data: &mut Data, q: &[f64]) -> Result<Option<f64>, KinematicsError> {
+        let _ = (data, q);
+        Ok(None)
+    }
 }
 
 /// A serial chain from an AIM's base (link 1) to its one end link, the robot of
@@ -60,6 +71,8 @@ pub struct AimRobot {
     end: usize,
     /// The bodies checked by [`TaskRobot::collision_free`], if any.
     collision: Option<CollisionModel>,
+    /// The dynamics and load of [`TaskRobot::torque_ratio`], if any.
+    holding: Option<Holding>,
 }
 
 impl AimRobot {
@@ -76,6 +89,7 @@ impl AimRobot {
                 model,
                 end,
                 collision: None,
+                holding: None,
             }),
             _ => Err(TaskError::Structure(format!(
                 "the robot has {} end links; a serial chain from the base has one",
@@ -99,6 +113,13 @@ impl AimRobot {
     /// [`TaskRobot::collision_free`].
     pub fn with_collisions(mut self, collision: CollisionModel) -> Self {
         self.collision = Some(collision);
+        self
+    }
+
+    /// The same robot holding a load by `holding` (built from its model and the
+    /// catalog's masses and limits), read by [`TaskRobot::torque_ratio`].
+    pub fn with_holding(mut self, holding: Holding) -> Self {
+        self.holding = Some(holding);
         self
     }
 }
@@ -133,6 +154,17 @@ impl TaskRobot for AimRobot {
         };
         let mut cdata = CollisionData::new(cm);
         Ok(aim_clearance(&self.model, data, cm, &mut cdata, q)?.collision_free)
+    }
+    fn torque_ratio(&self, data: &mut Data, q: &[f64]) -> Result<Option<f64>, KinematicsError> {
+        let Some(h) = &self.holding else {
+            return Ok(None);
+        };
+        end_link_jacobian_6(&self.model, data, q, self.end)?;
+        Ok(Some(h.ratio(
+            q,
+            &data.jacobian,
+            &data.poses[self.end].rotation,
+        )?))
     }
 }
 
@@ -169,5 +201,93 @@ impl TaskRobot for AssemblyModel {
     }
     fn reach_bound(&self) -> Option<ReachBound> {
         ReachBound::of_assembly(self)
+    }
+}
+
+/// An assembly of real modules as the ACEF evaluates it when the task asks for
+/// collision-free postures or a load held: the [`AssemblyModel`] (whose
+/// [`TaskRobot`] it is in everything else), its bodies' collision model with the
+/// workcell's obstacles in its base frame, and its dynamics from the database's
+/// masses and torque limits.
+#[derive(Debug)]
+pub struct ModuleRobot {
+    model: AssemblyModel,
+    collision: Option<CollisionModel>,
+    holding: Option<Holding>,
+}
+
+impl ModuleRobot {
+    /// The assembly alone (no collision model, no dynamics).
+    pub fn new(model: AssemblyModel) -> Self {
+        ModuleRobot {
+            model,
+            collision: None,
+            holding: None,
+        }
+    }
+
+    /// The kinematic model.
+    pub fn model(&self) -> &AssemblyModel {
+        &self.model
+    }
+
+    /// The same robot with `collision` (from
+    /// [`CollisionModel::from_assembly`], obstacles in the base frame) checked by
+    /// [`TaskRobot::collision_free`].
+    pub fn with_collisions(mut self, collision: CollisionModel) -> Self {
+        self.collision = Some(collision);
+        self
+    }
+
+    /// The same robot holding a load by `holding`, read by
+    /// [`TaskRobot::torque_ratio`].
+    pub fn with_holding(mut self, holding: Holding) -> Self {
+        self.holding = Some(holding);
+        self
+    }
+}
+
+impl TaskRobot for ModuleRobot {
+    type Ik = AssemblyModel;
+    fn ik(&self) -> &AssemblyModel {
+        &self.model
+    }
+    fn solve_from(
+        &self,
+        data: &mut Data,
+        target: &IkTarget,
+        start: &[f64],
+        options: &IkOptions,
+    ) -> Result<IkSolution, KinematicsError> {
+        self.model.solve_from(data, target, start, options)
+    }
+    fn end_jacobian_6<'d>(
+        &self,
+        data: &'d mut Data,
+        q: &[f64],
+    ) -> Result<&'d Matrix6xX<f64>, KinematicsError> {
+        self.model.tcp_jacobian_6(data, q)
+    }
+    fn reach_bound(&self) -> Option<ReachBound> {
+        ReachBound::of_assembly(&self.model)
+    }
+    fn collision_free(&self, data: &mut Data, q: &[f64]) -> Result<bool, KinematicsError> {
+        let Some(cm) = &self.collision else {
+            return Ok(true);
+        };
+        self.model.forward_data(data, q)?;
+        let mut cdata = CollisionData::new(cm);
+        Ok(check(cm, &mut cdata, &data.poses)?.collision_free())
+    }
+    fn torque_ratio(&self, data: &mut Data, q: &[f64]) -> Result<Option<f64>, KinematicsError> {
+        let Some(h) = &self.holding else {
+            return Ok(None);
+        };
+        self.model.tcp_jacobian_6(data, q)?;
+        Ok(Some(h.ratio(
+            q,
+            &data.jacobian,
+            &data.poses[self.model.tcp].rotation,
+        )?))
     }
 }

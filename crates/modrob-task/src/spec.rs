@@ -30,6 +30,12 @@
 //! lambda_max = 0.1                 # the NIK's damping at a singularity (5.60)
 //! max_step = 2.0                   # the NIK's longest joint step per iteration
 //! collision_free = false           # require postures free of self-collision and of the [[obstacle]]s
+//! max_torque_ratio = 1.0           # optional: require postures that hold the [load] within this share of every torque limit
+//!
+//! [load]                           # optional: what the robot holds at the task points (crate::load)
+//! gravity = [0.0, 0.0, -9.81]      # in the world frame of the task points
+//! payload = 0.0                    # a point mass at the end frame (kg)
+//! payload_com = [0.0, 0.0, 0.0]    # its centre in the end frame
 //!
 //! [search]
 //! method = "exhaustive"            # exhaustive | ga | sa | nsga2
@@ -58,6 +64,7 @@
 
 use crate::acef::{Acef, Branch, CheckMode, WorkspaceCheck};
 use crate::error::TaskError;
+use crate::load::Load;
 use crate::modules::ModuleStructure;
 use crate::preference::Preference;
 use crate::search::{
@@ -70,8 +77,9 @@ use modrob_aim::catalog::Lines;
 use modrob_aim::enumerate::Inventory;
 use modrob_aim::liu::LiuRules;
 use modrob_aim::Catalog;
+use modrob_kinematics::dynamics::Payload;
 use modrob_kinematics::Pose;
-use nalgebra::{Matrix3, Rotation3, Translation3};
+use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -82,6 +90,7 @@ struct RawFile {
     task: Option<Spanned<RawTask>>,
     workspace_check: Option<Spanned<RawCheck>>,
     search: Option<Spanned<RawSearch>>,
+    load: Option<Spanned<RawLoad>>,
     obstacle: Option<Vec<Spanned<crate::obstacle::RawObstacle>>>,
 }
 
@@ -257,6 +266,15 @@ struct RawCheck {
     lambda_max: Option<f64>,
     max_step: Option<f64>,
     collision_free: Option<bool>,
+    max_torque_ratio: Option<f64>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawLoad {
+    gravity: Option<[f64; 3]>,
+    payload: Option<f64>,
+    payload_com: Option<[f64; 3]>,
 }
 
 /// The `[search]` table as written; kept in [`TaskFile`] so that `--search` can
@@ -335,6 +353,9 @@ pub struct TaskFile {
     /// Workcell obstacles (`[[obstacle]]`), poses in the world frame of the task
     /// points; see [`crate::obstacle`].
     pub obstacles: Vec<modrob_kinematics::collision::Obstacle>,
+    /// The load held at the task points (`[load]`), gravity in the world frame of
+    /// the task points; `None` when the file has no `[load]`.
+    pub load: Option<Load>,
     /// The structure over a module database (`--catalog modules.json`): the same
     /// section's `base`, `joints`, `links` as module IDs, `end_effectors`, and
     /// `[structure.liu]` ([`crate::modules`]).
@@ -400,6 +421,13 @@ impl TaskFile {
         let (tk, tk_line) = section(&lines, raw.task);
         let (ck, ck_line) = section(&lines, raw.workspace_check);
         let (rs, rs_line) = section(&lines, raw.search);
+        let load = match raw.load {
+            None => None,
+            Some(l) => {
+                let line = lines.line_of(l.span().start);
+                Some(Self::load(l.into_inner()).map_err(|m| within("load", line)(err(m)))?)
+            }
+        };
         let (modules, thesis_keys) = st
             .modules()
             .map_err(|m| within("structure", st_line)(err(m)))?;
@@ -422,6 +450,7 @@ impl TaskFile {
             check,
             search,
             obstacles,
+            load,
             modules,
             thesis_keys,
             database_keys,
@@ -498,6 +527,28 @@ impl TaskFile {
         Ok((criterion, task))
     }
 
+    /// The `[load]` section: finite gravity, a payload mass that is finite and not
+    /// negative, a finite centre of mass.
+    fn load(l: RawLoad) -> Result<Load, String> {
+        let d = Load::default();
+        let vector = |key: &str, v: Option<[f64; 3]>, default: Vector3<f64>| match v {
+            None => Ok(default),
+            Some(v) if v.iter().all(|x| x.is_finite()) => Ok(Vector3::from(v)),
+            Some(v) => Err(format!("{key} = {v:?}: every number must be finite")),
+        };
+        let mass = l.payload.unwrap_or(0.0);
+        if !(mass.is_finite() && mass >= 0.0) {
+            return Err(format!("payload = {mass}: a mass (finite, not negative)"));
+        }
+        Ok(Load {
+            gravity: vector("gravity", l.gravity, d.gravity)?,
+            payload: Payload {
+                mass,
+                com: vector("payload_com", l.payload_com, Vector3::zeros())?,
+            },
+        })
+    }
+
     /// The `[workspace_check]` section.
     fn check(ck: RawCheck) -> Result<WorkspaceCheck, TaskError> {
         let d = WorkspaceCheck::default();
@@ -516,6 +567,7 @@ impl TaskFile {
             },
             prune: ck.prune.unwrap_or(d.prune),
             collision_free: ck.collision_free.unwrap_or(d.collision_free),
+            max_torque_ratio: ck.max_torque_ratio,
             damping: (
                 ck.lambda_max.unwrap_or(d.damping.0),
                 ck.max_step.unwrap_or(d.damping.1),
@@ -597,6 +649,7 @@ impl TaskFile {
                 "[structure] {key}: a key of tasks over a module database (--catalog modules.json); this catalog is the thesis' kind"
             )));
         }
+        self.check_torque_limits(catalog)?;
         self.acef_any(catalog)
     }
 
@@ -621,13 +674,20 @@ impl TaskFile {
     /// The ACEF of a task over a module database ([`crate::modules`]): Φ = 1, the
     /// base at `base_pose`; `catalog` is read only for AIMs, so any will do.
     pub fn module_acef<'c>(&self, catalog: &'c Catalog) -> Result<Acef<'c>, TaskError> {
-        if self.check.collision_free {
-            return Err(TaskError::Structure(
-                "[workspace_check] collision_free = true is checked for AIM robots over the thesis' catalogs; over a module database it is not yet".into(),
-            ));
-        }
         self.module_structure()?;
         self.acef_any(catalog)
+    }
+
+    /// Refuses a load (`[load]` or `max_torque_ratio`) over a catalog none of whose
+    /// joint types has a torque limit: its torque ratio would say nothing.
+    fn check_torque_limits(&self, catalog: &Catalog) -> Result<(), TaskError> {
+        let asked = self.load.is_some() || self.check.max_torque_ratio.is_some();
+        if asked && !catalog.joints.iter().any(|j| j.limits.torque.is_finite()) {
+            return Err(TaskError::Structure(
+                "[load] / max_torque_ratio: no joint type of the catalog has a torque limit, so no torque ratio can be read; give the joint types `torque = …` (fixtures/catalogs/thesis-masses.toml)".into(),
+            ));
+        }
+        Ok(())
     }
 
     fn acef_any<'c>(&self, catalog: &'c Catalog) -> Result<Acef<'c>, TaskError> {
@@ -639,8 +699,13 @@ impl TaskFile {
             self.check.clone(),
         )
         .map(|a| {
-            a.with_base_pose(self.base_pose)
-                .with_obstacles(self.obstacles.clone())
+            let a = a
+                .with_base_pose(self.base_pose)
+                .with_obstacles(self.obstacles.clone());
+            match &self.load {
+                Some(l) => a.with_load(l.clone()),
+                None => a,
+            }
         })
     }
 }

@@ -90,10 +90,3 @@ fn obstacles_take_part_far_or_near() {
     }
     assert!(reached > 0);
 }
-
-#[test]
-fn module_databases_refuse_it() {
-    let t = task("collision_free = true", "");
-    let e = t.module_acef(&Catalog::thesis()).unwrap_err().to_string();
-    assert!(e.contains("collision_free"), "{e}");
-}

@@ -50,8 +50,9 @@ pub fn run(args: &Args) -> Result<(), String> {
     let e = acef.evaluate(&aim).map_err(|e| format!("{where_}: {e}"))?;
     let check = acef.workspace_check();
     let points = file.task.points();
+    let ratio = |i: usize| e.torque_ratios.get(i).copied().flatten();
     if args.common.json {
-        let v = json!({
+        let mut v = json!({
             "task": name,
             "criterion": file.criterion.name(),
             "mode": check.mode.name(),
@@ -59,21 +60,31 @@ pub fn run(args: &Args) -> Result<(), String> {
             "phi": e.phi,
             "mu": e.mu,
             "psi": e.psi,
-            "points": e.points.iter().zip(points).map(|(p, t)| json!({
-                "point": t.coordinates(),
-                "status": p.status.name(),
-                "tec": p.measures.map(|_| p.value),
-                "angles": p.angles,
-                "branches": p.branches,
-            })).collect::<Vec<_>>(),
+            "points": e.points.iter().zip(points).enumerate().map(|(i, (p, t))| {
+                let mut o = json!({
+                    "point": t.coordinates(),
+                    "status": p.status.name(),
+                    "tec": p.measures.map(|_| p.value),
+                    "angles": p.angles,
+                    "branches": p.branches,
+                });
+                if !e.torque_ratios.is_empty() {
+                    o["torque_ratio"] = json!(ratio(i));
+                }
+                o
+            }).collect::<Vec<_>>(),
         });
+        if !e.torque_ratios.is_empty() {
+            v["torque_ratio"] = json!(e.worst_torque_ratio());
+        }
         return print_json(&v);
     }
     emit(&format!(
-        "task: {name}; criterion {}; workspace check {}, branch {}",
+        "task: {name}; criterion {}; workspace check {}, branch {}{}",
         file.criterion.name(),
         check.mode.name(),
-        check.branch.name()
+        check.branch.name(),
+        check.requirements()
     ))?;
     emit(&format!("Φ = {} (6.3)", e.phi))?;
     if e.phi == 0 {
@@ -88,13 +99,20 @@ pub fn run(args: &Args) -> Result<(), String> {
         }
         let tecs: Vec<String> = p.branches.iter().map(|b| format!("{:.4}", b.tec)).collect();
         let q: Vec<String> = p.angles.iter().map(|x| format!("{x:.6}")).collect();
+        let torque = ratio(i).map_or(String::new(), |r| format!("; torque ratio {r:.4}"));
         emit(&format!(
-            "{head}, μ_{} = {:.4}; {} branch(es), TEC {}; posture {}",
+            "{head}, μ_{} = {:.4}; {} branch(es), TEC {}; posture {}{torque}",
             i + 1,
             p.value,
             p.branches.len(),
             tecs.join(", "),
             q.join(",")
+        ))?;
+    }
+    if let Some(r) = e.worst_torque_ratio() {
+        emit(&format!(
+            "worst torque ratio max |τ|/τ_max = {r:.4} over the reached points (torque margin {:.4})",
+            1.0 - r
         ))?;
     }
     emit(&format!("μ = {:.4} (6.1)\nΨ = {:.4} (6.5)", e.mu, e.psi))?;

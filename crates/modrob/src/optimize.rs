@@ -213,9 +213,10 @@ pub fn run(args: &Args) -> Result<(), String> {
         file.rules.join(", ")
     ))?;
     emit(&format!(
-        "workspace check: {}, branch {} (6.4.1)",
+        "workspace check: {}, branch {} (6.4.1){}",
         check.mode.name(),
-        check.branch.name()
+        check.branch.name(),
+        check.requirements()
     ))?;
     if undecided > 0 {
         emit(&format!(

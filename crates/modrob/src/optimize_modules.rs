@@ -10,7 +10,7 @@ use modrob_aim::cobra::to_json_text;
 use modrob_aim::Catalog;
 use modrob_draw::search::fitness_curve;
 use modrob_task::acef::Evaluation;
-use modrob_task::modules::{candidate_model, exhaustive, point_tally};
+use modrob_task::modules::{exhaustive, point_tally};
 use modrob_task::search::{Observer, Quiet};
 use serde_json::json;
 use std::io::IsTerminal;
@@ -49,8 +49,8 @@ pub fn run(args: &Args) -> Result<(), String> {
     // every point, which points no candidate reaches.
     let (detail, tally) = match solved {
         Some((i, _)) => {
-            let model = candidate_model(&db, &space.assemblies[i]).map_err(err)?;
-            (Some(acef.evaluate_robot(&model).map_err(err)?), Vec::new())
+            let robot = acef.module_robot(&db, &space.assemblies[i]).map_err(err)?;
+            (Some(acef.evaluate_robot(&robot).map_err(err)?), Vec::new())
         }
         None => (None, point_tally(&acef, &db, &space).map_err(err)?),
     };
@@ -73,12 +73,19 @@ pub fn run(args: &Args) -> Result<(), String> {
     }
     let check = &file.check;
     let best_json = match (solved, &best_assembly, &detail) {
-        (Some((_, psi)), Some(a), Some(e)) => json!({
-            "modules": a.modules,
-            "assembly": a.to_json(),
-            "fitness": psi,
-            "points": e.points,
-        }),
+        (Some((_, psi)), Some(a), Some(e)) => {
+            let mut b = json!({
+                "modules": a.modules,
+                "assembly": a.to_json(),
+                "fitness": psi,
+                "points": e.points,
+            });
+            if !e.torque_ratios.is_empty() {
+                b["torque_ratios"] = json!(e.torque_ratios);
+                b["torque_ratio"] = json!(e.worst_torque_ratio());
+            }
+            b
+        }
         _ => serde_json::Value::Null,
     };
     if args.common.json {
@@ -119,9 +126,10 @@ pub fn run(args: &Args) -> Result<(), String> {
         r.max_links_between_joints
     ))?;
     emit(&format!(
-        "workspace check: {}, branch {} (6.4.1); joints within their limits",
+        "workspace check: {}, branch {} (6.4.1); joints within their limits{}",
         check.mode.name(),
-        check.branch.name()
+        check.branch.name(),
+        check.requirements()
     ))?;
     if undecided > 0 {
         emit(&format!(
@@ -174,8 +182,12 @@ pub fn run(args: &Args) -> Result<(), String> {
 fn emit_postures(e: &Evaluation) -> Result<(), String> {
     for (i, p) in e.points.iter().enumerate() {
         let q: Vec<String> = p.angles.iter().map(|x| format!("{x:.6}")).collect();
+        let torque = match e.torque_ratios.get(i).copied().flatten() {
+            Some(r) => format!("; torque ratio {r:.4}"),
+            None => String::new(),
+        };
         emit(&format!(
-            "  point {}: μ = {:.4} at {}",
+            "  point {}: μ = {:.4} at {}{torque}",
             i + 1,
             p.value,
             q.join(",")

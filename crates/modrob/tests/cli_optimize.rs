@@ -81,6 +81,8 @@ fn evaluate_reproduces_table_6_1() {
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
     assert_eq!(v["points"].as_array().map(Vec::len), Some(6));
+    // no load, no torque ratio
+    assert!(v.get("torque_ratio").is_none() && v["points"][0].get("torque_ratio").is_none());
 }
 
 /// An IK that does not converge is not a success; a plot must be SVG or PNG.
@@ -206,4 +208,59 @@ fn progress_bar_on_request_and_the_same_answer() {
     assert_eq!(best(&out), best(&quiet));
     let (ok, _, err) = modrob(&["optimize", "--search", "ga", "--seed", "3", "--progress"]);
     assert!(ok && err.contains("11/11 generations"), "{err}");
+}
+
+/// A task with a `[load]` (issue #22 item 5): `modrob evaluate` reports the torque
+/// ratio of every chosen posture, and `max_torque_ratio` is named in the report.
+#[test]
+fn evaluate_reports_the_torque_ratio_of_a_load() {
+    let root = format!("{}/../../fixtures", env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("modrob-torque-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // (5.29) of Example 5.10 with the torque-limited joints Rl (40 N·m), each
+    // port keyed in orientation 1
+    let aim = "5/1 0 0 FB\n1/1 6/1 0 L\n0 1/1 10/1 L\n0 0 1/1 L\nRl Rl Rl 0\n";
+    let aim_path = dir.join("rl.aim");
+    std::fs::write(&aim_path, aim).unwrap();
+    let task = std::fs::read_to_string(format!("{root}/tasks/table-6.1.toml")).unwrap();
+    let task_path = dir.join("hold.toml");
+    std::fs::write(&task_path, task + "\n[load]\npayload = 0.5\n").unwrap();
+    let catalog = format!("{root}/catalogs/thesis-masses.toml");
+    let args = [
+        "evaluate",
+        "--catalog",
+        &catalog,
+        "--aim",
+        aim_path.to_str().unwrap(),
+        "--task",
+        task_path.to_str().unwrap(),
+    ];
+    let (ok, out, err) = modrob(&args);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("; torque ratio ") && out.contains("worst torque ratio"),
+        "{out}"
+    );
+    let (ok, out, err) = modrob(&[&args[..], &["--json"]].concat());
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    let worst = v["torque_ratio"].as_f64().expect("torque_ratio");
+    let per: Vec<f64> = v["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|p| p["torque_ratio"].as_f64())
+        .collect();
+    assert!(!per.is_empty(), "{out}");
+    assert_eq!(per.iter().copied().fold(0.0, f64::max), worst);
+    // the built-in catalog has no torque limits: a clear error, not a ratio of 0
+    let (ok, _, err) = modrob(&[
+        "evaluate",
+        "--aim",
+        aim_path.to_str().unwrap(),
+        "--task",
+        task_path.to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("torque limit"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
 }
