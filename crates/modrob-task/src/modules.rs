@@ -2,9 +2,9 @@
 //! structure specification names the database's base, joint, link and end-effector
 //! modules (each may be used any number of times, as a catalog's types are) and Liu's
 //! serial rules ([`LiuRules`]) arrange them; the candidates are the robots distinct up
-//! to module symmetry ([`LiuSpace::distinct_chains`], the canonical forms of
+//! to module symmetry ([`modrob_aim::liu::LiuSpace::distinct_chains`], the canonical forms of
 //! `enumerate --liu`'s `distinct`), each evaluated by the one ACEF
-//! ([`Acef::psi_robot`], Φ = 1) as an [`AssemblyModel`] whose IK keeps the joints
+//! ([`Acef::psi_robot`], Φ = 1) as a [`crate::robot::ModuleRobot`] whose IK keeps the joints
 //! within their limits. The search is exhaustive: Ψ of every candidate, in parallel,
 //! the best the first of the largest Ψ in Timor's order (within
 //! [`crate::tolerance::FITNESS_EQUAL`]).
@@ -311,17 +311,18 @@ mod tests {
             ((state >> 11) as f64 / (1u64 << 53) as f64) * 8.0 - 4.0
         };
         for a in &space.assemblies {
-            let model = candidate_model(&db, a).unwrap();
-            let bound = model.reach_bound().expect("a revolute chain");
+            let robot = crate::robot::ModuleRobot::new(candidate_model(&db, a).unwrap());
+            let model = robot.model();
+            let bound = robot.reach_bound().expect("a revolute chain");
             let far = nalgebra::Vector3::new(5.0, 0.0, 0.0);
             assert!(bound.proves_unreachable(&far, 1e-6));
-            let mut data = Data::new(&model);
+            let mut data = Data::new(model);
             for _ in 0..20 {
                 let q: Vec<f64> = (0..model.dof()).map(|_| next()).collect();
                 let poses = model.forward(&q).unwrap();
                 let p = poses[model.tcp].translation.vector;
                 assert!(!bound.proves_unreachable(&p, 1e-6), "{a:?} at {q:?}");
-                let j = model.end_jacobian_6(&mut data, &q).unwrap().clone();
+                let j = robot.end_jacobian_6(&mut data, &q).unwrap().clone();
                 let h = 1e-6;
                 for c in 0..model.dof() {
                     let mut qp = q.clone();

@@ -1,13 +1,13 @@
 //! What the ACEF (6.4) needs of a robot, behind one small trait, so that one ACEF
 //! evaluates both the thesis' robots (an AIM's serial chain over a catalog,
 //! [`AimRobot`]) and assemblies of real modules from a CoBRA/Timor module database
-//! ([`AssemblyModel`]): the joint variables and their starting box (the kinematics
+//! ([`ModuleRobot`]): the joint variables and their starting box (the kinematics
 //! crate's [`IkModel`]), the NIK of one end frame from one start, that frame's
 //! Jacobian (5.69), where one is known, a sound reach bound ([`ReachBound`]), and,
 //! where the task asks for them, whether a posture is collision-free and what share
 //! of its joints' torque limits holding the task's load there takes
-//! ([`crate::load`]). [`ModuleRobot`] is an assembly carrying its collision model and
-//! dynamics.
+//! ([`crate::load`]); each robot carries the collision model and dynamics the task asks
+//! for ([`crate::acef::Acef::aim_robot`], [`crate::acef::Acef::module_robot`]).
 
 use crate::error::TaskError;
 use crate::load::Holding;
@@ -168,47 +168,15 @@ impl TaskRobot for AimRobot {
     }
 }
 
-/// An assembly of real modules: its end frame is the TCP (the last module's free
-/// connector), its NIK keeps the joints within their position limits
-/// ([`AssemblyModel::solve_ik`]), and its reach bound ignores the limits (so it
-/// only rules out points no joint values reach). Its base frame is the world frame
-/// of its `basePose`: build it at the identity (as [`crate::modules`] does) and let
-/// the ACEF's `base_pose` place it among the task points.
-impl TaskRobot for AssemblyModel {
-    type Ik = AssemblyModel;
-    fn ik(&self) -> &AssemblyModel {
-        self
-    }
-    fn solve_from(
-        &self,
-        data: &mut Data,
-        target: &IkTarget,
-        start: &[f64],
-        options: &IkOptions,
-    ) -> Result<IkSolution, KinematicsError> {
-        let once = IkOptions {
-            restarts: 0,
-            ..options.clone()
-        };
-        self.solve_ik(data, target, Some(start), &once)
-    }
-    fn end_jacobian_6<'d>(
-        &self,
-        data: &'d mut Data,
-        q: &[f64],
-    ) -> Result<&'d Matrix6xX<f64>, KinematicsError> {
-        self.tcp_jacobian_6(data, q)
-    }
-    fn reach_bound(&self) -> Option<ReachBound> {
-        ReachBound::of_assembly(self)
-    }
-}
-
-/// An assembly of real modules as the ACEF evaluates it when the task asks for
-/// collision-free postures or a load held: the [`AssemblyModel`] (whose
-/// [`TaskRobot`] it is in everything else), its bodies' collision model with the
-/// workcell's obstacles in its base frame, and its dynamics from the database's
-/// masses and torque limits.
+/// An assembly of real modules as the ACEF evaluates it: its end frame is the TCP
+/// (the last module's free connector), its NIK keeps the joints within their
+/// position limits ([`AssemblyModel::solve_ik`]), and its reach bound ignores the
+/// limits (so it only rules out points no joint values reach). Where the task asks
+/// for them it carries its bodies' collision model, the workcell's obstacles in its
+/// base frame, and its dynamics from the database's masses and torque limits. Its
+/// base frame is the world frame of its `basePose`: build it at the identity (as
+/// [`crate::acef::Acef::module_robot`] does) and let the ACEF's `base_pose` place it
+/// among the task points.
 #[derive(Debug)]
 pub struct ModuleRobot {
     model: AssemblyModel,
@@ -259,7 +227,11 @@ impl TaskRobot for ModuleRobot {
         start: &[f64],
         options: &IkOptions,
     ) -> Result<IkSolution, KinematicsError> {
-        self.model.solve_from(data, target, start, options)
+        let once = IkOptions {
+            restarts: 0,
+            ..options.clone()
+        };
+        self.model.solve_ik(data, target, Some(start), &once)
     }
     fn end_jacobian_6<'d>(
         &self,

@@ -530,7 +530,7 @@ impl TopK {
 }
 
 /// What every part keeps so that the merged parts choose the one-process search's
-/// best configuration ([`pick_best`]: the least configuration whose Ψ equals the
+/// best configuration (the search's `pick_best`: the least configuration whose Ψ equals the
 /// largest within [`FITNESS_EQUAL`]): the configurations within twice the tolerance of
 /// the part's largest Ψ (a superset of those within it of the whole's largest), less
 /// any non-negative one that a larger-or-equal Ψ of a lesser configuration makes
