@@ -312,7 +312,7 @@ pub enum AimError {
     },
     /// The kinematic graph has a cycle: only trees are supported (4.3); a closed
     /// loop enters as one composite link type (4.4).
-    #[error("column {column} (joint e{column}) closes a cycle through rows {}; only tree-structured robots are supported (4.3) — declare a closed-loop sub-assembly as one composite link type in the catalog (4.4)", join(rows))]
+    #[error("column {column} (joint e{column}) closes a cycle through rows {}; this command takes tree-structured robots (4.3) — closed loops are read by `Aim::validate_loops` (4.4: `modrob enumerate --loops 1` lists them), or declare the closed-loop sub-assembly as one composite link type in the catalog", join(rows))]
     Cycle {
         /// 1-based column of the joint that closes the cycle.
         column: usize,
