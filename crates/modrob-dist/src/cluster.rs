@@ -1,23 +1,54 @@
 //! Where a run's workers are: threads of one process, or processes connected over
 //! TCP (timely's hosts-file convention), and running a timely computation on them.
 //!
-//! The connections between processes are timely's own: its communication layer
-//! (`timely_communication`) carries every message, and its send and receive threads
-//! own the sockets. Only the opening of those sockets is done here rather than by
-//! timely's `Config::Cluster`, because timely's connector retries forever and prints
-//! its retries on standard output: a run here gives up after
-//! [`CONNECT_TIMEOUT`](crate::tolerance::CONNECT_TIMEOUT) with an error naming the
-//! process that did not come, checks in a handshake that every process runs the same
-//! task with the same worker count, and keeps standard output for the result.
+//! Everything between processes is timely's own: its `Config::Cluster` opens the
+//! connections (process `i` connects to every `j < i` and accepts every `j > i`,
+//! retrying), and its send and receive threads carry every message. Around that
+//! code, three things are added here:
+//!
+//! - **A deadline.** Timely's connector retries forever, so it runs on a thread of
+//!   its own while the caller waits at most
+//!   [`CONNECT_TIMEOUT`](crate::tolerance::CONNECT_TIMEOUT) (the cluster's
+//!   `connect_timeout`) for it and then returns [`DistError::Connect`] naming the
+//!   processes that did not come. Timely's connecting threads cannot be stopped:
+//!   they are left to retry, and the program is expected to report and stop (the
+//!   command line does).
+//! - **Standard output.** Timely prints its retries (`error connecting to worker
+//!   …; retrying`, `awaiting connections …`) on standard output whether or not its
+//!   `report` flag is set, and nothing in its API turns that off. A program that
+//!   keeps standard output for its result calls [`quiet_timely`]: while timely
+//!   connects, file descriptor 1 is then a pipe read by a thread of this module,
+//!   which learns from timely's own report (`report: true`) which processes have
+//!   connected, and the deadline's error names exactly the missing ones; after the
+//!   connection standard output is given back. Without it, timely prints where it
+//!   always does, and the error lists every process that was waited for.
+//! - **A roll call.** Timely's handshake sends only the process index. The first
+//!   dataflow of every run is therefore a broadcast in which the first worker of
+//!   each process sends its index, its `--processes`, `--workers` and the run's
+//!   [`fingerprint`] to every worker; a worker that receives a different one stops
+//!   before any work, and every process returns the same named error. Processes
+//!   started with different `--workers` do not get that far — timely routes by
+//!   worker index, and the first message of such a peer addresses a worker this
+//!   process does not have, which fails timely's receive thread — and with
+//!   [`quiet_timely`] that failure is reported as such, naming the process.
+//!
+//! A peer that stops during the run fails timely's receive thread (its socket
+//! closes); every worker finds its queues poisoned at its next step and
+//! [`execute`] returns [`DistError::PeerLost`], never a hang.
 
 use crate::error::DistError;
-use crate::tolerance::{CONNECT_RETRY, MAX_LINE, MAX_PROCESSES, MAX_WORKERS};
-use std::io::{Read, Write};
-use std::net::{TcpListener, TcpStream, ToSocketAddrs};
-use std::time::{Duration, Instant};
-use timely::communication::allocator::zero_copy::initialize::initialize_networking_from_sockets;
-use timely::communication::allocator::{AllocatorBuilder, ProcessBuilder};
-use timely::communication::{Config as CommConfig, Hooks};
+use crate::tolerance::{CLOSE_GRACE, MAX_LINE, MAX_PROCESSES, MAX_WORKERS, PARK};
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+use std::collections::BTreeSet;
+use std::rc::Rc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc, Mutex};
+use std::time::Duration;
+use timely::communication::Config as CommConfig;
+use timely::dataflow::operators::vec::Broadcast;
+use timely::dataflow::operators::{Input, Inspect, Probe};
+use timely::dataflow::{InputHandleVec, ProbeHandle};
 use timely::worker::Worker;
 use timely::WorkerConfig;
 
@@ -36,7 +67,8 @@ pub struct Cluster {
     /// empty for one process.
     pub hosts: Vec<String>,
     /// A number that every process of the run must agree on (the task's and the
-    /// space's fingerprint, see [`fingerprint`]); checked when they connect.
+    /// space's fingerprint, see [`fingerprint`]); checked in the roll call, the run's
+    /// first dataflow.
     pub fingerprint: u64,
     /// How long to wait for the other processes to connect.
     pub connect_timeout: Duration,
@@ -191,11 +223,8 @@ pub fn parse_hosts(text: &str, processes: usize, file: &str) -> Result<Vec<Strin
     Ok(out)
 }
 
-/// The handshake's first bytes, naming the protocol and its version.
-const MAGIC: [u8; 8] = *b"modrobD1";
-
-/// What each side of a connection tells the other before timely takes the socket.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// What the first worker of each process tells every worker in the roll call.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 struct Hello {
     process: u64,
     processes: u64,
@@ -213,50 +242,8 @@ impl Hello {
         }
     }
 
-    fn bytes(&self) -> [u8; 40] {
-        let mut b = [0u8; 40];
-        b[..8].copy_from_slice(&MAGIC);
-        for (i, x) in [self.process, self.processes, self.workers, self.fingerprint]
-            .iter()
-            .enumerate()
-        {
-            b[8 + 8 * i..16 + 8 * i].copy_from_slice(&x.to_be_bytes());
-        }
-        b
-    }
-
-    fn read(stream: &mut TcpStream) -> Result<Hello, String> {
-        let mut b = [0u8; 40];
-        stream
-            .read_exact(&mut b)
-            .map_err(|e| format!("no handshake ({e})"))?;
-        if b[..8] != MAGIC {
-            return Err("the other side is not a modrob run of this version".into());
-        }
-        let word = |i: usize| {
-            let mut w = [0u8; 8];
-            w.copy_from_slice(&b[8 + 8 * i..16 + 8 * i]);
-            u64::from_be_bytes(w)
-        };
-        Ok(Hello {
-            process: word(0),
-            processes: word(1),
-            workers: word(2),
-            fingerprint: word(3),
-        })
-    }
-
-    /// Whether `other` (who says it is process `other.process`) belongs to the same
-    /// run as `self`, expecting it to be process `expected` (if known).
-    fn check(&self, other: &Hello, expected: Option<u64>) -> Result<(), String> {
-        if let Some(e) = expected {
-            if other.process != e {
-                return Err(format!(
-                    "the address of process {e} answered as process {}",
-                    other.process
-                ));
-            }
-        }
+    /// Whether `other` belongs to the same run as `self`.
+    fn check(&self, other: &Hello) -> Result<(), String> {
         if other.processes != self.processes {
             return Err(format!(
                 "process {} runs with --processes {}, this one with {}",
@@ -279,136 +266,77 @@ impl Hello {
     }
 }
 
-/// Opens one socket to every other process: process `i` connects to every `j < i`
-/// and accepts every `j > i`, as timely does; each connection starts with a
-/// handshake that checks both sides belong to the same run.
-fn connect(cluster: &Cluster) -> Result<Vec<Option<TcpStream>>, DistError> {
-    let me = cluster.process;
-    let fail = |message: String| DistError::Connect {
-        process: me,
-        message,
-    };
-    let hello = Hello::of(cluster);
-    let deadline = Instant::now() + cluster.connect_timeout;
-    let own = &cluster.hosts[me];
-    let addrs: Vec<_> = own
-        .to_socket_addrs()
-        .map_err(|e| fail(format!("cannot resolve its own address {own}: {e}")))?
-        .collect();
-    let listener =
-        TcpListener::bind(&addrs[..]).map_err(|e| fail(format!("cannot listen on {own}: {e}")))?;
-    listener
-        .set_nonblocking(true)
-        .map_err(|e| fail(format!("listening on {own}: {e}")))?;
-    let mut sockets: Vec<Option<TcpStream>> = (0..cluster.processes).map(|_| None).collect();
-    let handshake_time = |deadline: Instant| {
-        deadline
-            .saturating_duration_since(Instant::now())
-            .max(Duration::from_millis(100))
-    };
-    // Connect to every earlier process.
-    for (j, address) in cluster.hosts.iter().enumerate().take(me) {
-        let mut stream = loop {
-            let attempt = address
-                .to_socket_addrs()
-                .map_err(|e| e.to_string())
-                .and_then(|mut a| {
-                    a.find_map(|a| TcpStream::connect_timeout(&a, CONNECT_RETRY * 10).ok())
-                        .ok_or_else(|| "connection refused".to_string())
-                });
-            match attempt {
-                Ok(s) => break s,
-                Err(e) if Instant::now() >= deadline => {
-                    return Err(fail(format!(
-                        "process {j} at {address} did not accept a connection within {} s ({e}); is it running?",
-                        cluster.connect_timeout.as_secs()
-                    )))
-                }
-                Err(_) => std::thread::sleep(CONNECT_RETRY),
-            }
-        };
-        let io = |e: std::io::Error| fail(format!("process {j} at {address}: {e}"));
-        stream.set_nodelay(true).map_err(io)?;
-        stream
-            .set_read_timeout(Some(handshake_time(deadline)))
-            .map_err(io)?;
-        stream.write_all(&hello.bytes()).map_err(io)?;
-        let theirs =
-            Hello::read(&mut stream).map_err(|e| fail(format!("process {j} at {address}: {e}")))?;
-        hello
-            .check(&theirs, Some(j as u64))
-            .map_err(|e| fail(format!("{e} (at {address})")))?;
-        stream.set_read_timeout(None).map_err(io)?;
-        sockets[j] = Some(stream);
+/// The roll call, the first dataflow of a run on several processes: the first
+/// worker of every process broadcasts its [`Hello`], and every worker waits until it
+/// has all of them, stopping at the first that does not belong to this run (the
+/// dataflow is dropped then, so that the worker can end).
+fn roll_call(worker: &mut Worker, hello: Hello) -> Result<(), String> {
+    let id = worker.next_dataflow_index();
+    let seen: Rc<RefCell<Vec<Hello>>> = Rc::new(RefCell::new(Vec::new()));
+    let mut input: InputHandleVec<u64, Hello> = InputHandleVec::new();
+    let probe = ProbeHandle::new();
+    {
+        let seen = Rc::clone(&seen);
+        worker.dataflow::<u64, _, _>(|scope| {
+            scope
+                .input_from(&mut input)
+                .broadcast()
+                .inspect(move |h: &Hello| seen.borrow_mut().push(*h))
+                .probe_with(&probe);
+        });
     }
-    // Accept every later process.
-    while (me + 1..cluster.processes).any(|j| sockets[j].is_none()) {
-        match listener.accept() {
-            Ok((mut stream, from)) => {
-                let io = |e: std::io::Error| fail(format!("connection from {from}: {e}"));
-                stream.set_nonblocking(false).map_err(io)?;
-                stream.set_nodelay(true).map_err(io)?;
-                stream
-                    .set_read_timeout(Some(handshake_time(deadline)))
-                    .map_err(io)?;
-                let theirs = match Hello::read(&mut stream) {
-                    Ok(h) => h,
-                    // Not one of ours (a port scan, a stale client): keep waiting.
-                    Err(_) => continue,
-                };
-                let j = theirs.process as usize;
-                if j <= me || j >= cluster.processes || sockets[j].is_some() {
-                    return Err(fail(format!(
-                        "a connection from {from} says it is process {j}, which should not connect here"
-                    )));
-                }
-                if let Err(e) = hello.check(&theirs, None) {
-                    let _ = stream.write_all(&[0u8; 40]);
-                    return Err(fail(format!("{e} (from {from})")));
-                }
-                stream.write_all(&hello.bytes()).map_err(io)?;
-                stream.set_read_timeout(None).map_err(io)?;
-                sockets[j] = Some(stream);
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
-                if Instant::now() >= deadline {
-                    let missing: Vec<String> = (me + 1..cluster.processes)
-                        .filter(|&j| sockets[j].is_none())
-                        .map(|j| format!("{j} ({})", cluster.hosts[j]))
-                        .collect();
-                    return Err(fail(format!(
-                        "processes {} did not connect to {own} within {} s; are they running?",
-                        missing.join(", "),
-                        cluster.connect_timeout.as_secs()
-                    )));
-                }
-                std::thread::sleep(CONNECT_RETRY / 4);
-            }
-            Err(e) => return Err(fail(format!("accepting on {own}: {e}"))),
+    if (worker.index() as u64).is_multiple_of(hello.workers) {
+        input.send(hello);
+    }
+    input.close();
+    loop {
+        let wrong = seen.borrow().iter().find_map(|h| hello.check(h).err());
+        if let Some(e) = wrong {
+            worker.drop_dataflow(id);
+            return Err(e);
         }
+        if probe.done() {
+            break;
+        }
+        worker.step_or_park(Some(PARK));
     }
-    Ok(sockets)
+    let answered: BTreeSet<u64> = seen.borrow().iter().map(|h| h.process).collect();
+    if answered.len() as u64 != hello.processes {
+        return Err(format!(
+            "{} of {} processes answered the roll call",
+            answered.len(),
+            hello.processes
+        ));
+    }
+    Ok(())
 }
 
-/// The first message of a timely thread's panic, kept by the hook of
-/// [`quiet_timely_panics`].
-static TIMELY_PANIC: std::sync::Mutex<Option<String>> = std::sync::Mutex::new(None);
+/// Whether [`quiet_timely`] was called.
+static QUIET: AtomicBool = AtomicBool::new(false);
 
-/// Installs a process-wide panic hook that keeps the panics of timely's threads
-/// (named `timely:…`: a network thread whose peer is gone, the workers that then
-/// find their queues poisoned) off standard error, keeping the first message for
-/// [`DistError::PeerLost`]; every other panic goes to the hook that was installed
-/// before. For programs (the command line) that report the run's failure as one
-/// error; a library caller that wants timely's own reports simply does not call it.
-pub fn quiet_timely_panics() {
+/// The first panic of a timely thread, its thread's name and its message, kept by
+/// the hook of [`quiet_timely`].
+static TIMELY_PANIC: Mutex<Option<(String, String)>> = Mutex::new(None);
+
+/// For programs (the command line) that keep standard output for their result and
+/// report a run's failure as one error: keeps timely's connection reports off
+/// standard output (see the [module](self) notes; on Unix) and installs a
+/// process-wide panic hook that keeps the panics of timely's threads (named
+/// `timely:…`: a network thread whose peer is gone, the workers that then find their
+/// queues poisoned) off standard error, keeping the first for the error
+/// [`execute`] returns; every other panic goes to the hook that was installed
+/// before. A library caller that wants timely's own reports simply does not call it.
+/// Calling it again does nothing.
+pub fn quiet_timely() {
+    if QUIET.swap(true, Ordering::SeqCst) {
+        return;
+    }
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        let timely = std::thread::current()
-            .name()
-            .is_some_and(|n| n.starts_with("timely:"));
-        if !timely {
+        let name = std::thread::current().name().map(str::to_string);
+        let Some(name) = name.filter(|n| n.starts_with("timely:")) else {
             return previous(info);
-        }
+        };
         let payload = info.payload();
         let message = payload
             .downcast_ref::<&str>()
@@ -416,7 +344,7 @@ pub fn quiet_timely_panics() {
             .or_else(|| payload.downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "a timely thread stopped".into());
         if let Ok(mut first) = TIMELY_PANIC.lock() {
-            first.get_or_insert(message);
+            first.get_or_insert((name, message));
         }
     }));
 }
@@ -425,7 +353,7 @@ pub fn quiet_timely_panics() {
 /// worker's join said.
 fn panic_text(e: &str) -> String {
     let recorded = TIMELY_PANIC.lock().ok().and_then(|m| m.clone());
-    recorded.unwrap_or_else(|| {
+    recorded.map(|(_, m)| m).unwrap_or_else(|| {
         if e.contains("Any") {
             "a timely thread stopped".into()
         } else {
@@ -434,11 +362,268 @@ fn panic_text(e: &str) -> String {
     })
 }
 
+/// What timely's connection report (its lines on standard output) said so far.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+struct Report {
+    /// Lines read.
+    lines: usize,
+    /// Processes connected to or from.
+    connected: BTreeSet<usize>,
+    /// The last failed attempt to connect: the process and timely's reason.
+    last_error: Option<(usize, String)>,
+}
+
+impl Report {
+    /// Takes one line of timely's report (`worker I:\tconnection to worker J`,
+    /// `worker I:\tconnection from worker J`, `worker I:\terror connecting to worker
+    /// J: REASON; retrying`, `awaiting connections (at K/N)`); other lines are
+    /// counted and otherwise ignored.
+    fn take(&mut self, line: &str) {
+        self.lines += 1;
+        let body = line.split_once(":\t").map_or(line, |(_, b)| b).trim();
+        if let Some(rest) = body.strip_prefix("error connecting to worker ") {
+            if let Some((j, reason)) = rest.split_once(": ") {
+                if let Ok(j) = j.parse() {
+                    let reason = reason.strip_suffix("; retrying").unwrap_or(reason);
+                    self.last_error = Some((j, reason.to_string()));
+                }
+            }
+        } else if let Some(j) = body
+            .strip_prefix("connection to worker ")
+            .or_else(|| body.strip_prefix("connection from worker "))
+        {
+            if let Ok(j) = j.parse() {
+                self.connected.insert(j);
+            }
+        }
+    }
+}
+
+/// Standard output taken while timely connects (see [`quiet_timely`]).
+#[cfg(unix)]
+struct Capture {
+    /// The standard output that was, to give back.
+    saved: std::os::fd::OwnedFd,
+    /// What the reading thread learnt.
+    report: Arc<Mutex<Report>>,
+    /// The reading thread, which ends when the pipe's last writer closes.
+    reader: std::thread::JoinHandle<()>,
+}
+
+#[cfg(unix)]
+impl Capture {
+    /// Points file descriptor 1 at a pipe whose lines a thread reads into a
+    /// [`Report`].
+    fn start() -> std::io::Result<Capture> {
+        use std::io::{BufRead, Write};
+        use std::os::fd::AsFd;
+        let saved = {
+            let mut out = std::io::stdout().lock();
+            out.flush()?;
+            out.as_fd().try_clone_to_owned()?
+        };
+        let (reader, writer) = std::io::pipe()?;
+        rustix::stdio::dup2_stdout(&writer)?;
+        drop(writer);
+        let report = Arc::new(Mutex::new(Report::default()));
+        let seen = Arc::clone(&report);
+        let reader = std::thread::Builder::new()
+            .name("modrob:timely-report".into())
+            .spawn(move || {
+                for line in std::io::BufReader::new(reader).lines() {
+                    let Ok(line) = line else { break };
+                    if let Ok(mut r) = seen.lock() {
+                        r.take(&line);
+                    }
+                }
+            });
+        match reader {
+            Ok(reader) => Ok(Capture {
+                saved,
+                report,
+                reader,
+            }),
+            Err(e) => {
+                rustix::stdio::dup2_stdout(&saved)?;
+                Err(e)
+            }
+        }
+    }
+
+    /// What timely has reported so far.
+    fn report(&self) -> Report {
+        self.report.lock().map(|r| r.clone()).unwrap_or_default()
+    }
+
+    /// Gives standard output back (once timely's connecting threads are done).
+    fn restore(self) -> std::io::Result<()> {
+        use std::io::Write;
+        std::io::stdout().lock().flush()?;
+        rustix::stdio::dup2_stdout(&self.saved)?;
+        // Standard output no longer writes to the pipe: the reader sees its end.
+        let _ = self.reader.join();
+        Ok(())
+    }
+}
+
+/// Standard output is not taken where there is no `dup2`.
+#[cfg(not(unix))]
+struct Capture;
+
+#[cfg(not(unix))]
+impl Capture {
+    fn start() -> std::io::Result<Capture> {
+        Err(std::io::ErrorKind::Unsupported.into())
+    }
+    fn report(&self) -> Report {
+        Report::default()
+    }
+    fn restore(self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// The error of a connection that did not complete in time: the processes that
+/// did not come (as timely's report tells, when it was read), else every process
+/// that was waited for.
+fn not_connected(cluster: &Cluster, report: Option<Report>) -> DistError {
+    let me = cluster.process;
+    let seconds = cluster.connect_timeout.as_secs_f64();
+    let name = |j: usize| format!("process {j} at {}", cluster.hosts[j]);
+    let others = (0..cluster.processes).filter(|&j| j != me);
+    let known = report.filter(|r| r.lines > 0).and_then(|r| {
+        let missing: Vec<String> = others
+            .clone()
+            .filter(|j| !r.connected.contains(j))
+            .map(name)
+            .collect();
+        let last = r
+            .last_error
+            .map(|(j, e)| format!(" (timely's last attempt to reach process {j}: {e})"))
+            .unwrap_or_default();
+        (!missing.is_empty()).then(|| {
+            let verb = if missing.len() == 1 {
+                "is it"
+            } else {
+                "are they"
+            };
+            format!(
+                "{} did not connect within {seconds} s{last}; {verb} running?",
+                missing.join(", ")
+            )
+        })
+    });
+    let message = known.unwrap_or_else(|| {
+        let waited: Vec<String> = others.map(name).collect();
+        format!(
+            "timely did not connect every process within {seconds} s; waited for {}; are they running?",
+            waited.join(", ")
+        )
+    });
+    DistError::Connect {
+        process: me,
+        message,
+    }
+}
+
+/// The network of a run on several processes: timely's allocators, one per worker
+/// of this process, and the guard of its send and receive threads.
+type Network = (
+    Vec<timely::communication::allocator::AllocatorBuilder>,
+    Box<dyn std::any::Any + Send>,
+);
+
+/// Connects this process to the others with timely's `Config::Cluster`, waiting at
+/// most the cluster's `connect_timeout`.
+fn connect(cluster: &Cluster) -> Result<Network, DistError> {
+    let me = cluster.process;
+    let capture = if QUIET.load(Ordering::SeqCst) {
+        Capture::start().ok()
+    } else {
+        None
+    };
+    let config = CommConfig::Cluster {
+        threads: cluster.workers,
+        process: me,
+        addresses: cluster.hosts[..cluster.processes].to_vec(),
+        // The report is read only when standard output is taken.
+        report: capture.is_some(),
+        zerocopy: false,
+    };
+    let (sender, receiver) = mpsc::channel();
+    let spawned = std::thread::Builder::new()
+        .name("modrob:connect".into())
+        .spawn(move || {
+            let _ = sender.send(config.try_build());
+        });
+    let fail = |message: String| DistError::Connect {
+        process: me,
+        message,
+    };
+    if let Err(e) = spawned {
+        if let Some(c) = capture {
+            let _ = c.restore();
+        }
+        return Err(fail(format!("cannot start timely's connection: {e}")));
+    }
+    match receiver.recv_timeout(cluster.connect_timeout) {
+        Ok(built) => {
+            if let Some(c) = capture {
+                c.restore()
+                    .map_err(|e| fail(format!("giving standard output back: {e}")))?;
+            }
+            built.map_err(|e| {
+                fail(format!(
+                    "timely could not connect the processes at {}: {e}",
+                    cluster.hosts[me]
+                ))
+            })
+        }
+        // Timely's connecting threads go on retrying and cannot be stopped;
+        // standard output stays with the pipe, which is read until the program ends.
+        Err(mpsc::RecvTimeoutError::Timeout) => Err(not_connected(
+            cluster,
+            capture.as_ref().map(Capture::report),
+        )),
+        Err(mpsc::RecvTimeoutError::Disconnected) => {
+            if let Some(c) = capture {
+                let _ = c.restore();
+            }
+            Err(fail(
+                "timely's connecting thread stopped (a connection from something other than a process of this run?)"
+                    .into(),
+            ))
+        }
+    }
+}
+
+/// Drops timely's network guard, which joins its send threads (they send what is
+/// left and close cleanly) and its receive threads (they end when the other side
+/// closes), waiting at most [`CLOSE_GRACE`].
+fn close(network: Box<dyn std::any::Any + Send>) {
+    let (sender, receiver) = mpsc::channel();
+    let spawned = std::thread::Builder::new()
+        .name("modrob:close".into())
+        .spawn(move || {
+            drop(network);
+            let _ = sender.send(());
+        });
+    if spawned.is_ok() {
+        let _ = receiver.recv_timeout(CLOSE_GRACE);
+    }
+}
+
 /// Runs `func` on every worker of `cluster` (this process's share of them) as one
 /// timely computation and returns what this process's workers returned, in worker
-/// order. When another process stops or its connection breaks, timely's receive
-/// thread fails and every worker that next exchanges data stops: that is returned as
-/// [`DistError::PeerLost`], never a hang.
+/// order. On several processes the connection is timely's (see the [module](self)
+/// notes), within the cluster's `connect_timeout`, and a roll call checks that every
+/// process runs the same task on the same layout before `func` runs.
+///
+/// Errors: [`DistError::Connect`] when the processes do not all connect in time or
+/// do not belong to the same run (naming the process and what differs);
+/// [`DistError::PeerLost`] when another process stops or its connection breaks
+/// during the run — timely's receive thread fails and every worker that next
+/// exchanges data stops, never a hang.
 pub fn execute<T, F>(cluster: &Cluster, func: F) -> Result<Vec<T>, DistError>
 where
     T: Send + 'static,
@@ -462,35 +647,162 @@ where
             .map(|r| r.map_err(|e| DistError::Work(format!("a worker failed: {}", panic_text(&e)))))
             .collect();
     }
-    let sockets = connect(cluster)?;
-    let hooks = Hooks::default();
-    let process_allocators =
-        ProcessBuilder::new_typed_vector(cluster.workers, hooks.refill.clone(), None);
-    let (builders, comms) =
-        initialize_networking_from_sockets(process_allocators, sockets, me, cluster.workers, hooks)
-            .map_err(|e| DistError::Connect {
-                process: me,
-                message: format!("starting timely's network threads: {e}"),
-            })?;
-    let builders: Vec<AllocatorBuilder> = builders.into_iter().map(AllocatorBuilder::Tcp).collect();
-    let guards =
-        timely::execute::execute_from(builders, Box::new(()), WorkerConfig::default(), func)
-            .map_err(work)?;
+    let (builders, network) = connect(cluster)?;
+    let hello = Hello::of(cluster);
+    let called = Arc::new(AtomicBool::new(false));
+    let answered = Arc::clone(&called);
+    let guards = timely::execute::execute_from(
+        builders,
+        Box::new(()),
+        WorkerConfig::default(),
+        move |worker| {
+            roll_call(worker, hello).map(|()| {
+                answered.store(true, Ordering::SeqCst);
+                func(worker)
+            })
+        },
+    )
+    .map_err(work)?;
     let results = guards.join();
+    let refused = results
+        .iter()
+        .find_map(|r| r.as_ref().ok().and_then(|r| r.as_ref().err()))
+        .cloned();
     if results.iter().all(Result::is_ok) {
-        // A clean end: the network threads send their last messages and close.
-        drop(comms);
-        return Ok(results.into_iter().flatten().collect());
+        return match refused {
+            Some(message) => {
+                // Every worker ended cleanly: the others get this process's hello
+                // before it closes, and refuse the run too.
+                close(network);
+                Err(DistError::Connect {
+                    process: me,
+                    message,
+                })
+            }
+            None => {
+                // A clean end: the network threads send their last messages and close.
+                drop(network);
+                Ok(results.into_iter().flatten().flatten().collect())
+            }
+        };
     }
     // A broken run: the network threads have failed or are blocked on a peer that is
     // gone; joining them would panic or wait, and the process is about to report and
     // stop.
-    std::mem::forget(comms);
+    std::mem::forget(network);
+    if let Some(message) = refused {
+        return Err(DistError::Connect {
+            process: me,
+            message,
+        });
+    }
+    let recorded = TIMELY_PANIC.lock().ok().and_then(|m| m.clone());
+    if let Some((thread, message)) = &recorded {
+        // Before the roll call, a receive thread that fails for another reason than
+        // its socket got a message it cannot place: a peer with another layout.
+        let from = thread.strip_prefix("timely:recv-");
+        if let (Some(from), false, false) = (
+            from,
+            called.load(Ordering::SeqCst),
+            message.starts_with("timely communication error"),
+        ) {
+            return Err(DistError::Connect {
+                process: me,
+                message: format!(
+                    "process {from} does not lay the run out as this one: its first message is for a worker this process does not have (timely's receive thread: {message}); start every process with the same --workers and --processes"
+                ),
+            });
+        }
+    }
     let cause = results
         .into_iter()
         .filter_map(Result::err)
         .map(|e| panic_text(&e))
         .next()
         .unwrap_or_default();
+    let cause = if called.load(Ordering::SeqCst) {
+        cause
+    } else {
+        format!("{cause}; before the roll call, so the other process may have been started with another --workers")
+    };
     Err(DistError::PeerLost { process: me, cause })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn timely_report_lines_tell_who_connected() {
+        let mut r = Report::default();
+        r.take(
+            "worker 1:\terror connecting to worker 0: Connection refused (os error 111); retrying",
+        );
+        r.take("awaiting connections (at 0/1)");
+        r.take("worker 1:\tconnection from worker 2");
+        assert_eq!(r.lines, 3);
+        assert_eq!(r.connected, BTreeSet::from([2]));
+        assert_eq!(
+            r.last_error,
+            Some((0, "Connection refused (os error 111)".to_string()))
+        );
+        r.take("worker 1:\tconnection to worker 0");
+        assert_eq!(r.connected, BTreeSet::from([0, 2]));
+    }
+
+    #[test]
+    fn the_deadline_error_names_the_missing_processes() {
+        let cluster = Cluster {
+            workers: 1,
+            processes: 3,
+            process: 1,
+            hosts: vec!["a:1".into(), "b:2".into(), "c:3".into()],
+            fingerprint: 0,
+            connect_timeout: Duration::from_millis(1500),
+        };
+        let mut r = Report::default();
+        r.take("worker 1:\tconnection to worker 0");
+        r.take("awaiting connections (at 0/1)");
+        let e = not_connected(&cluster, Some(r)).to_string();
+        assert_eq!(
+            e,
+            "process 1: process 2 at c:3 did not connect within 1.5 s; is it running?"
+        );
+        let e = not_connected(&cluster, None).to_string();
+        assert!(e.contains("process 0 at a:1, process 2 at c:3"), "{e}");
+    }
+
+    #[test]
+    fn hellos_of_another_run_are_refused_by_name() {
+        let a = Hello {
+            process: 0,
+            processes: 2,
+            workers: 2,
+            fingerprint: 5,
+        };
+        assert_eq!(a.check(&Hello { process: 1, ..a }), Ok(()));
+        let e = a.check(&Hello {
+            process: 1,
+            workers: 3,
+            ..a
+        });
+        assert!(e.unwrap_err().contains("--workers 3, this one with 2"));
+        let e = a.check(&Hello {
+            process: 1,
+            fingerprint: 6,
+            ..a
+        });
+        assert!(e.unwrap_err().contains("another task"));
+    }
+
+    proptest! {
+        #[test]
+        fn any_report_line_is_taken_without_panic(line in ".{0,80}", j in 0usize..10) {
+            let mut r = Report::default();
+            r.take(&line);
+            r.take(&format!("worker 3:\tconnection from worker {j}{line}"));
+            prop_assert_eq!(r.lines, 2);
+        }
+    }
 }

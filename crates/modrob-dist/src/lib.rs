@@ -3,7 +3,9 @@
 //! ## Modules
 //!
 //! - [`cluster`]: where the workers are (threads, processes and timely's hosts
-//!   file), opening the connections and running a timely computation on them.
+//!   file), connecting them with timely's own networking within a deadline, the
+//!   roll call that checks they run the same task, and running a timely
+//!   computation on them.
 //! - [`shard`]: the one dataflow of every sharded run — ranges of ranks to workers,
 //!   results exchanged to worker 0 in rank order, the resume file.
 //! - [`exhaustive`]: the exhaustive ACEF search (thesis 6.5) by configuration rank.
@@ -23,7 +25,7 @@ pub mod resume;
 pub mod shard;
 pub mod tolerance;
 
-pub use cluster::{execute, fingerprint, parse_hosts, quiet_timely_panics, Cluster};
+pub use cluster::{execute, fingerprint, parse_hosts, quiet_timely, Cluster};
 pub use enumerate::{enumerate, Listed, Tally};
 pub use error::DistError;
 pub use exhaustive::{exhaustive, RangeSummary, Sharded};

@@ -44,8 +44,9 @@ pub trait Job: Send + Sync + 'static {
     type Unit;
     /// What one range yields (its units' summary).
     type Item: RangeItem;
-    /// A description of the space that every process must agree on (checked when
-    /// the processes connect and against the resume file).
+    /// A description of the run, checked against the resume file (that the
+    /// processes run the same task is checked by the cluster's fingerprint in the
+    /// roll call, see [`crate::cluster`]).
     fn describe(&self) -> String;
     /// Opens a worker's state.
     fn open(&self) -> Result<Self::State, String>;

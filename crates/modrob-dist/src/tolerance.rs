@@ -2,12 +2,14 @@
 
 use std::time::Duration;
 
-/// How long a process waits for every other process of a run to connect (and to
-/// answer the handshake) before it gives up with an error naming the missing ones.
+/// How long a process waits for timely to connect it to every other process of a
+/// run before it gives up with an error naming the missing ones.
 pub const CONNECT_TIMEOUT: Duration = Duration::from_secs(60);
 
-/// The pause between two attempts to connect to a process that is not listening yet.
-pub const CONNECT_RETRY: Duration = Duration::from_millis(100);
+/// How long a process whose roll call refused the run waits for timely's network
+/// threads to send what is left and close, so that the other processes receive its
+/// hello and refuse the run by name too.
+pub const CLOSE_GRACE: Duration = Duration::from_secs(5);
 
 /// The longest a worker parks waiting for messages before it looks at its
 /// connections again: a process that died is noticed within about this time once

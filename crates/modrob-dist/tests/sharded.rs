@@ -326,3 +326,79 @@ fn a_missing_partner_is_an_error_after_the_timeout() {
     assert!(start.elapsed() < std::time::Duration::from_secs(10));
     assert!(err.contains("process 0") && err.contains(&a), "{err}");
 }
+
+/// Two free localhost addresses.
+fn two_addresses() -> Vec<String> {
+    let a = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let b = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    vec![
+        a.local_addr().unwrap().to_string(),
+        b.local_addr().unwrap().to_string(),
+    ]
+}
+
+/// Runs process 0 and 1 of a two-process exhaustive search of Example 6.6, as two
+/// threads of this test connected by timely over localhost, with the fingerprints
+/// given.
+fn two_processes(
+    fingerprints: [u64; 2],
+) -> Vec<Result<Option<modrob_dist::Sharded>, modrob_dist::DistError>> {
+    let hosts = two_addresses();
+    let handles: Vec<_> = (0..2)
+        .map(|process| {
+            let cluster = Cluster {
+                workers: 2,
+                processes: 2,
+                process,
+                hosts: hosts.clone(),
+                fingerprint: fingerprints[process],
+                connect_timeout: std::time::Duration::from_secs(30),
+            };
+            std::thread::spawn(move || {
+                let plan = Plan {
+                    range: 4,
+                    resume: None,
+                };
+                exhaustive(
+                    &cluster,
+                    example_6_6(),
+                    "example 6.6",
+                    SummaryShape { top: 3, bins: 4 },
+                    &plan,
+                    Arc::new(Quiet),
+                )
+            })
+        })
+        .collect();
+    handles.into_iter().map(|h| h.join().unwrap()).collect()
+}
+
+#[test]
+fn two_processes_on_timely_tcp_agree_with_one_or_refuse_another_task() {
+    let make = example_6_6();
+    let problem = make().unwrap();
+    let shape = SummaryShape { top: 3, bins: 4 };
+    let (outcome, one) = exhaustive_summary(&problem, &Quiet, shape).unwrap();
+    let mut got = two_processes([9, 9]).into_iter();
+    let zero = got
+        .next()
+        .unwrap()
+        .unwrap()
+        .expect("process 0 has the result");
+    assert!(got.next().unwrap().unwrap().is_none(), "process 1 has none");
+    assert_eq!(zero.outcome, outcome);
+    assert_eq!(zero.summary.top, one.top);
+    assert_eq!(zero.summary.histogram, one.histogram);
+    assert_eq!(zero.summary.count, 72);
+
+    for (process, r) in two_processes([9, 10]).into_iter().enumerate() {
+        let err = r.unwrap_err().to_string();
+        let other = 1 - process;
+        assert!(
+            err.starts_with(&format!(
+                "process {process}: process {other} runs another task or space"
+            )),
+            "{err}"
+        );
+    }
+}

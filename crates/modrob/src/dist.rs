@@ -49,7 +49,8 @@ impl DistArgs {
 }
 
 /// The cluster the flags describe, for a run that every process describes by
-/// `description` (its fingerprint is checked when the processes connect).
+/// `description` (its fingerprint is checked in the roll call, the run's first
+/// dataflow).
 pub fn cluster(d: &DistArgs, description: &[u8]) -> Result<Cluster, String> {
     let processes = d.processes.unwrap_or(1);
     let process = d.process.unwrap_or(0);
@@ -103,7 +104,7 @@ pub fn exhaustive(
     );
     let cluster = cluster(d, &description)?;
     let fingerprint = cluster.fingerprint;
-    modrob_dist::quiet_timely_panics();
+    modrob_dist::quiet_timely();
     // Every worker builds its own problem from one copy of the task and catalog
     // that lives as long as the process (the workers are threads of it).
     let catalog: &'static Catalog = Box::leak(Box::new(args.common.load_catalog()?));

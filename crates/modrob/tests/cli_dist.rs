@@ -2,7 +2,10 @@
 //! worker threads and two processes on localhost print the same result on the 4802
 //! configurations of Table 4.3's 5-DOF space (the run's own time apart); a process
 //! that is killed makes its partner stop with an error within seconds; a run killed
-//! half way and started again with its resume file prints the one-process result.
+//! half way and started again with its resume file prints the one-process result; a
+//! partner that never comes is named after `--connect-timeout`, with nothing on
+//! standard output; processes of different tasks or worker counts are refused by
+//! name.
 
 mod common;
 use common::modrob;
@@ -416,6 +419,119 @@ fn bad_sharding_flags_are_refused_by_name() {
         let (ok, _, err) = modrob(&all);
         assert!(!ok, "{args:?} succeeded");
         assert!(err.contains(words), "{args:?}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A partner that never comes: timely's own connector waits, the deadline names the
+/// missing process and its address, and standard output stays empty (timely prints
+/// its retries there; they are kept off it).
+#[test]
+fn a_missing_partner_is_named_and_standard_output_stays_empty() {
+    let dir = scratch("missing");
+    let task = fixture("table-4.3-5dof.toml");
+    let hosts = hosts(&dir, 2);
+    let addresses: Vec<String> = std::fs::read_to_string(&hosts)
+        .expect("hosts")
+        .lines()
+        .map(str::to_string)
+        .collect();
+    for (me, other) in [("1", 0), ("0", 1)] {
+        let child = spawn(&[
+            "optimize",
+            "--task",
+            task.as_str(),
+            "--processes",
+            "2",
+            "--process",
+            me,
+            "--hosts",
+            hosts.as_str(),
+            "--connect-timeout",
+            "2",
+        ]);
+        let (ok, out, err, took) = wait(child, Duration::from_secs(30), "a lone process");
+        assert!(!ok, "process {me} succeeded alone: {out}");
+        assert!(took < Duration::from_secs(15), "{took:?}");
+        assert_eq!(out, "", "standard output is for the result only");
+        assert!(
+            err.contains(&format!(
+                "process {me}: process {other} at {} did not connect within 2 s",
+                addresses[other]
+            )),
+            "{err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Two processes started with different tasks, or different worker counts, both
+/// stop before any work with an error that says what differs.
+#[test]
+fn processes_of_different_runs_are_refused_by_name() {
+    let dir = scratch("mismatch");
+    let task = fixture("table-4.3-5dof.toml");
+    let other_task = slow_task(&dir, 4);
+    let cases: [([&str; 2], [&str; 2], &str); 2] = [
+        (
+            [task.as_str(), other_task.as_str()],
+            ["1", "1"],
+            "runs another task or space",
+        ),
+        ([task.as_str(), task.as_str()], ["1", "2"], "--workers"),
+    ];
+    for (tasks, workers, words) in cases {
+        let hosts = hosts(&dir, 2);
+        let args = |i: usize| {
+            let me = i.to_string();
+            vec![
+                "optimize".to_string(),
+                "--task".into(),
+                tasks[i].to_string(),
+                "--workers".into(),
+                workers[i].to_string(),
+                "--processes".into(),
+                "2".into(),
+                "--process".into(),
+                me,
+                "--hosts".into(),
+                hosts.clone(),
+            ]
+        };
+        let a1 = args(1);
+        let a0 = args(0);
+        let p1 = spawn(&a1.iter().map(String::as_str).collect::<Vec<_>>());
+        let p0 = spawn(&a0.iter().map(String::as_str).collect::<Vec<_>>());
+        let r0 = wait(p0, Duration::from_secs(30), "process 0");
+        let r1 = wait(p1, Duration::from_secs(30), "process 1");
+        for (i, (ok, out, err, took)) in [r0.clone(), r1.clone()].into_iter().enumerate() {
+            assert!(!ok, "{words}: process {i} ran: {out}");
+            assert_eq!(out, "", "{words}: process {i}");
+            assert!(took < Duration::from_secs(20), "{took:?}");
+            assert!(
+                !err.contains("panicked"),
+                "{words}: process {i}: one clear error, not timely's panics: {err}"
+            );
+            assert!(err.contains(&format!("process {i}: ")), "{err}");
+        }
+        if words == "--workers" {
+            // Timely routes by worker index: a peer with another count fails the
+            // receive thread of at least one side on its first message, which names
+            // it; the other side may instead see its partner stop.
+            assert!(
+                r0.2.contains(words) || r1.2.contains(words),
+                "{}\n{}",
+                r0.2,
+                r1.2
+            );
+        } else {
+            assert!(
+                r0.2.contains(words) && r1.2.contains(words),
+                "{}\n{}",
+                r0.2,
+                r1.2
+            );
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
