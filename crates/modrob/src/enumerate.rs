@@ -470,6 +470,28 @@ fn description(args: &Args) -> Result<Vec<u8>, String> {
     Ok(d)
 }
 
+/// The progress of a sharded enumeration on process 0 when someone is watching (as
+/// on one process): the blocks done by all workers together, drawn as worker 0
+/// receives them.
+type ShardProgress = std::sync::Arc<dyn Fn(modrob_dist::Share) + Send + Sync>;
+
+/// A bar labelled `label` on process 0 when stderr is a terminal, and the progress
+/// callback that draws it (nothing otherwise).
+fn sharded_bar(
+    cluster: &modrob_dist::Cluster,
+    label: &str,
+) -> (Option<std::sync::Arc<crate::progress::Bar>>, ShardProgress) {
+    if cluster.process != 0 || !std::io::stderr().is_terminal() {
+        return (None, std::sync::Arc::new(|_| {}));
+    }
+    let bar = std::sync::Arc::new(crate::progress::Bar::new(label));
+    let drawn = std::sync::Arc::clone(&bar);
+    let progress: ShardProgress = std::sync::Arc::new(move |s: modrob_dist::Share| {
+        drawn.plain(s.done, s.total, "blocks");
+    });
+    (Some(bar), progress)
+}
+
 /// `enumerate --count | --list` sharded (`--workers`, `--processes`, `--resume`):
 /// the configurations visited by block on every worker (`modrob_dist::enumerate`),
 /// the counts per tree shape and the listing put together on process 0, which
@@ -512,17 +534,14 @@ fn run_sharded(
         range: args.dist.range,
         resume: args.dist.resume.clone(),
     };
-    let Some(tally) = modrob_dist::enumerate(
-        &cluster,
-        make,
-        |_, _, _| true,
-        limit,
-        &run,
-        &plan,
-        std::sync::Arc::new(|_| {}),
-    )
-    .map_err(|e| e.to_string())?
-    else {
+    let (bar, progress) = sharded_bar(&cluster, "enumerate: sharded");
+    let tally =
+        modrob_dist::enumerate(&cluster, make, |_, _, _| true, limit, &run, &plan, progress)
+            .map_err(|e| e.to_string());
+    if let Some(b) = &bar {
+        b.finish();
+    }
+    let Some(tally) = tally? else {
         return Ok(());
     };
     if args.list {
@@ -613,16 +632,13 @@ fn run_liu_sharded(
         range: args.dist.range,
         resume: args.dist.resume.clone(),
     };
-    let Some(tally) = modrob_dist::liu(
-        &cluster,
-        make,
-        limit,
-        &run,
-        &plan,
-        std::sync::Arc::new(|_| {}),
-    )
-    .map_err(|e| e.to_string())?
-    else {
+    let (bar, progress) = sharded_bar(&cluster, "enumerate --liu: sharded");
+    let tally =
+        modrob_dist::liu(&cluster, make, limit, &run, &plan, progress).map_err(|e| e.to_string());
+    if let Some(b) = &bar {
+        b.finish();
+    }
+    let Some(tally) = tally? else {
         return Ok(());
     };
     if tally.assemblies != liu {
