@@ -12,7 +12,9 @@
 //!   `connect_timeout`) for it and then returns [`DistError::Connect`] naming the
 //!   processes that did not come. Timely's connecting threads cannot be stopped:
 //!   they are left to retry, and the program is expected to report and stop (the
-//!   command line does).
+//!   command line does). Timely takes the first 8 bytes of any connection as a
+//!   process index, so a connection from something else (a port scan) fails its
+//!   connector; that too is a [`DistError::Connect`], at once.
 //! - **Standard output.** Timely prints its retries (`error connecting to worker
 //!   …; retrying`, `awaiting connections …`) on standard output whether or not its
 //!   `report` flag is set, and nothing in its API turns that off. A program that
@@ -323,7 +325,8 @@ static TIMELY_PANIC: Mutex<Option<(String, String)>> = Mutex::new(None);
 /// standard output (see the [module](self) notes; on Unix) and installs a
 /// process-wide panic hook that keeps the panics of timely's threads (named
 /// `timely:…`: a network thread whose peer is gone, the workers that then find their
-/// queues poisoned) off standard error, keeping the first for the error
+/// queues poisoned; and its connecting threads, which fail on a connection that is
+/// not one of the run's) off standard error, keeping the first for the error
 /// [`execute`] returns; every other panic goes to the hook that was installed
 /// before. A library caller that wants timely's own reports simply does not call it.
 /// Calling it again does nothing.
@@ -333,10 +336,18 @@ pub fn quiet_timely() {
     }
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        let name = std::thread::current().name().map(str::to_string);
-        let Some(name) = name.filter(|n| n.starts_with("timely:")) else {
+        // Timely's threads, the thread that runs its connector, and timely's own
+        // code on its unnamed connecting threads (a stray connection fails them).
+        let name = std::thread::current()
+            .name()
+            .unwrap_or("<unnamed>")
+            .to_string();
+        let in_timely = info
+            .location()
+            .is_some_and(|l| l.file().contains("timely_communication"));
+        if !(name.starts_with("timely:") || name == "modrob:connect" || in_timely) {
             return previous(info);
-        };
+        }
         let payload = info.payload();
         let message = payload
             .downcast_ref::<&str>()
@@ -589,10 +600,15 @@ fn connect(cluster: &Cluster) -> Result<Network, DistError> {
             if let Some(c) = capture {
                 let _ = c.restore();
             }
-            Err(fail(
-                "timely's connecting thread stopped (a connection from something other than a process of this run?)"
-                    .into(),
-            ))
+            let why = TIMELY_PANIC
+                .lock()
+                .ok()
+                .and_then(|m| m.clone())
+                .map(|(_, m)| format!(": {m}"))
+                .unwrap_or_default();
+            Err(fail(format!(
+                "timely's connecting thread stopped{why}; was it a connection from something other than a process of this run?"
+            )))
         }
     }
 }

@@ -5,7 +5,7 @@
 //! half way and started again with its resume file prints the one-process result; a
 //! partner that never comes is named after `--connect-timeout`, with nothing on
 //! standard output; processes of different tasks or worker counts are refused by
-//! name.
+//! name; a stray connection is one clear error.
 
 mod common;
 use common::modrob;
@@ -533,5 +533,48 @@ fn processes_of_different_runs_are_refused_by_name() {
             );
         }
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A connection that is not one of the run's processes (a port scan) stops timely's
+/// connector; the process says so in one line, without timely's panics.
+#[test]
+fn a_stray_connection_is_one_clear_error() {
+    let dir = scratch("stray");
+    let task = fixture("table-4.3-5dof.toml");
+    let hosts = hosts(&dir, 2);
+    let first = std::fs::read_to_string(&hosts).expect("hosts");
+    let address = first
+        .lines()
+        .next()
+        .expect("process 0's address")
+        .to_string();
+    let child = spawn(&[
+        "optimize",
+        "--task",
+        task.as_str(),
+        "--processes",
+        "2",
+        "--process",
+        "0",
+        "--hosts",
+        hosts.as_str(),
+        "--connect-timeout",
+        "20",
+    ]);
+    // Connect as soon as process 0 listens, send nothing, and close.
+    let start = Instant::now();
+    while std::net::TcpStream::connect(&address).is_err() {
+        assert!(start.elapsed() < Duration::from_secs(20), "never listened");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let (ok, out, err, took) = wait(child, Duration::from_secs(30), "process 0");
+    assert!(!ok && out.is_empty(), "{out}");
+    assert!(took < Duration::from_secs(15), "{took:?}");
+    assert!(
+        err.contains("process 0: timely's connecting thread stopped"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
