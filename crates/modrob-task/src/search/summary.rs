@@ -571,6 +571,15 @@ impl BestCandidates {
         if !near(v, max) {
             return;
         }
+        // a configuration met again (a part merged with another that holds it too, as
+        // the part's least one) is kept once
+        if self
+            .entries
+            .iter()
+            .any(|(d, p)| d == c && *p == v.to_bits())
+        {
+            return;
+        }
         if v >= 0.0
             && self
                 .entries
@@ -707,6 +716,25 @@ mod tests {
             tree: i % 3,
             patterns: vec![i, i / 2],
         }
+    }
+
+    /// A candidate both parts hold (in one as an entry, in the other as its least
+    /// configuration too) is kept once by the merge.
+    #[test]
+    fn merged_candidates_are_kept_once() {
+        let mut a = BestCandidates::default();
+        let mut b = BestCandidates::default();
+        for i in [4, 7] {
+            a.add(&config(i), 2.0);
+            b.add(&config(i), 2.0);
+        }
+        a.merge(&b);
+        let mut one = BestCandidates::default();
+        for i in [4, 7] {
+            one.add(&config(i), 2.0);
+        }
+        assert_eq!(a.entries, one.entries);
+        assert_eq!(a.best(), one.best());
     }
 
     #[test]
