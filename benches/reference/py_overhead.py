@@ -11,8 +11,9 @@ usage: python py_overhead.py ARM.aim [CALLS]
    Model.fk(q, link=7) (a (4, 4) array), pinocchio.forwardKinematics(model, data, q)
    (fills data.oMi, returns nothing).
 3. Batch: Model.fk_many(Q) over 10^5 seeded postures against the Python loop
-   [m.fk(q) for q in Q] (and the same with link=7): median of 5 interleaved rounds,
-   wall and process CPU time (every thread of fk_many counted).
+   [m.fk(q) for q in Q] (and the same with link=7), each also with out= (a buffer
+   allocated once, reused every round): median of 5 interleaved rounds, wall and
+   process CPU time (every thread of fk_many counted).
 """
 
 import json
@@ -82,10 +83,14 @@ def main():
     cpu = min(1.0, sum(map(sum, cpus.values())) / sum(map(sum, walls.values())))
 
     big = rng.uniform(-math.pi, math.pi, (100_000, 6))
+    buf = np.empty((len(big), m.link_count, 4, 4))
+    buf1 = np.empty((len(big), 4, 4))
     batch = {
         "many": lambda: m.fk_many(big),
+        "many_out": lambda: m.fk_many(big, out=buf),
         "loop": lambda: [m.fk(q) for q in big],
         "many1": lambda: m.fk_many(big, link=7),
+        "many1_out": lambda: m.fk_many(big, link=7, out=buf1),
         "loop1": lambda: [m.fk(q, link=7) for q in big],
     }
     secs = {k: [] for k in batch}
@@ -97,12 +102,15 @@ def main():
             secs[k].append(time.perf_counter() - t)
             csecs[k].append(time.process_time() - c)
     s_many, s_loop, s_many1, s_loop1 = (med(secs[k]) for k in ("many", "loop", "many1", "loop1"))
+    s_out, s_out1 = med(secs["many_out"]), med(secs["many1_out"])
+    c_out, c_out1 = med(csecs["many_out"]), med(csecs["many1_out"])
     # Process CPU time counts every thread of fk_many: the loop's CPU time over it is
     # the work saved, whatever the share of the cores the run had.
     c_many, c_loop, c_many1, c_loop1 = (med(csecs[k]) for k in ("many", "loop", "many1", "loop1"))
     # fk_many is fk row by row, to the bit (crates/modrob-kinematics/src/batch.rs).
     assert np.array_equal(m.fk_many(big[:3]), np.stack([m.fk(q) for q in big[:3]]))
     assert np.array_equal(m.fk_many(big[:9], link=7), np.stack([m.fk(q, link=7) for q in big[:9]]))
+    assert np.array_equal(buf, m.fk_many(big)) and np.array_equal(buf1, m.fk_many(big, link=7))
 
     print()
     print(f"{'per call from Python (median of 7 rounds)':<48} {'wall ns':>8} {'cpu ns':>8}  time vs Pinocchio (wall, cpu)")
@@ -113,8 +121,10 @@ def main():
     print()
     print(f"{'10^5 postures (median of 5 rounds)':<48} {'wall s':>8} {'cpu s':>8}  loop / fk_many (wall, cpu)")
     print(f"{'Model.fk_many(Q)':<48} {s_many:>8.3f} {c_many:>8.3f}  {s_loop / s_many:.1f}x, {c_loop / c_many:.1f}x")
+    print(f"{'Model.fk_many(Q, out=buf)':<48} {s_out:>8.3f} {c_out:>8.3f}  {s_loop / s_out:.1f}x, {c_loop / c_out:.1f}x")
     print(f"{'[m.fk(q) for q in Q]':<48} {s_loop:>8.3f} {c_loop:>8.3f}")
     print(f"{'Model.fk_many(Q, link=7)':<48} {s_many1:>8.3f} {c_many1:>8.3f}  {s_loop1 / s_many1:.1f}x, {c_loop1 / c_many1:.1f}x")
+    print(f"{'Model.fk_many(Q, link=7, out=buf)':<48} {s_out1:>8.3f} {c_out1:>8.3f}  {s_loop1 / s_out1:.1f}x, {c_loop1 / c_out1:.1f}x")
     print(f"{'[m.fk(q, link=7) for q in Q]':<48} {s_loop1:>8.3f} {c_loop1:>8.3f}")
     if os.environ.get("BENCH_JSON"):
         with open(os.environ["BENCH_JSON"], "w") as f:
@@ -125,9 +135,11 @@ def main():
                 "cpu_fraction": cpu,
                 "postures": len(big),
                 "seconds_1e5": {"fk_many": s_many, "fk_loop": s_loop,
-                                "fk_many_link": s_many1, "fk_loop_link": s_loop1},
+                                "fk_many_link": s_many1, "fk_loop_link": s_loop1,
+                                "fk_many_out": s_out, "fk_many_link_out": s_out1},
                 "cpu_seconds_1e5": {"fk_many": c_many, "fk_loop": c_loop,
-                                    "fk_many_link": c_many1, "fk_loop_link": c_loop1},
+                                    "fk_many_link": c_many1, "fk_loop_link": c_loop1,
+                                    "fk_many_out": c_out, "fk_many_link_out": c_out1},
             }, f)
 
 

@@ -199,8 +199,15 @@ class Model:
     def variable_ranges(self) -> list[tuple[float, float]]: ...
     def fk(self, q: ArrayLike, link: Optional[int] = None) -> npt.NDArray[np.float64]:
         """(links, 4, 4) poses in the base frame, or link `link`'s (4, 4) (5.1.3)."""
-    def fk_many(self, q: ArrayLike, link: Optional[int] = None) -> npt.NDArray[np.float64]:
-        """FK of every row of an (N, dof) array: (N, links, 4, 4) or (N, 4, 4)."""
+    def fk_many(
+        self,
+        q: ArrayLike,
+        link: Optional[int] = None,
+        out: Optional[npt.NDArray[np.float64]] = None,
+    ) -> npt.NDArray[np.float64]:
+        """FK of every row of an (N, dof) array: (N, links, 4, 4) or (N, 4, 4); with
+        out, written into that writeable C-contiguous float64 array of the answer's
+        shape (KinematicsError otherwise), which is returned."""
     def jacobian(self, q: ArrayLike, kind: str = "spatial", link: Optional[int] = None) -> npt.NDArray[np.float64]:
         """spatial (5.26), body (5.62), end (J^e, 5.71; 3 x dof) or end6 (J^E, 5.69)."""
     def ik(

@@ -978,12 +978,28 @@ fn script_rows(script: &str, v: &Value, stamp: &Stamp) -> Result<Vec<Row>, Strin
                     "m.fk(q)",
                 ),
                 (
+                    "fk_many_out",
+                    "fk_loop",
+                    "`Model.fk_many(Q, out=buf)` into a reused (N, 7, 4, 4) array",
+                    "m.fk(q)",
+                ),
+                (
                     "fk_many_link",
                     "fk_loop_link",
                     "`Model.fk_many(Q, link=7)` → (N, 4, 4)",
                     "m.fk(q, link=7)",
                 ),
+                (
+                    "fk_many_link_out",
+                    "fk_loop_link",
+                    "`Model.fk_many(Q, link=7, out=buf)` into a reused (N, 4, 4) array",
+                    "m.fk(q, link=7)",
+                ),
             ] {
+                // Figures from before `out=` have no such rows.
+                if secs[many].is_null() {
+                    continue;
+                }
                 rows.push(row(
                     format!("py_overhead/{many}"),
                     format!("{what} over N = {n:.0} postures, per posture, median of 5 rounds (issue #16: ratio ≥ 20×)"),
@@ -1193,12 +1209,15 @@ mod tests {
                 "py_overhead.sh",
                 r#"{"pinocchio_version": "4.1.0", "ns_per_call": {"pinocchio_fk": 1260.0, "modrob_fk": 2040.0, "modrob_fk_link": 1800.0},
                    "cpu_ns_per_call": {"pinocchio_fk": 489.0, "modrob_fk": 815.0, "modrob_fk_link": 711.0}, "cpu_fraction": 0.5, "postures": 100000,
-                   "seconds_1e5": {"fk_many": 0.115, "fk_loop": 0.373, "fk_many_link": 0.078, "fk_loop_link": 0.356}}"#,
+                   "seconds_1e5": {"fk_many": 0.115, "fk_loop": 0.373, "fk_many_link": 0.078, "fk_loop_link": 0.356,
+                                   "fk_many_out": 0.09, "fk_many_link_out": 0.02}}"#,
                 &[
                     "py_overhead/modrob_fk",
                     "py_overhead/modrob_fk_link",
                     "py_overhead/fk_many",
+                    "py_overhead/fk_many_out",
                     "py_overhead/fk_many_link",
+                    "py_overhead/fk_many_link_out",
                 ],
             ),
         ];

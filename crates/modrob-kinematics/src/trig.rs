@@ -77,120 +77,185 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
-/// [`sin_cos`] of every lane of `x`: the same reduction and kernels lane by lane,
-/// branch-free (each lane's branch of [`sin_cos`] taken by selection), so that the
-/// compiler evaluates the lanes in SIMD registers, for the batch forward kinematics
-/// ([`crate::batch`]). Every lane's result is [`sin_cos`]'s to the bit: the same
-/// operations in the same order (no fused multiply-adds).
+/// The most `f64` lanes of a SIMD register [`sin_cos_simd`] and the batch forward
+/// kinematics ([`crate::batch`]) meet: eight, AVX-512's.
+pub(crate) const MAX_LANES: usize = 8;
+
+/// The lanes of `v`, in the first `S::F64_LANES` entries.
+#[inline(always)]
+pub(crate) fn lanes_of<S: pulp::Simd>(v: S::f64s) -> [f64; MAX_LANES] {
+    let mut a = [0.0; MAX_LANES];
+    a[..S::F64_LANES].copy_from_slice(bytemuck::cast_slice(std::slice::from_ref(&v)));
+    a
+}
+
+/// The register of the first `S::F64_LANES` values of `a` (an unaligned load).
+#[inline(always)]
+pub(crate) fn simd_of<S: pulp::Simd>(a: &[f64]) -> S::f64s {
+    bytemuck::pod_read_unaligned(bytemuck::cast_slice(&a[..S::F64_LANES]))
+}
+
+/// [`sin_cos`] of every lane of `x`, in SIMD registers (`pulp`'s safe vector
+/// operations, for the batch forward kinematics, [`crate::batch`]): the same
+/// reduction and kernels, branch-free (each lane's branch of [`sin_cos`] taken by
+/// selection; the rare refinements near multiples of π/2 and the fallback beyond
+/// `1e5` lane by lane). Every lane's result is [`sin_cos`]'s to the bit: the same
+/// operations in the same order, no fused multiply-adds.
 ///
 /// ```
-/// use modrob_kinematics::trig::{sin_cos, sin_cos_lanes};
-/// let x = [0.3, -2.0, 1e-300, 7.5e5];
-/// let (s, c) = sin_cos_lanes(&x);
-/// for i in 0..4 {
-///     assert_eq!((s[i].to_bits(), c[i].to_bits()), (sin_cos(x[i]).0.to_bits(), sin_cos(x[i]).1.to_bits()));
+/// use modrob_kinematics::trig::{sin_cos, sin_cos_simd};
+/// let simd = pulp::Scalar::new();
+/// for x in [0.3, -2.0, 1e-300, 7.5e5] {
+///     let (s, c) = sin_cos_simd(simd, x);
+///     assert_eq!((s.to_bits(), c.to_bits()), (sin_cos(x).0.to_bits(), sin_cos(x).1.to_bits()));
 /// }
 /// ```
-// Index loops over the lanes of several arrays at once are what the compiler
-// vectorises; `!(|x| < 1e5)` counts NaN as out of range, as `sin_cos` does.
-#[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+// `!(|x| < 1e5)` counts NaN as out of range, as `sin_cos` does.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 #[inline(always)]
-pub fn sin_cos_lanes<const L: usize>(x: &[f64; L]) -> ([f64; L], [f64; L]) {
-    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
-    const TOINT: f64 = 1.5 / f64::EPSILON;
+pub fn sin_cos_simd<S: pulp::Simd>(simd: S, x: S::f64s) -> (S::f64s, S::f64s) {
+    let k = |v: f64| simd.splat_f64s(v);
+    let (add, sub, mul) = (
+        |a, b| simd.add_f64s(a, b),
+        |a, b| simd.sub_f64s(a, b),
+        |a, b| simd.mul_f64s(a, b),
+    );
+    let any = |m: S::m64s| simd.first_true_m64s(m) < S::F64_LANES;
     let pio2_1 = f64::from_bits(0x3FF9_21FB_5440_0000);
     let pio2_1t = f64::from_bits(0x3DD0_B461_1A62_6331);
     let pio2_2 = f64::from_bits(0x3DD0_B461_1A60_0000);
     let pio2_2t = f64::from_bits(0x3BA3_198A_2E03_7073);
     let pio2_3 = f64::from_bits(0x3BA3_198A_2E00_0000);
     let pio2_3t = f64::from_bits(0x397B_839A_2520_49C1);
+    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
+    const TOINT: f64 = 1.5 / f64::EPSILON;
     // `ex - exponent(y) > k` of `sin_cos` as `|y| < 2^(ex - 1023 - k)`: the binade
     // of `x` (its exponent bits) scaled by `2^-k`, a comparison of floats.
     let two_m16 = f64::from_bits((1023 - 16) << 52);
     let two_m49 = f64::from_bits((1023 - 49) << 52);
-    let binade = |v: f64| f64::from_bits(v.to_bits() & 0x7FF0_0000_0000_0000);
-    let mut n = [0.0; L];
-    let (mut r, mut w, mut y0) = ([0.0; L], [0.0; L], [0.0; L]);
-    let mut limit = [0.0; L];
-    // Non-short-circuit `|` and selections of values, no branches: the loops
-    // vectorise.
-    let mut any_cancel = false;
-    let mut any_large = false;
-    for i in 0..L {
-        let ax = x[i].abs();
-        // |x| ≤ π/4 takes the kernels directly: with n = 0 the reduction below is
-        // the identity (r = y0 = x, y1 = 0) and no cancellation test passes.
-        let k = (x[i] * INV_PIO2 + TOINT) - TOINT;
-        n[i] = if ax <= std::f64::consts::FRAC_PI_4 {
-            0.0
-        } else {
-            k
-        };
-        r[i] = x[i] - n[i] * pio2_1;
-        w[i] = n[i] * pio2_1t;
-        y0[i] = r[i] - w[i];
-        limit[i] = binade(x[i]);
-        any_cancel |= y0[i].abs() < limit[i] * two_m16;
-        any_large |= !(ax < 1e5);
-    }
-    if any_cancel {
+    let ax = simd.abs_f64s(x);
+    // |x| ≤ π/4 takes the kernels directly: with n = 0 the reduction below is the
+    // identity (r = y0 = x, y1 = 0) and no cancellation test passes.
+    let rounded = sub(add(mul(x, k(INV_PIO2)), k(TOINT)), k(TOINT));
+    let small = simd.less_than_or_equal_f64s(ax, k(std::f64::consts::FRAC_PI_4));
+    let n = simd.select_f64s(small, k(0.0), rounded);
+    let mut r = sub(x, mul(n, k(pio2_1)));
+    let mut w = mul(n, k(pio2_1t));
+    let mut y0 = sub(r, w);
+    let binade = simd.transmute_f64s_u64s(simd.and_u64s(
+        simd.transmute_u64s_f64s(x),
+        simd.splat_u64s(0x7FF0_0000_0000_0000),
+    ));
+    if any(simd.less_than_f64s(simd.abs_f64s(y0), mul(binade, k(two_m16)))) {
         // Near a multiple of π/2 (rare): lane by lane, as `sin_cos` refines.
-        for i in 0..L {
-            if y0[i].abs() < limit[i] * two_m16 {
-                let t = r[i];
-                w[i] = n[i] * pio2_2;
-                r[i] = t - w[i];
-                w[i] = n[i] * pio2_2t - ((t - r[i]) - w[i]);
-                y0[i] = r[i] - w[i];
-                if y0[i].abs() < limit[i] * two_m49 {
-                    let t = r[i];
-                    w[i] = n[i] * pio2_3;
-                    r[i] = t - w[i];
-                    w[i] = n[i] * pio2_3t - ((t - r[i]) - w[i]);
-                    y0[i] = r[i] - w[i];
+        let (nv, limit) = (lanes_of::<S>(n), lanes_of::<S>(binade));
+        let (mut ra, mut wa, mut ya) = (lanes_of::<S>(r), lanes_of::<S>(w), lanes_of::<S>(y0));
+        for i in 0..S::F64_LANES {
+            if ya[i].abs() < limit[i] * two_m16 {
+                let t = ra[i];
+                wa[i] = nv[i] * pio2_2;
+                ra[i] = t - wa[i];
+                wa[i] = nv[i] * pio2_2t - ((t - ra[i]) - wa[i]);
+                ya[i] = ra[i] - wa[i];
+                if ya[i].abs() < limit[i] * two_m49 {
+                    let t = ra[i];
+                    wa[i] = nv[i] * pio2_3;
+                    ra[i] = t - wa[i];
+                    wa[i] = nv[i] * pio2_3t - ((t - ra[i]) - wa[i]);
+                    ya[i] = ra[i] - wa[i];
                 }
             }
         }
+        (r, w, y0) = (simd_of::<S>(&ra), simd_of::<S>(&wa), simd_of::<S>(&ya));
     }
-    let (mut ks, mut kc) = ([0.0; L], [0.0; L]);
-    for i in 0..L {
-        let y1 = (r[i] - y0[i]) - w[i];
-        ks[i] = kernel_sin(y0[i], y1);
-        kc[i] = kernel_cos(y0[i], y1);
-    }
-    let (mut s, mut c) = ([0.0; L], [0.0; L]);
-    for i in 0..L {
-        // The quadrant n mod 4 in floats: d = n − 4·round(n/4) ∈ {−2, …, 2}, then
-        // q = d mod 4 ∈ {0, 1, 2, 3}.
-        let d = n[i] - 4.0 * ((n[i] * 0.25 + TOINT) - TOINT);
-        let q = d + if d < 0.0 { 4.0 } else { 0.0 };
-        // Odd quadrants swap sine and cosine; 2 and 3 negate the sine, 1 and 2 the
-        // cosine (a product by −1 is the negation, to the bit).
-        let odd = (q - 2.0).abs() == 1.0;
-        let a = if odd { kc[i] } else { ks[i] };
-        let b = if odd { ks[i] } else { kc[i] };
-        s[i] = a * if q >= 2.0 { -1.0 } else { 1.0 };
-        c[i] = b * if (q - 1.5).abs() < 1.0 { -1.0 } else { 1.0 };
-    }
-    if any_large {
-        for i in 0..L {
-            if !(x[i].abs() < 1e5) {
-                (s[i], c[i]) = x[i].sin_cos();
+    let y1 = sub(sub(r, y0), w);
+    // msun's `__kernel_sin` and `__kernel_cos` ([`kernel_sin`], [`kernel_cos`]).
+    let z = mul(y0, y0);
+    let zz = mul(z, z);
+    let rs = add(
+        add(k(SIN[1]), mul(z, add(k(SIN[2]), mul(z, k(SIN[3]))))),
+        mul(mul(z, zz), add(k(SIN[4]), mul(z, k(SIN[5])))),
+    );
+    let v = mul(z, y0);
+    let ks = sub(
+        y0,
+        sub(
+            sub(mul(z, sub(mul(k(0.5), y1), mul(v, rs))), y1),
+            mul(v, k(SIN[0])),
+        ),
+    );
+    let rc = add(
+        mul(z, add(k(COS[0]), mul(z, add(k(COS[1]), mul(z, k(COS[2])))))),
+        mul(
+            mul(zz, zz),
+            add(k(COS[3]), mul(z, add(k(COS[4]), mul(z, k(COS[5]))))),
+        ),
+    );
+    let hz = mul(k(0.5), z);
+    let wc = sub(k(1.0), hz);
+    let kc = add(
+        wc,
+        add(sub(sub(k(1.0), wc), hz), sub(mul(z, rc), mul(y0, y1))),
+    );
+    // The quadrant n mod 4 in floats: d = n − 4·round(n/4) ∈ {−2, …, 2}, then
+    // q = d mod 4 ∈ {0, 1, 2, 3}.
+    let d = sub(
+        n,
+        mul(k(4.0), sub(add(mul(n, k(0.25)), k(TOINT)), k(TOINT))),
+    );
+    let q = add(
+        d,
+        simd.select_f64s(simd.less_than_f64s(d, k(0.0)), k(4.0), k(0.0)),
+    );
+    // Odd quadrants swap sine and cosine; 2 and 3 negate the sine, 1 and 2 the
+    // cosine (a product by −1 is the negation, to the bit).
+    let odd = simd.equal_f64s(simd.abs_f64s(sub(q, k(2.0))), k(1.0));
+    let a = simd.select_f64s(odd, kc, ks);
+    let b = simd.select_f64s(odd, ks, kc);
+    let neg_s = simd.greater_than_or_equal_f64s(q, k(2.0));
+    let neg_c = simd.less_than_f64s(simd.abs_f64s(sub(q, k(1.5))), k(1.0));
+    let mut s = mul(a, simd.select_f64s(neg_s, k(-1.0), k(1.0)));
+    let mut c = mul(b, simd.select_f64s(neg_c, k(-1.0), k(1.0)));
+    let inside = simd.less_than_f64s(ax, k(1e5));
+    // Not below 1e5 (NaN included): the complement of `inside`.
+    let every = simd.equal_f64s(k(0.0), k(0.0));
+    if any(simd.xor_m64s(inside, every)) {
+        let xv = lanes_of::<S>(x);
+        let (mut sa, mut ca) = (lanes_of::<S>(s), lanes_of::<S>(c));
+        for i in 0..S::F64_LANES {
+            if !(xv[i].abs() < 1e5) {
+                (sa[i], ca[i]) = xv[i].sin_cos();
             }
         }
+        (s, c) = (simd_of::<S>(&sa), simd_of::<S>(&ca));
     }
     (s, c)
 }
 
+/// msun's `__kernel_sin` coefficients S1 … S6, by their bits.
+const SIN: [f64; 6] = [
+    f64::from_bits(0xBFC5_5555_5555_5549),
+    f64::from_bits(0x3F81_1111_1110_F8A6),
+    f64::from_bits(0xBF2A_01A0_19C1_61D5),
+    f64::from_bits(0x3EC7_1DE3_57B1_FE7D),
+    f64::from_bits(0xBE5A_E5E6_8A2B_9CEB),
+    f64::from_bits(0x3DE5_D93A_5ACF_D57C),
+];
+
+/// msun's `__kernel_cos` coefficients C1 … C6, by their bits.
+const COS: [f64; 6] = [
+    f64::from_bits(0x3FA5_5555_5555_554C),
+    f64::from_bits(0xBF56_C16C_16C1_5177),
+    f64::from_bits(0x3EFA_01A0_19CB_1590),
+    f64::from_bits(0xBE92_7E4F_809C_52AD),
+    f64::from_bits(0x3E21_EE9E_BDB4_B1C4),
+    f64::from_bits(0xBDA8_FAE9_BE88_38D4),
+];
+
 /// `sin(x + y)` for `|x + y| ≤ π/4`, `y` the tail of `x` (msun's `__kernel_sin`).
 #[inline(always)]
 fn kernel_sin(x: f64, y: f64) -> f64 {
-    let s1 = f64::from_bits(0xBFC5_5555_5555_5549);
-    let s2 = f64::from_bits(0x3F81_1111_1110_F8A6);
-    let s3 = f64::from_bits(0xBF2A_01A0_19C1_61D5);
-    let s4 = f64::from_bits(0x3EC7_1DE3_57B1_FE7D);
-    let s5 = f64::from_bits(0xBE5A_E5E6_8A2B_9CEB);
-    let s6 = f64::from_bits(0x3DE5_D93A_5ACF_D57C);
+    let [s1, s2, s3, s4, s5, s6] = SIN;
     let z = x * x;
     let w = z * z;
     let r = s2 + z * (s3 + z * s4) + z * w * (s5 + z * s6);
@@ -201,12 +266,7 @@ fn kernel_sin(x: f64, y: f64) -> f64 {
 /// `cos(x + y)` for `|x + y| ≤ π/4`, `y` the tail of `x` (msun's `__kernel_cos`).
 #[inline(always)]
 fn kernel_cos(x: f64, y: f64) -> f64 {
-    let c1 = f64::from_bits(0x3FA5_5555_5555_554C);
-    let c2 = f64::from_bits(0xBF56_C16C_16C1_5177);
-    let c3 = f64::from_bits(0x3EFA_01A0_19CB_1590);
-    let c4 = f64::from_bits(0xBE92_7E4F_809C_52AD);
-    let c5 = f64::from_bits(0x3E21_EE9E_BDB4_B1C4);
-    let c6 = f64::from_bits(0xBDA8_FAE9_BE88_38D4);
+    let [c1, c2, c3, c4, c5, c6] = COS;
     let z = x * x;
     let w = z * z;
     let r = z * (c1 + z * (c2 + z * c3)) + w * w * (c4 + z * (c5 + z * c6));

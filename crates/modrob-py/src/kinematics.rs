@@ -13,8 +13,8 @@ use modrob_kinematics::{
     spatial_jacobian, Data, IkOptions, IkTarget, KinematicsError,
 };
 use numpy::{
-    AllowTypeChange, PyArray2, PyArray3, PyArray4, PyArrayLike1, PyArrayLike2, PyArrayMethods,
-    PyUntypedArrayMethods,
+    AllowTypeChange, PyArray2, PyArray3, PyArray4, PyArrayDescrMethods, PyArrayLike1, PyArrayLike2,
+    PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyAny;
@@ -34,6 +34,64 @@ impl Written<'_> {
         }
         .map_err(|e| errors::kinematics(format!("fk_many: {e}")))
     }
+}
+
+/// Checks `fk_many`'s `out`: a numpy array of float64, C-contiguous and writeable,
+/// of shape `(rows, links, 4, 4)` (`links` given) or `(rows, 4, 4)`; else a
+/// `KinematicsError` naming what was expected and what was found.
+fn check_out(
+    py: Python<'_>,
+    out: &Bound<'_, PyAny>,
+    rows: usize,
+    links: Option<usize>,
+) -> PyResult<()> {
+    let want: Vec<usize> = match links {
+        Some(l) => vec![rows, l, 4, 4],
+        None => vec![rows, 4, 4],
+    };
+    let tuple = |dims: &[usize]| {
+        let dims: Vec<String> = dims.iter().map(|d| d.to_string()).collect();
+        match dims.len() {
+            1 => format!("({},)", dims[0]),
+            _ => format!("({})", dims.join(", ")),
+        }
+    };
+    let expected = format!(
+        "a writeable, C-contiguous float64 array of shape {}",
+        tuple(&want)
+    );
+    let array = out.cast::<PyUntypedArray>().map_err(|_| {
+        let found = out
+            .get_type()
+            .name()
+            .map_or_else(|_| "?".to_string(), |n| n.to_string());
+        errors::kinematics(format!("out: expected {expected}, found a {found}"))
+    })?;
+    let dtype = array.dtype();
+    let problem = if !dtype.is_equiv_to(&numpy::dtype::<f64>(py)) {
+        Some(format!("dtype {dtype}"))
+    } else if array.shape() != want.as_slice() {
+        Some(format!("shape {}", tuple(array.shape())))
+    } else if !array.is_c_contiguous() {
+        Some("an array that is not C-contiguous".to_string())
+    } else {
+        None
+    };
+    match problem {
+        Some(found) => Err(errors::kinematics(format!(
+            "out: expected {expected}, found {found}"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// The error of `out` that `fk_many` cannot borrow for writing: read-only, or
+/// sharing memory with `Q` (borrowed for reading).
+fn out_borrow(e: numpy::BorrowError) -> PyErr {
+    errors::kinematics(match e {
+        numpy::BorrowError::NotWriteable => "out: the array is not writeable".to_string(),
+        e => format!("out: shares memory with Q ({e})"),
+    })
 }
 
 /// A posture: any sequence of numbers (a numpy array of float64 is read in place).
@@ -201,13 +259,18 @@ impl Model {
 
     /// Forward kinematics of every row of the `(N, dof)` array `Q`, without a Python
     /// loop and with the GIL released, on all cores: `(N, links, 4, 4)`, or with
-    /// `link` `(N, 4, 4)`. The same numbers as `fk` row by row.
-    #[pyo3(signature = (q, link=None))]
+    /// `link` `(N, 4, 4)`. The same numbers as `fk` row by row, to the bit. With
+    /// `out` (numpy's convention), the poses are written into that array, which must
+    /// be a writeable, C-contiguous float64 array of the answer's shape, and `out`
+    /// is returned: a buffer reused from call to call spares the allocation and
+    /// the page faults of a fresh answer.
+    #[pyo3(signature = (q, link=None, out=None))]
     fn fk_many<'py>(
         &self,
         py: Python<'py>,
         q: PyArrayLike2<'py, f64, AllowTypeChange>,
         link: Option<usize>,
+        out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let shape = q.shape();
         let (rows, cols) = (shape[0], shape[1]);
@@ -217,22 +280,45 @@ impl Model {
                 self.model.dof()
             )));
         }
-        let flat = q.as_array().as_standard_layout().into_owned();
-        let flat = flat.as_slice().expect("standard layout is contiguous");
+        // A C-contiguous float64 Q is read in place; any other is copied once.
+        let copy;
+        let flat: &[f64] = match q.as_slice() {
+            Ok(s) if q.is_c_contiguous() => s,
+            _ => {
+                copy = q.as_array().as_standard_layout().into_owned();
+                copy.as_slice().expect("standard layout is contiguous")
+            }
+        };
         let only = match link {
             None => None,
             Some(_) => Some(self.end(link)?),
         };
         let per = only.map_or(self.model.link_count(), |_| 1);
         let model = &*self.model;
-        // the answer is written straight into the numpy array, with the GIL released
-        let out = match only {
-            Some(_) => PyArray3::<f64>::zeros(py, [rows, 4, 4], false).into_any(),
-            None => PyArray4::<f64>::zeros(py, [rows, per, 4, 4], false).into_any(),
+        let out = match out {
+            Some(buffer) => {
+                check_out(py, &buffer, rows, only.map_or(Some(per), |_| None))?;
+                buffer
+            }
+            None => match only {
+                Some(_) => PyArray3::<f64>::zeros(py, [rows, 4, 4], false).into_any(),
+                None => PyArray4::<f64>::zeros(py, [rows, per, 4, 4], false).into_any(),
+            },
         };
+        // the answer is written straight into the numpy array, with the GIL released
         let mut rw = match only {
-            Some(_) => Written::Three(out.cast::<PyArray3<f64>>().expect("3-D").readwrite()),
-            None => Written::Four(out.cast::<PyArray4<f64>>().expect("4-D").readwrite()),
+            Some(_) => Written::Three(
+                out.cast::<PyArray3<f64>>()
+                    .expect("3-D")
+                    .try_readwrite()
+                    .map_err(out_borrow)?,
+            ),
+            None => Written::Four(
+                out.cast::<PyArray4<f64>>()
+                    .expect("4-D")
+                    .try_readwrite()
+                    .map_err(out_borrow)?,
+            ),
         };
         let slice = rw.slice()?;
         let links = only.map_or(Links::All, Links::One);

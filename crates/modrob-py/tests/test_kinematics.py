@@ -85,6 +85,7 @@ def test_fk_many_equals_fk():
         np.testing.assert_array_equal(ends[i], m.fk(q[i], link=7))
     # a non-contiguous and an integer array are read as well
     np.testing.assert_array_equal(m.fk_many(q[::2]), many[::2])
+    np.testing.assert_array_equal(m.fk_many(np.asfortranarray(q)), many)
     np.testing.assert_array_equal(m.fk_many(np.zeros((2, m.dof), dtype=int)),
                                   m.fk_many(np.zeros((2, m.dof))))
     assert m.fk_many(np.zeros((0, m.dof))).shape == (0, m.link_count, 4, 4)
@@ -98,6 +99,67 @@ def test_fk_many_errors():
     q[2, 3] = np.nan
     with pytest.raises(modrob.KinematicsError, match="row 2"):
         m.fk_many(q)
+
+
+def test_fk_many_out_writes_the_buffer():
+    m = modrob.Model(modrob.Aim.from_file(ARM))
+    rng = np.random.default_rng(3)
+    q = rng.uniform(-np.pi, np.pi, size=(37, m.dof))
+    buf = np.full((37, m.link_count, 4, 4), np.nan)
+    got = m.fk_many(q, out=buf)
+    assert got is buf
+    np.testing.assert_array_equal(buf, m.fk_many(q))
+    for i in (0, 36):
+        np.testing.assert_array_equal(buf[i], m.fk(q[i]))
+    # reused: every number overwritten, from another Q
+    q2 = rng.uniform(-np.pi, np.pi, size=(37, m.dof))
+    m.fk_many(q2, out=buf)
+    np.testing.assert_array_equal(buf, m.fk_many(q2))
+    one = np.full((37, 4, 4), np.nan)
+    assert m.fk_many(q, link=7, out=one) is one
+    np.testing.assert_array_equal(one, m.fk_many(q, link=7))
+    np.testing.assert_array_equal(one[5], m.fk(q[5], link=7))
+    # a C-contiguous view (rows of a larger array) is a buffer too
+    big = np.zeros((50, 4, 4))
+    m.fk_many(q, link=7, out=big[10:47])
+    np.testing.assert_array_equal(big[10:47], one)
+    assert not big[:10].any() and not big[47:].any()
+    assert m.fk_many(q[:0], out=np.empty((0, m.link_count, 4, 4))).shape == (0, m.link_count, 4, 4)
+
+
+def test_fk_many_out_errors():
+    m = modrob.Model(modrob.Aim.from_file(ARM))
+    q = np.zeros((5, m.dof))
+    expected = r"out: expected a writeable, C-contiguous float64 array of shape \(5, 7, 4, 4\)"
+    with pytest.raises(modrob.KinematicsError, match=expected + r", found shape \(5, 4, 4\)"):
+        m.fk_many(q, out=np.empty((5, 4, 4)))
+    with pytest.raises(modrob.KinematicsError, match=expected + r", found shape \(6, 7, 4, 4\)"):
+        m.fk_many(q, out=np.empty((6, 7, 4, 4)))
+    with pytest.raises(modrob.KinematicsError, match=expected + ", found dtype float32"):
+        m.fk_many(q, out=np.empty((5, 7, 4, 4), dtype=np.float32))
+    with pytest.raises(modrob.KinematicsError, match=expected + ", found an array that is not C-contiguous"):
+        m.fk_many(q, out=np.empty((5, 7, 4, 4), order="F"))
+    with pytest.raises(modrob.KinematicsError, match="not C-contiguous"):
+        m.fk_many(q, out=np.empty((10, 7, 4, 4))[::2])
+    with pytest.raises(modrob.KinematicsError, match=expected + ", found a list"):
+        m.fk_many(q, out=[[0.0]])
+    with pytest.raises(modrob.KinematicsError, match=r"shape \(5, 4, 4\), found shape \(5, 7, 4, 4\)"):
+        m.fk_many(q, link=7, out=np.empty((5, 7, 4, 4)))
+    frozen = np.empty((5, 4, 4))
+    frozen.flags.writeable = False
+    with pytest.raises(modrob.KinematicsError, match="out: the array is not writeable"):
+        m.fk_many(q, link=7, out=frozen)
+    # out sharing memory with Q: refused, Q left as it was
+    shared = np.zeros((5 * 16,))
+    qv = shared[: 5 * m.dof].reshape(5, m.dof)
+    with pytest.raises(modrob.KinematicsError, match="out: shares memory with Q"):
+        m.fk_many(qv, link=7, out=shared.reshape(5, 4, 4))
+    assert not shared.any()
+    # a bad row of Q is named, out given or not
+    buf = np.full((5, 4, 4), 7.0)
+    q[3, 1] = np.inf
+    with pytest.raises(modrob.KinematicsError, match="row 3"):
+        m.fk_many(q, link=7, out=buf)
 
 
 ASSEMBLIES = [("IMPROV", "improv-6dof.json"), ("geometric_primitive_modules", "primitives-3dof.json")]
