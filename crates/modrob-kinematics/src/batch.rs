@@ -10,10 +10,12 @@
 //! vector operations are `pulp`'s, written out (not left to the compiler's
 //! vectoriser, which kept the lanes in halves and spilled them), for the widest
 //! instructions the processor has, chosen at run time: four lanes with AVX2 (pulp's
-//! x86-64-v3), else one (the x86-64 baseline's scalar SSE2). The arithmetic of each lane is that of the
-//! one-posture functions, operation for operation, with no fused multiply-add: the
-//! poses are theirs to the bit (negative zeros written as positive ones, as
-//! `modrob fk` prints them). The base-frame twists that [`forward_kinematics`] also
+//! x86-64-v3), else one (the x86-64 baseline's scalar SSE2). The arithmetic of each
+//! lane is that of the one-posture functions, operation for operation, with no fused
+//! multiply-add, but for the products by a constant of the model that is exactly 0,
+//! left out (they change no sum but the sign of a zero): the poses
+//! are theirs to the bit (negative zeros written as positive ones, as `modrob fk`
+//! prints them). The base-frame twists that [`forward_kinematics`] also
 //! fills, for the Jacobians, are not computed.
 //!
 //! [`forward_kinematics`]: crate::forward_kinematics
