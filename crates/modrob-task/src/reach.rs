@@ -28,7 +28,16 @@
 //!   set there; the boxes are computed once from the end link back (exact along
 //!   parallel axes: a chain of parallel axes keeps the end link's origin in a plane
 //!   normal to them), and tested at every node of the search;
-//! - consecutive coaxial joints are merged into one (they turn the chain alike).
+//! - consecutive coaxial joints are merged into one (they turn the chain alike), and
+//!   a last joint whose axis passes through the end link's origin is dropped (it
+//!   does not move it);
+//! - where the search can stop: from the first joint whose axis is parallel to all
+//!   the later ones, the end link's origin moves in a plane and the axis box is the
+//!   set itself (an annulus), so its distance is `L_i` exactly; where the last two
+//!   axes meet at a point, the set of the last two joints is a zone of a sphere about
+//!   it, whose distance is exact in closed form ([`Zone`]). Either way the branch and
+//!   bound runs over one joint fewer (for most 5-DOF chains of Table 4.3, over three
+//!   joint circles instead of four).
 //!
 //! [`ReachBound::proves_unreachable`] decides `L_0(p) > t` by branch and bound over
 //! the arcs, depth first, with a fixed budget of arc evaluations; it answers `true`
@@ -94,6 +103,83 @@ struct AxisBox {
     r: (f64, f64),
 }
 
+/// The set of positions of the end link's origin when the last two joints move and
+/// their axes meet at a point (the predecessor frame of the second-last joint): a
+/// zone of the sphere about the meeting point `c` of radius `radius`, the points
+/// whose angle from the second-last axis `w` lies in `[lo, hi]`.
+#[derive(Clone, Copy, Debug)]
+struct Zone {
+    c: Vector3<f64>,
+    w: Vector3<f64>,
+    radius: f64,
+    lo: f64,
+    hi: f64,
+}
+
+impl Zone {
+    /// The zone of joint `a` (second-last) and `b` (last), and how far from a
+    /// common point their axes pass (`None` when they are parallel or pass farther
+    /// apart than [`tolerance::REACH_COAXIAL`]).
+    ///
+    /// In `a`'s predecessor frame at `a`'s zero, `b`'s axis is `R0 (q_b + s w_b) +
+    /// t0` and the end link's origin (at `b`'s zero) `e = R0 t0_b + t0`; `b` turns
+    /// `e` over a cone about `w_b'` = `R0 w_b` of half-angle `β` = ∠(e − c, w_b'),
+    /// on the sphere of radius `|e − c|`, and the angle of its points from `w_a`
+    /// runs over `[|γ − β|, min(γ + β, 2π − γ − β)]` with `γ` = ∠(w_a, w_b')
+    /// (spherical triangle), every value between taken; turning about `w_a` sweeps
+    /// the zone.
+    fn of(a: &Joint, b: &Joint) -> Option<(Zone, f64)> {
+        let r0 = a.r0t.transpose();
+        let (wb, qb) = (r0 * b.w, r0 * b.q0 + a.t0);
+        let e = r0 * b.t0 + a.t0;
+        let n = a.w.cross(&wb);
+        let sine = n.norm();
+        if sine < tolerance::REACH_COAXIAL {
+            return None;
+        }
+        // The points of the two axes nearest each other, and their midpoint.
+        let d = qb - a.q0;
+        let gap = d.dot(&n).abs() / sine;
+        if gap >= tolerance::REACH_COAXIAL {
+            return None;
+        }
+        let (wa_wb, d_wa, d_wb) = (a.w.dot(&wb), d.dot(&a.w), d.dot(&wb));
+        let s = (d_wa - wa_wb * d_wb) / (sine * sine);
+        let s2 = (wa_wb * d_wa - d_wb) / (sine * sine);
+        let c = (a.q0 + a.w * s + qb + wb * s2) * 0.5;
+        let v = e - c;
+        let radius = v.norm();
+        let angle = |x: &Vector3<f64>, y: &Vector3<f64>| x.cross(y).norm().atan2(x.dot(y));
+        let gamma = angle(&a.w, &wb);
+        let beta = if radius > 0.0 { angle(&v, &wb) } else { 0.0 };
+        let tau = std::f64::consts::TAU;
+        let zone = Zone {
+            c,
+            w: a.w,
+            radius,
+            lo: (gamma - beta).abs(),
+            hi: (gamma + beta).min(tau - gamma - beta),
+        };
+        Some((zone, gap))
+    }
+
+    /// The squared distance from `y` to the zone: in the half-plane of `y` through
+    /// the axis, from `y` to the arc of the circle of `radius` about `c` between the
+    /// angles `lo` and `hi` from `w`, the nearest point at `y`'s angle clamped to
+    /// them (the distance to a point of the circle grows with the angle between).
+    #[inline(always)]
+    fn distance2(&self, y: &Vector3<f64>) -> f64 {
+        let d = y - self.c;
+        let a = d.dot(&self.w);
+        let rho = (d - self.w * a).norm();
+        let r = d.norm();
+        let theta = rho.atan2(a);
+        let gap = theta - theta.clamp(self.lo, self.hi);
+        let h = (0.5 * gap).sin();
+        (r - self.radius).powi(2) + 4.0 * r * self.radius * h * h
+    }
+}
+
 /// The reach bound of a serial revolute chain from the base to one end link.
 #[derive(Clone, Debug)]
 pub struct ReachBound {
@@ -105,6 +191,18 @@ pub struct ReachBound {
     budget: usize,
     give_up: f64,
     arcs: ArcTable,
+    /// How far the chain the bound searches may put the end link's origin from
+    /// where the robot's chain puts it (dropped joints, [`ReachBound::from_joints`]):
+    /// added to every threshold.
+    slack: f64,
+    /// The first joint from which on every axis is parallel to the next: there the
+    /// end link's origin moves in a plane normal to them and its [`AxisBox`] is
+    /// exact (the set is the whole annulus the box describes), so the box's distance
+    /// is `L_i` itself and the search goes no deeper.
+    exact: usize,
+    /// Where the last two axes meet (and are not parallel): the set of the last two
+    /// joints, exact, and the search stops at the second-last joint.
+    zone: Option<Zone>,
 }
 
 /// Arc evaluations [`ReachBound::proves_unreachable`] may spend on one point before
@@ -359,6 +457,30 @@ impl ReachBound {
                 k += 1;
             }
         }
+        // A last joint whose axis passes through the end link's origin does not move
+        // it: `e^{ξ̂θ}T(0)·0 = T(0)·0` when `T(0)·0` lies on the axis, so the joint
+        // before it carries `T(0)` and the joint is dropped (the set of positions is
+        // the same; a distance `d` from the axis below `REACH_COAXIAL` moves it by
+        // at most `d`, which `slack` adds to every threshold).
+        let mut slack = 0.0;
+        while joints.len() > 1 {
+            let b = &joints[joints.len() - 1];
+            let off = b.t0 - b.q0;
+            let d = (off - b.w * off.dot(&b.w)).norm();
+            if d >= tolerance::REACH_COAXIAL {
+                break;
+            }
+            let b = joints
+                .pop()
+                .unwrap_or_else(|| unreachable!("two joints or more"));
+            let a = joints
+                .last_mut()
+                .unwrap_or_else(|| unreachable!("one joint left"));
+            let r0 = a.r0t.transpose();
+            a.t0 = r0 * b.t0 + a.t0;
+            a.r0t = b.r0t * a.r0t;
+            slack += d;
+        }
         let n = joints.len();
         for i in (0..n).rev() {
             let cyl = axis_box(&joints[i], joints.get(i + 1));
@@ -366,6 +488,24 @@ impl ReachBound {
             j.cyl = cyl;
             j.centre = j.q0 + j.w * (j.t0 - j.q0).dot(&j.w);
             j.radius = (j.t0 - j.centre).norm();
+        }
+        let mut exact = n.saturating_sub(1);
+        while exact > 0 {
+            let (a, b) = (&joints[exact - 1], &joints[exact]);
+            if (a.r0t * a.w).cross(&b.w).norm() >= tolerance::REACH_COAXIAL {
+                break;
+            }
+            exact -= 1;
+        }
+        let mut zone = None;
+        if n >= 2 && exact == n - 1 {
+            if let Some((z, gap)) = Zone::of(&joints[n - 2], &joints[n - 1]) {
+                // Moving the last axis by `gap` onto the meeting point moves the end
+                // link's origin by at most `2·gap`.
+                zone = Some(z);
+                slack += 2.0 * gap;
+                exact = n - 2;
+            }
         }
         let (mut outer, mut inner) = (vec![0.0; n + 1], vec![0.0; n + 1]);
         for i in (0..n).rev() {
@@ -387,6 +527,9 @@ impl ReachBound {
             budget: REACH_BUDGET,
             give_up: GIVE_UP,
             arcs: ArcTable::new(),
+            slack,
+            exact,
+            zone,
         }
     }
 
@@ -403,12 +546,12 @@ impl ReachBound {
     /// An upper bound on the distance from the base frame's origin to the end link's
     /// origin, over all joint values.
     pub fn max_reach(&self) -> f64 {
-        self.outer[0]
+        self.outer[0] + self.slack
     }
 
     /// A lower bound on that distance.
     pub fn min_reach(&self) -> f64 {
-        self.inner[0]
+        (self.inner[0] - self.slack).max(0.0)
     }
 
     /// Whether it is proved that no joint values put the end link's origin within
@@ -428,7 +571,7 @@ impl ReachBound {
         give_up: f64,
     ) -> bool {
         let mut budget = budget;
-        self.prove(0, p, tolerance, give_up, &mut budget)
+        self.prove(0, p, tolerance + self.slack, give_up, &mut budget)
     }
 
     /// A lower bound on `L_i(y)` from joint `i`'s [`AxisBox`]: the distance, in the
@@ -489,6 +632,13 @@ impl ReachBound {
             // Frame n (a chain with no joint): |y| is the distance itself.
             return self.cheap_tests_prove(i, y, t) || y.norm() > t;
         };
+        if let (Some(zone), true) = (&self.zone, i + 2 == n) {
+            let dist2 = zone.distance2(y);
+            if sqrt_at_most(dist2, give_up) {
+                *budget = 0;
+            }
+            return sqrt_exceeds(dist2, t);
+        }
         // The cheap tests of `cheap_tests_prove`, sharing y's coordinates about the
         // axis with the search below: y = q0 + a·w + u with u ⊥ w.
         let r = y.norm();
@@ -500,8 +650,16 @@ impl ReachBound {
         let u = d - j.w * a;
         let rho = u.norm();
         let (bx, by) = (outside(a, j.cyl.a), outside(rho, j.cyl.r));
-        if (bx * bx + by * by).sqrt() > t {
+        let box_distance = (bx * bx + by * by).sqrt();
+        if box_distance > t {
             return true;
+        }
+        if i >= self.exact {
+            // The box is the set: y is within `box_distance` of it.
+            if box_distance <= give_up {
+                *budget = 0;
+            }
+            return false;
         }
         // Rotated by φ about the axis, y is q0 + a·w + u cos φ + (w × u) sin φ; in
         // the successor frame z(φ) = R0ᵀ(q0 + a·w − t0) + R0ᵀu cos φ + R0ᵀ(w × u) sin φ.
@@ -694,6 +852,87 @@ mod tests {
         }
         assert!(!sqrt_exceeds(0.0, 0.0) && sqrt_exceeds(1e-300, 0.0));
         assert!(!sqrt_exceeds(f64::NAN, 1.0) && !sqrt_at_most(f64::NAN, 1.0));
+    }
+
+    /// The exact levels: a last joint through the end link's origin is dropped, two
+    /// last axes that meet give a sphere zone, two parallel ones an exact annulus;
+    /// none rules out a point some joint values reach, at any budget, and the zone's
+    /// distance is the distance to the positions of the last two joints (a lower
+    /// bound on the distance to every sampled one, and within the sampling's spacing
+    /// of the nearest).
+    #[test]
+    fn exact_levels_are_sound_and_the_zone_is_the_set() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+        for (text, joints, zone, exact) in [
+            // The last axis passes through the end link's origin (dropped), and the
+            // two before it meet.
+            (
+                "5 0 0  0 0 FB\n1 2 0  0 0 L\n0 1 2  0 0 L\n0 0 1 10 0 L\n0 0 0  1 6 L\n0 0 0  0 9 L\nR R R  R R 0",
+                4,
+                true,
+                2,
+            ),
+            // Five parallel axes: an exact annulus from the first joint on.
+            (
+                "1 0 0 0 0 FB\n1 2 0 0 0 L\n0 1 2 0 0 L\n0 0 1 2 0 L\n0 0 0 1 2 L\n0 0 0 0 1 L\nR R R R R 0",
+                5,
+                false,
+                0,
+            ),
+            // The last three axes are parallel: an exact annulus from the third joint.
+            (
+                "5 0 0 0 0 FB\n1 2 0 0 0 L\n0 1 4 0 0 L\n0 0 1 6 0 L\n0 0 0 1 6 L\n0 0 0 0 1 L\nR R R R R 0",
+                5,
+                false,
+                2,
+            ),
+            // 3-DOF, the last two axes parallel.
+            ("5 0 0 FB\n1 4 0 L\n0 1 2 L\n0 0 1 L\nR R R 0", 3, false, 1),
+        ] {
+            let (m, end) = model(text);
+            let b = ReachBound::new(&m, end).unwrap();
+            assert_eq!(
+                (b.joints.len(), b.zone.is_some(), b.exact),
+                (joints, zone, exact),
+                "{text}"
+            );
+
+            for (q, p) in reached_points(&m, end, &mut rng) {
+                for budget in [0, 64, REACH_BUDGET] {
+                    let b = b.clone().with_budget(budget, 0.0);
+                    assert!(!b.proves_unreachable(&p, 1e-6), "{text}: {q:?} reaches {p}");
+                }
+            }
+            let Some(z) = b.zone else { continue };
+            // The positions of the last two joints, in the predecessor frame of the
+            // second-last, on a grid of both angles.
+            let n = b.joints.len();
+            let (ja, jb) = (&b.joints[n - 2], &b.joints[n - 1]);
+            let turn = |j: &Joint, x: Vector3<f64>, t: f64| {
+                let r = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(j.w), t);
+                j.q0 + r * (x - j.q0)
+            };
+            let r0 = ja.r0t.transpose();
+            const K: usize = 360;
+            let step = std::f64::consts::TAU / K as f64;
+            let mut set = Vec::with_capacity(K * K);
+            for u in 0..K {
+                let e = r0 * turn(jb, jb.t0, u as f64 * step) + ja.t0;
+                for v in 0..K {
+                    set.push(turn(ja, e, v as f64 * step));
+                }
+            }
+            let reach = b.outer[n - 2];
+            for _ in 0..20 {
+                let y = Vector3::from_fn(|_, _| {
+                    modrob_kinematics::sample::half_open(&mut rng, -reach, reach)
+                });
+                let d = z.distance2(&y).sqrt();
+                let sampled = set.iter().map(|x| (x - y).norm()).fold(f64::INFINITY, f64::min);
+                assert!(d <= sampled + 1e-9, "{text}: zone {d} above sampled {sampled}");
+                assert!(sampled - d < reach * step, "{text}: zone {d}, sampled {sampled}");
+            }
+        }
     }
 
     #[test]

@@ -621,6 +621,98 @@ fn the_decided_check_agrees_with_dense_sampling() {
     );
 }
 
+/// Every point the reach bound proves out of reach is out of reach of a dense
+/// sampling of postures: on the 3-, 4- and 5-DOF spaces of Table 4.3 with Table 6.2
+/// (every 3-DOF configuration, every 7th 4-DOF and every 29th 5-DOF one), no
+/// sampled posture comes within the tolerance of such a point, and the NIK pulled
+/// from the three nearest sampled postures (200 iterations each) converges from none.
+/// (The bound's exact levels — a dropped last joint, a planar annulus, a sphere zone
+/// — decide most such points on the 5-DOF space.)
+#[test]
+fn every_point_the_bound_rules_out_is_out_of_reach_of_dense_sampling() {
+    use modrob_kinematics::{forward_kinematics, solve_ik, Data, IkOptions, IkTarget, Model};
+    use rand::SeedableRng;
+    let c = Catalog::thesis();
+    let task = TaskSpec::table_6_2();
+    let tolerance = WorkspaceCheck::default().tolerance;
+    let mut ruled_out = [0usize; 3];
+    for (dof, stride) in [(3usize, 1), (4, 7), (5, 29)] {
+        let a = Acef::new(
+            &c,
+            task.clone(),
+            Criterion::Manipulability,
+            Preference::builtin(&["different-ends"]).unwrap(),
+            WorkspaceCheck::default(),
+        )
+        .unwrap();
+        let space = Problem::new(a, &Structure::serial_r(dof)).unwrap();
+        for cfg in space.configurations().iter().step_by(stride) {
+            let aim = space.aim(cfg).unwrap();
+            let e = space.acef().evaluate(&aim).unwrap();
+            let out: Vec<usize> = (0..e.points.len())
+                .filter(|&i| e.points[i].status == PointStatus::Unreachable)
+                .collect();
+            if out.is_empty() {
+                continue;
+            }
+            let model = Model::new(&aim, &c, 0).unwrap();
+            let end = model.link_count() - 1;
+            let mut data = Data::new(&model);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+            let samples: Vec<(Vec<f64>, nalgebra::Vector3<f64>)> = (0..4000)
+                .map(|_| {
+                    let q: Vec<f64> = (0..dof)
+                        .map(|_| {
+                            modrob_kinematics::sample::half_open(
+                                &mut rng,
+                                -std::f64::consts::PI,
+                                std::f64::consts::PI,
+                            )
+                        })
+                        .collect();
+                    forward_kinematics(&model, &mut data, &q).unwrap();
+                    (q, data.origin(end).unwrap())
+                })
+                .collect();
+            for i in out {
+                let x = task.points()[i].position();
+                let mut near: Vec<&(Vec<f64>, nalgebra::Vector3<f64>)> = samples.iter().collect();
+                near.sort_by(|a, b| (a.1 - x).norm().total_cmp(&(b.1 - x).norm()));
+                assert!(
+                    (near[0].1 - x).norm() > tolerance,
+                    "{cfg:?}: point {} proved unreachable, sampled within the tolerance",
+                    i + 1
+                );
+                for (q, _) in near.iter().take(3) {
+                    let pulled = solve_ik(
+                        &model,
+                        &mut data,
+                        end,
+                        &IkTarget::Position(x),
+                        Some(q),
+                        &IkOptions {
+                            restarts: 0,
+                            max_iterations: 200,
+                            ..IkOptions::default()
+                        },
+                    )
+                    .unwrap();
+                    assert!(
+                        !pulled.converged,
+                        "{cfg:?}: point {} proved unreachable, reached from a sampled posture",
+                        i + 1
+                    );
+                }
+                ruled_out[dof - 3] += 1;
+            }
+        }
+    }
+    assert!(
+        ruled_out.iter().all(|&n| n > 0),
+        "points proved unreachable per DOF: {ruled_out:?}"
+    );
+}
+
 #[test]
 fn observers_see_progress_and_change_nothing() {
     use modrob_task::search::Progress;
