@@ -558,6 +558,7 @@ fn bench_of(group: &str) -> Option<&'static str> {
         "planar_force_closure" | "planar_c3_grid" => "fc2d",
         "fc3d" => "fc3d",
         "liu_count" => "modules",
+        "dist" => "dist",
         _ => return None,
     })
 }
@@ -1119,6 +1120,29 @@ fn report_drift(doc: &str, measured: &BTreeMap<&'static str, Vec<Row>>) -> Resul
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every criterion group of a bench file is read back into that file's area
+    /// (a group missing from [`bench_of`] left the `dist` table empty).
+    #[test]
+    fn every_benchmark_group_has_its_area() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../benches/benches");
+        let mut seen = 0;
+        for e in std::fs::read_dir(dir).unwrap() {
+            let path = e.unwrap().path();
+            let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+            let src = std::fs::read_to_string(&path).unwrap();
+            for part in src.split("benchmark_group(\"").skip(1) {
+                let group = &part[..part.find('"').unwrap()];
+                assert_eq!(
+                    bench_of(group),
+                    Some(stem.as_str()),
+                    "group `{group}` of {stem}.rs"
+                );
+                seen += 1;
+            }
+        }
+        assert!(seen >= 8, "{seen} groups");
+    }
 
     #[test]
     fn durations_round_trip() {
