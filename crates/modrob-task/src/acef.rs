@@ -437,8 +437,8 @@ pub struct Acef<'c> {
     /// Workcell obstacles, poses in the world frame of the task points (checked with
     /// [`WorkspaceCheck::collision_free`]).
     obstacles: Vec<Obstacle>,
-    /// The load held at the task points, if the task has one (or asks for
-    /// [`WorkspaceCheck::max_torque_ratio`]).
+    /// The load held at the task points: the one given by [`Acef::with_load`], or
+    /// gravity alone when only [`WorkspaceCheck::max_torque_ratio`] asks for one.
     load: Option<Load>,
     undecided: AtomicU64,
 }
@@ -454,6 +454,7 @@ impl<'c> Acef<'c> {
         check: WorkspaceCheck,
     ) -> Result<Self, TaskError> {
         check.validate()?;
+        let load = check.max_torque_ratio.map(|_| Load::default());
         Ok(Acef {
             catalog,
             task,
@@ -462,7 +463,7 @@ impl<'c> Acef<'c> {
             check,
             base_pose: Pose::identity(),
             obstacles: Vec::new(),
-            load: None,
+            load,
             undecided: AtomicU64::new(0),
         })
     }
@@ -485,12 +486,8 @@ impl<'c> Acef<'c> {
 
     /// The load held at the task points: the one given, or gravity alone when only
     /// [`WorkspaceCheck::max_torque_ratio`] asks for it.
-    pub fn load(&self) -> Option<Load> {
-        match (&self.load, self.check.max_torque_ratio) {
-            (Some(l), _) => Some(l.clone()),
-            (None, Some(_)) => Some(Load::default()),
-            (None, None) => None,
-        }
+    pub fn load(&self) -> Option<&Load> {
+        self.load.as_ref()
     }
 
     /// The robot of `aim`'s serial chain as the task asks for it: with its bodies'
@@ -505,7 +502,7 @@ impl<'c> Acef<'c> {
         }
         if let Some(load) = self.load() {
             let d = DynamicsModel::from_model_any_mass(robot.model(), self.catalog)?;
-            robot = robot.with_holding(Holding::new(d, &load, &self.base_pose));
+            robot = robot.with_holding(Holding::new(d, load, &self.base_pose));
         }
         Ok(robot)
     }
@@ -518,34 +515,25 @@ impl<'c> Acef<'c> {
         db: &modrob_aim::module::ModuleDb,
         a: &modrob_aim::cobra::Assembly,
     ) -> Result<ModuleRobot, TaskError> {
-        let model = crate::modules::candidate_model(db, a)?;
-        let collision = if self.check.collision_free {
-            Some(
-                CollisionModel::from_assembly(db, &model)?
-                    .with_obstacles(&self.obstacles_in_base())?,
-            )
-        } else {
-            None
-        };
-        let holding = match self.load() {
-            Some(load) => {
-                let d = DynamicsModel::from_assembly(&model, db)?;
-                if !d.has_torque_limits() {
-                    return Err(TaskError::Structure(format!(
-                        "[load] / max_torque_ratio: no joint of the assembly {} has a torque limit in the module database, so no torque ratio can be read",
-                        a.modules.join(", ")
-                    )));
-                }
-                Some(Holding::new(d, &load, &self.base_pose))
-            }
-            None => None,
-        };
-        let mut robot = ModuleRobot::new(model);
-        if let Some(cm) = collision {
+        let mut robot = ModuleRobot::new(crate::modules::candidate_model(db, a)?);
+        if self.check.collision_free {
+            let cm = CollisionModel::from_assembly(db, robot.model())?
+                .with_obstacles(&self.obstacles_in_base())?;
             robot = robot.with_collisions(cm);
         }
-        if let Some(h) = holding {
-            robot = robot.with_holding(h);
+        if let Some(load) = self.load() {
+            let limited = db
+                .modules
+                .iter()
+                .any(|m| m.joints.iter().any(|j| j.limits.torque.is_finite()));
+            if !limited {
+                return Err(TaskError::Structure(format!(
+                    "[load] / max_torque_ratio: no joint of the module database `{}` has a torque limit, so no torque ratio can be read",
+                    db.name
+                )));
+            }
+            let d = DynamicsModel::from_assembly(robot.model(), db)?;
+            robot = robot.with_holding(Holding::new(d, load, &self.base_pose));
         }
         Ok(robot)
     }
