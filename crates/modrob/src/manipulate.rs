@@ -7,7 +7,8 @@ use crate::grasp2d::ObjectArgs;
 use modrob_draw::manipulation::{contact_paths, plan_frames, player_html};
 use modrob_draw::picture::sheet;
 use modrob_grasp::planar::{
-    plan_manipulation, Hand, Manipulation, ManipulationPlan, PhaseKind, PlanOptions, RegionGrid2,
+    contacts_text, finger_sets_text, plan_manipulation, Hand, Manipulation, ManipulationPlan,
+    PhaseKind, PlanOptions, RegionGrid2,
 };
 use serde_json::json;
 use std::fmt::Write as _;
@@ -68,22 +69,6 @@ pub fn plan_json(plan: &ManipulationPlan) -> serde_json::Value {
         })
         .collect();
     json!({ "turned_deg": plan.turned.to_degrees(), "phases": phases })
-}
-
-fn modes(sets: &[Vec<usize>]) -> String {
-    let s: Vec<String> = sets
-        .iter()
-        .map(|f| {
-            let n: Vec<String> = f.iter().map(|i| (i + 1).to_string()).collect();
-            format!("{{{}}}", n.join(","))
-        })
-        .collect();
-    s.join(" ")
-}
-
-fn contacts(u: &[f64]) -> String {
-    let s: Vec<String> = u.iter().map(|x| format!("{x:.3}")).collect();
-    format!("({})", s.join(", "))
 }
 
 /// `modrob grasp manipulate`.
@@ -157,10 +142,10 @@ pub fn run(args: &ManipulateArgs) -> Result<(), String> {
                     k + 1,
                     a.psi.to_degrees(),
                     b.psi.to_degrees(),
-                    contacts(&a.contacts),
-                    contacts(&b.contacts),
-                    modes(&a.fc_sets),
-                    modes(&b.fc_sets)
+                    contacts_text(&a.contacts),
+                    contacts_text(&b.contacts),
+                    finger_sets_text(&a.fc_sets),
+                    finger_sets_text(&b.fc_sets)
                 );
             }
             PhaseKind::Gait => {
@@ -174,8 +159,8 @@ pub fn run(args: &ManipulateArgs) -> Result<(), String> {
                     j + 1,
                     a.contacts[j],
                     b.contacts[j],
-                    modes(&a.fc_sets),
-                    modes(&b.fc_sets)
+                    finger_sets_text(&a.fc_sets),
+                    finger_sets_text(&b.fc_sets)
                 );
             }
         }

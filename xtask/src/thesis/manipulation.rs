@@ -7,29 +7,13 @@ use modrob_draw::manipulation::{contact_paths, plan_frames};
 use modrob_draw::picture::sheet;
 use modrob_grasp::planar::hand::wrap_pi;
 use modrob_grasp::planar::{
-    plan_manipulation, Ellipse, Hand, Manipulation, ManipulationPlan, PhaseKind, PlanOptions,
-    RegionGrid2, RollingChart,
+    contacts_text, finger_sets_text, plan_manipulation, Ellipse, Hand, Manipulation,
+    ManipulationPlan, PhaseKind, PlanOptions, RegionGrid2, RollingChart,
 };
 use std::fmt::Write as _;
 
 /// The hand (one source of truth: the fixture the CLI reads too).
 const HAND: &str = include_str!("../../../fixtures/hands/fig7-14-three-fingers.toml");
-
-fn sets(s: &[Vec<usize>]) -> String {
-    let v: Vec<String> = s
-        .iter()
-        .map(|f| {
-            let n: Vec<String> = f.iter().map(|i| (i + 1).to_string()).collect();
-            format!("{{{}}}", n.join(","))
-        })
-        .collect();
-    v.join(" ")
-}
-
-fn triple(u: &[f64]) -> String {
-    let v: Vec<String> = u.iter().map(|x| format!("{x:.3}")).collect();
-    format!("({})", v.join(", "))
-}
 
 /// The largest no-slip residual `|Δs_o + r Δφ_f|` over the rolling phases, the
 /// largest distance of a rolled contact from the closed form τ⁻¹(τ(u₀) − Δψ), and
@@ -239,10 +223,10 @@ pub fn pages() -> Result<Vec<Page>, String> {
             k + 1,
             a.psi.to_degrees(),
             b.psi.to_degrees(),
-            triple(&a.contacts),
-            triple(&b.contacts),
-            sets(&a.fc_sets),
-            sets(&b.fc_sets)
+            contacts_text(&a.contacts),
+            contacts_text(&b.contacts),
+            finger_sets_text(&a.fc_sets),
+            finger_sets_text(&b.fc_sets)
         )
         .ok();
     }

@@ -693,6 +693,25 @@ fn execute<C: PlanarCurve + ?Sized>(
     })
 }
 
+/// The force-closure finger sets of a state as the reports print them, 1-based:
+/// `{1,2} {1,2,3}`.
+pub fn finger_sets_text(sets: &[Vec<usize>]) -> String {
+    let s: Vec<String> = sets
+        .iter()
+        .map(|f| {
+            let n: Vec<String> = f.iter().map(|i| (i + 1).to_string()).collect();
+            format!("{{{}}}", n.join(","))
+        })
+        .collect();
+    s.join(" ")
+}
+
+/// Contact parameters as the reports print them: `(0.125, 1.571, 3.000)`.
+pub fn contacts_text(u: &[f64]) -> String {
+    let s: Vec<String> = u.iter().map(|x| format!("{x:.3}")).collect();
+    format!("({})", s.join(", "))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

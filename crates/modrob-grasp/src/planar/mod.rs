@@ -65,7 +65,10 @@ pub use antipodal::{
 pub use bspline::BSpline;
 pub use curve::{check_friction, ContactSpace, Disk, Ellipse, PlanarCurve};
 pub use error::PlanarError;
-pub use gaits::{plan_manipulation, ManipulationPlan, Phase, PhaseKind, PlanOptions, SearchStats};
+pub use gaits::{
+    contacts_text, finger_sets_text, plan_manipulation, ManipulationPlan, Phase, PhaseKind,
+    PlanOptions, SearchStats,
+};
 pub use grasp_map::{force_closure, same_sign_q, EdgeWrenches, GraspMap};
 pub use hand::{Elbow, Finger, Hand, Violation};
 pub use modes::{fc_grasp_id, ModeGrid3, ModeShares, ModeSlice};
