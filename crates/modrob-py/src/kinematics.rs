@@ -16,6 +16,7 @@ use numpy::{
     AllowTypeChange, PyArray2, PyArray3, PyArray4, PyArrayDescrMethods, PyArrayLike1, PyArrayLike2,
     PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
 };
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::PyAny;
 use std::sync::{Arc, Mutex};
@@ -300,10 +301,17 @@ impl Model {
                 check_out(py, &buffer, rows, only.map_or(Some(per), |_| None))?;
                 buffer
             }
-            None => match only {
-                Some(_) => PyArray3::<f64>::zeros(py, [rows, 4, 4], false).into_any(),
-                None => PyArray4::<f64>::zeros(py, [rows, per, 4, 4], false).into_any(),
-            },
+            // numpy.empty, not zeros: every entry is written below, and zeros' calloc
+            // clears reused heap memory first (a serial pass over the whole answer).
+            None => {
+                let empty = py
+                    .import(intern!(py, "numpy"))?
+                    .getattr(intern!(py, "empty"))?;
+                match only {
+                    Some(_) => empty.call1(((rows, 4, 4),))?,
+                    None => empty.call1(((rows, per, 4, 4),))?,
+                }
+            }
         };
         // the answer is written straight into the numpy array, with the GIL released
         let mut rw = match only {
