@@ -96,12 +96,13 @@ fn name_of<T: Copy + PartialEq>(table: &[(T, &'static str)], value: T) -> &'stat
 /// inverse kinematics, each found from some of the seeded starts. For a redundant
 /// robot (more joint variables than task coordinates) the postures form a
 /// continuum, the self-motion manifold; there each converged solution is moved
-/// along the manifold (projected gradient of the TEC in the Jacobian's null space,
-/// every step pulled back onto the manifold by the NIK) to a local maximum of the
-/// TEC for `Best` or a local minimum for `Worst`, so a branch is a local extremum
-/// of the TEC on the self-motion manifold, reached from the seeded starts: the
-/// solutions of the starts are scored, and the most extreme few
-/// ([`tolerance::REFINE_BRANCHES`]) are refined.
+/// along the manifold (a safeguarded Newton method on the TEC in the coordinates
+/// of the Jacobian's null space, every step pulled back onto the manifold by the
+/// NIK, until the TEC's gradient along the manifold vanishes: `crate::selfmotion`)
+/// to a local maximum of the TEC for `Best` or a local minimum for `Worst`, so a
+/// branch is a local extremum of the TEC on the self-motion manifold, reached from
+/// the seeded starts: the solutions of the starts are scored, and the most extreme
+/// few ([`tolerance::REFINE_BRANCHES`]) are refined.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Branch {
@@ -1180,13 +1181,11 @@ impl<'c> Acef<'c> {
     }
 
     /// Moves a solution of a redundant robot along its self-motion manifold to a
-    /// local maximum (`sign` = 1) or minimum (−1) of the TEC: the TEC's derivatives
-    /// along an orthonormal basis of the Jacobian's null space (central differences),
-    /// a step along their combination, the NIK pulling the step back onto the
-    /// manifold, halving the step until the TEC improves, until the step or the
-    /// gradient is negligible ([`tolerance::REFINE_MIN_STEP`],
-    /// [`tolerance::REFINE_GRADIENT`]) or [`tolerance::REFINE_ITERATIONS`] steps, or
-    /// (then with `true`) as soon as `sign` times the TEC reaches `stop`.
+    /// local maximum (`sign` = 1) or minimum (−1) of the TEC by the safeguarded
+    /// Newton method of [`crate::selfmotion`] (the TEC by [`Acef::tec_at`], every
+    /// step pulled back onto the manifold by the NIK to
+    /// [`tolerance::REFINE_PULL_TOLERANCE`]), or (then with `true`) until `sign`
+    /// times the TEC reaches `stop`.
     #[allow(clippy::too_many_arguments)]
     fn refine<R: TaskRobot>(
         &self,
@@ -1194,77 +1193,27 @@ impl<'c> Acef<'c> {
         data: &mut Data,
         p: &TaskPoint,
         target: &IkTarget,
-        mut q: Vec<f64>,
+        q: Vec<f64>,
         sign: f64,
         stop: f64,
     ) -> Result<(Vec<f64>, bool), TaskError> {
-        let pull = self.once(tolerance::REFINE_PULL_ITERATIONS, self.check.seed);
-        let n = robot.ik().dof();
-        let rows = p.rows();
-        // `sign` times the TEC at `q`, and the task Jacobian there (the Jacobian at
-        // the current solution is the one its TEC was read from: computed once).
-        let tec = |data: &mut Data, q: &[f64]| -> Result<(f64, DMatrix<f64>), TaskError> {
-            let (v, j) = self.tec_at(robot, data, p, q)?;
-            Ok((sign * v, j))
+        let pull = IkOptions {
+            tolerance: tolerance::REFINE_PULL_TOLERANCE.min(self.check.tolerance),
+            ..self.once(tolerance::REFINE_PULL_ITERATIONS, self.check.seed)
         };
-        let (mut f, mut j) = tec(data, &q)?;
-        let mut step = tolerance::REFINE_FIRST_STEP;
-        let mut probe = q.clone();
-        let mut order: Vec<usize> = Vec::with_capacity(n);
-        let mut g = vec![0.0; n];
-        for _ in 0..tolerance::REFINE_ITERATIONS {
-            let eig = (j.transpose() * &j).symmetric_eigen();
-            order.clear();
-            order.extend(0..n);
-            order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
-            g.fill(0.0);
-            for &k in &order[..n - rows.min(n)] {
-                let v = eig.eigenvectors.column(k);
-                let h = tolerance::REFINE_DIFFERENCE;
-                for c in 0..n {
-                    probe[c] = q[c] + h * v[c];
-                }
-                let up = tec(data, &probe)?.0;
-                for c in 0..n {
-                    probe[c] = q[c] - h * v[c];
-                }
-                let down = tec(data, &probe)?.0;
-                let d = (up - down) / (2.0 * h);
-                for c in 0..n {
-                    g[c] += d * v[c];
-                }
-            }
-            let norm = g.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if !norm.is_finite() || norm < tolerance::REFINE_GRADIENT {
-                break;
-            }
-            let mut moved = false;
-            while step >= tolerance::REFINE_MIN_STEP {
-                for c in 0..n {
-                    probe[c] = q[c] + step * g[c] / norm;
-                }
-                let s = robot.solve_from(data, target, &probe, &pull)?;
-                if s.converged {
-                    let (f2, j2) = tec(data, &s.angles)?;
-                    if f2 > f {
-                        q = s.angles;
-                        f = f2;
-                        j = j2;
-                        if f >= stop {
-                            return Ok((q, true));
-                        }
-                        moved = true;
-                        step *= 2.0;
-                        break;
-                    }
-                }
-                step *= 0.5;
-            }
-            if !moved {
-                break;
-            }
-        }
-        Ok((q, false))
+        let data = std::cell::RefCell::new(data);
+        let r = crate::selfmotion::refine(
+            q,
+            p.rows(),
+            sign,
+            stop,
+            |q| self.tec_at(robot, &mut data.borrow_mut(), p, q),
+            |q| {
+                let s = robot.solve_from(&mut data.borrow_mut(), target, q, &pull)?;
+                Ok(s.converged.then_some(s.angles))
+            },
+        )?;
+        Ok((r.q, r.ending == crate::selfmotion::Ending::Stopped))
     }
 
     /// The TEC of every reachable point (for multi-objective searches): `None` when

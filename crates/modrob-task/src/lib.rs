@@ -55,6 +55,7 @@ pub mod preference;
 pub mod reach;
 pub mod robot;
 pub mod search;
+mod selfmotion;
 pub mod space;
 pub mod spec;
 pub mod task;

@@ -85,26 +85,51 @@ pub const BRANCH_SAME: f64 = 1e-4;
 /// their TEC) are moved to a local extremum on the self-motion manifold.
 pub const REFINE_BRANCHES: usize = 2;
 
-/// Self-motion refinement: the most gradient steps along the manifold.
-pub const REFINE_ITERATIONS: usize = 200;
+/// Self-motion refinement (`crate::selfmotion`): the most Newton (or gradient)
+/// steps along the manifold. Newton's method converges quadratically near the
+/// extremum, so a refinement that does not end by [`REFINE_GRADIENT`] within a few
+/// dozen steps is at a kink or a singular posture; this bounds its cost there.
+pub const REFINE_ITERATIONS: usize = 100;
 
-/// Self-motion refinement: the first step length (radians).
+/// Self-motion refinement: the first trust radius, the longest first step (radians,
+/// the Euclidean length of the step in joint space).
 pub const REFINE_FIRST_STEP: f64 = 0.1;
 
-/// Self-motion refinement: a step shorter than this (radians) ends the refinement;
-/// the TEC is flat at its extremum, so the TEC is then settled far below
-/// `FITNESS_EQUAL`.
-pub const REFINE_MIN_STEP: f64 = 1e-5;
+/// Self-motion refinement: the longest trust radius (radians): doubled after every
+/// step taken, up to this, so a step is never far off the manifold for the NIK's
+/// pull.
+pub const REFINE_MAX_STEP: f64 = 1.0;
 
-/// Self-motion refinement: a TEC gradient along the manifold below this ends it.
-pub const REFINE_GRADIENT: f64 = 1e-10;
+/// Self-motion refinement: when no step longer than this (radians) improves the TEC
+/// the refinement ends (at a kink of a criterion read from singular values, a
+/// singular posture, or where the pull fails). A Newton step this short changes a
+/// smooth TEC by about `½|H|·10⁻¹⁴`.
+pub const REFINE_MIN_STEP: f64 = 1e-7;
 
-/// Self-motion refinement: the step of the central differences of the TEC.
-pub const REFINE_DIFFERENCE: f64 = 1e-6;
+/// Self-motion refinement: the refinement ends at a critical point, where the TEC's
+/// gradient along the manifold (per radian) is below this times the TEC (at least 1,
+/// as [`FITNESS_EQUAL`]). Newton's last step then changes the TEC by about
+/// `|g|²/2|H|`, some 10⁻¹⁶ of it; the central differences of [`REFINE_DIFFERENCE`]
+/// are accurate to about 10⁻⁹ of it.
+pub const REFINE_GRADIENT: f64 = 1e-6;
+
+/// Self-motion refinement: the step (radians) of the differences of the TEC and of
+/// the Jacobian: central along the tangents (gradient, second derivatives, the
+/// constraint's curvature; truncation error about `h²/6` of the third derivative),
+/// forward along the row space (the multipliers, which only correct the Hessian).
+/// Second differences lose `ε/h²` ≈ 10⁻⁸ of the TEC to rounding.
+pub const REFINE_DIFFERENCE: f64 = 1e-4;
 
 /// Self-motion refinement: the NIK's iteration cap when it pulls a step back onto
 /// the manifold (the step starts near it).
 pub const REFINE_PULL_ITERATIONS: usize = 20;
+
+/// Self-motion refinement: the NIK pulls a step back onto the manifold to this
+/// residual (catalog length units; far below [`IK_TOLERANCE`], one or two more
+/// quadratically convergent iterations), so that the TECs of two postures compare
+/// at about this relative precision and a Newton step near the extremum, whose gain
+/// is far below [`IK_TOLERANCE`], is still seen to improve the TEC.
+pub const REFINE_PULL_TOLERANCE: f64 = 1e-12;
 
 /// Ψ alone under the best branch (`Acef::psi`): a point's first branch stops its
 /// self-motion refinement once its TEC passes the least μ of the points settled so
