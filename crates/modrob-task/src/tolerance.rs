@@ -97,7 +97,9 @@ pub const REFINE_FIRST_STEP: f64 = 0.1;
 
 /// Self-motion refinement: the longest trust radius (radians): doubled after every
 /// step taken, up to this, so a step is never far off the manifold for the NIK's
-/// pull.
+/// pull, and the refinement stays in its start's basin (the projected gradient it
+/// replaced doubled its step without bound, and the NIK pulled steps of several
+/// radians onto distant parts of the manifold).
 pub const REFINE_MAX_STEP: f64 = 1.0;
 
 /// Self-motion refinement: when no step longer than this (radians) improves the TEC
@@ -108,9 +110,10 @@ pub const REFINE_MIN_STEP: f64 = 1e-7;
 
 /// Self-motion refinement: the refinement ends at a critical point, where the TEC's
 /// gradient along the manifold (per radian) is below this times the TEC (at least 1,
-/// as [`FITNESS_EQUAL`]). Newton's last step then changes the TEC by about
-/// `|g|²/2|H|`, some 10⁻¹⁶ of it; the central differences of [`REFINE_DIFFERENCE`]
-/// are accurate to about 10⁻⁹ of it.
+/// as [`FITNESS_EQUAL`]). A further Newton step would change the TEC by about
+/// `|g|²/2|H|`, some 10⁻¹² of it where the curvature `|H|` is of the TEC's size;
+/// the central differences of [`REFINE_DIFFERENCE`] give the gradient to about
+/// 10⁻⁸ of the TEC, so a tighter bound would chase their error.
 pub const REFINE_GRADIENT: f64 = 1e-6;
 
 /// Self-motion refinement: the step (radians) of the differences of the TEC and of
