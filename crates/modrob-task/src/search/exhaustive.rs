@@ -7,6 +7,8 @@ use crate::error::TaskError;
 use crate::space::{Configuration, Problem};
 use crate::tolerance::MAX_EXHAUSTIVE_CONFIGURATIONS;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
 /// Exhaustive search over the whole space, in parallel.
 #[derive(Clone, Copy, Debug, Default)]
@@ -18,9 +20,8 @@ pub fn exhaustive_all(problem: &Problem) -> Result<Vec<(Configuration, f64)>, Ta
     exhaustive_all_observed(problem, &Quiet)
 }
 
-/// Configurations per batch between two progress reports of the exhaustive search
-/// (each batch is evaluated in parallel).
-const BATCH: usize = 256;
+/// Configurations between two progress reports of the exhaustive search.
+const BATCH: u64 = 256;
 
 /// The number of configurations an exhaustive search of `problem` evaluates
 /// (RobotEnumerate's count, Section 4.3), refused past
@@ -43,34 +44,57 @@ pub fn exhaustive_size(problem: &Problem) -> Result<u64, TaskError> {
     u64::try_from(&size).map_err(|_| TaskError::Structure(format!("{size} configurations")))
 }
 
-/// [`exhaustive_all`], reporting progress to `observer` after every batch of
-/// configurations. The values and their order do not depend on the observer or on
-/// the thread count.
+/// [`exhaustive_all`], reporting progress to `observer` every [`BATCH`]
+/// configurations and at the end. The values and their order do not depend on the
+/// observer or on the thread count; the progress between reports does (each report
+/// counts the configurations finished so far, on whichever thread finishes a
+/// batch's last, and the largest Ψ among them).
+///
+/// The whole space is one parallel loop: batches with a join after each left a core
+/// idle while a batch's slowest configurations (a redundant robot's refinements,
+/// escalated rounds) finished, about a tenth of the wall time on two cores.
 pub fn exhaustive_all_observed(
     problem: &Problem,
     observer: &dyn Observer,
 ) -> Result<Vec<(Configuration, f64)>, TaskError> {
     let total = exhaustive_size(problem)?;
     let configs = problem.configurations();
-    let mut out = Vec::with_capacity(configs.len());
-    let mut best = 0.0f64;
-    for chunk in configs.chunks(BATCH) {
-        let values: Vec<Result<f64, TaskError>> =
-            chunk.par_iter().map(|c| problem.fitness(c)).collect();
-        for (c, v) in chunk.iter().zip(values) {
-            let v = v?;
-            best = best.max(v);
-            out.push((c.clone(), v));
-        }
-        observer.progress(Progress {
-            done: out.len() as u64,
-            total,
-            unit: "configurations",
-            best,
-            evaluations: out.len() as u64,
-        });
-    }
-    Ok(out)
+    let done = AtomicU64::new(0);
+    // Ψ ≥ 0, whose bits order as the numbers do.
+    let best = AtomicU64::new(0.0f64.to_bits());
+    // The last count reported, under the lock that keeps the reports in order.
+    let reported = Mutex::new(0u64);
+    let values: Vec<Result<f64, TaskError>> = configs
+        .par_iter()
+        .map(|c| {
+            let v = problem.fitness(c);
+            if let Ok(psi) = &v {
+                best.fetch_max((psi.max(0.0) + 0.0).to_bits(), Ordering::SeqCst);
+            }
+            let d = done.fetch_add(1, Ordering::SeqCst) + 1;
+            if d.is_multiple_of(BATCH) || d == total {
+                if let Ok(mut last) = reported.lock() {
+                    let d = done.load(Ordering::SeqCst);
+                    if d > *last {
+                        *last = d;
+                        observer.progress(Progress {
+                            done: d,
+                            total,
+                            unit: "configurations",
+                            best: f64::from_bits(best.load(Ordering::SeqCst)),
+                            evaluations: d,
+                        });
+                    }
+                }
+            }
+            v
+        })
+        .collect();
+    configs
+        .iter()
+        .zip(values)
+        .map(|(c, v)| Ok((c.clone(), v?)))
+        .collect()
 }
 
 impl Search for Exhaustive {
