@@ -35,7 +35,7 @@
 //!   the later ones, the end link's origin moves in a plane and the axis box is the
 //!   set itself (an annulus), so its distance is `L_i` exactly; where the last two
 //!   axes meet at a point, the set of the last two joints is a zone of a sphere about
-//!   it, whose distance is exact in closed form ([`Zone`]). Either way the branch and
+//!   it, whose distance is exact in closed form (`Zone`). Either way the branch and
 //!   bound runs over one joint fewer (for most 5-DOF chains of Table 4.3, over three
 //!   joint circles instead of four).
 //!

@@ -44,7 +44,7 @@ pub fn exhaustive_size(problem: &Problem) -> Result<u64, TaskError> {
     u64::try_from(&size).map_err(|_| TaskError::Structure(format!("{size} configurations")))
 }
 
-/// [`exhaustive_all`], reporting progress to `observer` every [`BATCH`]
+/// [`exhaustive_all`], reporting progress to `observer` every `BATCH` (256)
 /// configurations and at the end. The values and their order do not depend on the
 /// observer or on the thread count; the progress between reports does (each report
 /// counts the configurations finished so far, on whichever thread finishes a
