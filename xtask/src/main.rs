@@ -7,7 +7,7 @@
 //! - `cargo xtask fixtures [--check]` does the same for the generated files under
 //!   `fixtures/` ([`fixtures`]).
 //! - `cargo xtask bench [--quick] [--side-by-side] [AREA...]` runs the benchmarks and
-//!   writes the tables of `docs/benchmarks.md` ([`bench`]).
+//!   writes the tables of `docs/benchmarks.md` ([`mod@bench`]).
 
 mod bench;
 mod fixtures;

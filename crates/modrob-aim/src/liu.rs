@@ -8,9 +8,9 @@
 //! `max_links_before_first_joint` links after the base and
 //! `max_links_after_last_joint` before the end-effector.
 //!
-//! [`LiuRules::count`] gives `len(Science2019(db, …))` by dynamic programming over
+//! [`LiuSpace::count`] gives `len(Science2019(db, …))` by dynamic programming over
 //! (last joint module, degrees of freedom so far) instead of listing joint
-//! sequences; [`LiuRules::for_each`] lists the assemblies (as module-ID chains) in
+//! sequences; [`LiuSpace::for_each`] lists the assemblies (as module-ID chains) in
 //! Timor's order — links fastest, then joint sequences, end-effectors, bases.
 //! [`LiuRules::distinct`] counts the robots that are different as hardware: the same
 //! count over the database with modules that are equal in everything but their IDs

@@ -8,7 +8,7 @@
 //!   computation on them.
 //! - [`shard`]: the one dataflow of every sharded run — ranges of ranks to workers,
 //!   results exchanged to worker 0 in rank order, the resume file.
-//! - [`exhaustive`]: the exhaustive ACEF search (thesis 6.5) by configuration rank.
+//! - [`mod@exhaustive`]: the exhaustive ACEF search (thesis 6.5) by configuration rank.
 //! - [`mod@enumerate`]: RobotEnumerate (thesis 4.3) counted and listed with a
 //!   predicate, by block.
 //! - [`mod@liu`]: Liu's serial rules over a module database listed and counted, by

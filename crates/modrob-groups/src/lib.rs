@@ -53,7 +53,7 @@ mod polya;
 pub use burnside::{burnside_count, weighted_cycle_colourings, WeightedCycle};
 pub use cycle_index::{BigRational, CycleIndex, CycleIndexTerm};
 pub use error::GroupError;
-pub use group::PermGroup;
+pub use group::{PermGroup, MAX_LISTED_ORDER, MAX_LISTED_POINTS};
 pub use orbits::{
     canonical_image, for_each_representative, is_least_in_orbit, orbit_enumerate, Content,
     OrbitReps,

@@ -44,7 +44,7 @@
 //! minimum-norm one); the correction is not applied.
 //!
 //! Robots with several end links (a multifinger hand, 5.3) are solved with
-//! [`solve_ik_many`] by the same scheme (one [`newton`] over a [`Linearisation`]):
+//! [`solve_ik_many`] by the same scheme (one `newton` over a `Linearisation`):
 //! the targets' errors and Jacobians stacked, block-diagonal when the fingers share
 //! no joint, formed and factored (`L Lᵀ`) block by block by faer instead of in the
 //! fixed 6 × 6 arrays of one end link.

@@ -12,7 +12,7 @@
 //! published figures were computed with (those of `rand` 0.8, with `usize` ranges
 //! taken in 64-bit words on every target):
 //!
-//! - [`unit`]: the top 53 bits of one `next_u64`, times 2⁻⁵³: `[0, 1)`;
+//! - [`fn@unit`]: the top 53 bits of one `next_u64`, times 2⁻⁵³: `[0, 1)`;
 //! - [`bit`]: the sign bit of one `next_u32`;
 //! - [`below`]: Lemire's widening multiply of one `next_u64` by `n`, redrawn while
 //!   the low word exceeds `(n << n.leading_zeros()) - 1`: uniform on `0..n`;

@@ -21,7 +21,7 @@ pub struct Args {
     /// separated by commas or spaces; the answer is one report per line.
     #[arg(long, value_name = "FILE", conflicts_with = "angles")]
     pub postures: Option<PathBuf>,
-    /// A task file whose [[obstacle]] tables are checked against every body
+    /// A task file whose `[[obstacle]]` tables are checked against every body
     /// (obstacle poses in the world frame of the task: an AIM's base stands at the
     /// task's base_pose; an assembly's world is its basePose frame).
     #[arg(long, value_name = "FILE")]
