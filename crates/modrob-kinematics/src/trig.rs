@@ -35,36 +35,18 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
     // x = n π/2 + (y0 + y1), |y0 + y1| ≲ π/4 (musl's __rem_pio2, medium case; the
     // constants as musl gives them, by their bits: π/2 in three parts and tails).
-    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
-    let pio2_1 = f64::from_bits(0x3FF9_21FB_5440_0000);
-    let pio2_1t = f64::from_bits(0x3DD0_B461_1A62_6331);
-    let pio2_2 = f64::from_bits(0x3DD0_B461_1A60_0000);
-    let pio2_2t = f64::from_bits(0x3BA3_198A_2E03_7073);
-    let pio2_3 = f64::from_bits(0x3BA3_198A_2E00_0000);
-    let pio2_3t = f64::from_bits(0x397B_839A_2520_49C1);
     let exponent = |v: f64| ((v.to_bits() >> 52) & 0x7ff) as i64;
-    // Round to the nearest integer, ties to even (musl's `toint` trick: no libm call
-    // on baseline x86-64).
-    const TOINT: f64 = 1.5 / f64::EPSILON;
     let n = (x * INV_PIO2 + TOINT) - TOINT;
-    let mut r = x - n * pio2_1;
-    let mut w = n * pio2_1t;
+    let mut r = x - n * PIO2_1;
+    let mut w = n * PIO2_1T;
     let mut y0 = r - w;
     let ex = exponent(x);
     if ex - exponent(y0) > 16 {
         // Cancellation: a second part of π/2 (good to 118 bits).
-        let t = r;
-        w = n * pio2_2;
-        r = t - w;
-        w = n * pio2_2t - ((t - r) - w);
-        y0 = r - w;
+        (r, w, y0) = reduce_further(n, r, PIO2_2, PIO2_2T);
         if ex - exponent(y0) > 49 {
             // And a third (151 bits, every case).
-            let t = r;
-            w = n * pio2_3;
-            r = t - w;
-            w = n * pio2_3t - ((t - r) - w);
-            y0 = r - w;
+            (r, w, y0) = reduce_further(n, r, PIO2_3, PIO2_3T);
         }
     }
     let y1 = (r - y0) - w;
@@ -75,6 +57,31 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+// musl's `__rem_pio2` constants, by their bits: 2/π, and π/2 in three parts with
+// their tails.
+const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
+const PIO2_1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
+const PIO2_1T: f64 = f64::from_bits(0x3DD0_B461_1A62_6331);
+const PIO2_2: f64 = f64::from_bits(0x3DD0_B461_1A60_0000);
+const PIO2_2T: f64 = f64::from_bits(0x3BA3_198A_2E03_7073);
+const PIO2_3: f64 = f64::from_bits(0x3BA3_198A_2E00_0000);
+const PIO2_3T: f64 = f64::from_bits(0x397B_839A_2520_49C1);
+/// Round to the nearest integer, ties to even, by `(x + TOINT) − TOINT` (musl's
+/// `toint` trick: no libm call on baseline x86-64).
+const TOINT: f64 = 1.5 / f64::EPSILON;
+
+/// One more step of the Cody–Waite reduction of [`sin_cos`] near a multiple of π/2:
+/// the remainder `r` of `x − n·π/2` so far, reduced by the next `part` of π/2 (with
+/// its `tail`); the new remainder, its correction `w` and `y0 = r − w`.
+#[inline(always)]
+fn reduce_further(n: f64, r: f64, part: f64, tail: f64) -> (f64, f64, f64) {
+    let t = r;
+    let w = n * part;
+    let r = t - w;
+    let w = n * tail - ((t - r) - w);
+    (r, w, r - w)
 }
 
 /// The most `f64` lanes of a SIMD register [`sin_cos_simd`] and the batch forward
@@ -121,14 +128,6 @@ pub fn sin_cos_simd<S: pulp::Simd>(simd: S, x: S::f64s) -> (S::f64s, S::f64s) {
         |a, b| simd.mul_f64s(a, b),
     );
     let any = |m: S::m64s| simd.first_true_m64s(m) < S::F64_LANES;
-    let pio2_1 = f64::from_bits(0x3FF9_21FB_5440_0000);
-    let pio2_1t = f64::from_bits(0x3DD0_B461_1A62_6331);
-    let pio2_2 = f64::from_bits(0x3DD0_B461_1A60_0000);
-    let pio2_2t = f64::from_bits(0x3BA3_198A_2E03_7073);
-    let pio2_3 = f64::from_bits(0x3BA3_198A_2E00_0000);
-    let pio2_3t = f64::from_bits(0x397B_839A_2520_49C1);
-    const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
-    const TOINT: f64 = 1.5 / f64::EPSILON;
     // `ex - exponent(y) > k` of `sin_cos` as `|y| < 2^(ex - 1023 - k)`: the binade
     // of `x` (its exponent bits) scaled by `2^-k`, a comparison of floats.
     let two_m16 = f64::from_bits((1023 - 16) << 52);
@@ -139,8 +138,8 @@ pub fn sin_cos_simd<S: pulp::Simd>(simd: S, x: S::f64s) -> (S::f64s, S::f64s) {
     let rounded = sub(add(mul(x, k(INV_PIO2)), k(TOINT)), k(TOINT));
     let small = simd.less_than_or_equal_f64s(ax, k(std::f64::consts::FRAC_PI_4));
     let n = simd.select_f64s(small, k(0.0), rounded);
-    let mut r = sub(x, mul(n, k(pio2_1)));
-    let mut w = mul(n, k(pio2_1t));
+    let mut r = sub(x, mul(n, k(PIO2_1)));
+    let mut w = mul(n, k(PIO2_1T));
     let mut y0 = sub(r, w);
     let binade = simd.transmute_f64s_u64s(simd.and_u64s(
         simd.transmute_u64s_f64s(x),
@@ -152,17 +151,9 @@ pub fn sin_cos_simd<S: pulp::Simd>(simd: S, x: S::f64s) -> (S::f64s, S::f64s) {
         let (mut ra, mut wa, mut ya) = (lanes_of::<S>(r), lanes_of::<S>(w), lanes_of::<S>(y0));
         for i in 0..S::F64_LANES {
             if ya[i].abs() < limit[i] * two_m16 {
-                let t = ra[i];
-                wa[i] = nv[i] * pio2_2;
-                ra[i] = t - wa[i];
-                wa[i] = nv[i] * pio2_2t - ((t - ra[i]) - wa[i]);
-                ya[i] = ra[i] - wa[i];
+                (ra[i], wa[i], ya[i]) = reduce_further(nv[i], ra[i], PIO2_2, PIO2_2T);
                 if ya[i].abs() < limit[i] * two_m49 {
-                    let t = ra[i];
-                    wa[i] = nv[i] * pio2_3;
-                    ra[i] = t - wa[i];
-                    wa[i] = nv[i] * pio2_3t - ((t - ra[i]) - wa[i]);
-                    ya[i] = ra[i] - wa[i];
+                    (ra[i], wa[i], ya[i]) = reduce_further(nv[i], ra[i], PIO2_3, PIO2_3T);
                 }
             }
         }

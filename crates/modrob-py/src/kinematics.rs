@@ -18,7 +18,7 @@ use numpy::{
 };
 use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::PyAny;
+use pyo3::types::{PyAny, PyTuple};
 use std::sync::{Arc, Mutex};
 
 /// The writable view of `fk_many`'s answer.
@@ -38,18 +38,9 @@ impl Written<'_> {
 }
 
 /// Checks `fk_many`'s `out`: a numpy array of float64, C-contiguous and writeable,
-/// of shape `(rows, links, 4, 4)` (`links` given) or `(rows, 4, 4)`; else a
-/// `KinematicsError` naming what was expected and what was found.
-fn check_out(
-    py: Python<'_>,
-    out: &Bound<'_, PyAny>,
-    rows: usize,
-    links: Option<usize>,
-) -> PyResult<()> {
-    let want: Vec<usize> = match links {
-        Some(l) => vec![rows, l, 4, 4],
-        None => vec![rows, 4, 4],
-    };
+/// of the answer's shape `want`; else a `KinematicsError` naming what was expected
+/// and what was found.
+fn check_out(py: Python<'_>, out: &Bound<'_, PyAny>, want: &[usize]) -> PyResult<()> {
     let tuple = |dims: &[usize]| {
         let dims: Vec<String> = dims.iter().map(|d| d.to_string()).collect();
         match dims.len() {
@@ -59,7 +50,7 @@ fn check_out(
     };
     let expected = format!(
         "a writeable, C-contiguous float64 array of shape {}",
-        tuple(&want)
+        tuple(want)
     );
     let array = out.cast::<PyUntypedArray>().map_err(|_| {
         let found = out
@@ -71,7 +62,7 @@ fn check_out(
     let dtype = array.dtype();
     let problem = if !dtype.is_equiv_to(&numpy::dtype::<f64>(py)) {
         Some(format!("dtype {dtype}"))
-    } else if array.shape() != want.as_slice() {
+    } else if array.shape() != want {
         Some(format!("shape {}", tuple(array.shape())))
     } else if !array.is_c_contiguous() {
         Some("an array that is not C-contiguous".to_string())
@@ -296,22 +287,21 @@ impl Model {
         };
         let per = only.map_or(self.model.link_count(), |_| 1);
         let model = &*self.model;
+        let shape = match only {
+            Some(_) => vec![rows, 4, 4],
+            None => vec![rows, per, 4, 4],
+        };
         let out = match out {
             Some(buffer) => {
-                check_out(py, &buffer, rows, only.map_or(Some(per), |_| None))?;
+                check_out(py, &buffer, &shape)?;
                 buffer
             }
             // numpy.empty, not zeros: every entry is written below, and zeros' calloc
             // clears reused heap memory first (a serial pass over the whole answer).
-            None => {
-                let empty = py
-                    .import(intern!(py, "numpy"))?
-                    .getattr(intern!(py, "empty"))?;
-                match only {
-                    Some(_) => empty.call1(((rows, 4, 4),))?,
-                    None => empty.call1(((rows, per, 4, 4),))?,
-                }
-            }
+            None => py
+                .import(intern!(py, "numpy"))?
+                .getattr(intern!(py, "empty"))?
+                .call1((PyTuple::new(py, &shape)?,))?,
         };
         // the answer is written straight into the numpy array, with the GIL released
         let mut rw = match only {

@@ -449,9 +449,8 @@ impl ReachBound {
             let coaxial = w.cross(&a.w).norm() < tolerance::REACH_COAXIAL
                 && (off - a.w * off.dot(&a.w)).norm() < tolerance::REACH_COAXIAL;
             if coaxial {
-                let (t0, r0t) = (r0 * b.t0 + a.t0, b.r0t * a.r0t);
-                joints[k].t0 = t0;
-                joints[k].r0t = r0t;
+                let (head, tail) = joints.split_at_mut(k + 1);
+                absorb(&mut head[k], &tail[0]);
                 joints.remove(k + 1);
             } else {
                 k += 1;
@@ -463,23 +462,15 @@ impl ReachBound {
         // the same; a distance `d` from the axis below `REACH_COAXIAL` moves it by
         // at most `d`, which `slack` adds to every threshold).
         let mut slack = 0.0;
-        while joints.len() > 1 {
-            let b = &joints[joints.len() - 1];
+        while let [.., a, b] = joints.as_mut_slice() {
             let off = b.t0 - b.q0;
             let d = (off - b.w * off.dot(&b.w)).norm();
             if d >= tolerance::REACH_COAXIAL {
                 break;
             }
-            let b = joints
-                .pop()
-                .unwrap_or_else(|| unreachable!("two joints or more"));
-            let a = joints
-                .last_mut()
-                .unwrap_or_else(|| unreachable!("one joint left"));
-            let r0 = a.r0t.transpose();
-            a.t0 = r0 * b.t0 + a.t0;
-            a.r0t = b.r0t * a.r0t;
+            absorb(a, b);
             slack += d;
+            joints.pop();
         }
         let n = joints.len();
         for i in (0..n).rev() {
@@ -719,6 +710,15 @@ impl ReachBound {
         }
         true
     }
+}
+
+/// Joint `a` followed by joint `b` turning as one joint (`b` coaxial with `a`, or
+/// `b` not moving the end link's origin): `a` takes on `b`'s zero-posture transform,
+/// `T(0)T'(0)`.
+fn absorb(a: &mut Joint, b: &Joint) {
+    let r0 = a.r0t.transpose();
+    a.t0 = r0 * b.t0 + a.t0;
+    a.r0t = b.r0t * a.r0t;
 }
 
 #[cfg(test)]

@@ -505,6 +505,27 @@ fn the_best_branch_optimum_does_not_move_with_the_ik() {
     );
 }
 
+/// Whether the NIK from the sampled posture `q` (one start, 200 iterations) reaches
+/// the position `x` with the end link `end`: the dense-sampling tests' witness that
+/// a point is in reach.
+fn pulled_in(
+    model: &modrob_kinematics::Model,
+    data: &mut modrob_kinematics::Data,
+    end: usize,
+    x: nalgebra::Vector3<f64>,
+    q: &[f64],
+) -> bool {
+    use modrob_kinematics::{solve_ik, IkOptions, IkTarget};
+    let options = IkOptions {
+        restarts: 0,
+        max_iterations: 200,
+        ..IkOptions::default()
+    };
+    solve_ik(model, data, end, &IkTarget::Position(x), Some(q), &options)
+        .unwrap()
+        .converged
+}
+
 /// The decided check against a dense sampling of postures: on every 3-DOF
 /// configuration with Tables 6.1–6.3 (a grid of joint angles) and on a sample of the
 /// 4- and 5-DOF configurations (random postures), a point whose nearest sampled
@@ -512,7 +533,7 @@ fn the_best_branch_optimum_does_not_move_with_the_ik() {
 /// a point proved unreachable must have no sampled posture within the tolerance.
 #[test]
 fn the_decided_check_agrees_with_dense_sampling() {
-    use modrob_kinematics::{forward_kinematics, solve_ik, Data, IkOptions, IkTarget, Model};
+    use modrob_kinematics::{forward_kinematics, Data, Model};
     use rand::SeedableRng;
     let c = Catalog::thesis();
     let tables = [
@@ -590,20 +611,7 @@ fn the_decided_check_agrees_with_dense_sampling() {
                             "{cfg:?}: {x:?} proved unreachable, sampled within the tolerance"
                         );
                     }
-                    let pulled = solve_ik(
-                        &model,
-                        &mut data,
-                        end,
-                        &IkTarget::Position(x),
-                        Some(q),
-                        &IkOptions {
-                            restarts: 0,
-                            max_iterations: 200,
-                            ..IkOptions::default()
-                        },
-                    )
-                    .unwrap();
-                    if pulled.converged {
+                    if pulled_in(&model, &mut data, end, x, q) {
                         assert_eq!(
                             p.status,
                             PointStatus::Reached,
@@ -630,7 +638,7 @@ fn the_decided_check_agrees_with_dense_sampling() {
 /// — decide most such points on the 5-DOF space.)
 #[test]
 fn every_point_the_bound_rules_out_is_out_of_reach_of_dense_sampling() {
-    use modrob_kinematics::{forward_kinematics, solve_ik, Data, IkOptions, IkTarget, Model};
+    use modrob_kinematics::{forward_kinematics, Data, Model};
     use rand::SeedableRng;
     let c = Catalog::thesis();
     let task = TaskSpec::table_6_2();
@@ -684,21 +692,8 @@ fn every_point_the_bound_rules_out_is_out_of_reach_of_dense_sampling() {
                     i + 1
                 );
                 for (q, _) in near.iter().take(3) {
-                    let pulled = solve_ik(
-                        &model,
-                        &mut data,
-                        end,
-                        &IkTarget::Position(x),
-                        Some(q),
-                        &IkOptions {
-                            restarts: 0,
-                            max_iterations: 200,
-                            ..IkOptions::default()
-                        },
-                    )
-                    .unwrap();
                     assert!(
-                        !pulled.converged,
+                        !pulled_in(&model, &mut data, end, x, q),
                         "{cfg:?}: point {} proved unreachable, reached from a sampled posture",
                         i + 1
                     );

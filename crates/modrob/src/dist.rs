@@ -50,7 +50,9 @@ impl DistArgs {
 
 /// The cluster the flags describe, for a run that every process describes by
 /// `description` (its fingerprint is checked in the roll call, the run's first
-/// dataflow).
+/// dataflow), with timely's connection reports and thread panics kept off the
+/// command's output ([`modrob_dist::quiet_timely`]: standard output holds the result,
+/// a failure is one error).
 pub fn cluster(d: &DistArgs, description: &[u8]) -> Result<Cluster, String> {
     let processes = d.processes.unwrap_or(1);
     let process = d.process.unwrap_or(0);
@@ -72,6 +74,7 @@ pub fn cluster(d: &DistArgs, description: &[u8]) -> Result<Cluster, String> {
         connect_timeout: std::time::Duration::from_secs(d.connect_timeout),
     };
     cluster.validate().map_err(|e| e.to_string())?;
+    modrob_dist::quiet_timely();
     Ok(cluster)
 }
 
@@ -104,7 +107,6 @@ pub fn exhaustive(
     );
     let cluster = cluster(d, &description)?;
     let fingerprint = cluster.fingerprint;
-    modrob_dist::quiet_timely();
     // Every worker builds its own problem from one copy of the task and catalog
     // that lives as long as the process (the workers are threads of it).
     let catalog: &'static Catalog = Box::leak(Box::new(args.common.load_catalog()?));

@@ -506,7 +506,6 @@ fn run_sharded(
         return Err("--gallery and --kinematic-classes are not available with --workers, --processes or --resume: they need every AIM on one process".into());
     }
     let cluster = crate::dist::cluster(&args.dist, &description(args)?)?;
-    modrob_dist::quiet_timely();
     let catalog: &'static modrob_aim::Catalog = Box::leak(Box::new(catalog));
     let names = args.rule.clone();
     let keyed = args.keyed_p;
@@ -610,7 +609,6 @@ fn run_liu_sharded(
     rules: modrob_aim::liu::LiuRules,
 ) -> Result<(), String> {
     let cluster = crate::dist::cluster(&args.dist, &description(args)?)?;
-    modrob_dist::quiet_timely();
     let db: &'static modrob_aim::ModuleDb = Box::leak(Box::new(db));
     let space = rules.space(db)?;
     let liu = space.count()?;

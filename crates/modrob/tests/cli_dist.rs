@@ -49,6 +49,33 @@ fn spawn(args: &[&str]) -> Child {
         .expect("runs")
 }
 
+/// The addresses of a hosts file, one per process.
+fn addresses(hosts: &str) -> Vec<String> {
+    std::fs::read_to_string(hosts)
+        .expect("hosts")
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+/// Process `me` of a two-process `optimize` of `task` started alone, waiting for
+/// its partner at most `timeout` seconds.
+fn lone(task: &str, hosts: &str, me: &str, timeout: &str) -> Child {
+    spawn(&[
+        "optimize",
+        "--task",
+        task,
+        "--processes",
+        "2",
+        "--process",
+        me,
+        "--hosts",
+        hosts,
+        "--connect-timeout",
+        timeout,
+    ])
+}
+
 /// Waits for `child` at most `limit`; (success, stdout, stderr, time), or kills it
 /// and fails the test.
 fn wait(mut child: Child, limit: Duration, what: &str) -> (bool, String, String, Duration) {
@@ -431,25 +458,9 @@ fn a_missing_partner_is_named_and_standard_output_stays_empty() {
     let dir = scratch("missing");
     let task = fixture("table-4.3-5dof.toml");
     let hosts = hosts(&dir, 2);
-    let addresses: Vec<String> = std::fs::read_to_string(&hosts)
-        .expect("hosts")
-        .lines()
-        .map(str::to_string)
-        .collect();
+    let addresses = addresses(&hosts);
     for (me, other) in [("1", 0), ("0", 1)] {
-        let child = spawn(&[
-            "optimize",
-            "--task",
-            task.as_str(),
-            "--processes",
-            "2",
-            "--process",
-            me,
-            "--hosts",
-            hosts.as_str(),
-            "--connect-timeout",
-            "2",
-        ]);
+        let child = lone(&task, &hosts, me, "2");
         let (ok, out, err, took) = wait(child, Duration::from_secs(30), "a lone process");
         assert!(!ok, "process {me} succeeded alone: {out}");
         assert!(took < Duration::from_secs(15), "{took:?}");
@@ -543,25 +554,8 @@ fn a_stray_connection_is_one_clear_error() {
     let dir = scratch("stray");
     let task = fixture("table-4.3-5dof.toml");
     let hosts = hosts(&dir, 2);
-    let first = std::fs::read_to_string(&hosts).expect("hosts");
-    let address = first
-        .lines()
-        .next()
-        .expect("process 0's address")
-        .to_string();
-    let child = spawn(&[
-        "optimize",
-        "--task",
-        task.as_str(),
-        "--processes",
-        "2",
-        "--process",
-        "0",
-        "--hosts",
-        hosts.as_str(),
-        "--connect-timeout",
-        "20",
-    ]);
+    let address = addresses(&hosts)[0].clone();
+    let child = lone(&task, &hosts, "0", "20");
     // Connect as soon as process 0 listens, send nothing, and close.
     let start = Instant::now();
     while std::net::TcpStream::connect(&address).is_err() {
