@@ -27,6 +27,19 @@ fn acef(c: &Catalog, task: TaskSpec) -> Acef<'_> {
     .unwrap()
 }
 
+/// The ACEF of the dense-sampling tests: the default workspace check over `task`,
+/// the manipulability, Table 4.3's `different-ends` MAP.
+fn different_ends(c: &Catalog, task: TaskSpec) -> Acef<'_> {
+    Acef::new(
+        c,
+        task,
+        Criterion::Manipulability,
+        Preference::builtin(&["different-ends"]).unwrap(),
+        WorkspaceCheck::default(),
+    )
+    .unwrap()
+}
+
 fn example_6_6(c: &Catalog, prune: bool) -> Problem<'_> {
     let mut s = Structure::example_6_6();
     s.prune = prune;
@@ -543,14 +556,7 @@ fn the_decided_check_agrees_with_dense_sampling() {
     ];
     let mut checked = [0usize; 3];
     for dof in [3usize, 4, 5] {
-        let a = Acef::new(
-            &c,
-            TaskSpec::table_6_2(),
-            Criterion::Manipulability,
-            Preference::builtin(&["different-ends"]).unwrap(),
-            WorkspaceCheck::default(),
-        )
-        .unwrap();
+        let a = different_ends(&c, TaskSpec::table_6_2());
         let space = Problem::new(a, &Structure::serial_r(dof)).unwrap();
         let configs = space.configurations();
         let stride = match dof {
@@ -590,14 +596,7 @@ fn the_decided_check_agrees_with_dense_sampling() {
                 samples.push((q, data.origin(end).unwrap()));
             }
             for task in &tables {
-                let check = Acef::new(
-                    &c,
-                    task.clone(),
-                    Criterion::Manipulability,
-                    Preference::builtin(&["different-ends"]).unwrap(),
-                    WorkspaceCheck::default(),
-                )
-                .unwrap();
+                let check = different_ends(&c, task.clone());
                 let e = check.evaluate(&aim).unwrap();
                 for (pt, p) in task.points().iter().zip(&e.points) {
                     let x = pt.position();
@@ -645,14 +644,7 @@ fn every_point_the_bound_rules_out_is_out_of_reach_of_dense_sampling() {
     let tolerance = WorkspaceCheck::default().tolerance;
     let mut ruled_out = [0usize; 3];
     for (dof, stride) in [(3usize, 1), (4, 7), (5, 29)] {
-        let a = Acef::new(
-            &c,
-            task.clone(),
-            Criterion::Manipulability,
-            Preference::builtin(&["different-ends"]).unwrap(),
-            WorkspaceCheck::default(),
-        )
-        .unwrap();
+        let a = different_ends(&c, task.clone());
         let space = Problem::new(a, &Structure::serial_r(dof)).unwrap();
         for cfg in space.configurations().iter().step_by(stride) {
             let aim = space.aim(cfg).unwrap();
